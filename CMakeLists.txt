@@ -1,0 +1,76 @@
+# Cooperative evasion strategy service: core library, schema, server, CLI, tests.
+cmake_minimum_required(VERSION 3.25)
+project(evasion VERSION 0.1.0 LANGUAGES CXX)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
+  message(FATAL_ERROR "In-source builds are not supported; use cmake -B build")
+endif()
+
+option(EVASION_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(EVASION_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(EVASION_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(EVASION_WERROR "Treat warnings as errors (CI)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+execute_process(COMMAND git rev-parse --short HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE EVASION_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+  ERROR_QUIET)
+if(NOT EVASION_GIT_REVISION)
+  set(EVASION_GIT_REVISION "unknown")
+endif()
+if(DEFINED ENV{EVASION_GIT_REVISION})
+  set(EVASION_GIT_REVISION "$ENV{EVASION_GIT_REVISION}")
+endif()
+
+find_package(absl CONFIG REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(spdlog REQUIRED)
+find_package(prometheus-cpp CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings for our own targets only.
+add_library(evasion_warnings INTERFACE)
+target_compile_options(evasion_warnings INTERFACE -Wall -Wextra)
+if(EVASION_WERROR)
+  target_compile_options(evasion_warnings INTERFACE -Werror)
+endif()
+if(EVASION_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(EVASION_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # evasion_test(NAME SOURCE LIBS...): one executable per test file, registered with ctest.
+  function(evasion_test name source)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gmock GTest::gtest_main evasion_warnings)
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endfunction()
+endif()
+
+add_subdirectory(core)
+add_subdirectory(proto)
+add_subdirectory(client)
+add_subdirectory(server)
+if(EVASION_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(EVASION_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
