@@ -1,0 +1,1 @@
+# evasion CLI (owned by the CLI engineer).

@@ -1,0 +1,21 @@
+# evasion_core: pure C++20 mathematics of the paper; no RPC, JSON or logging.
+add_library(evasion_core
+  src/model.cc
+  src/strategy.cc
+  src/exact.cc
+  src/seq_grec.cc
+  src/closed_form.cc)
+target_include_directories(evasion_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(evasion_core
+  PUBLIC absl::status absl::statusor absl::span absl::strings
+  PRIVATE Eigen3::Eigen evasion_warnings)
+
+# Fundamental limit (Sec. IV): EMHP/TMHP tours, Held-Karp, the upper bound, experiments.
+add_subdirectory(src/tour)
+
+if(EVASION_BUILD_TESTS)
+  evasion_test(model_test src/model_test.cc evasion_core)
+  evasion_test(strategy_test src/strategy_test.cc evasion_core)
+  evasion_test(exact_test src/exact_test.cc evasion_core)
+  evasion_test(closed_form_test src/closed_form_test.cc evasion_core)
+endif()

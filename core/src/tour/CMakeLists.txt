@@ -1,0 +1,1 @@
+# Owned by the bound/tour engineer: target_sources(evasion_core PRIVATE ...) and tests.

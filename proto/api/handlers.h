@@ -1,0 +1,52 @@
+// The single binding between the evasion.v1 schema and the core: each handler validates
+// a request against the service limits, runs the core and builds the response. Both the
+// CLI (in-process) and the server call these, so both give the same answers and the same
+// errors. Thread-safe; no state. Errors are absl::Status with the most specific code and
+// a message that names the field and the limit.
+#ifndef EVASION_API_HANDLERS_H_
+#define EVASION_API_HANDLERS_H_
+
+#include <cstdint>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "evasion/strategy.h"
+#include "evasion/v1/evasion.pb.h"
+
+namespace evasion::api {
+
+// Policy limits. Going over one gives ResourceExhausted naming the field and the limit.
+struct Limits {
+  // Maximum evaders in any request. Default: 100000.
+  uint32_t max_evaders = 100'000;
+  // EXHAUSTIVE (and EXACT's Euclidean fallback) refuses n above this. Default: 24.
+  int max_exhaustive_n = 24;
+  // RANDOM_SAMPLING refuses samples * n above this. Default: 2e8.
+  uint64_t max_sampling_work = 200'000'000;
+  // UpperBound refuses n above this (include_curve returns n+1 rows). Default: 10^7.
+  uint32_t max_bound_n = 10'000'000;
+  // CaptureTour refuses more evaders than this. Default: 200000.
+  uint32_t max_tour_points = 200'000;
+
+  absl::Status Validate() const;
+};
+
+absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
+    const v1::ComputeStrategyRequest& request, const Limits& limits,
+    const Interrupt& interrupt = nullptr);
+
+absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(
+    const v1::InterceptTimeRequest& request, const Limits& limits,
+    const Interrupt& interrupt = nullptr);
+
+absl::StatusOr<v1::UpperBoundResponse> UpperBound(
+    const v1::UpperBoundRequest& request, const Limits& limits,
+    const Interrupt& interrupt = nullptr);
+
+absl::StatusOr<v1::CaptureTourResponse> CaptureTour(
+    const v1::CaptureTourRequest& request, const Limits& limits,
+    const Interrupt& interrupt = nullptr);
+
+}  // namespace evasion::api
+
+#endif  // EVASION_API_HANDLERS_H_

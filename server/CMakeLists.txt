@@ -1,0 +1,1 @@
+# evasion-server (owned by the server engineer).

@@ -1,0 +1,1 @@
+# Cross-cutting and end-to-end tests; each owner adds a subdirectory.
