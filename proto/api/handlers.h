@@ -27,6 +27,8 @@ struct Limits {
   uint32_t max_bound_n = 10'000'000;
   // CaptureTour refuses more evaders than this. Default: 200000.
   uint32_t max_tour_points = 200'000;
+  // ComputeStrategy refuses seq_grec_max_passes above this. Default: 1000.
+  uint32_t max_seq_grec_passes = 1000;
 
   absl::Status Validate() const;
 };

@@ -20,6 +20,11 @@ absl::Status ParseJson(std::string_view json, google::protobuf::Message* message
 // Prints `message` as JSON. `pretty` adds newlines and two-space indentation.
 std::string ToJson(const google::protobuf::Message& message, bool pretty = false);
 
+// Defensive check before a message leaves as an answer: every double/float field,
+// recursively, must be finite. Error: OutOfRange "intercepts[3].time is not finite (inf):
+// the result exceeds the range of double".
+absl::Status CheckAllFinite(const google::protobuf::Message& message);
+
 }  // namespace evasion::api
 
 #endif  // EVASION_API_JSON_H_

@@ -1,0 +1,49 @@
+// Conversions between evasion.v1 messages and the core value types (evasion/model.h,
+// evasion/strategy.h). Enum conversions reject values outside the schema (proto3 enums are
+// open, so a client can send any integer); UNSPECIFIED maps to the documented default.
+// Pure functions; thread-safe.
+#ifndef EVASION_API_CONVERT_H_
+#define EVASION_API_CONVERT_H_
+
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "absl/types/span.h"
+#include "evasion/model.h"
+#include "evasion/strategy.h"
+#include "evasion/v1/evasion.pb.h"
+#include "google/protobuf/repeated_ptr_field.h"
+
+namespace evasion::api {
+
+// ALGORITHM_UNSPECIFIED means EXACT. `field` names the request field in errors.
+absl::StatusOr<Algorithm> AlgorithmFromProto(int value, absl::string_view field = "algorithm");
+v1::Algorithm AlgorithmToProto(Algorithm algorithm);
+
+// PURSUIT_UNSPECIFIED means MANHATTAN.
+absl::StatusOr<Pursuit> PursuitFromProto(int value, absl::string_view field = "pursuit");
+v1::Pursuit PursuitToProto(Pursuit pursuit);
+
+// The schema's names without the prefix ("EXACT", "MANHATTAN"), for messages.
+absl::string_view AlgorithmShortName(Algorithm algorithm);
+
+Point FromProto(const v1::Point& point);
+void ToProto(Point point, v1::Point* out);
+std::vector<Point> FromProto(const google::protobuf::RepeatedPtrField<v1::Point>& points);
+
+void ToProto(const Intercept& intercept, v1::Intercept* out);
+void ToProto(absl::Span<const Intercept> intercepts,
+             google::protobuf::RepeatedPtrField<v1::Intercept>* out);
+
+// Checks that x and y are finite; the message names `field` ("pursuer", "evaders[3]").
+absl::Status ValidateFinitePoint(const v1::Point& point, absl::string_view field);
+
+// Scenario from the request's pursuer, evaders and speed range (not validated).
+Scenario ScenarioFromProto(const v1::ComputeStrategyRequest& request);
+
+}  // namespace evasion::api
+
+#endif  // EVASION_API_CONVERT_H_
