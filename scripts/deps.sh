@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# The one list of Debian 12 packages needed to build, test and benchmark the project.
+# Sourced by scripts/test.sh, scripts/run.sh and .ci/run; run directly to install them.
+# Installs only when something is missing (or EVASION_DEPS_FORCE=1), so repeated local
+# runs do not need the network; installing needs root (or sudo).
+
+EVASION_APT_PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
+  libabsl-dev libeigen3-dev libspdlog-dev prometheus-cpp-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev libcpp-httplib-dev libnanoflann-dev
+  python3 python3-grpcio python3-grpc-tools
+  curl jq ca-certificates
+)
+
+evasion_missing_packages() {
+  local p missing=()
+  for p in "${EVASION_APT_PACKAGES[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+      missing+=("$p")
+    fi
+  done
+  echo "${missing[@]}"
+}
+
+evasion_install_deps() {
+  if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
+    echo "deps: not a Debian system; install these yourself: ${EVASION_APT_PACKAGES[*]}" >&2
+    return 0
+  fi
+  local missing
+  missing="$(evasion_missing_packages)"
+  if [[ -z "$missing" && "${EVASION_DEPS_FORCE:-0}" != 1 ]]; then
+    echo "deps: all ${#EVASION_APT_PACKAGES[@]} packages installed"
+    return 0
+  fi
+  local sudo=()
+  if [[ "$(id -u)" != 0 ]]; then
+    if command -v sudo >/dev/null 2>&1; then sudo=(sudo); else
+      echo "deps: missing packages and not root: $missing" >&2
+      return 1
+    fi
+  fi
+  echo "deps: installing ${missing:-${EVASION_APT_PACKAGES[*]}}"
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y \
+    "${EVASION_APT_PACKAGES[@]}"
+}
+
+if [[ "${BASH_SOURCE[0]}" == "$0" ]]; then
+  set -euo pipefail
+  evasion_install_deps
+fi

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The README's test command: install missing packages, configure with warnings as errors,
+# build, and run every ctest-registered test (unit, property, service and interop tests).
+# Environment: EVASION_BUILD_DIR (default build), EVASION_JOBS (default 2),
+# EVASION_TEST_TIMEOUT seconds per test (default 300), EVASION_SANITIZE=ON for ASan/UBSan.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+# shellcheck source=scripts/deps.sh
+source scripts/deps.sh
+evasion_install_deps
+
+build_dir="${EVASION_BUILD_DIR:-build}"
+jobs="${EVASION_JOBS:-2}"
+timeout="${EVASION_TEST_TIMEOUT:-300}"
+
+start=$(date +%s)
+cmake -S . -B "$build_dir" -G Ninja \
+  -DEVASION_WERROR=ON \
+  -DEVASION_BUILD_TESTS=ON \
+  -DEVASION_SANITIZE="${EVASION_SANITIZE:-OFF}"
+cmake --build "$build_dir" -j "$jobs"
+built=$(date +%s)
+echo "test.sh: configure+build took $((built - start)) s"
+
+# ctest prints its own summary ("N% tests passed, F tests failed out of T") last.
+status=0
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout "$timeout" || status=$?
+echo "test.sh: ctest took $(( $(date +%s) - built )) s, exit status $status"
+exit "$status"

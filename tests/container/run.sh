@@ -1,0 +1,127 @@
+#!/usr/bin/env bash
+# Container test: builds the image with podman (the unchanged Dockerfile), runs it with
+# ports published on loopback, queries it from the host (HTTP, gRPC via the host CLI when
+# built, metrics, health check), checks the recorded revision, non-root user and SIGTERM
+# exit, then runs deploy/compose.yaml (server + one-shot client by service name).
+# Everything it starts is removed on exit, also on failure. Needs root and podman
+# (apt-get install podman buildah podman-compose runc debootstrap uidmap slirp4netns).
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+cd "$root"
+export CONTAINERS_CONF="$root/deploy/containers.conf"
+export BUILDAH_ISOLATION=chroot
+
+t0=$(date +%s)
+step() { echo "== container test: $1 ($(( $(date +%s) - t0 )) s)"; }
+fail() { echo "container test FAILED: $*" >&2; exit 1; }
+
+id="$$"
+tag="localhost/evasion:test-$id"
+name="evasion-test-$id"
+project="evasiontest$id"
+revision="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
+compose=(podman-compose -p "$project" -f deploy/compose.yaml)
+compose_up=0
+
+cleanup() {
+  local status=$?
+  set +e
+  if [[ "$status" != 0 && -n "$(podman ps -a -q --filter "name=^$name\$")" ]]; then
+    echo "--- logs of $name:" >&2
+    podman logs "$name" >&2
+  fi
+  podman rm -f -t 2 "$name" >/dev/null 2>&1
+  if [[ "$compose_up" == 1 ]]; then
+    EVASION_IMAGE="$tag" "${compose[@]}" down -t 5 >/dev/null 2>&1
+  fi
+  podman rmi -f "$tag" >/dev/null 2>&1
+  exit "$status"
+}
+trap cleanup EXIT
+
+step "base image"
+deploy/make-base-image.sh
+
+step "podman build"
+podman build --isolation=chroot --format docker --build-arg GIT_REVISION="$revision" \
+  -t "$tag" -f Dockerfile .
+label="$(podman image inspect --format '{{index .Config.Labels "org.opencontainers.image.revision"}}' "$tag")"
+[[ "$label" == "$revision" ]] || fail "image label revision is '$label', want '$revision'"
+size="$(podman image inspect --format '{{.Size}}' "$tag")"
+echo "image $tag: revision $label, $((size / 1000000)) MB"
+
+step "podman run with ports published on 127.0.0.1"
+read -r grpc_port http_port metrics_port < <(scripts/free_ports.sh 3)
+podman run -d --name "$name" \
+  -p "127.0.0.1:$grpc_port:50051" -p "127.0.0.1:$http_port:8080" \
+  -p "127.0.0.1:$metrics_port:9464" "$tag" >/dev/null
+ready=0
+for _ in $(seq 1 60); do
+  [[ "$(podman inspect --format '{{.State.Running}}' "$name")" == true ]] ||
+    fail "container exited before it was ready"
+  if curl -fsS --max-time 1 "http://127.0.0.1:$http_port/readyz" >/dev/null 2>&1; then
+    ready=1; break
+  fi
+  sleep 0.5
+done
+[[ "$ready" == 1 ]] || fail "GET /readyz on 127.0.0.1:$http_port not ready after 30 s"
+
+[[ "$(podman exec "$name" id -u)" != 0 ]] || fail "the server runs as root"
+env_rev="$(podman exec "$name" printenv EVASION_GIT_REVISION)"
+[[ "$env_rev" == "$revision" ]] || fail "EVASION_GIT_REVISION is '$env_rev', want '$revision'"
+podman healthcheck run "$name" >/dev/null || fail "the image's HEALTHCHECK failed"
+
+step "HTTP from the host"
+curl -fsS --max-time 5 "http://127.0.0.1:$http_port/healthz" >/dev/null
+request="$(podman exec "$name" evasion generate --n 8 --seed 1)"
+response="$(curl -fsS --max-time 10 -H 'Content-Type: application/json' \
+  --data "$request" "http://127.0.0.1:$http_port/v1/strategy")"
+n_speeds="$(jq '.speeds | length' <<<"$response")"
+[[ "$n_speeds" == 8 ]] || fail "POST /v1/strategy gave $n_speeds speeds, want 8: $response"
+total="$(jq -r '.totalTime' <<<"$response")"
+awk -v t="$total" 'BEGIN { exit !(t > 0) }' || fail "totalTime '$total' is not > 0"
+echo "POST /v1/strategy: totalTime $total"
+code="$(curl -sS -o /dev/null -w '%{http_code}' --max-time 5 -H 'Content-Type: application/json' \
+  --data '{"evaders": [' "http://127.0.0.1:$http_port/v1/strategy")"
+[[ "$code" == 400 ]] || fail "malformed body gave HTTP $code, want 400"
+
+step "gRPC from the host"
+host_cli="${EVASION_BUILD_DIR:-build}/bin/evasion"
+if [[ -x "$host_cli" ]]; then
+  grpc_total="$("$host_cli" strategy --server "127.0.0.1:$grpc_port" --input - <<<"$request" |
+    jq -r '.totalTime')"
+  [[ "$grpc_total" == "$total" ]] || fail "gRPC totalTime $grpc_total differs from HTTP $total"
+  "$host_cli" health --server "127.0.0.1:$grpc_port" >/dev/null
+  echo "gRPC ComputeStrategy via $host_cli: totalTime $grpc_total (same as HTTP)"
+else
+  echo "no host CLI at $host_cli; gRPC checked through the container's HEALTHCHECK only"
+fi
+metrics="$(curl -fsS --max-time 5 "http://127.0.0.1:$metrics_port/metrics")"
+grep -q '^evasion_' <<<"$metrics" || fail "/metrics has no evasion_ metric"
+
+step "SIGTERM stops the container with exit 0"
+podman stop -t 15 "$name" >/dev/null
+exit_code="$(podman inspect --format '{{.State.ExitCode}}' "$name")"
+[[ "$exit_code" == 0 ]] || fail "server exited with $exit_code after SIGTERM"
+podman rm "$name" >/dev/null
+
+step "compose: server + one-shot client by service name"
+read -r c_grpc c_http c_metrics < <(scripts/free_ports.sh 3)
+export EVASION_IMAGE="$tag" EVASION_GRPC_PORT="$c_grpc" EVASION_HTTP_PORT="$c_http" \
+  EVASION_METRICS_PORT="$c_metrics" GIT_REVISION="$revision"
+compose_up=1
+"${compose[@]}" up -d server
+client_out="$("${compose[@]}" run --rm client)" || fail "compose client failed: $client_out"
+echo "$client_out"
+grep -q '8' <<<"$client_out" || fail "compose client printed no table"
+for _ in $(seq 1 40); do
+  curl -fsS --max-time 1 "http://127.0.0.1:$c_http/readyz" >/dev/null 2>&1 && break
+  sleep 0.5
+done
+curl -fsS --max-time 5 "http://127.0.0.1:$c_http/readyz" >/dev/null ||
+  fail "compose server not reachable on 127.0.0.1:$c_http"
+"${compose[@]}" down -t 15
+compose_up=0
+
+step "passed"
