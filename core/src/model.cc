@@ -1,1 +1,131 @@
-// Work in progress.
+#include "evasion/model.h"
+
+#include <cmath>
+#include <string>
+
+#include "absl/strings/str_cat.h"
+
+namespace evasion {
+namespace {
+
+absl::Status RequireFinite(double value, const std::string& field) {
+  if (!std::isfinite(value)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, " must be finite (got ", value, ")"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ValidatePoint(const Point& p, const std::string& field) {
+  if (auto s = RequireFinite(p.x, field + ".x"); !s.ok()) return s;
+  return RequireFinite(p.y, field + ".y");
+}
+
+}  // namespace
+
+const char* PursuitName(Pursuit p) {
+  switch (p) {
+    case Pursuit::kManhattan:
+      return "MANHATTAN";
+    case Pursuit::kEuclidean:
+      return "EUCLIDEAN";
+  }
+  return "UNKNOWN";
+}
+
+absl::Status ValidateSpeedRange(double u_min, double u_max) {
+  if (auto s = RequireFinite(u_min, "u_min"); !s.ok()) return s;
+  if (auto s = RequireFinite(u_max, "u_max"); !s.ok()) return s;
+  if (!(u_min > 0.0)) {
+    return absl::InvalidArgumentError(absl::StrCat("u_min must be > 0 (got ", u_min, ")"));
+  }
+  if (!(u_max < 1.0)) {
+    return absl::InvalidArgumentError(absl::StrCat("u_max must be < 1 (got ", u_max, ")"));
+  }
+  if (!(u_min < u_max)) {
+    return absl::InvalidArgumentError(absl::StrCat("u_min must be < u_max (got u_min=",
+                                                   u_min, ", u_max=", u_max, ")"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status Scenario::Validate() const {
+  if (auto s = ValidatePoint(pursuer, "pursuer"); !s.ok()) return s;
+  if (evaders.empty()) {
+    return absl::InvalidArgumentError("evaders must contain at least 1 evader (got 0)");
+  }
+  for (std::size_t i = 0; i < evaders.size(); ++i) {
+    if (auto s = ValidatePoint(evaders[i], absl::StrCat("evaders[", i, "]")); !s.ok()) {
+      return s;
+    }
+  }
+  return ValidateSpeedRange(u_min, u_max);
+}
+
+Stage ManhattanStage(const PursuerState& from, Point evader0, double v) {
+  const double dx = std::abs(from.position.x - evader0.x);
+  const double t0 = from.time + dx;             // end of the X leg
+  const double gap = evader0.y + v * t0 - from.position.y;
+  Stage stage;
+  stage.above = gap > 0.0;
+  const double leg = stage.above ? gap / (1.0 - v) : -gap / (1.0 + v);
+  stage.duration = dx + leg;
+  stage.point = {evader0.x, evader0.y + v * (from.time + stage.duration)};
+  return stage;
+}
+
+Stage EuclideanStage(const PursuerState& from, Point evader0, double v) {
+  const double dx = evader0.x - from.position.x;
+  const double g = evader0.y + v * from.time - from.position.y;
+  const double w = 1.0 - v * v;
+  Stage stage;
+  stage.above = g > 0.0;
+  // Positive root of (1 - v^2) t^2 - 2 g v t - (dx^2 + g^2) = 0. The form below avoids
+  // cancellation when g v is large and negative.
+  const double disc = std::sqrt(dx * dx / w + (g / w) * (g / w));
+  const double gv = g * v / w;
+  stage.duration = gv >= 0.0 ? gv + disc : (dx * dx + g * g) / w / (disc - gv);
+  stage.point = {evader0.x, evader0.y + v * (from.time + stage.duration)};
+  return stage;
+}
+
+Stage PursuitStage(Pursuit pursuit, const PursuerState& from, Point evader0, double v) {
+  return pursuit == Pursuit::kManhattan ? ManhattanStage(from, evader0, v)
+                                        : EuclideanStage(from, evader0, v);
+}
+
+absl::Status OverflowError(std::size_t index) {
+  return absl::OutOfRangeError(absl::StrCat(
+      "total_time exceeds the range of double at evader ", index, " (evaders[", index,
+      "]); the capture times grow exponentially with n when cooperation pays"));
+}
+
+absl::StatusOr<Schedule> Evaluate(Point pursuer, absl::Span<const Point> evaders,
+                                  absl::Span<const double> speeds, Pursuit pursuit) {
+  if (speeds.size() != evaders.size()) {
+    return absl::InvalidArgumentError(absl::StrCat("speeds must have one entry per evader (got ",
+                                                   speeds.size(), " speeds for ",
+                                                   evaders.size(), " evaders)"));
+  }
+  for (std::size_t i = 0; i < speeds.size(); ++i) {
+    if (!(speeds[i] > 0.0 && speeds[i] < 1.0)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("speeds[", i, "] must be in (0, 1) (got ", speeds[i], ")"));
+    }
+  }
+  Schedule schedule;
+  schedule.intercepts.reserve(evaders.size());
+  PursuerState state{0.0, pursuer};
+  for (std::size_t i = 0; i < evaders.size(); ++i) {
+    const Stage stage = PursuitStage(pursuit, state, evaders[i], speeds[i]);
+    const double time = state.time + stage.duration;
+    if (!std::isfinite(time) || !std::isfinite(stage.point.y)) return OverflowError(i);
+    schedule.intercepts.push_back(
+        Intercept{i, speeds[i], stage.duration, time, stage.point, stage.above});
+    state = PursuerState{time, stage.point};
+  }
+  schedule.total_time = state.time;
+  return schedule;
+}
+
+}  // namespace evasion

@@ -1,0 +1,48 @@
+// Test-only helpers: seeded random scenarios and a status matcher. Header-only.
+#ifndef EVASION_INTERNAL_TEST_UTIL_H_
+#define EVASION_INTERNAL_TEST_UTIL_H_
+
+#include <cmath>
+#include <random>
+
+#include "absl/status/status.h"
+#include "evasion/model.h"
+#include "gmock/gmock.h"
+
+namespace evasion::testing {
+
+// Uniform double in [lo, hi) from the top 53 bits (portable across standard libraries).
+inline double Uniform(std::mt19937_64& rng, double lo, double hi) {
+  return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+// n evaders and the pursuer uniform in [-side/2, side/2]^2; speeds uniform with
+// 0.02 <= u_min < u_max <= 0.95 and u_max - u_min >= 0.05.
+inline Scenario RandomScenario(std::mt19937_64& rng, std::size_t n, double side = 20.0) {
+  Scenario sc;
+  sc.pursuer = {Uniform(rng, -side / 2, side / 2), Uniform(rng, -side / 2, side / 2)};
+  for (std::size_t i = 0; i < n; ++i) {
+    sc.evaders.push_back({Uniform(rng, -side / 2, side / 2), Uniform(rng, -side / 2, side / 2)});
+  }
+  sc.u_min = Uniform(rng, 0.02, 0.85);
+  sc.u_max = Uniform(rng, sc.u_min + 0.05, 0.95);
+  return sc;
+}
+
+inline ::testing::AssertionResult RelNear(double expected, double actual, double rel) {
+  const double scale = std::max({1.0, std::abs(expected), std::abs(actual)});
+  if (std::abs(expected - actual) <= rel * scale) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "expected " << expected << " got " << actual
+                                       << " (rel tol " << rel << ")";
+}
+
+MATCHER_P2(StatusIs, code, message_matcher, "") {
+  const absl::Status& s = arg;
+  return s.code() == code &&
+         ::testing::ExplainMatchResult(message_matcher, std::string(s.message()),
+                                       result_listener);
+}
+
+}  // namespace evasion::testing
+
+#endif  // EVASION_INTERNAL_TEST_UTIL_H_
