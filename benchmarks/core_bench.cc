@@ -1,0 +1,135 @@
+// Google Benchmark programs for the core (paper Sec. III): Evaluate, EXACT, GREEDY,
+// SEQ_GREC and EXHAUSTIVE on seeded random scenarios. Prints, after the usual lines,
+// per-n time ratios measured in this one run (see docs/benchmarks.md).
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "benchmark/benchmark.h"
+#include "evasion/model.h"
+#include "evasion/strategy.h"
+#include "ratio_reporter.h"
+#include "scenarios.h"
+
+namespace evasion::bench {
+namespace {
+
+// Several instances per n, cycled, so one lucky scenario does not decide the numbers.
+constexpr int kInstances = 8;
+
+std::vector<Scenario> Instances(std::size_t n) {
+  std::vector<Scenario> v;
+  for (int i = 0; i < kInstances; ++i) v.push_back(RandomScenario(n, 1000 * n + i));
+  return v;
+}
+
+void BM_Evaluate(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const auto scenarios = Instances(n);
+  std::vector<std::vector<double>> speeds;
+  for (int i = 0; i < kInstances; ++i) speeds.push_back(RandomExtremeSpeeds(scenarios[i], i));
+  int i = 0;
+  for (auto _ : state) {
+    const auto& s = scenarios[i];
+    auto schedule = Evaluate(s.pursuer, s.evaders, speeds[i], Pursuit::kManhattan);
+    if (!schedule.ok()) {
+      state.SkipWithError(std::string(schedule.status().message()).c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(schedule->total_time);
+    i = (i + 1) % kInstances;
+  }
+  state.SetComplexityN(state.range(0));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+// Runs one algorithm; reports the largest EXACT frontier and the mean total time.
+void RunStrategy(benchmark::State& state, Algorithm algorithm) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const auto scenarios = Instances(n);
+  StrategyOptions options;
+  options.algorithm = algorithm;
+  int i = 0;
+  double frontier_max = 0.0;
+  for (auto _ : state) {
+    auto result = ComputeStrategy(scenarios[i], options);
+    if (!result.ok()) {
+      state.SkipWithError(std::string(result.status().message()).c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(result->schedule.total_time);
+    frontier_max = std::max(frontier_max, static_cast<double>(result->frontier_max));
+    i = (i + 1) % kInstances;
+  }
+  state.SetComplexityN(state.range(0));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  if (algorithm == Algorithm::kExact) state.counters["frontier_max"] = frontier_max;
+}
+
+void BM_Exact(benchmark::State& state) { RunStrategy(state, Algorithm::kExact); }
+void BM_Greedy(benchmark::State& state) { RunStrategy(state, Algorithm::kGreedy); }
+void BM_SeqGrec(benchmark::State& state) { RunStrategy(state, Algorithm::kSeqGreC); }
+
+// Small n: every algorithm, EXHAUSTIVE included, on the same instances; the counter
+// `of_optimum` is the mean of total_time / EXACT's total_time (1 = optimal).
+void RunSmall(benchmark::State& state, Algorithm algorithm) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const auto scenarios = Instances(n);
+  StrategyOptions options;
+  options.algorithm = algorithm;
+  double quality = 0.0;
+  for (const auto& s : scenarios) {
+    auto exact = ComputeStrategy(s, StrategyOptions{});
+    auto mine = ComputeStrategy(s, options);
+    if (!exact.ok() || !mine.ok()) {
+      state.SkipWithError("a strategy failed on a benchmark instance");
+      return;
+    }
+    quality += mine->schedule.total_time / exact->schedule.total_time;
+  }
+  int i = 0;
+  for (auto _ : state) {
+    auto result = ComputeStrategy(scenarios[i], options);
+    benchmark::DoNotOptimize(result);
+    i = (i + 1) % kInstances;
+  }
+  state.SetComplexityN(state.range(0));
+  state.counters["of_optimum"] = quality / kInstances;
+}
+
+void BM_Small_Exact(benchmark::State& state) { RunSmall(state, Algorithm::kExact); }
+void BM_Small_Greedy(benchmark::State& state) { RunSmall(state, Algorithm::kGreedy); }
+void BM_Small_SeqGrec(benchmark::State& state) { RunSmall(state, Algorithm::kSeqGreC); }
+void BM_Small_Exhaustive(benchmark::State& state) {
+  RunSmall(state, Algorithm::kExhaustive);
+}
+
+BENCHMARK(BM_Evaluate)->RangeMultiplier(4)->Range(16, 4096)->Complexity(benchmark::oN);
+BENCHMARK(BM_Exact)->RangeMultiplier(2)->Range(16, 2048)->Complexity(benchmark::oN);
+BENCHMARK(BM_Greedy)->RangeMultiplier(4)->Range(16, 1024)->Complexity();
+BENCHMARK(BM_SeqGrec)->RangeMultiplier(2)->Range(16, 256)->Complexity();
+BENCHMARK(BM_Small_Exact)->DenseRange(4, 20, 4);
+BENCHMARK(BM_Small_Greedy)->DenseRange(4, 20, 4);
+BENCHMARK(BM_Small_SeqGrec)->DenseRange(4, 20, 4);
+BENCHMARK(BM_Small_Exhaustive)->DenseRange(4, 20, 4)->Complexity([](benchmark::IterationCount n) {
+  return static_cast<double>(n) * std::pow(2.0, static_cast<double>(n));
+});
+
+}  // namespace
+}  // namespace evasion::bench
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  const auto colour = isatty(STDOUT_FILENO) ? benchmark::ConsoleReporter::OO_ColorTabular
+                                            : benchmark::ConsoleReporter::OO_Tabular;
+  evasion::bench::RatioReporter reporter("BM_Small_Exhaustive", colour);
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}
