@@ -1,0 +1,163 @@
+#include "client/backend.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "evasion/v1/evasion.grpc.pb.h"
+#include "grpcpp/grpcpp.h"
+#include "health.grpc.pb.h"
+
+namespace evasion::cli {
+namespace {
+
+constexpr double kMaxTimeoutSeconds = 86'400.0;
+// Large requests answer with one Intercept per evader; allow far more than gRPC's 4 MB.
+constexpr int kMaxReceiveBytes = 512 * 1024 * 1024;
+
+using Clock = std::chrono::steady_clock;
+
+class LocalBackend final : public Backend {
+ public:
+  LocalBackend(const api::Limits& limits, double timeout_seconds)
+      : limits_(limits), timeout_seconds_(timeout_seconds) {}
+
+  absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
+      const v1::ComputeStrategyRequest& request) override {
+    return api::ComputeStrategy(request, limits_, MakeInterrupt());
+  }
+  absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(
+      const v1::InterceptTimeRequest& request) override {
+    return api::InterceptTime(request, limits_, MakeInterrupt());
+  }
+  absl::StatusOr<v1::UpperBoundResponse> UpperBound(
+      const v1::UpperBoundRequest& request) override {
+    return api::UpperBound(request, limits_, MakeInterrupt());
+  }
+  absl::StatusOr<v1::CaptureTourResponse> CaptureTour(
+      const v1::CaptureTourRequest& request) override {
+    return api::CaptureTour(request, limits_, MakeInterrupt());
+  }
+
+ private:
+  Interrupt MakeInterrupt() const {
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(timeout_seconds_));
+    const double seconds = timeout_seconds_;
+    return [deadline, seconds]() -> absl::Status {
+      if (Clock::now() >= deadline) {
+        return absl::DeadlineExceededError(
+            absl::StrCat("deadline of ", seconds, " s (--timeout) exceeded"));
+      }
+      return absl::OkStatus();
+    };
+  }
+
+  api::Limits limits_;
+  double timeout_seconds_;
+};
+
+absl::Status FromGrpc(const grpc::Status& status) {
+  if (status.ok()) return absl::OkStatus();
+  return absl::Status(static_cast<absl::StatusCode>(status.error_code()),
+                      status.error_message());
+}
+
+std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target) {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(kMaxReceiveBytes);
+  args.SetMaxSendMessageSize(-1);
+  return grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
+}
+
+void SetDeadline(grpc::ClientContext* context, double timeout_seconds) {
+  context->set_deadline(std::chrono::system_clock::now() +
+                        std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                            std::chrono::duration<double>(timeout_seconds)));
+}
+
+class RemoteBackend final : public Backend {
+ public:
+  RemoteBackend(const std::string& target, double timeout_seconds)
+      : stub_(v1::EvasionService::NewStub(MakeChannel(target))),
+        timeout_seconds_(timeout_seconds) {}
+
+  absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
+      const v1::ComputeStrategyRequest& request) override {
+    return Call<v1::ComputeStrategyResponse>(&v1::EvasionService::Stub::ComputeStrategy,
+                                             request);
+  }
+  absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(
+      const v1::InterceptTimeRequest& request) override {
+    return Call<v1::InterceptTimeResponse>(&v1::EvasionService::Stub::InterceptTime, request);
+  }
+  absl::StatusOr<v1::UpperBoundResponse> UpperBound(
+      const v1::UpperBoundRequest& request) override {
+    return Call<v1::UpperBoundResponse>(&v1::EvasionService::Stub::UpperBound, request);
+  }
+  absl::StatusOr<v1::CaptureTourResponse> CaptureTour(
+      const v1::CaptureTourRequest& request) override {
+    return Call<v1::CaptureTourResponse>(&v1::EvasionService::Stub::CaptureTour, request);
+  }
+
+ private:
+  template <typename Response, typename Method, typename Request>
+  absl::StatusOr<Response> Call(Method method, const Request& request) {
+    grpc::ClientContext context;
+    SetDeadline(&context, timeout_seconds_);
+    Response response;
+    const grpc::Status status = ((*stub_).*method)(&context, request, &response);
+    if (!status.ok()) return FromGrpc(status);
+    return response;
+  }
+
+  std::unique_ptr<v1::EvasionService::Stub> stub_;
+  double timeout_seconds_;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> MakeLocalBackend(const api::Limits& limits, double timeout_seconds) {
+  return std::make_unique<LocalBackend>(limits, timeout_seconds);
+}
+
+std::unique_ptr<Backend> MakeRemoteBackend(const std::string& target, double timeout_seconds) {
+  return std::make_unique<RemoteBackend>(target, timeout_seconds);
+}
+
+absl::StatusOr<std::string> CheckHealth(const std::string& target, const std::string& service,
+                                        double timeout_seconds) {
+  auto stub = grpc::health::v1::Health::NewStub(MakeChannel(target));
+  grpc::ClientContext context;
+  SetDeadline(&context, timeout_seconds);
+  grpc::health::v1::HealthCheckRequest request;
+  request.set_service(service);
+  grpc::health::v1::HealthCheckResponse response;
+  const grpc::Status status = stub->Check(&context, request, &response);
+  if (!status.ok()) return FromGrpc(status);
+  return grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
+}
+
+absl::Status ValidateTimeout(double timeout_seconds) {
+  if (!std::isfinite(timeout_seconds) || !(timeout_seconds > 0.0) ||
+      timeout_seconds > kMaxTimeoutSeconds) {
+    return absl::InvalidArgumentError(absl::StrCat("--timeout must be in (0, ", kMaxTimeoutSeconds,
+                                                   "] seconds (got ", timeout_seconds, ")"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ValidateServer(const std::string& target) {
+  const std::size_t colon = target.rfind(':');
+  uint32_t port = 0;
+  if (colon == std::string::npos || colon == 0 ||
+      !absl::SimpleAtoi(target.substr(colon + 1), &port) || port < 1 || port > 65535) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--server must be HOST:PORT with a port in 1..65535 (got '", target, "')"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace evasion::cli

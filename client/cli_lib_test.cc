@@ -1,0 +1,180 @@
+// Unit tests for the CLI's pure pieces: generate determinism, tables, SVG structure.
+#include <algorithm>
+#include <string>
+
+#include "absl/status/status.h"
+#include "client/generate.h"
+#include "client/render.h"
+#include "client/table.h"
+#include "client/util.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace evasion::cli {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(Generate, SameSeedGivesSameRequest) {
+  GenerateOptions o;
+  o.n = 50;
+  o.seed = 7;
+  auto a = GenerateRequest(o);
+  auto b = GenerateRequest(o);
+  ASSERT_TRUE(a.ok()) << a.status();
+  ASSERT_TRUE(b.ok()) << b.status();
+  EXPECT_EQ(a->SerializeAsString(), b->SerializeAsString());
+  o.seed = 8;
+  auto c = GenerateRequest(o);
+  ASSERT_TRUE(c.ok());
+  EXPECT_NE(a->SerializeAsString(), c->SerializeAsString());
+}
+
+TEST(Generate, PointsLieInTheSquareAndSpeedsAreCopied) {
+  GenerateOptions o;
+  o.n = 2000;
+  o.seed = 3;
+  o.side = 10.0;
+  o.u_min = 0.2;
+  o.u_max = 0.7;
+  auto r = GenerateRequest(o);
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r->evaders_size(), 2000);
+  double mean_x = 0.0;
+  for (const auto& p : r->evaders()) {
+    EXPECT_GE(p.x(), 0.0);
+    EXPECT_LE(p.x(), 10.0);
+    EXPECT_GE(p.y(), 0.0);
+    EXPECT_LE(p.y(), 10.0);
+    mean_x += p.x() / 2000.0;
+  }
+  // Uniform on [0, 10]: mean 5, sd of the mean 10/sqrt(12*2000) ~ 0.065.
+  EXPECT_NEAR(mean_x, 5.0, 0.4);
+  EXPECT_DOUBLE_EQ(r->u_min(), 0.2);
+  EXPECT_DOUBLE_EQ(r->u_max(), 0.7);
+}
+
+TEST(Generate, DrawsArePortable) {
+  // Pinned against an independent Python MT19937-64 (seed 42: first draws
+  // 13930160852258120406, 11788048577503494824, ...), mapped as (draw >> 11) * 2^-53 * side
+  // and rounded to 6 decimals. A different generator or mapping changes these.
+  GenerateOptions o;
+  o.n = 1;
+  o.seed = 42;
+  auto r = GenerateRequest(o);
+  ASSERT_TRUE(r.ok());
+  EXPECT_NEAR(r->pursuer().x(), 75.515553, 1e-9);
+  EXPECT_NEAR(r->pursuer().y(), 63.903139, 1e-9);
+  EXPECT_NEAR(r->evaders(0).x(), 75.21452, 1e-9);
+  EXPECT_NEAR(r->evaders(0).y(), 13.627268, 1e-9);
+}
+
+TEST(Generate, RejectsBadOptionsNamingTheFlag) {
+  GenerateOptions o;
+  o.n = 0;
+  EXPECT_THAT(GenerateRequest(o).status().message(), HasSubstr("--n"));
+  o.n = 3;
+  o.side = -1;
+  EXPECT_EQ(GenerateRequest(o).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(GenerateRequest(o).status().message(), HasSubstr("--side"));
+  o.side = 1;
+  o.u_max = 1.2;
+  EXPECT_THAT(GenerateRequest(o).status().message(), HasSubstr("u_max"));
+}
+
+TEST(Generate, ParsesAlgorithmAndPursuitNames) {
+  EXPECT_EQ(*ParseAlgorithmName("seq-grec"), v1::ALGORITHM_SEQ_GREC);
+  EXPECT_EQ(*ParseAlgorithmName("RANDOM_SAMPLING"), v1::ALGORITHM_RANDOM_SAMPLING);
+  EXPECT_EQ(*ParseAlgorithmName("ALGORITHM_EXHAUSTIVE"), v1::ALGORITHM_EXHAUSTIVE);
+  EXPECT_EQ(ParseAlgorithmName("fastest").status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(*ParsePursuitName("euclidean"), v1::PURSUIT_EUCLIDEAN);
+  EXPECT_THAT(ParsePursuitName("taxi").status().message(), HasSubstr("--pursuit"));
+}
+
+TEST(ExitCode, BadInputIsTwoOthersOne) {
+  EXPECT_EQ(ExitCodeFor(absl::OkStatus()), 0);
+  EXPECT_EQ(ExitCodeFor(absl::InvalidArgumentError("x")), 2);
+  EXPECT_EQ(ExitCodeFor(absl::OutOfRangeError("x")), 2);
+  EXPECT_EQ(ExitCodeFor(absl::ResourceExhaustedError("x")), 1);
+  EXPECT_EQ(ExitCodeFor(absl::DeadlineExceededError("x")), 1);
+  EXPECT_EQ(ExitCodeFor(absl::UnavailableError("x")), 1);
+}
+
+TEST(OneLine, CollapsesNewlines) {
+  EXPECT_EQ(OneLine("a\nb\r\nc\n"), "a b  c");
+  EXPECT_EQ(OneLine(""), "unknown error");
+}
+
+v1::ComputeStrategyResponse TwoEvaderResponse(v1::ComputeStrategyRequest* request) {
+  request->mutable_pursuer()->set_x(0);
+  request->mutable_pursuer()->set_y(0);
+  auto* e = request->add_evaders();
+  e->set_x(3);
+  e->set_y(1);
+  e = request->add_evaders();
+  e->set_x(-2);
+  e->set_y(4);
+  request->set_u_min(0.1);
+  request->set_u_max(0.5);
+  v1::ComputeStrategyResponse r;
+  r.set_total_time(12.5);
+  r.set_algorithm_used(v1::ALGORITHM_EXACT);
+  r.set_pursuit(v1::PURSUIT_MANHATTAN);
+  auto* c = r.add_intercepts();
+  c->set_evader_index(0);
+  c->set_time(5);
+  c->set_stage_time(5);
+  c->set_speed(0.5);
+  c->mutable_point()->set_x(3);
+  c->mutable_point()->set_y(3.5);
+  c = r.add_intercepts();
+  c->set_evader_index(1);
+  c->set_time(12.5);
+  c->set_stage_time(7.5);
+  c->set_speed(0.1);
+  c->mutable_point()->set_x(-2);
+  c->mutable_point()->set_y(5.25);
+  return r;
+}
+
+TEST(Table, HasOneRowPerInterceptAndTheTotals) {
+  v1::ComputeStrategyRequest request;
+  const auto r = TwoEvaderResponse(&request);
+  const std::string t = TableFor(r);
+  EXPECT_THAT(t, HasSubstr("stage_time"));
+  EXPECT_THAT(t, HasSubstr("total_time       12.5"));
+  EXPECT_THAT(t, HasSubstr("algorithm_used   EXACT"));
+  EXPECT_THAT(t, HasSubstr("5.25"));
+}
+
+TEST(Render, DrawsOneMarkerPerEvaderAndAManhattanPath) {
+  v1::ComputeStrategyRequest request;
+  const auto r = TwoEvaderResponse(&request);
+  auto svg = RenderSvg(request, r);
+  ASSERT_TRUE(svg.ok()) << svg.status();
+  auto count = [&](const std::string& needle) {
+    int k = 0;
+    for (std::size_t p = svg->find(needle); p != std::string::npos; p = svg->find(needle, p + 1)) ++k;
+    return k;
+  };
+  EXPECT_EQ(count("class=\"intercept\""), 2);
+  EXPECT_EQ(count("class=\"evader-start\""), 2);
+  EXPECT_EQ(count("class=\"track\""), 2);
+  EXPECT_EQ(count("class=\"pursuer-path\""), 1);
+  EXPECT_THAT(*svg, HasSubstr("total time: 12.5"));
+  // Manhattan: start, X leg end, capture, X leg end, capture = 5 vertices.
+  const std::size_t at = svg->find("points=\"");
+  const std::size_t end = svg->find('"', at + 8);
+  const std::string points = svg->substr(at + 8, end - at - 8);
+  EXPECT_EQ(std::count(points.begin(), points.end(), ','), 5);
+}
+
+TEST(Render, RejectsAResponseForOtherEvaders) {
+  v1::ComputeStrategyRequest request;
+  auto r = TwoEvaderResponse(&request);
+  r.mutable_intercepts()->RemoveLast();
+  EXPECT_EQ(RenderSvg(request, r).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace evasion::cli

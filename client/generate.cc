@@ -1,0 +1,79 @@
+#include "client/generate.h"
+
+#include <cmath>
+#include <random>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_replace.h"
+#include "evasion/model.h"
+
+namespace evasion::cli {
+namespace {
+
+// 53 high bits of one draw -> [0, 1), exactly representable, identical on every platform.
+double Uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+double RoundMicro(double v) { return std::round(v * 1e6) / 1e6; }
+
+std::string Normalise(const std::string& name) {
+  return absl::StrReplaceAll(absl::AsciiStrToUpper(name), {{"-", "_"}});
+}
+
+}  // namespace
+
+absl::StatusOr<v1::ComputeStrategyRequest> GenerateRequest(const GenerateOptions& options) {
+  if (options.n < 1 || options.n > kMaxGenerateN) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--n must be in [1, ", kMaxGenerateN, "] (got ", options.n, ")"));
+  }
+  if (!(options.side > 0.0 && options.side <= kMaxGenerateSide)) {
+    return absl::InvalidArgumentError(absl::StrCat("--side must be in (0, ", kMaxGenerateSide,
+                                                   "] (got ", options.side, ")"));
+  }
+  if (absl::Status s = ValidateSpeedRange(options.u_min, options.u_max); !s.ok()) return s;
+
+  std::mt19937_64 rng(options.seed);
+  v1::ComputeStrategyRequest request;
+  request.mutable_pursuer()->set_x(RoundMicro(options.side * Uniform01(rng)));
+  request.mutable_pursuer()->set_y(RoundMicro(options.side * Uniform01(rng)));
+  request.mutable_evaders()->Reserve(static_cast<int>(options.n));
+  for (uint64_t i = 0; i < options.n; ++i) {
+    v1::Point* p = request.add_evaders();
+    p->set_x(RoundMicro(options.side * Uniform01(rng)));
+    p->set_y(RoundMicro(options.side * Uniform01(rng)));
+  }
+  request.set_u_min(options.u_min);
+  request.set_u_max(options.u_max);
+  request.set_algorithm(options.algorithm);
+  request.set_pursuit(options.pursuit);
+  request.set_seed(options.seed);
+  return request;
+}
+
+absl::StatusOr<v1::Algorithm> ParseAlgorithmName(const std::string& name) {
+  std::string n = Normalise(name);
+  if (n.rfind("ALGORITHM_", 0) != 0) n = "ALGORITHM_" + n;
+  v1::Algorithm value;
+  if (!v1::Algorithm_Parse(n, &value)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--algorithm must be one of exact, seq-grec, greedy, random-sampling, exhaustive (got '",
+        name, "')"));
+  }
+  return value;
+}
+
+absl::StatusOr<v1::Pursuit> ParsePursuitName(const std::string& name) {
+  std::string n = Normalise(name);
+  if (n.rfind("PURSUIT_", 0) != 0) n = "PURSUIT_" + n;
+  v1::Pursuit value;
+  if (!v1::Pursuit_Parse(n, &value)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--pursuit must be one of manhattan, euclidean (got '", name, "')"));
+  }
+  return value;
+}
+
+}  // namespace evasion::cli

@@ -1,0 +1,239 @@
+// evasion: command-line client. Runs the api handlers in-process, or sends the same request
+// to an evasion-server over gRPC with --server HOST:PORT; output and exit codes are the
+// same either way (see util.h for the exit-code and one-line-error convention).
+#include <cstdio>
+#include <exception>
+#include <functional>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "CLI/CLI.hpp"
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "api/handlers.h"
+#include "api/json.h"
+#include "client/backend.h"
+#include "client/generate.h"
+#include "client/render.h"
+#include "client/table.h"
+#include "client/util.h"
+#if EVASION_HAVE_EXPERIMENTS
+#include "client/experiment_cmd.h"
+#endif
+
+namespace evasion::cli {
+namespace {
+
+struct GlobalFlags {
+  std::string server;  // empty: in-process
+  double timeout = 30.0;
+  std::string format = "json";
+  bool pretty = false;
+};
+
+absl::Status CheckFlags(const GlobalFlags& flags) {
+  if (absl::Status s = ValidateTimeout(flags.timeout); !s.ok()) return s;
+  if (!flags.server.empty()) return ValidateServer(flags.server);
+  return absl::OkStatus();
+}
+
+std::unique_ptr<Backend> MakeBackend(const GlobalFlags& flags) {
+  if (flags.server.empty()) return MakeLocalBackend(api::Limits{}, flags.timeout);
+  return MakeRemoteBackend(flags.server, flags.timeout);
+}
+
+std::string Json(const google::protobuf::Message& message, bool pretty) {
+  std::string out = api::ToJson(message, pretty);
+  if (out.empty() || out.back() != '\n') out += '\n';
+  return out;
+}
+
+// strategy | intercept-time | upper-bound | capture-tour: JSON request in, response out.
+template <typename Request, typename Response>
+absl::Status RunRpc(const GlobalFlags& flags, const std::string& input,
+                    absl::StatusOr<Response> (Backend::*method)(const Request&)) {
+  if (absl::Status s = CheckFlags(flags); !s.ok()) return s;
+  absl::StatusOr<std::string> text = ReadInput(input);
+  if (!text.ok()) return text.status();
+  Request request;
+  if (absl::Status s = api::ParseJson(*text, &request); !s.ok()) return s;
+  std::unique_ptr<Backend> backend = MakeBackend(flags);
+  absl::StatusOr<Response> response = ((*backend).*method)(request);
+  if (!response.ok()) return response.status();
+  if (absl::Status s = api::CheckAllFinite(*response); !s.ok()) return s;
+  const std::string out = flags.format == "table" ? TableFor(*response)
+                                                  : Json(*response, flags.pretty);
+  return WriteOutput("-", out);
+}
+
+absl::Status RunHealth(const GlobalFlags& flags, const std::string& service) {
+  if (flags.server.empty()) {
+    return absl::InvalidArgumentError("health needs --server HOST:PORT");
+  }
+  if (absl::Status s = CheckFlags(flags); !s.ok()) return s;
+  absl::StatusOr<std::string> status = CheckHealth(flags.server, service, flags.timeout);
+  if (!status.ok()) return status.status();
+  if (*status != "SERVING") {
+    return absl::UnavailableError(absl::StrCat("server ", flags.server, " reports ", *status,
+                                               " for service '", service, "'"));
+  }
+  if (flags.format == "table") return WriteOutput("-", *status + "\n");
+  const std::string sep = flags.pretty ? "\n  " : "";
+  const std::string end = flags.pretty ? "\n" : "";
+  const std::string colon = flags.pretty ? ": " : ":";
+  return WriteOutput("-", absl::StrCat("{", sep, "\"server\"", colon, "\"", flags.server, "\",",
+                                       sep, "\"service\"", colon, "\"", service, "\",", sep,
+                                       "\"status\"", colon, "\"", *status, "\"", end, "}\n"));
+}
+
+struct GenerateFlags {
+  GenerateOptions options;
+  std::string algorithm = "unspecified";
+  std::string pursuit = "unspecified";
+  std::string out = "-";
+};
+
+absl::Status RunGenerate(const GlobalFlags& flags, GenerateFlags g) {
+  if (flags.format == "table") {
+    return absl::InvalidArgumentError(
+        "--format table is not available for generate (it writes a JSON request)");
+  }
+  absl::StatusOr<v1::Algorithm> algorithm = ParseAlgorithmName(g.algorithm);
+  if (!algorithm.ok()) return algorithm.status();
+  absl::StatusOr<v1::Pursuit> pursuit = ParsePursuitName(g.pursuit);
+  if (!pursuit.ok()) return pursuit.status();
+  g.options.algorithm = *algorithm;
+  g.options.pursuit = *pursuit;
+  absl::StatusOr<v1::ComputeStrategyRequest> request = GenerateRequest(g.options);
+  if (!request.ok()) return request.status();
+  return WriteOutput(g.out, Json(*request, flags.pretty));
+}
+
+absl::Status RunRender(const GlobalFlags& flags, const std::string& input,
+                       const std::string& out) {
+  if (absl::Status s = CheckFlags(flags); !s.ok()) return s;
+  absl::StatusOr<std::string> text = ReadInput(input);
+  if (!text.ok()) return text.status();
+  v1::ComputeStrategyRequest request;
+  if (absl::Status s = api::ParseJson(*text, &request); !s.ok()) return s;
+  std::unique_ptr<Backend> backend = MakeBackend(flags);
+  absl::StatusOr<v1::ComputeStrategyResponse> response = backend->ComputeStrategy(request);
+  if (!response.ok()) return response.status();
+  absl::StatusOr<std::string> svg = RenderSvg(request, *response);
+  if (!svg.ok()) return svg.status();
+  return WriteOutput(out, *svg);
+}
+
+int Fail(int code, const std::string& message) {
+  std::cout.flush();
+  std::cerr << "evasion: " << OneLine(message) << std::endl;
+  return code;
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{
+      "evasion: cooperative evasion strategies for evaders translating in +Y at speeds in "
+      "[u_min, u_max] against one unit-speed pursuer. JSON (proto3 mapping of evasion.v1) "
+      "in, JSON out. Exit status: 0 ok, 2 bad input, 1 other failures.",
+      "evasion"};
+  app.require_subcommand(1);
+  app.fallthrough();  // global flags may follow the subcommand
+
+  GlobalFlags flags;
+  app.add_option("--server", flags.server,
+                 "HOST:PORT of an evasion-server; without it everything runs in-process");
+  app.add_option("--timeout", flags.timeout, "deadline in seconds for every call")
+      ->capture_default_str();
+  app.add_option("--format", flags.format, "output format")
+      ->check(CLI::IsMember({"json", "table"}))
+      ->capture_default_str();
+  app.add_flag("--pretty", flags.pretty, "indent JSON output");
+
+  std::function<absl::Status()> action;
+  auto add_rpc = [&](const std::string& name, const std::string& help, auto method) {
+    auto input = std::make_shared<std::string>();
+    CLI::App* sub = app.add_subcommand(name, help);
+    sub->add_option("--input,-i", *input, "JSON request file, or - for stdin")->required();
+    sub->callback([&flags, &action, input, method] {
+      action = [&flags, input, method] { return RunRpc(flags, *input, method); };
+    });
+  };
+  add_rpc("strategy", "ComputeStrategy: the evaders' speeds and the capture schedule",
+          &Backend::ComputeStrategy);
+  add_rpc("intercept-time", "InterceptTime: the schedule for given speeds",
+          &Backend::InterceptTime);
+  add_rpc("upper-bound", "UpperBound: the paper's fundamental limit on the total time",
+          &Backend::UpperBound);
+  add_rpc("capture-tour", "CaptureTour: the bound's capture tour (TMHP of each speed group)",
+          &Backend::CaptureTour);
+
+  GenerateFlags gen;
+  CLI::App* generate =
+      app.add_subcommand("generate", "write a random ComputeStrategyRequest (uniform in a square)");
+  generate->add_option("--n", gen.options.n, "number of evaders")->required();
+  generate->add_option("--seed", gen.options.seed, "random seed")->capture_default_str();
+  generate->add_option("--side", gen.options.side, "side of the square [0, side]^2")
+      ->capture_default_str();
+  generate->add_option("--u-min", gen.options.u_min, "minimum evader speed")
+      ->capture_default_str();
+  generate->add_option("--u-max", gen.options.u_max, "maximum evader speed")
+      ->capture_default_str();
+  generate->add_option("--algorithm", gen.algorithm,
+                       "exact | seq-grec | greedy | random-sampling | exhaustive")
+      ->capture_default_str();
+  generate->add_option("--pursuit", gen.pursuit, "manhattan | euclidean")->capture_default_str();
+  generate->add_option("--out,-o", gen.out, "output file, or - for stdout")->capture_default_str();
+  generate->callback([&] { action = [&] { return RunGenerate(flags, gen); }; });
+
+  std::string render_input, render_out;
+  CLI::App* render = app.add_subcommand(
+      "render", "compute a strategy and draw it as SVG (paths, tracks, intercepts)");
+  render->add_option("--input,-i", render_input, "ComputeStrategyRequest JSON, or -")->required();
+  render->add_option("--out,-o", render_out, "SVG file to write, or - for stdout")->required();
+  render->callback([&] { action = [&] { return RunRender(flags, render_input, render_out); }; });
+
+  std::string health_service;
+  CLI::App* health = app.add_subcommand("health", "grpc.health.v1 Check against --server");
+  health->add_option("--service", health_service,
+                     "service name to check (empty: the whole server)");
+  health->callback([&] { action = [&] { return RunHealth(flags, health_service); }; });
+
+#if EVASION_HAVE_EXPERIMENTS
+  RegisterExperimentCommands(app);
+#endif
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return Fail(kExitBadInput, e.what());
+  } catch (const StatusError& e) {
+    return Fail(ExitCodeFor(e.status()), std::string(e.status().message()));
+  } catch (const CLI::Error& e) {
+    return Fail(e.get_exit_code() != 0 ? e.get_exit_code() : kExitFailure, e.what());
+  }
+  if (!action) return kExitOk;  // a subcommand that did its work in its own callback
+  const absl::Status status = action();
+  if (!status.ok()) return Fail(ExitCodeFor(status), std::string(status.message()));
+  return kExitOk;
+}
+
+}  // namespace
+}  // namespace evasion::cli
+
+int main(int argc, char** argv) {
+  try {
+    return evasion::cli::Main(argc, argv);
+  } catch (const evasion::cli::StatusError& e) {
+    return evasion::cli::Fail(evasion::cli::ExitCodeFor(e.status()),
+                              std::string(e.status().message()));
+  } catch (const std::exception& e) {
+    return evasion::cli::Fail(evasion::cli::kExitFailure, e.what());
+  }
+}

@@ -1,0 +1,262 @@
+#include "client/render.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+
+namespace evasion::cli {
+namespace {
+
+constexpr double kWidth = 1000.0;
+constexpr double kHeight = 720.0;
+constexpr double kLeft = 80.0;     // room for y tick labels
+constexpr double kRight = 260.0;   // legend column
+constexpr double kTop = 30.0;
+constexpr double kBottom = 50.0;   // room for x tick labels
+constexpr int kMaxLabels = 60;     // number the intercepts only when readable
+constexpr int kTicks = 5;
+
+std::string F(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.2f", v);
+  return buffer;
+}
+
+std::string G(double v, int digits = 6) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
+  return buffer;
+}
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+struct Range {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  void Add(double v) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  double Span() const { return hi - lo; }
+};
+
+// Pads a range by 5% each side (or by 1 when it is a single value) without overflowing.
+Range Padded(Range r) {
+  double span = r.Span();
+  if (!(span > 0.0) || !std::isfinite(span)) span = std::max(1.0, std::abs(r.lo) * 0.1);
+  const double pad = 0.05 * span;
+  r.lo -= pad;
+  r.hi += pad;
+  if (!std::isfinite(r.hi - r.lo)) {  // extreme ranges: keep the data, drop the padding
+    r.lo += pad;
+    r.hi -= pad;
+  }
+  return r;
+}
+
+std::string Name(v1::Algorithm a) {
+  std::string n = v1::Algorithm_Name(a);
+  return n.rfind("ALGORITHM_", 0) == 0 ? n.substr(10) : n;
+}
+std::string Name(v1::Pursuit p) {
+  std::string n = v1::Pursuit_Name(p);
+  return n.rfind("PURSUIT_", 0) == 0 ? n.substr(8) : n;
+}
+
+}  // namespace
+
+absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
+                                      const v1::ComputeStrategyResponse& response) {
+  const int n = request.evaders_size();
+  if (response.intercepts_size() != n) {
+    return absl::InvalidArgumentError(absl::StrCat("render: response has ",
+                                                   response.intercepts_size(),
+                                                   " intercepts for ", n, " evaders"));
+  }
+  Range xr, yr;
+  auto add = [&](const v1::Point& p, const std::string& what) -> absl::Status {
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) {
+      return absl::OutOfRangeError(absl::StrCat("render: ", what, " is not finite"));
+    }
+    xr.Add(p.x());
+    yr.Add(p.y());
+    return absl::OkStatus();
+  };
+  if (absl::Status s = add(request.pursuer(), "pursuer"); !s.ok()) return s;
+  for (int i = 0; i < n; ++i) {
+    if (absl::Status s = add(request.evaders(i), absl::StrCat("evaders[", i, "]")); !s.ok()) {
+      return s;
+    }
+    const v1::Intercept& c = response.intercepts(i);
+    if (c.evader_index() >= static_cast<uint32_t>(n)) {
+      return absl::InvalidArgumentError(absl::StrCat("render: intercepts[", i,
+                                                     "].evader_index ", c.evader_index(),
+                                                     " is not below ", n));
+    }
+    if (absl::Status s = add(c.point(), absl::StrCat("intercepts[", i, "].point")); !s.ok()) {
+      return s;
+    }
+  }
+  xr = Padded(xr);
+  yr = Padded(yr);
+
+  // Equal scales unless that would squash one axis below a quarter of its room; the
+  // totals grow exponentially with n, so tall plots are common.
+  const double pw = kWidth - kLeft - kRight;
+  const double ph = kHeight - kTop - kBottom;
+  double sx = pw / xr.Span();
+  double sy = ph / yr.Span();
+  const double s = std::min(sx, sy);
+  const bool equal = xr.Span() * s >= 0.25 * pw && yr.Span() * s >= 0.25 * ph;
+  if (equal) sx = sy = s;
+  const double ox = kLeft + (pw - xr.Span() * sx) / 2.0;
+  const double oy = kTop + (ph - yr.Span() * sy) / 2.0;
+  auto X = [&](double x) { return ox + (x - xr.lo) * sx; };
+  auto Y = [&](double y) { return oy + (yr.hi - y) * sy; };
+
+  std::string svg;
+  svg += absl::StrCat(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 ", F(kWidth), " ", F(kHeight),
+      "\" width=\"", F(kWidth), "\" height=\"", F(kHeight),
+      "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"13\">\n");
+  svg += absl::StrCat("<title>Cooperative evasion: ", n, " evaders, total time ",
+                      G(response.total_time(), 10), "</title>\n");
+  svg += absl::StrCat("<rect x=\"0\" y=\"0\" width=\"", F(kWidth), "\" height=\"", F(kHeight),
+                      "\" fill=\"white\"/>\n");
+
+  // Frame and ticks.
+  const double fx0 = X(xr.lo), fx1 = X(xr.hi), fy0 = Y(yr.hi), fy1 = Y(yr.lo);
+  svg += absl::StrCat("<g class=\"axes\" stroke=\"#999\" fill=\"none\">\n<rect x=\"", F(fx0),
+                      "\" y=\"", F(fy0), "\" width=\"", F(fx1 - fx0), "\" height=\"",
+                      F(fy1 - fy0), "\"/>\n</g>\n<g class=\"ticks\" fill=\"#555\" font-size=\"11\">\n");
+  for (int t = 0; t <= kTicks; ++t) {
+    const double x = xr.lo + xr.Span() * t / kTicks;
+    const double y = yr.lo + yr.Span() * t / kTicks;
+    svg += absl::StrCat("<line x1=\"", F(X(x)), "\" y1=\"", F(fy1), "\" x2=\"", F(X(x)),
+                        "\" y2=\"", F(fy1 + 5), "\" stroke=\"#999\"/>\n");
+    svg += absl::StrCat("<text x=\"", F(X(x)), "\" y=\"", F(fy1 + 18),
+                        "\" text-anchor=\"middle\">", Escape(G(x, 4)), "</text>\n");
+    svg += absl::StrCat("<line x1=\"", F(fx0 - 5), "\" y1=\"", F(Y(y)), "\" x2=\"", F(fx0),
+                        "\" y2=\"", F(Y(y)), "\" stroke=\"#999\"/>\n");
+    svg += absl::StrCat("<text x=\"", F(fx0 - 8), "\" y=\"", F(Y(y) + 4),
+                        "\" text-anchor=\"end\">", Escape(G(y, 4)), "</text>\n");
+  }
+  svg += absl::StrCat("<text x=\"", F((fx0 + fx1) / 2), "\" y=\"", F(kHeight - 12),
+                      "\" text-anchor=\"middle\">x</text>\n");
+  svg += absl::StrCat("<text x=\"16\" y=\"", F((fy0 + fy1) / 2),
+                      "\" text-anchor=\"middle\">y</text>\n</g>\n");
+
+  // Evader tracks: from the start point straight up (+Y) to the capture point.
+  svg += "<g class=\"tracks\" stroke=\"#4a7ab5\" stroke-width=\"1.2\" stroke-dasharray=\"4 3\">\n";
+  for (const v1::Intercept& c : response.intercepts()) {
+    const v1::Point& e = request.evaders(static_cast<int>(c.evader_index()));
+    svg += absl::StrCat("<line class=\"track\" x1=\"", F(X(e.x())), "\" y1=\"", F(Y(e.y())),
+                        "\" x2=\"", F(X(c.point().x())), "\" y2=\"", F(Y(c.point().y())),
+                        "\"/>\n");
+  }
+  svg += "</g>\n<g class=\"evader-starts\" fill=\"#4a7ab5\">\n";
+  for (int i = 0; i < n; ++i) {
+    const v1::Point& e = request.evaders(i);
+    svg += absl::StrCat("<circle class=\"evader-start\" cx=\"", F(X(e.x())), "\" cy=\"",
+                        F(Y(e.y())), "\" r=\"3\"><title>E", i + 1, " starts at (", G(e.x()),
+                        ", ", G(e.y()), ")</title></circle>\n");
+  }
+  svg += "</g>\n";
+
+  // Pursuer path.
+  const bool euclidean = response.pursuit() == v1::PURSUIT_EUCLIDEAN;
+  double px = request.pursuer().x(), py = request.pursuer().y();
+  std::string points = absl::StrCat(F(X(px)), ",", F(Y(py)));
+  for (const v1::Intercept& c : response.intercepts()) {
+    if (!euclidean) points += absl::StrCat(" ", F(X(c.point().x())), ",", F(Y(py)));
+    px = c.point().x();
+    py = c.point().y();
+    points += absl::StrCat(" ", F(X(px)), ",", F(Y(py)));
+  }
+  svg += absl::StrCat("<polyline class=\"pursuer-path\" points=\"", points,
+                      "\" fill=\"none\" stroke=\"#c0392b\" stroke-width=\"2\" "
+                      "stroke-linejoin=\"round\"/>\n");
+  svg += absl::StrCat("<rect class=\"pursuer-start\" x=\"", F(X(request.pursuer().x()) - 5),
+                      "\" y=\"", F(Y(request.pursuer().y()) - 5),
+                      "\" width=\"10\" height=\"10\" fill=\"#c0392b\"><title>pursuer starts at (",
+                      G(request.pursuer().x()), ", ", G(request.pursuer().y()),
+                      ")</title></rect>\n");
+
+  // Intercepts, numbered in capture order.
+  svg += "<g class=\"intercepts\">\n";
+  int k = 0;
+  for (const v1::Intercept& c : response.intercepts()) {
+    ++k;
+    const double cx = X(c.point().x()), cy = Y(c.point().y());
+    svg += absl::StrCat("<circle class=\"intercept\" cx=\"", F(cx), "\" cy=\"", F(cy),
+                        "\" r=\"5\" fill=\"#f39c12\" stroke=\"#7f4b00\"><title>capture ", k,
+                        ": E", c.evader_index() + 1, " at t=", G(c.time(), 10), ", speed ",
+                        G(c.speed()), ", (", G(c.point().x()), ", ", G(c.point().y()), "), ",
+                        c.above() ? "from below" : "from above", "</title></circle>\n");
+    if (n <= kMaxLabels) {
+      svg += absl::StrCat("<text class=\"intercept-label\" x=\"", F(cx + 7), "\" y=\"",
+                          F(cy - 7), "\" font-size=\"12\" fill=\"#7f4b00\">", k, "</text>\n");
+    }
+  }
+  svg += "</g>\n";
+
+  // Legend.
+  const double lx = kWidth - kRight + 20;
+  double ly = kTop + 10;
+  auto line = [&](const std::string& text, const std::string& extra = "") {
+    svg += absl::StrCat("<text x=\"", F(lx), "\" y=\"", F(ly), "\"", extra, ">", Escape(text),
+                        "</text>\n");
+    ly += 20;
+  };
+  svg += "<g class=\"legend\" fill=\"#222\">\n";
+  line("Cooperative evasion", " font-weight=\"bold\" font-size=\"15\"");
+  line(absl::StrCat("total time: ", G(response.total_time(), 10)));
+  line(absl::StrCat("algorithm: ", Name(response.algorithm_used()),
+                    response.proven_optimal() ? " (optimal)" : ""));
+  line(absl::StrCat("pursuit: ", Name(response.pursuit())));
+  line(absl::StrCat("evaders: ", n, ", speeds in [", G(request.u_min()), ", ",
+                    G(request.u_max()), "]"));
+  if (!equal) line("x and y scaled separately", " font-style=\"italic\" fill=\"#666\"");
+  ly += 10;
+  auto key = [&](const std::string& shape, const std::string& text) {
+    svg += shape;
+    svg += absl::StrCat("<text x=\"", F(lx + 26), "\" y=\"", F(ly + 4), "\">", Escape(text),
+                        "</text>\n");
+    ly += 22;
+  };
+  key(absl::StrCat("<rect x=\"", F(lx + 3), "\" y=\"", F(ly - 5),
+                   "\" width=\"10\" height=\"10\" fill=\"#c0392b\"/>\n"),
+      "pursuer start");
+  key(absl::StrCat("<line x1=\"", F(lx), "\" y1=\"", F(ly), "\" x2=\"", F(lx + 18), "\" y2=\"",
+                   F(ly), "\" stroke=\"#c0392b\" stroke-width=\"2\"/>\n"),
+      euclidean ? "pursuer path (straight)" : "pursuer path (X then Y)");
+  key(absl::StrCat("<circle cx=\"", F(lx + 8), "\" cy=\"", F(ly), "\" r=\"3\" fill=\"#4a7ab5\"/>\n"),
+      "evader start");
+  key(absl::StrCat("<line x1=\"", F(lx), "\" y1=\"", F(ly), "\" x2=\"", F(lx + 18), "\" y2=\"",
+                   F(ly), "\" stroke=\"#4a7ab5\" stroke-dasharray=\"4 3\"/>\n"),
+      "evader track (+y)");
+  key(absl::StrCat("<circle cx=\"", F(lx + 8), "\" cy=\"", F(ly),
+                   "\" r=\"5\" fill=\"#f39c12\" stroke=\"#7f4b00\"/>\n"),
+      "capture (numbered in order)");
+  svg += "</g>\n</svg>\n";
+  return svg;
+}
+
+}  // namespace evasion::cli

@@ -1,0 +1,25 @@
+// `evasion render`: a hand-written SVG of one strategy: the evaders' start points and
+// vertical tracks up to their capture, the pursuer's path (Manhattan: X leg then Y leg;
+// Euclidean: straight segments), numbered intercept points and a legend with the total
+// time and the algorithm. World y points up; the viewBox is fitted to the data.
+// Pure function; thread-safe.
+#ifndef EVASION_CLIENT_RENDER_H_
+#define EVASION_CLIENT_RENDER_H_
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "evasion/v1/evasion.pb.h"
+
+namespace evasion::cli {
+
+// One <circle class="intercept"> per captured evader, one <circle class="evader-start"> and
+// one <line class="track"> per evader, one <polyline class="pursuer-path">.
+// InvalidArgument when the response does not match the request (intercept count or
+// indices); OutOfRange when a coordinate is not finite.
+absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
+                                      const v1::ComputeStrategyResponse& response);
+
+}  // namespace evasion::cli
+
+#endif  // EVASION_CLIENT_RENDER_H_

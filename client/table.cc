@@ -1,0 +1,153 @@
+#include "client/table.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+
+namespace evasion::cli {
+namespace {
+
+bool LooksNumeric(const std::string& cell) {
+  if (cell.empty()) return false;
+  const char c = cell[0];
+  return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.';
+}
+
+std::string Algo(v1::Algorithm a) {
+  std::string name = v1::Algorithm_Name(a);
+  return name.rfind("ALGORITHM_", 0) == 0 ? name.substr(10) : name;
+}
+
+std::string Purs(v1::Pursuit p) {
+  std::string name = v1::Pursuit_Name(p);
+  return name.rfind("PURSUIT_", 0) == 0 ? name.substr(8) : name;
+}
+
+std::string Parts(const v1::BoundParts& p) {
+  return absl::StrCat("n_max=", p.n_max(), "  T_nmax=", Num(p.t_nmax()),
+                      "  T_transition=", Num(p.t_transition()), "  T_nmin=", Num(p.t_nmin()),
+                      "  total=", Num(p.total()));
+}
+
+}  // namespace
+
+std::string Num(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.10g", value);
+  return buffer;
+}
+
+std::string FormatTable(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> width;
+  for (const auto& row : rows) {
+    if (row.size() > width.size()) width.resize(row.size(), 0);
+    for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  }
+  std::string out;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    std::string line;
+    for (std::size_t c = 0; c < rows[r].size(); ++c) {
+      const std::string& cell = rows[r][c];
+      const std::string pad(width[c] - cell.size(), ' ');
+      if (c > 0) line += "  ";
+      if (r > 0 && LooksNumeric(cell)) {
+        line += pad + cell;
+      } else {
+        line += cell + pad;
+      }
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out += line + "\n";
+    if (r == 0) {
+      std::string rule;
+      for (std::size_t c = 0; c < width.size(); ++c) {
+        if (c > 0) rule += "  ";
+        rule += std::string(width[c], '-');
+      }
+      out += rule + "\n";
+    }
+  }
+  return out;
+}
+
+std::string InterceptsTable(const google::protobuf::RepeatedPtrField<v1::Intercept>& intercepts) {
+  std::vector<std::vector<std::string>> rows;
+  rows.push_back({"#", "evader", "speed", "stage_time", "time", "x", "y", "above"});
+  int k = 0;
+  for (const v1::Intercept& i : intercepts) {
+    rows.push_back({absl::StrCat(++k), absl::StrCat(i.evader_index()), Num(i.speed()),
+                    Num(i.stage_time()), Num(i.time()), Num(i.point().x()), Num(i.point().y()),
+                    i.above() ? "yes" : "no"});
+  }
+  return FormatTable(rows);
+}
+
+std::string TableFor(const v1::ComputeStrategyResponse& r) {
+  std::string out = InterceptsTable(r.intercepts());
+  out += "\n";
+  std::vector<std::vector<std::string>> totals = {
+      {"total_time", Num(r.total_time())},
+      {"algorithm_used", Algo(r.algorithm_used())},
+      {"pursuit", Purs(r.pursuit())},
+      {"proven_optimal", r.proven_optimal() ? "yes" : "no"},
+  };
+  if (!r.optimality_note().empty()) totals.push_back({"optimality_note", r.optimality_note()});
+  if (r.samples() != 0) totals.push_back({"samples", absl::StrCat(r.samples())});
+  if (r.frontier_max() != 0) totals.push_back({"frontier_max", absl::StrCat(r.frontier_max())});
+  if (r.passes() != 0) totals.push_back({"passes", absl::StrCat(r.passes())});
+  totals.push_back({"compute_seconds", Num(r.compute_seconds())});
+  for (const auto& row : totals) out += absl::StrCat(row[0], std::string(17 - row[0].size(), ' '), row[1], "\n");
+  return out;
+}
+
+std::string TableFor(const v1::InterceptTimeResponse& r) {
+  std::string out = InterceptsTable(r.intercepts());
+  out += "\n";
+  out += absl::StrCat("total_time       ", Num(r.total_time()), "\n");
+  out += absl::StrCat("pursuit          ", Purs(r.pursuit()), "\n");
+  out += absl::StrCat("compute_seconds  ", Num(r.compute_seconds()), "\n");
+  return out;
+}
+
+std::string TableFor(const v1::UpperBoundResponse& r) {
+  std::string out;
+  out += absl::StrCat("n_max_star       ", r.n_max_star(), "  (closed form ",
+                      Num(r.n_max_star_real()), ")\n");
+  out += absl::StrCat("bound            ", Num(r.bound()), "\n");
+  out += absl::StrCat("n_max_argmax     ", r.n_max_argmax(), "\n");
+  out += absl::StrCat("bound_argmax     ", Num(r.bound_argmax()), "\n");
+  if (r.has_at_star()) out += absl::StrCat("at_star          ", Parts(r.at_star()), "\n");
+  if (r.has_at_argmax()) out += absl::StrCat("at_argmax        ", Parts(r.at_argmax()), "\n");
+  if (r.has_at_n_max()) out += absl::StrCat("at_n_max         ", Parts(r.at_n_max()), "\n");
+  out += absl::StrCat("compute_seconds  ", Num(r.compute_seconds()), "\n");
+  if (r.curve_size() > 0) {
+    std::vector<std::vector<std::string>> rows;
+    rows.push_back({"n_max", "t_nmax", "t_transition", "t_nmin", "total"});
+    for (const v1::BoundParts& p : r.curve()) {
+      rows.push_back({absl::StrCat(p.n_max()), Num(p.t_nmax()), Num(p.t_transition()),
+                      Num(p.t_nmin()), Num(p.total())});
+    }
+    out += "\n" + FormatTable(rows);
+  }
+  return out;
+}
+
+std::string TableFor(const v1::CaptureTourResponse& r) {
+  std::string out = InterceptsTable(r.intercepts());
+  out += "\n";
+  std::vector<std::string> order;
+  order.reserve(r.order_size());
+  for (uint32_t i : r.order()) order.push_back(absl::StrCat(i));
+  out += absl::StrCat("order                 ", absl::StrJoin(order, " "), "\n");
+  out += absl::StrCat("t_fast                ", Num(r.t_fast()), "\n");
+  out += absl::StrCat("t_transition          ", Num(r.t_transition()), "\n");
+  out += absl::StrCat("t_slow                ", Num(r.t_slow()), "\n");
+  out += absl::StrCat("total_time            ", Num(r.total_time()), "\n");
+  out += absl::StrCat("simulated_total_time  ", Num(r.simulated_total_time()), "\n");
+  out += absl::StrCat("compute_seconds       ", Num(r.compute_seconds()), "\n");
+  return out;
+}
+
+}  // namespace evasion::cli
