@@ -1,0 +1,207 @@
+// Translational minimum Hamiltonian paths, the capture tour of the upper-bound proof and
+// the direct simulation used to check them (evasion/tour.h).
+#include <cmath>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "evasion/tour.h"
+
+namespace evasion {
+namespace {
+
+absl::Status ValidateSpeed(double v, const char* field) {
+  if (!std::isfinite(v) || !(v > 0.0) || !(v < 1.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, " must be in (0, 1) (got ", v, ")"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ValidateFinite(Point p, const std::string& field) {
+  if (!std::isfinite(p.x)) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ".x must be finite (got ", p.x, ")"));
+  }
+  if (!std::isfinite(p.y)) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ".y must be finite (got ", p.y, ")"));
+  }
+  return absl::OkStatus();
+}
+
+EmhpOptions ToEmhp(const TourOptions& options, double v) {
+  EmhpOptions e;
+  e.start = 0;
+  e.end_weight_y = v;
+  e.exact_max_points = options.exact_max_points;
+  e.neighbours = options.neighbours;
+  e.kicks_per_point = options.kicks_per_point;
+  e.max_kicks = options.max_kicks;
+  e.seed = options.seed;
+  e.interrupt = options.interrupt;
+  return e;
+}
+
+// One leg of the lemma: from a point co-moving with the target, offset (dx, dy).
+double Leg(Point from, Point to, double v) {
+  const double w = 1.0 - v * v;
+  const Point a = TranslationalMap(from, v), b = TranslationalMap(to, v);
+  return v * (to.y - from.y) / w + std::hypot(b.x - a.x, b.y - a.y);
+}
+
+}  // namespace
+
+absl::Status TourOptions::Validate() const {
+  EmhpOptions e = ToEmhp(*this, 0.0);
+  return e.Validate();
+}
+
+double TmhpTime(Point start, absl::Span<const Point> targets,
+                absl::Span<const std::size_t> order, double v) {
+  if (order.empty()) return 0.0;
+  const double w = 1.0 - v * v;
+  double length = 0.0;
+  Point prev = TranslationalMap(start, v);
+  for (std::size_t i : order) {
+    const Point cur = TranslationalMap(targets[i], v);
+    length += std::hypot(cur.x - prev.x, cur.y - prev.y);
+    prev = cur;
+  }
+  return v * (targets[order.back()].y - start.y) / w + length;
+}
+
+absl::StatusOr<TmhpPath> SolveTmhp(Point start, absl::Span<const Point> targets, double v,
+                                   const TourOptions& options) {
+  if (absl::Status s = ValidateSpeed(v, "v"); !s.ok()) return s;
+  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  if (absl::Status s = ValidateFinite(start, "start"); !s.ok()) return s;
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    if (absl::Status s = ValidateFinite(targets[i], absl::StrCat("targets[", i, "]")); !s.ok()) {
+      return s;
+    }
+  }
+  TmhpPath out;
+  if (targets.empty()) {
+    out.optimal = true;
+    return out;
+  }
+  std::vector<Point> mapped;
+  mapped.reserve(targets.size() + 1);
+  mapped.push_back(TranslationalMap(start, v));
+  for (const Point& p : targets) mapped.push_back(TranslationalMap(p, v));
+  absl::StatusOr<EmhpPath> path = SolveEmhp(mapped, ToEmhp(options, v));
+  if (!path.ok()) return path.status();
+  out.order.reserve(targets.size());
+  for (std::size_t i = 1; i < path->order.size(); ++i) out.order.push_back(path->order[i] - 1);
+  out.emhp_length = path->length;
+  out.drift = v * (targets[out.order.back()].y - start.y) / (1.0 - v * v);
+  out.time = out.drift + out.emhp_length;
+  out.optimal = path->optimal;
+  return out;
+}
+
+absl::StatusOr<Schedule> SimulateTour(Point pursuer, absl::Span<const Point> evaders,
+                                      absl::Span<const double> speeds,
+                                      absl::Span<const std::size_t> order) {
+  if (speeds.size() != evaders.size()) {
+    return absl::InvalidArgumentError(absl::StrCat("speeds must have one entry per evader (got ",
+                                                   speeds.size(), " speeds for ",
+                                                   evaders.size(), " evaders)"));
+  }
+  std::vector<bool> seen(evaders.size(), false);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (order[k] >= evaders.size()) {
+      return absl::InvalidArgumentError(absl::StrCat("order[", k, "] must be < ",
+                                                     evaders.size(), " (got ", order[k], ")"));
+    }
+    if (seen[order[k]]) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("order[", k, "] repeats evader ", order[k]));
+    }
+    seen[order[k]] = true;
+    if (absl::Status s = ValidateSpeed(speeds[order[k]], "speed"); !s.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("speeds[", order[k], "] must be in (0, 1) (got ",
+                                                     speeds[order[k]], ")"));
+    }
+  }
+  Schedule schedule;
+  schedule.intercepts.reserve(order.size());
+  PursuerState state{0.0, pursuer};
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const std::size_t i = order[k];
+    const Stage stage = EuclideanStage(state, evaders[i], speeds[i]);
+    state.time += stage.duration;
+    state.position = stage.point;
+    if (!std::isfinite(state.time)) return OverflowError(i);
+    Intercept ic;
+    ic.evader = i;
+    ic.speed = speeds[i];
+    ic.stage_time = stage.duration;
+    ic.time = state.time;
+    ic.point = stage.point;
+    ic.above = stage.above;
+    schedule.intercepts.push_back(ic);
+  }
+  schedule.total_time = state.time;
+  return schedule;
+}
+
+absl::StatusOr<CaptureTourResult> ComputeCaptureTour(Point pursuer,
+                                                     absl::Span<const Point> evaders,
+                                                     const std::vector<bool>& fast,
+                                                     double u_min, double u_max,
+                                                     const TourOptions& options) {
+  Scenario scenario;
+  scenario.pursuer = pursuer;
+  scenario.evaders.assign(evaders.begin(), evaders.end());
+  scenario.u_min = u_min;
+  scenario.u_max = u_max;
+  if (absl::Status s = scenario.Validate(); !s.ok()) return s;
+  if (fast.size() != evaders.size()) {
+    return absl::InvalidArgumentError(absl::StrCat("fast must have one entry per evader (got ",
+                                                   fast.size(), " for ", evaders.size(),
+                                                   " evaders)"));
+  }
+  if (absl::Status s = options.Validate(); !s.ok()) return s;
+
+  std::vector<std::size_t> fast_idx, slow_idx;
+  std::vector<Point> fast_pts, slow_pts;
+  for (std::size_t i = 0; i < evaders.size(); ++i) {
+    (fast[i] ? fast_idx : slow_idx).push_back(i);
+    (fast[i] ? fast_pts : slow_pts).push_back(evaders[i]);
+  }
+  CaptureTourResult out;
+  out.n_fast = fast_idx.size();
+  Point position = pursuer;
+  out.fast_optimal = true;
+  if (!fast_pts.empty()) {
+    absl::StatusOr<TmhpPath> tour = SolveTmhp(pursuer, fast_pts, u_max, options);
+    if (!tour.ok()) return tour.status();
+    out.t_fast = tour->time;
+    out.fast_optimal = tour->optimal;
+    for (std::size_t j : tour->order) out.order.push_back(fast_idx[j]);
+    const Point last = fast_pts[tour->order.back()];
+    position = Point{last.x, last.y + u_max * out.t_fast};
+  }
+  out.slow_optimal = true;
+  if (!slow_pts.empty()) {
+    // The pursuer's position at t_fast, as the initial position of a point that moves
+    // with the u_min group: the group's TMHP from there is the rest of the chase.
+    const Point start{position.x, position.y - u_min * out.t_fast};
+    absl::StatusOr<TmhpPath> tour = SolveTmhp(start, slow_pts, u_min, options);
+    if (!tour.ok()) return tour.status();
+    out.t_transition = Leg(start, slow_pts[tour->order.front()], u_min);
+    out.t_slow = tour->time - out.t_transition;
+    out.slow_optimal = tour->optimal;
+    for (std::size_t j : tour->order) out.order.push_back(slow_idx[j]);
+  }
+  out.total_time = out.t_fast + out.t_transition + out.t_slow;
+
+  std::vector<double> speeds(evaders.size());
+  for (std::size_t i = 0; i < evaders.size(); ++i) speeds[i] = fast[i] ? u_max : u_min;
+  absl::StatusOr<Schedule> sim = SimulateTour(pursuer, evaders, speeds, out.order);
+  if (!sim.ok()) return sim.status();
+  out.simulated = *std::move(sim);
+  return out;
+}
+
+}  // namespace evasion
