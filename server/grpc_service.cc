@@ -1,0 +1,65 @@
+#include "server/grpc_service.h"
+
+#include <chrono>
+
+#include "server/status_mapping.h"
+
+namespace evasion::server {
+
+CallControl EvasionGrpcService::ControlFor(grpc::ServerContext* context) const {
+  CallControl control;
+  control.abort = abort_;
+  const auto system_deadline = context->deadline();
+  if (system_deadline != std::chrono::system_clock::time_point::max()) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        system_deadline - std::chrono::system_clock::now());
+    control.deadline_ms = std::max<int64_t>(0, left.count());
+  } else {
+    control.deadline_ms = max_deadline_ms_;
+  }
+  control.deadline = DeadlineAfter(control.deadline_ms, max_deadline_ms_);
+  control.deadline_ms = std::min(control.deadline_ms, max_deadline_ms_);
+  // gRPC also marks a call cancelled when its deadline passes. That is not a client
+  // leaving: the deadline check reports it as DEADLINE_EXCEEDED within a millisecond.
+  control.client_gone = [context]() {
+    return context->IsCancelled() &&
+           std::chrono::system_clock::now() < context->deadline();
+  };
+  return control;
+}
+
+template <class Request, class Response>
+grpc::Status EvasionGrpcService::Serve(grpc::ServerContext* context, const Request& request,
+                                       Response* response) {
+  CallControl control = ControlFor(context);
+  auto result = dispatcher_->Run(Transport::kGrpc, request, control);
+  if (!result.ok()) return ToGrpcStatus(result.status());
+  *response = *std::move(result);
+  return grpc::Status::OK;
+}
+
+grpc::Status EvasionGrpcService::ComputeStrategy(grpc::ServerContext* context,
+                                                 const v1::ComputeStrategyRequest* request,
+                                                 v1::ComputeStrategyResponse* response) {
+  return Serve(context, *request, response);
+}
+
+grpc::Status EvasionGrpcService::InterceptTime(grpc::ServerContext* context,
+                                               const v1::InterceptTimeRequest* request,
+                                               v1::InterceptTimeResponse* response) {
+  return Serve(context, *request, response);
+}
+
+grpc::Status EvasionGrpcService::UpperBound(grpc::ServerContext* context,
+                                            const v1::UpperBoundRequest* request,
+                                            v1::UpperBoundResponse* response) {
+  return Serve(context, *request, response);
+}
+
+grpc::Status EvasionGrpcService::CaptureTour(grpc::ServerContext* context,
+                                             const v1::CaptureTourRequest* request,
+                                             v1::CaptureTourResponse* response) {
+  return Serve(context, *request, response);
+}
+
+}  // namespace evasion::server

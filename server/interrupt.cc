@@ -1,0 +1,34 @@
+#include "server/interrupt.h"
+
+#include <algorithm>
+#include <memory>
+
+#include "absl/strings/str_cat.h"
+
+namespace evasion::server {
+
+absl::Status CheckCall(const CallControl& c) {
+  if (c.abort != nullptr && c.abort->load(std::memory_order_relaxed)) {
+    return absl::UnavailableError(
+        "server is shutting down and the drain period has passed; retry elsewhere");
+  }
+  if (c.deadline != Clock::time_point::max() && Clock::now() >= c.deadline) {
+    return absl::DeadlineExceededError(
+        absl::StrCat("deadline of ", c.deadline_ms, " ms exceeded"));
+  }
+  if (c.client_gone && c.client_gone()) {
+    return absl::CancelledError("the client cancelled the call or disconnected");
+  }
+  return absl::OkStatus();
+}
+
+Interrupt MakeInterrupt(CallControl control) {
+  auto shared = std::make_shared<const CallControl>(std::move(control));
+  return [shared]() { return CheckCall(*shared); };
+}
+
+Clock::time_point DeadlineAfter(int64_t timeout_ms, int64_t max_ms) {
+  return Clock::now() + std::chrono::milliseconds(std::min(timeout_ms, max_ms));
+}
+
+}  // namespace evasion::server

@@ -1,0 +1,41 @@
+// Turns a call's deadline, the client's cancellation and the server's forced shutdown into
+// the evasion::Interrupt that long computations poll (EXHAUSTIVE, RANDOM_SAMPLING, tours).
+// An Interrupt made here is safe to call from the computing thread while the transport
+// cancels the call from another thread.
+#ifndef EVASION_SERVER_INTERRUPT_H_
+#define EVASION_SERVER_INTERRUPT_H_
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+
+#include "evasion/strategy.h"
+
+namespace evasion::server {
+
+using Clock = std::chrono::steady_clock;
+
+struct CallControl {
+  // When the call must be answered; Clock::time_point::max() means none.
+  Clock::time_point deadline = Clock::time_point::max();
+  // The deadline as the client asked for it, for messages. 0 if none.
+  int64_t deadline_ms = 0;
+  // Returns true once the client has gone (cancelled, disconnected). May be empty.
+  std::function<bool()> client_gone;
+  // Set by the server when the drain period of a shutdown has run out. May be null.
+  const std::atomic<bool>* abort = nullptr;
+};
+
+// Polled order: abort (UNAVAILABLE), deadline (DEADLINE_EXCEEDED), client gone
+// (CANCELLED). Messages name the deadline, e.g. "deadline of 50 ms exceeded".
+absl::Status CheckCall(const CallControl& control);
+
+Interrupt MakeInterrupt(CallControl control);
+
+// The deadline `timeout_ms` from now, capped at `max_ms`.
+Clock::time_point DeadlineAfter(int64_t timeout_ms, int64_t max_ms);
+
+}  // namespace evasion::server
+
+#endif  // EVASION_SERVER_INTERRUPT_H_

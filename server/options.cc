@@ -1,0 +1,113 @@
+#include "server/options.h"
+
+#include <algorithm>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+
+namespace evasion::server {
+
+int ServerOptions::ResolvedWorkers() const {
+  if (workers > 0) return workers;
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(2, cores);
+}
+
+namespace {
+
+absl::Status CheckPort(const char* flag, int port, bool may_disable) {
+  const int low = may_disable ? -1 : 0;
+  if (port < low || port > 65535) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        flag, " must be in [", low, ", 65535] (got ", port, ")"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status ServerOptions::Validate() const {
+  if (auto s = CheckPort("--grpc-port", grpc_port, false); !s.ok()) return s;
+  if (auto s = CheckPort("--http-port", http_port, true); !s.ok()) return s;
+  if (auto s = CheckPort("--metrics-port", metrics_port, true); !s.ok()) return s;
+  if (workers < 0 || workers > 1024) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--workers must be in [0, 1024] (got ", workers, ")"));
+  }
+  if (max_message_bytes < 1024 || max_message_bytes > (int64_t{1} << 30)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--max-message-bytes must be in [1024, 2^30] (got ", max_message_bytes, ")"));
+  }
+  if (http_deadline_ms < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--http-deadline-ms must be >= 1 (got ", http_deadline_ms, ")"));
+  }
+  if (max_deadline_ms < http_deadline_ms) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--max-deadline-ms must be >= --http-deadline-ms (got ", max_deadline_ms, " < ",
+        http_deadline_ms, ")"));
+  }
+  if (!(drain_seconds >= 0.0 && drain_seconds <= 3600.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--drain-seconds must be in [0, 3600] (got ", drain_seconds, ")"));
+  }
+  if (log_format != "json" && log_format != "text") {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--log-format must be json or text (got ", log_format, ")"));
+  }
+  static constexpr const char* kLevels[] = {"trace", "debug",    "info", "warn",
+                                            "error", "critical", "off"};
+  if (std::find(std::begin(kLevels), std::end(kLevels), log_level) == std::end(kLevels)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--log-level must be one of trace, debug, info, warn, error, critical, off (got ",
+        log_level, ")"));
+  }
+  return limits.Validate();
+}
+
+void AddFlags(CLI::App& app, ServerOptions* o) {
+  app.add_option("--bind-address", o->bind_address, "Address all listeners bind to")
+      ->capture_default_str();
+  app.add_option("--grpc-port", o->grpc_port, "gRPC port (0 = pick a free port)")
+      ->capture_default_str();
+  app.add_option("--http-port", o->http_port,
+                 "HTTP/JSON port (0 = pick a free port, -1 = disabled)")
+      ->capture_default_str();
+  app.add_option("--metrics-port", o->metrics_port,
+                 "Prometheus /metrics port (0 = pick a free port, -1 = disabled)")
+      ->capture_default_str();
+  app.add_option("--workers", o->workers,
+                 "Worker threads per transport (0 = number of cores, at least 2)")
+      ->capture_default_str();
+  app.add_option("--max-message-bytes", o->max_message_bytes,
+                 "Largest gRPC message or HTTP body in bytes")
+      ->capture_default_str();
+  app.add_option("--http-deadline-ms", o->http_deadline_ms,
+                 "HTTP deadline when the request has no X-Request-Timeout-Ms header")
+      ->capture_default_str();
+  app.add_option("--max-deadline-ms", o->max_deadline_ms,
+                 "Longest deadline any call may run for (longer ones are shortened)")
+      ->capture_default_str();
+  app.add_option("--drain-seconds", o->drain_seconds,
+                 "On SIGTERM/SIGINT, time in-flight calls get before being cancelled")
+      ->capture_default_str();
+  app.add_option("--log-format", o->log_format, "json or text")->capture_default_str();
+  app.add_option("--log-level", o->log_level,
+                 "trace, debug, info, warn, error, critical or off")
+      ->capture_default_str();
+  app.add_option("--max-evaders", o->limits.max_evaders, "Most evaders in any request")
+      ->capture_default_str();
+  app.add_option("--max-exhaustive-n", o->limits.max_exhaustive_n,
+                 "Most evaders for EXHAUSTIVE (and EXACT's Euclidean fallback)")
+      ->capture_default_str();
+  app.add_option("--max-sampling-work", o->limits.max_sampling_work,
+                 "Largest samples x n for RANDOM_SAMPLING")
+      ->capture_default_str();
+  app.add_option("--max-bound-n", o->limits.max_bound_n, "Largest n for UpperBound")
+      ->capture_default_str();
+  app.add_option("--max-tour-points", o->limits.max_tour_points,
+                 "Most evaders for CaptureTour")
+      ->capture_default_str();
+}
+
+}  // namespace evasion::server

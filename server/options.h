@@ -1,0 +1,58 @@
+// Server configuration: ports, limits, deadlines, logging and shutdown policy, each with a
+// command-line flag (CLI11). A plain value type; Validate() names the offending flag.
+// Thread-safe to read after construction.
+#ifndef EVASION_SERVER_OPTIONS_H_
+#define EVASION_SERVER_OPTIONS_H_
+
+#include <cstdint>
+#include <string>
+
+#include "CLI/CLI.hpp"
+#include "absl/status/status.h"
+#include "api/handlers.h"
+
+namespace evasion::server {
+
+struct ServerOptions {
+  // Address every listener binds to. Default: 0.0.0.0.
+  std::string bind_address = "0.0.0.0";
+  // 0 picks a free port (the bound port is logged and returned by EvasionServer).
+  // Default: 50051 / 8080 / 9464. REQUIRES: 0 <= port <= 65535; -1 disables HTTP/metrics.
+  int grpc_port = 50051;
+  int http_port = 8080;
+  int metrics_port = 9464;
+
+  // Worker threads for each transport. 0 means the number of cores. Default: 0.
+  int workers = 0;
+
+  // Largest request message (gRPC) or body (HTTP). Default: 4 MiB.
+  int64_t max_message_bytes = 4 * 1024 * 1024;
+  // Deadline of an HTTP request without an X-Request-Timeout-Ms header. Default: 30 s.
+  int64_t http_deadline_ms = 30'000;
+  // Cap on any deadline (gRPC or HTTP header); longer ones are shortened. Default: 10 min.
+  int64_t max_deadline_ms = 600'000;
+  // On SIGTERM/SIGINT, in-flight calls get this long to finish before being cancelled.
+  // Default: 10 s.
+  double drain_seconds = 10.0;
+
+  // "json" or "text". Default: text.
+  std::string log_format = "text";
+  // trace, debug, info, warn, error, critical, off. Default: info.
+  std::string log_level = "info";
+
+  // Policy limits handed to every api handler.
+  api::Limits limits;
+
+  // Resolved worker count (workers, or the number of cores, at least 2).
+  int ResolvedWorkers() const;
+
+  absl::Status Validate() const;
+};
+
+// Registers every flag of `options` on `app` (`--grpc-port`, `--max-exhaustive-n`, ...).
+// `options` must outlive the parse.
+void AddFlags(CLI::App& app, ServerOptions* options);
+
+}  // namespace evasion::server
+
+#endif  // EVASION_SERVER_OPTIONS_H_

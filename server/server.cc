@@ -1,0 +1,156 @@
+#include "server/server.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "grpcpp/ext/proto_server_reflection_plugin.h"
+#include "grpcpp/grpcpp.h"
+#include "grpcpp/health_check_service_interface.h"
+#include "grpcpp/resource_quota.h"
+#include "prometheus/exposer.h"
+#include "server/dispatch.h"
+#include "server/grpc_service.h"
+#include "server/http_service.h"
+#include "server/metrics.h"
+#include "server/request_log.h"
+
+#ifndef EVASION_VERSION
+#define EVASION_VERSION "unknown"
+#endif
+#ifndef EVASION_GIT_REVISION
+#define EVASION_GIT_REVISION "unknown"
+#endif
+
+namespace evasion::server {
+
+EvasionServer::EvasionServer(ServerOptions options) : options_(std::move(options)) {}
+
+EvasionServer::~EvasionServer() { Shutdown(); }
+
+absl::Status EvasionServer::Start() {
+  if (started_) return absl::FailedPreconditionError("EvasionServer::Start called twice");
+  if (absl::Status s = options_.Validate(); !s.ok()) return s;
+  started_ = true;
+  const int workers = options_.ResolvedWorkers();
+  metrics_ = std::make_unique<Metrics>(EVASION_VERSION, EVASION_GIT_REVISION);
+  dispatcher_ = std::make_unique<Dispatcher>(options_.limits, workers, metrics_.get());
+
+  if (options_.metrics_port >= 0) {
+    try {
+      exposer_ = std::make_unique<prometheus::Exposer>(
+          absl::StrCat(options_.bind_address, ":", options_.metrics_port), 1);
+    } catch (const std::exception& e) {
+      return absl::UnavailableError(absl::StrCat("--metrics-port: cannot bind ",
+                                                 options_.bind_address, ":",
+                                                 options_.metrics_port, ": ", e.what()));
+    }
+    exposer_->RegisterCollectable(metrics_->registry());
+    const auto ports = exposer_->GetListeningPorts();
+    metrics_port_ = ports.empty() ? options_.metrics_port : ports.front();
+  }
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc_service_ = std::make_unique<EvasionGrpcService>(dispatcher_.get(), &abort_,
+                                                       options_.max_deadline_ms);
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(absl::StrCat(options_.bind_address, ":", options_.grpc_port),
+                           grpc::InsecureServerCredentials(), &grpc_port_);
+  builder.SetMaxReceiveMessageSize(static_cast<int>(options_.max_message_bytes));
+  // Threads do I/O and wait for a compute slot; the computing itself is bounded by the
+  // dispatcher's `workers` slots. When the quota runs out gRPC answers
+  // RESOURCE_EXHAUSTED at once instead of queueing without bound.
+  grpc::ResourceQuota quota("evasion-server");
+  quota.SetMaxThreads(4 * workers + 4);
+  builder.SetResourceQuota(quota);
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::NUM_CQS, 1);
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MIN_POLLERS, 1);
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, 2);
+  builder.RegisterService(grpc_service_.get());
+  grpc_server_ = builder.BuildAndStart();
+  if (grpc_server_ == nullptr || grpc_port_ <= 0) {
+    grpc_server_.reset();
+    return absl::UnavailableError(absl::StrCat("--grpc-port: cannot bind ",
+                                               options_.bind_address, ":",
+                                               options_.grpc_port, " (in use?)"));
+  }
+  grpc::HealthCheckServiceInterface* health = grpc_server_->GetHealthCheckService();
+  health->SetServingStatus(kServiceName, true);
+  health->SetServingStatus(true);
+
+  if (options_.http_port >= 0) {
+    http_ = std::make_unique<HttpService>(options_, dispatcher_.get(), &abort_, &ready_);
+    absl::StatusOr<int> port = http_->Start(options_.bind_address, options_.http_port);
+    if (!port.ok()) return port.status();
+    http_port_ = *port;
+  }
+  ready_.store(true);
+  LogEvent(spdlog::level::info, "started",
+           {{"version", EVASION_VERSION},
+            {"revision", EVASION_GIT_REVISION},
+            {"grpc_port", static_cast<int64_t>(grpc_port_)},
+            {"http_port", static_cast<int64_t>(http_port_)},
+            {"metrics_port", static_cast<int64_t>(metrics_port_)},
+            {"workers", static_cast<int64_t>(workers)},
+            {"bind_address", options_.bind_address}});
+  return absl::OkStatus();
+}
+
+void EvasionServer::Shutdown() {
+  if (!started_ || stopped_) return;
+  stopped_ = true;
+  ready_.store(false);
+  const auto drain = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(options_.drain_seconds));
+  const auto drain_deadline = std::chrono::steady_clock::now() + drain;
+  LogEvent(spdlog::level::info, "shutting_down", {{"drain_seconds", options_.drain_seconds}});
+
+  std::mutex mu;
+  std::condition_variable cv;
+  int running = 0;
+  auto done = [&] {
+    std::lock_guard<std::mutex> lock(mu);
+    --running;
+    cv.notify_all();
+  };
+  std::thread grpc_thread, http_thread;
+  if (grpc_server_) {
+    grpc_server_->GetHealthCheckService()->SetServingStatus(kServiceName, false);
+    ++running;
+    grpc_thread = std::thread([&] {
+      // Refuses new calls now; cancels calls still running at the deadline.
+      grpc_server_->Shutdown(std::chrono::system_clock::now() +
+                             std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                                 drain));
+      done();
+    });
+  }
+  if (http_) {
+    http_->StopAccepting();
+    ++running;
+    http_thread = std::thread([&] {
+      http_->Join();
+      done();
+    });
+  }
+  {
+    std::unique_lock<std::mutex> lock(mu);
+    if (!cv.wait_until(lock, drain_deadline, [&] { return running == 0; })) {
+      // Drain period over: make every remaining computation stop at its next poll.
+      abort_.store(true);
+      LogEvent(spdlog::level::warn, "drain_deadline_passed", {{"in_progress", int64_t{running}}});
+    }
+    cv.wait(lock, [&] { return running == 0; });
+  }
+  if (grpc_thread.joinable()) grpc_thread.join();
+  if (http_thread.joinable()) http_thread.join();
+  if (grpc_server_) grpc_server_->Wait();
+  exposer_.reset();
+  LogEvent(spdlog::level::info, "stopped", {});
+}
+
+}  // namespace evasion::server
