@@ -31,3 +31,8 @@ add_library(evasion_api
   api/json.cc)
 target_include_directories(evasion_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(evasion_api PUBLIC evasion_proto evasion_core PRIVATE evasion_warnings)
+
+if(EVASION_BUILD_TESTS)
+  evasion_test(api_handlers_test api/handlers_test.cc evasion_api)
+  evasion_test(api_json_test api/json_test.cc evasion_api)
+endif()

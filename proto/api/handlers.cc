@@ -22,7 +22,7 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 }
 
 absl::Status CheckEvaderCount(int n, const Limits& limits) {
-  if (n == 0) return absl::InvalidArgumentError("evaders must not be empty (got 0 evaders)");
+  if (n == 0) return absl::InvalidArgumentError("evaders must contain at least 1 evader (got 0)");
   if (static_cast<uint64_t>(n) > limits.max_evaders) {
     return absl::ResourceExhaustedError(absl::StrCat(
         "evaders: ", n, " exceeds the limit of ", limits.max_evaders, " per request"));
@@ -171,9 +171,9 @@ absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeR
   const int n = request.evaders_size();
   if (absl::Status s = CheckEvaderCount(n, limits); !s.ok()) return s;
   if (request.speeds_size() != n) {
-    return absl::InvalidArgumentError(absl::StrCat("speeds: got ", request.speeds_size(),
-                                                   " speeds for ", n,
-                                                   " evaders; need exactly one per evader"));
+    return absl::InvalidArgumentError(absl::StrCat("speeds must have one entry per evader (got ",
+                                                   request.speeds_size(), " speeds for ", n,
+                                                   " evaders)"));
   }
   if (absl::Status s = ValidateFinitePoint(request.pursuer(), "pursuer"); !s.ok()) return s;
   for (int i = 0; i < n; ++i) {

@@ -1,7 +1,11 @@
 #include "api/json.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/descriptor.h"
@@ -13,6 +17,206 @@ namespace {
 using google::protobuf::FieldDescriptor;
 using google::protobuf::Message;
 using google::protobuf::Reflection;
+
+// protobuf 3.21's JSON parser is lenient: it accepts trailing commas and a bare value
+// where a repeated field needs an array. This strict RFC 8259 pass runs first, and
+// also checks duplicate keys, nesting depth and the array shape of repeated fields.
+class StrictJson {
+ public:
+  explicit StrictJson(absl::string_view text) : text_(text) {}
+
+  absl::Status Check(const google::protobuf::Descriptor* type) {
+    SkipSpace();
+    if (absl::Status s = Value(type, /*repeated=*/false, 0); !s.ok()) return s;
+    SkipSpace();
+    if (pos_ != text_.size()) return Error("unexpected text after the JSON value");
+    return absl::OkStatus();
+  }
+
+ private:
+  static constexpr int kMaxDepth = 64;
+
+  absl::Status Error(absl::string_view what) const {
+    return absl::InvalidArgumentError(absl::StrCat(what, " at offset ", pos_));
+  }
+  bool AtEnd() const { return pos_ >= text_.size(); }
+  char Peek() const { return AtEnd() ? '\0' : text_[pos_]; }
+  void SkipSpace() {
+    while (!AtEnd() && (text_[pos_] == ' ' || text_[pos_] == '\t' || text_[pos_] == '\n' ||
+                        text_[pos_] == '\r')) {
+      ++pos_;
+    }
+  }
+  bool Literal(absl::string_view word) {
+    if (text_.substr(pos_, word.size()) != word) return false;
+    pos_ += word.size();
+    return true;
+  }
+
+  // `type` is the message expected here (null when unknown or not a message); `repeated`
+  // means this value is a repeated field, which must be an array or null.
+  absl::Status Value(const google::protobuf::Descriptor* type, bool repeated, int depth) {
+    if (depth > kMaxDepth) return Error(absl::StrCat("nesting deeper than ", kMaxDepth));
+    const char c = Peek();
+    if (repeated && c != '[' && c != 'n') return Error("a repeated field needs a JSON array");
+    if (c == '{') return Object(type, depth);
+    if (c == '[') return Array(type, depth);
+    if (c == '"') return String(nullptr);
+    if (c == '-' || (c >= '0' && c <= '9')) return Number();
+    if (Literal("true") || Literal("false") || Literal("null")) return absl::OkStatus();
+    return Error(AtEnd() ? "unexpected end of input" : "unexpected character");
+  }
+
+  absl::Status Object(const google::protobuf::Descriptor* type, int depth) {
+    ++pos_;  // '{'
+    std::vector<std::string> keys;
+    SkipSpace();
+    if (Peek() == '}') {
+      ++pos_;
+      return absl::OkStatus();
+    }
+    while (true) {
+      SkipSpace();
+      if (Peek() != '"') return Error("expected a quoted key");
+      std::string key;
+      if (absl::Status s = String(&key); !s.ok()) return s;
+      const google::protobuf::FieldDescriptor* field = nullptr;
+      if (type != nullptr) {
+        field = type->FindFieldByName(key);
+        for (int i = 0; field == nullptr && i < type->field_count(); ++i) {
+          if (type->field(i)->json_name() == key) field = type->field(i);
+        }
+      }
+      const std::string canonical = field != nullptr ? field->name() : key;
+      if (std::find(keys.begin(), keys.end(), canonical) != keys.end()) {
+        return Error(absl::StrCat("duplicate key '", key, "'"));
+      }
+      keys.push_back(canonical);
+      SkipSpace();
+      if (Peek() != ':') return Error("expected ':'");
+      ++pos_;
+      SkipSpace();
+      const bool repeated = field != nullptr && field->is_repeated() && !field->is_map();
+      const google::protobuf::Descriptor* sub =
+          field != nullptr && !field->is_map() &&
+                  field->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE
+              ? field->message_type()
+              : nullptr;
+      if (absl::Status s = Value(sub, repeated, depth + 1); !s.ok()) return s;
+      SkipSpace();
+      if (Peek() == ',') {
+        ++pos_;
+        SkipSpace();
+        if (Peek() == '}') return Error("trailing comma");
+        continue;
+      }
+      if (Peek() == '}') {
+        ++pos_;
+        return absl::OkStatus();
+      }
+      return Error("expected ',' or '}'");
+    }
+  }
+
+  absl::Status Array(const google::protobuf::Descriptor* element, int depth) {
+    ++pos_;  // '['
+    SkipSpace();
+    if (Peek() == ']') {
+      ++pos_;
+      return absl::OkStatus();
+    }
+    while (true) {
+      SkipSpace();
+      if (absl::Status s = Value(element, false, depth + 1); !s.ok()) return s;
+      SkipSpace();
+      if (Peek() == ',') {
+        ++pos_;
+        SkipSpace();
+        if (Peek() == ']') return Error("trailing comma");
+        continue;
+      }
+      if (Peek() == ']') {
+        ++pos_;
+        return absl::OkStatus();
+      }
+      return Error("expected ',' or ']'");
+    }
+  }
+
+  // Validates a string; keeps the raw (unescaped for plain keys) text in `out`.
+  absl::Status String(std::string* out) {
+    ++pos_;  // '"'
+    while (true) {
+      if (AtEnd()) return Error("unterminated string");
+      const unsigned char c = static_cast<unsigned char>(text_[pos_]);
+      if (c == '"') {
+        ++pos_;
+        return absl::OkStatus();
+      }
+      if (c < 0x20) return Error("control character in a string");
+      if (c == '\\') {
+        ++pos_;
+        if (AtEnd()) return Error("unterminated string");
+        const char e = text_[pos_];
+        if (e == 'u') {
+          for (int i = 1; i <= 4; ++i) {
+            if (pos_ + i >= text_.size() || !std::isxdigit(static_cast<unsigned char>(text_[pos_ + i]))) {
+              return Error("bad \\u escape");
+            }
+          }
+          pos_ += 4;
+        } else if (std::string_view("\"\\/bfnrt").find(e) == std::string_view::npos) {
+          return Error("bad escape");
+        }
+        if (out != nullptr) out->push_back('\\');  // escaped keys never match a field
+      }
+      if (out != nullptr) out->push_back(text_[pos_]);
+      ++pos_;
+    }
+  }
+
+  absl::Status Number() {
+    if (Peek() == '-') ++pos_;
+    if (Peek() == '0') {
+      ++pos_;
+    } else if (Peek() >= '1' && Peek() <= '9') {
+      while (Peek() >= '0' && Peek() <= '9') ++pos_;
+    } else {
+      return Error("bad number");
+    }
+    if (Peek() == '.') {
+      ++pos_;
+      if (!(Peek() >= '0' && Peek() <= '9')) return Error("bad number");
+      while (Peek() >= '0' && Peek() <= '9') ++pos_;
+    }
+    if (Peek() == 'e' || Peek() == 'E') {
+      ++pos_;
+      if (Peek() == '+' || Peek() == '-') ++pos_;
+      if (!(Peek() >= '0' && Peek() <= '9')) return Error("bad number");
+      while (Peek() >= '0' && Peek() <= '9') ++pos_;
+    }
+    return absl::OkStatus();
+  }
+
+  absl::string_view text_;
+  std::size_t pos_ = 0;
+};
+
+// protobuf indents by one space; the documented output uses two.
+std::string DoubleIndent(const std::string& json) {
+  std::string out;
+  out.reserve(json.size() * 5 / 4);
+  bool line_start = true;
+  for (char c : json) {
+    if (line_start && c == ' ') {
+      out += "  ";
+      continue;
+    }
+    line_start = c == '\n';
+    out += c;
+  }
+  return out;
+}
 
 absl::Status NotFinite(const std::string& path, double value) {
   return absl::OutOfRangeError(absl::StrCat(path, " is not finite (", value,
@@ -81,6 +285,13 @@ absl::Status CheckFiniteRec(const Message& message, const std::string& prefix) {
 
 absl::Status ParseJson(std::string_view json, google::protobuf::Message* message) {
   message->Clear();
+  if (absl::Status s = StrictJson(absl::string_view(json.data(), json.size()))
+                           .Check(message->GetDescriptor());
+      !s.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("request body is not valid JSON for ",
+                                                   message->GetDescriptor()->full_name(),
+                                                   ": ", s.message()));
+  }
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;
   options.case_insensitive_enum_parsing = false;
@@ -106,7 +317,7 @@ std::string ToJson(const google::protobuf::Message& message, bool pretty) {
   std::string out;
   // Printing a valid in-memory message cannot fail in the proto3 JSON mapping.
   (void)google::protobuf::util::MessageToJsonString(message, &out, options);
-  return out;
+  return pretty ? DoubleIndent(out) : out;
 }
 
 absl::Status CheckAllFinite(const google::protobuf::Message& message) {

@@ -1,0 +1,185 @@
+// Strict proto3 JSON: unknown fields, malformed input, NaN/Infinity, defaults, output names.
+#include "api/json.h"
+
+#include <cmath>
+#include <limits>
+
+#include "api/handlers.h"
+#include "evasion/v1/evasion.pb.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace evasion::api {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+TEST(ParseJson, ReadsAFullRequest) {
+  v1::ComputeStrategyRequest r;
+  ASSERT_TRUE(ParseJson(R"({"pursuer":{"x":1,"y":2},"evaders":[{"x":3,"y":4}],
+      "u_min":0.1,"u_max":0.9,"algorithm":"ALGORITHM_GREEDY","pursuit":"PURSUIT_EUCLIDEAN",
+      "delta":0.05,"seed":"18446744073709551615","seq_grec_max_passes":3})",
+                        &r)
+                  .ok());
+  EXPECT_EQ(r.pursuer().y(), 2.0);
+  EXPECT_EQ(r.evaders(0).x(), 3.0);
+  EXPECT_EQ(r.algorithm(), v1::ALGORITHM_GREEDY);
+  EXPECT_EQ(r.pursuit(), v1::PURSUIT_EUCLIDEAN);
+  EXPECT_EQ(r.seed(), 18446744073709551615ULL);
+  EXPECT_EQ(r.seq_grec_max_passes(), 3u);
+}
+
+TEST(ParseJson, AcceptsCamelCaseNamesOfTheMapping) {
+  v1::ComputeStrategyRequest r;
+  ASSERT_TRUE(ParseJson(R"({"uMin":0.1,"uMax":0.9})", &r).ok());
+  EXPECT_EQ(r.u_max(), 0.9);
+}
+
+TEST(ParseJson, RejectsUnknownFieldsNamingTheMessage) {
+  v1::ComputeStrategyRequest r;
+  const absl::Status s = ParseJson(R"({"evaders":[],"u_mni":0.1})", &r);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(s.message()),
+              HasSubstr("request body is not valid JSON for evasion.v1.ComputeStrategyRequest"));
+  EXPECT_THAT(std::string(s.message()), HasSubstr("u_mni"));
+}
+
+TEST(ParseJson, RejectsUnknownNestedFields) {
+  v1::InterceptTimeRequest r;
+  const absl::Status s = ParseJson(R"({"pursuer":{"x":1,"z":2}})", &r);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(s.message()), HasSubstr("evasion.v1.InterceptTimeRequest"));
+}
+
+TEST(ParseJson, RejectsMalformedJson) {
+  v1::ComputeStrategyRequest r;
+  for (const char* bad :
+       {"", "{", "{\"u_min\":}", "[1,2]", "{\"u_min\":0.1,}", "nul", "{\"u_min\":\"abc\"}",
+        "{\"evaders\":[{\"x\":1},]}", "{\"u_min\":01}", "{\"u_min\":.5}", "{\"u_min\":0.1}x",
+        "{'u_min':0.1}", "{\"u_min\":NaN}", "{\"evaders\":[{\"x\":1}"}) {
+    const absl::Status s = ParseJson(bad, &r);
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << bad;
+    EXPECT_THAT(std::string(s.message()),
+                HasSubstr("not valid JSON for evasion.v1.ComputeStrategyRequest"))
+        << bad;
+  }
+}
+
+TEST(ParseJson, RejectsDuplicateKeysAndBareValuesForRepeatedFields) {
+  v1::ComputeStrategyRequest r;
+  absl::Status s = ParseJson(R"({"u_min":0.1,"uMin":0.2})", &r);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(s.message()), HasSubstr("duplicate key 'uMin'"));
+  s = ParseJson(R"({"evaders":{"x":1,"y":2}})", &r);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(s.message()), HasSubstr("a repeated field needs a JSON array"));
+  EXPECT_TRUE(ParseJson(R"({"evaders":null})", &r).ok());
+  EXPECT_TRUE(ParseJson(R"( {"evaders" : [ {"x":1e-3,"y":-0.5E+2} ] } )", &r).ok());
+  EXPECT_EQ(r.evaders(0).y(), -50.0);
+}
+
+TEST(ParseJson, RejectsUnknownEnumNames) {
+  v1::ComputeStrategyRequest r;
+  const absl::Status s = ParseJson(R"({"algorithm":"ALGORITHM_FASTEST"})", &r);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  // Lower case is not the proto3 mapping either.
+  EXPECT_EQ(ParseJson(R"({"algorithm":"algorithm_exact"})", &r).code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST(ParseJson, UnknownEnumNumbersNeverReachTheCore) {
+  // proto3 enums are open: the parser may keep 17, and then the handler rejects it.
+  v1::ComputeStrategyRequest r;
+  const absl::Status s = ParseJson(
+      R"({"evaders":[{"x":1,"y":1}],"u_min":0.1,"u_max":0.9,"algorithm":17})", &r);
+  if (s.ok()) {
+    const absl::Status h = ComputeStrategy(r, Limits{}).status();
+    EXPECT_EQ(h.code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_THAT(std::string(h.message()), HasSubstr("algorithm must be one of"));
+  } else {
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  }
+}
+
+TEST(ParseJson, NaNAndInfinityStringsAreRejectedByTheHandler) {
+  v1::ComputeStrategyRequest r;
+  ASSERT_TRUE(ParseJson(R"({"evaders":[{"x":1,"y":"NaN"}],"u_min":0.1,"u_max":0.9})", &r).ok());
+  EXPECT_TRUE(std::isnan(r.evaders(0).y()));
+  absl::Status h = ComputeStrategy(r, Limits{}).status();
+  EXPECT_EQ(h.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(h.message()), HasSubstr("evaders[0].y must be finite"));
+
+  ASSERT_TRUE(ParseJson(R"({"evaders":[{"x":1,"y":1}],"u_min":0.1,"u_max":"Infinity"})", &r).ok());
+  h = ComputeStrategy(r, Limits{}).status();
+  EXPECT_EQ(h.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(h.message()), HasSubstr("u_max must be finite (got inf)"));
+
+  v1::InterceptTimeRequest t;
+  ASSERT_TRUE(ParseJson(R"({"evaders":[{"x":1,"y":1}],"speeds":["-Infinity"]})", &t).ok());
+  h = InterceptTime(t, Limits{}).status();
+  EXPECT_EQ(h.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(h.message()), HasSubstr("speeds[0] must be finite (got -inf)"));
+}
+
+TEST(ParseJson, MissingEnumsAreUnspecifiedAndMeanTheDefaults) {
+  v1::ComputeStrategyRequest r;
+  ASSERT_TRUE(ParseJson(R"({"evaders":[{"x":1,"y":1}],"u_min":0.1,"u_max":0.9})", &r).ok());
+  EXPECT_EQ(r.algorithm(), v1::ALGORITHM_UNSPECIFIED);
+  EXPECT_EQ(r.pursuit(), v1::PURSUIT_UNSPECIFIED);
+  auto resp = ComputeStrategy(r, Limits{});
+  ASSERT_TRUE(resp.ok()) << resp.status();
+  const std::string json = ToJson(*resp);
+  EXPECT_THAT(json, HasSubstr(R"("algorithm_used":"ALGORITHM_EXACT")"));
+  EXPECT_THAT(json, HasSubstr(R"("pursuit":"PURSUIT_MANHATTAN")"));
+}
+
+TEST(ParseJson, ClearsTheMessageFirst) {
+  v1::ComputeStrategyRequest r;
+  r.set_u_min(0.3);
+  ASSERT_TRUE(ParseJson("{}", &r).ok());
+  EXPECT_EQ(r.u_min(), 0.0);
+}
+
+TEST(ToJson, UsesProtoFieldNamesAndPrintsDefaults) {
+  v1::InterceptTimeResponse r;
+  const std::string json = ToJson(r);
+  EXPECT_THAT(json, HasSubstr(R"("total_time":0)"));
+  EXPECT_THAT(json, HasSubstr(R"("compute_seconds":0)"));
+  EXPECT_THAT(json, HasSubstr(R"("intercepts":[])"));
+  EXPECT_THAT(json, Not(HasSubstr("totalTime")));
+  EXPECT_THAT(json, Not(HasSubstr("\n")));
+  EXPECT_THAT(ToJson(r, /*pretty=*/true), HasSubstr("\n  \"total_time\": 0"));
+}
+
+TEST(ToJson, RoundTripsThroughParseJson) {
+  v1::ComputeStrategyResponse r;
+  r.add_speeds(0.25);
+  r.set_total_time(1.0 / 3.0);
+  r.add_intercepts()->mutable_point()->set_y(1e300);
+  r.set_samples(12345678901234ULL);
+  v1::ComputeStrategyResponse back;
+  ASSERT_TRUE(ParseJson(ToJson(r), &back).ok());
+  EXPECT_EQ(back.SerializeAsString(), r.SerializeAsString());
+}
+
+TEST(CheckAllFinite, NamesTheNonFiniteField) {
+  v1::ComputeStrategyResponse r;
+  r.set_total_time(2.0);
+  r.add_intercepts()->set_time(1.0);
+  r.add_intercepts()->set_time(std::numeric_limits<double>::infinity());
+  absl::Status s = CheckAllFinite(r);
+  EXPECT_EQ(s.code(), absl::StatusCode::kOutOfRange);
+  EXPECT_THAT(std::string(s.message()), HasSubstr("intercepts[1].time is not finite (inf)"));
+  r.mutable_intercepts(1)->set_time(3.0);
+  EXPECT_TRUE(CheckAllFinite(r).ok());
+  r.add_speeds(std::nan(""));
+  s = CheckAllFinite(r);
+  EXPECT_THAT(std::string(s.message()), HasSubstr("speeds[0] is not finite (nan)"));
+  r.clear_speeds();
+  r.mutable_intercepts(0)->mutable_point()->set_x(-std::numeric_limits<double>::infinity());
+  EXPECT_THAT(std::string(CheckAllFinite(r).message()), HasSubstr("intercepts[0].point.x"));
+}
+
+}  // namespace
+}  // namespace evasion::api
