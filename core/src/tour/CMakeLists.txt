@@ -11,3 +11,9 @@ if(EVASION_BUILD_TESTS)
   evasion_test(tmhp_test ${CMAKE_CURRENT_SOURCE_DIR}/tmhp_test.cc evasion_core)
   evasion_test(upper_bound_test ${CMAKE_CURRENT_SOURCE_DIR}/upper_bound_test.cc evasion_core)
 endif()
+
+# The UpperBound/CaptureTour handlers' test lives beside handlers_bound.cc (proto/api/);
+# registered here so that proto/CMakeLists.txt stays with its owner.
+if(EVASION_BUILD_TESTS)
+  evasion_test(api_bound_test ${PROJECT_SOURCE_DIR}/proto/api/handlers_bound_test.cc evasion_api)
+endif()

@@ -1,0 +1,187 @@
+// UpperBound and CaptureTour handlers: validation, limits, interrupts and agreement with
+// the core.
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "api/handlers.h"
+#include "evasion/tour.h"
+#include "evasion/upper_bound.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace evasion::api {
+namespace {
+
+using ::testing::HasSubstr;
+
+#define EXPECT_STATUS(expr, expected_code, substr)                   \
+  do {                                                               \
+    const absl::Status status_ = (expr).status();                    \
+    EXPECT_EQ(status_.code(), expected_code) << status_;             \
+    EXPECT_THAT(std::string(status_.message()), HasSubstr(substr));  \
+  } while (0)
+
+v1::UpperBoundRequest BoundRequest() {
+  v1::UpperBoundRequest r;
+  r.set_n(200);
+  r.set_u_min(0.1);
+  r.set_u_max(0.5);
+  r.set_area(100.0);
+  r.set_delta_x(1.0);
+  r.set_delta_y(-2.0);
+  return r;
+}
+
+v1::CaptureTourRequest TourRequest(int n, uint64_t seed = 3) {
+  std::mt19937_64 rng(seed);
+  auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53 * 10.0; };
+  v1::CaptureTourRequest r;
+  r.mutable_pursuer()->set_x(u());
+  r.mutable_pursuer()->set_y(u());
+  for (int i = 0; i < n; ++i) {
+    v1::Point* p = r.add_evaders();
+    p->set_x(u());
+    p->set_y(u());
+    r.add_fast(rng() % 2 == 0);
+  }
+  r.set_u_min(0.2);
+  r.set_u_max(0.6);
+  return r;
+}
+
+TEST(UpperBoundHandler, AgreesWithTheCore) {
+  v1::UpperBoundRequest r = BoundRequest();
+  r.set_n_max(40);
+  r.set_include_curve(true);
+  absl::StatusOr<v1::UpperBoundResponse> got = UpperBound(r, Limits{});
+  ASSERT_TRUE(got.ok()) << got.status();
+  UpperBoundParams p;
+  p.n = 200;
+  p.u_min = 0.1;
+  p.u_max = 0.5;
+  p.area_max = p.area_min = 100.0;
+  p.delta_x = 1.0;
+  p.delta_y = -2.0;
+  absl::StatusOr<UpperBoundResult> want = ComputeUpperBound(p, 40u, true);
+  ASSERT_TRUE(want.ok());
+  EXPECT_EQ(got->n_max_star(), want->at_star.n_max);
+  EXPECT_DOUBLE_EQ(got->bound(), want->at_star.total);
+  EXPECT_EQ(got->n_max_argmax(), want->at_argmax.n_max);
+  EXPECT_DOUBLE_EQ(got->bound_argmax(), want->at_argmax.total);
+  EXPECT_DOUBLE_EQ(got->n_max_star_real(), want->n_max_star_real);
+  EXPECT_EQ(got->at_n_max().n_max(), 40u);
+  EXPECT_DOUBLE_EQ(got->at_n_max().total(), want->at_n_max->total);
+  ASSERT_EQ(got->curve_size(), 201);
+  EXPECT_DOUBLE_EQ(got->curve(73).t_transition(), want->curve[73].t_transition);
+  EXPECT_GT(got->bound_argmax(), got->bound());
+  EXPECT_GE(got->compute_seconds(), 0.0);
+}
+
+TEST(UpperBoundHandler, SeparateAreasOverrideArea) {
+  v1::UpperBoundRequest r = BoundRequest();
+  r.set_area(0.0);
+  r.set_area_max(10.0);
+  r.set_area_min(1000.0);
+  absl::StatusOr<v1::UpperBoundResponse> got = UpperBound(r, Limits{});
+  ASSERT_TRUE(got.ok()) << got.status();
+  EXPECT_NEAR(got->at_argmax().t_nmax(),
+              std::sqrt(2 * 10.0 * got->n_max_argmax() / std::pow(0.75, 1.5)), 1e-9);
+}
+
+TEST(UpperBoundHandler, RejectsBadRequestsNamingTheField) {
+  v1::UpperBoundRequest r = BoundRequest();
+  r.set_n(1);
+  EXPECT_STATUS(UpperBound(r, Limits{}), absl::StatusCode::kInvalidArgument,
+                "n must be >= 2 (got 1)");
+  r = BoundRequest();
+  r.set_area(-1.0);
+  EXPECT_STATUS(UpperBound(r, Limits{}), absl::StatusCode::kInvalidArgument,
+                "area must be finite and > 0 (got -1)");
+  r = BoundRequest();
+  r.set_area_max(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_STATUS(UpperBound(r, Limits{}), absl::StatusCode::kInvalidArgument,
+                "area_max must be finite and > 0 (got nan)");
+  r = BoundRequest();
+  r.set_delta_y(std::numeric_limits<double>::infinity());
+  EXPECT_STATUS(UpperBound(r, Limits{}), absl::StatusCode::kInvalidArgument,
+                "delta_y must be finite (got inf)");
+  r = BoundRequest();
+  r.set_u_max(1.0);
+  EXPECT_STATUS(UpperBound(r, Limits{}), absl::StatusCode::kInvalidArgument,
+                "u_max must be < 1 (got 1)");
+  r = BoundRequest();
+  r.set_n_max(201);
+  EXPECT_STATUS(UpperBound(r, Limits{}), absl::StatusCode::kInvalidArgument,
+                "n_max must be <= n (200, got 201)");
+  r = BoundRequest();
+  Limits limits;
+  limits.max_bound_n = 100;
+  EXPECT_STATUS(UpperBound(r, limits), absl::StatusCode::kResourceExhausted,
+                "n: 200 exceeds the limit of 100");
+}
+
+TEST(UpperBoundHandler, StopsWhenInterrupted) {
+  v1::UpperBoundRequest r = BoundRequest();
+  r.set_n(2'000'000);
+  EXPECT_STATUS(UpperBound(r, Limits{}, [] { return absl::DeadlineExceededError("late"); }),
+                absl::StatusCode::kDeadlineExceeded, "late");
+}
+
+TEST(CaptureTourHandler, ReturnsAConsistentTour) {
+  const v1::CaptureTourRequest r = TourRequest(60);
+  absl::StatusOr<v1::CaptureTourResponse> got = CaptureTour(r, Limits{});
+  ASSERT_TRUE(got.ok()) << got.status();
+  ASSERT_EQ(got->order_size(), 60);
+  ASSERT_EQ(got->intercepts_size(), 60);
+  std::vector<bool> seen(60, false);
+  for (int k = 0; k < 60; ++k) {
+    const uint32_t i = got->order(k);
+    ASSERT_LT(i, 60u);
+    EXPECT_FALSE(seen[i]);
+    seen[i] = true;
+    EXPECT_EQ(r.fast(i), k < static_cast<int>(got->n_fast()));
+    EXPECT_EQ(got->intercepts(k).evader_index(), i);
+    EXPECT_DOUBLE_EQ(got->intercepts(k).speed(), r.fast(i) ? 0.6 : 0.2);
+  }
+  EXPECT_NEAR(got->total_time(), got->t_fast() + got->t_transition() + got->t_slow(), 1e-9);
+  EXPECT_NEAR(got->total_time(), got->simulated_total_time(), 1e-9 * got->total_time());
+  EXPECT_DOUBLE_EQ(got->intercepts(59).time(), got->simulated_total_time());
+}
+
+TEST(CaptureTourHandler, RejectsBadRequestsAndRespectsTheLimit) {
+  v1::CaptureTourRequest r = TourRequest(5);
+  r.mutable_fast()->RemoveLast();
+  EXPECT_STATUS(CaptureTour(r, Limits{}), absl::StatusCode::kInvalidArgument,
+                "fast must have one entry per evader (got 4 for 5 evaders)");
+  r = TourRequest(5);
+  r.mutable_evaders(2)->set_x(std::numeric_limits<double>::infinity());
+  EXPECT_STATUS(CaptureTour(r, Limits{}), absl::StatusCode::kInvalidArgument,
+                "evaders[2].x must be finite (got inf)");
+  r = TourRequest(5);
+  r.set_u_min(0.0);
+  EXPECT_STATUS(CaptureTour(r, Limits{}), absl::StatusCode::kInvalidArgument,
+                "u_min must be > 0 (got 0)");
+  r = TourRequest(5);
+  r.set_max_passes(101);
+  EXPECT_STATUS(CaptureTour(r, Limits{}), absl::StatusCode::kInvalidArgument,
+                "max_passes must be <= 100 (got 101)");
+  EXPECT_STATUS(CaptureTour(v1::CaptureTourRequest{}, Limits{}),
+                absl::StatusCode::kInvalidArgument, "evaders must contain at least 1 evader");
+  Limits limits;
+  limits.max_tour_points = 4;
+  EXPECT_STATUS(CaptureTour(TourRequest(5), limits), absl::StatusCode::kResourceExhausted,
+                "evaders: 5 exceeds the limit of 4 for CaptureTour");
+}
+
+TEST(CaptureTourHandler, StopsWhenInterrupted) {
+  EXPECT_STATUS(CaptureTour(TourRequest(3000), Limits{},
+                            [] { return absl::CancelledError("client went away"); }),
+                absl::StatusCode::kCancelled, "client went away");
+}
+
+}  // namespace
+}  // namespace evasion::api
