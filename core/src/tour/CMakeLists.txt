@@ -3,13 +3,15 @@
 target_sources(evasion_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/emhp.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tmhp.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/upper_bound.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/upper_bound.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/experiments.cc)
 target_include_directories(evasion_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 if(EVASION_BUILD_TESTS)
   evasion_test(emhp_test ${CMAKE_CURRENT_SOURCE_DIR}/emhp_test.cc evasion_core)
   evasion_test(tmhp_test ${CMAKE_CURRENT_SOURCE_DIR}/tmhp_test.cc evasion_core)
   evasion_test(upper_bound_test ${CMAKE_CURRENT_SOURCE_DIR}/upper_bound_test.cc evasion_core)
+  evasion_test(experiments_test ${CMAKE_CURRENT_SOURCE_DIR}/experiments_test.cc evasion_core)
 endif()
 
 # The UpperBound/CaptureTour handlers' test lives beside handlers_bound.cc (proto/api/);
@@ -17,3 +19,4 @@ endif()
 if(EVASION_BUILD_TESTS)
   evasion_test(api_bound_test ${PROJECT_SOURCE_DIR}/proto/api/handlers_bound_test.cc evasion_api)
 endif()
+target_link_libraries(evasion_core PRIVATE absl::str_format)

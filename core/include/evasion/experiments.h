@@ -1,0 +1,105 @@
+// The paper's Monte Carlo experiments (Sec. V) and their CSV/SVG rendering: "sims" (SEQ_GREC
+// vs RANDOM_SAMPLING, plus GREEDY and EXACT, Fig. "sims") and "upperbound" (capture-tour
+// time with n_max uniform at random vs the theorem's bound, Fig. "upperbound").
+// Deterministic for a seed: every (n, trial) draws from its own generator seeded from
+// (seed, n, trial), so rows do not depend on the range or on other rows. Thread-safe.
+#ifndef EVASION_EXPERIMENTS_H_
+#define EVASION_EXPERIMENTS_H_
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "evasion/strategy.h"
+
+namespace evasion {
+
+// Called after every trial with (trials done, trials in total).
+using Progress = std::function<void(std::size_t, std::size_t)>;
+
+struct ExperimentOptions {
+  // n = n_min, n_min + n_step, ..., <= n_max. REQUIRES: 1 <= n_min <= n_max, n_step >= 1.
+  uint32_t n_min = 2;
+  uint32_t n_max = 30;
+  uint32_t n_step = 2;
+  // Monte Carlo trials per n. REQUIRES: >= 1. Default: 50 (the paper's).
+  uint32_t trials = 50;
+  // REQUIRES: 0 < u_min < u_max < 1.
+  double u_min = 0.1;
+  double u_max = 0.5;
+  // Evaders and pursuer are uniform in [0, side]^2 (area side^2). REQUIRES: > 0, finite.
+  double side = 10.0;
+  uint64_t seed = 1;
+  // sims: RANDOM_SAMPLING's delta. REQUIRES: 0 < delta < 1. Default: 0.1 (the paper's).
+  double delta = 0.1;
+  // upperbound: the theorem's Delta x, Delta y (not defined by the random instance).
+  double delta_x = 0.0;
+  double delta_y = 0.0;
+  // upperbound: EMHP kicks per point (evasion::TourOptions). Default: 1.
+  double kicks_per_point = 1.0;
+  Interrupt interrupt;
+  Progress progress;
+
+  absl::Status Validate() const;
+};
+
+struct Stat {
+  double mean = 0.0;
+  double sd = 0.0;  // sample standard deviation (n - 1); 0 for one trial
+  double min = 0.0;
+  double max = 0.0;
+};
+
+struct SimsRow {
+  uint32_t n = 0;
+  Stat seq_grec, random_sampling, greedy, exact;
+  // Trials where the algorithm's total equals EXACT's (relative 1e-9).
+  uint32_t seq_grec_optimal = 0, random_sampling_optimal = 0, greedy_optimal = 0;
+  uint64_t samples = 0;  // RANDOM_SAMPLING samples per trial
+};
+
+absl::StatusOr<std::vector<SimsRow>> RunSimsExperiment(const ExperimentOptions& options);
+
+struct UpperBoundRow {
+  uint32_t n = 0;
+  Stat random_nmax;     // capture-tour time, n_max uniform in {0..n}, random fast subset
+  double mean_nmax = 0.0;
+  Stat at_star;         // capture-tour time with n_max = n_max* fast evaders (random subset)
+  Stat at_argmax;       // likewise with the bound's true argmax
+  uint32_t n_max_star = 0;
+  double bound_star = 0.0;
+  uint32_t n_max_argmax = 0;
+  double bound_argmax = 0.0;
+  double max_rel_sim_gap = 0.0;  // max |formula - simulation| / simulation over all tours
+};
+
+absl::StatusOr<std::vector<UpperBoundRow>> RunUpperBoundExperiment(
+    const ExperimentOptions& options);
+
+std::string SimsCsv(const std::vector<SimsRow>& rows);
+std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows);
+
+// A minimal self-contained SVG line plot (no dependencies).
+struct PlotSeries {
+  std::string name;
+  std::string color;  // CSS colour
+  std::vector<double> x, y;
+  std::vector<double> err;  // optional +- bars (same size as y, or empty)
+  bool dashed = false;
+};
+struct Plot {
+  std::string title, x_label, y_label;
+  bool log_y = false;
+  std::vector<PlotSeries> series;
+};
+std::string RenderSvg(const Plot& plot);
+
+Plot SimsPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& options);
+Plot UpperBoundPlot(const std::vector<UpperBoundRow>& rows, const ExperimentOptions& options);
+
+}  // namespace evasion
+
+#endif  // EVASION_EXPERIMENTS_H_

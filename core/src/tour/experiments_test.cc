@@ -1,0 +1,133 @@
+#include "evasion/experiments.h"
+
+#include <string>
+
+#include "absl/status/status.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace evasion {
+namespace {
+
+using ::testing::HasSubstr;
+
+ExperimentOptions Small() {
+  ExperimentOptions o;
+  o.n_min = 2;
+  o.n_max = 8;
+  o.n_step = 3;
+  o.trials = 6;
+  o.seed = 77;
+  return o;
+}
+
+TEST(SimsExperiment, CsvIsReproducibleForASeedAndChangesWithIt) {
+  absl::StatusOr<std::vector<SimsRow>> a = RunSimsExperiment(Small());
+  absl::StatusOr<std::vector<SimsRow>> b = RunSimsExperiment(Small());
+  ASSERT_TRUE(a.ok()) << a.status();
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(SimsCsv(*a), SimsCsv(*b));
+  ExperimentOptions other = Small();
+  other.seed = 78;
+  absl::StatusOr<std::vector<SimsRow>> c = RunSimsExperiment(other);
+  ASSERT_TRUE(c.ok());
+  EXPECT_NE(SimsCsv(*a), SimsCsv(*c));
+  ASSERT_EQ(a->size(), 3u);  // n = 2, 5, 8
+  EXPECT_EQ((*a)[2].n, 8u);
+}
+
+TEST(SimsExperiment, RowsDoNotDependOnTheRange) {
+  ExperimentOptions one = Small();
+  one.n_min = one.n_max = 5;
+  absl::StatusOr<std::vector<SimsRow>> a = RunSimsExperiment(Small());
+  absl::StatusOr<std::vector<SimsRow>> b = RunSimsExperiment(one);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(SimsCsv({(*a)[1]}), SimsCsv(*b));
+}
+
+TEST(SimsExperiment, ExactIsNeverBeaten) {
+  absl::StatusOr<std::vector<SimsRow>> rows = RunSimsExperiment(Small());
+  ASSERT_TRUE(rows.ok());
+  for (const SimsRow& r : *rows) {
+    EXPECT_GE(r.exact.mean, r.seq_grec.mean * (1 - 1e-12)) << r.n;
+    EXPECT_GE(r.exact.mean, r.random_sampling.mean * (1 - 1e-12)) << r.n;
+    EXPECT_GE(r.exact.mean, r.greedy.mean * (1 - 1e-12)) << r.n;
+    EXPECT_LE(r.seq_grec_optimal, 6u);
+  }
+  // n = 2: 2^2 = 4 assignments, ~60 samples: random sampling finds the optimum.
+  EXPECT_EQ((*rows)[0].random_sampling_optimal, 6u);
+}
+
+TEST(UpperBoundExperiment, IsReproducibleAndToursMatchSimulation) {
+  ExperimentOptions o = Small();
+  o.n_min = 4;
+  o.n_max = 40;
+  o.n_step = 18;
+  std::size_t calls = 0, last_total = 0;
+  o.progress = [&](std::size_t done, std::size_t total) {
+    ++calls;
+    last_total = total;
+    EXPECT_EQ(done, calls);
+  };
+  absl::StatusOr<std::vector<UpperBoundRow>> a = RunUpperBoundExperiment(o);
+  ASSERT_TRUE(a.ok()) << a.status();
+  EXPECT_EQ(calls, 18u);
+  EXPECT_EQ(last_total, 18u);
+  o.progress = nullptr;
+  absl::StatusOr<std::vector<UpperBoundRow>> b = RunUpperBoundExperiment(o);
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(UpperBoundCsv(*a), UpperBoundCsv(*b));
+  for (const UpperBoundRow& r : *a) {
+    EXPECT_LT(r.max_rel_sim_gap, 1e-9);
+    EXPECT_GE(r.bound_argmax, r.bound_star);
+    EXPECT_GT(r.random_nmax.mean, 0.0);
+  }
+}
+
+TEST(Experiments, RejectBadOptionsNamingTheField) {
+  ExperimentOptions o = Small();
+  o.n_max = 1;
+  absl::Status s = RunSimsExperiment(o).status();
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("n_max must be >= n_min (got n_min=2, n_max=1)"));
+  o = Small();
+  o.trials = 0;
+  EXPECT_THAT(RunSimsExperiment(o).status().message(), HasSubstr("trials must be >= 1 (got 0)"));
+  o = Small();
+  o.side = -1;
+  EXPECT_THAT(RunUpperBoundExperiment(o).status().message(),
+              HasSubstr("side must be finite and > 0 (got -1)"));
+  o = Small();
+  o.n_min = 1;
+  EXPECT_THAT(RunUpperBoundExperiment(o).status().message(),
+              HasSubstr("n_min must be >= 2 for the upper bound (got 1)"));
+  o = Small();
+  o.interrupt = [] { return absl::CancelledError("stop"); };
+  EXPECT_EQ(RunUpperBoundExperiment(o).status().code(), absl::StatusCode::kCancelled);
+}
+
+TEST(RenderSvg, DrawsEverySeriesWithItsLegend) {
+  Plot plot;
+  plot.title = "t <x>";
+  PlotSeries a;
+  a.name = "alpha";
+  a.color = "#123456";
+  a.x = {1, 2, 3};
+  a.y = {1, 4, 9};
+  a.err = {0.5, 0.5, 0.5};
+  PlotSeries b = a;
+  b.name = "beta";
+  b.err.clear();
+  b.dashed = true;
+  plot.series = {a, b};
+  const std::string svg = RenderSvg(plot);
+  EXPECT_THAT(svg, HasSubstr("<svg xmlns=\"http://www.w3.org/2000/svg\""));
+  EXPECT_THAT(svg, HasSubstr(">alpha</text>"));
+  EXPECT_THAT(svg, HasSubstr(">beta</text>"));
+  EXPECT_THAT(svg, HasSubstr("t &lt;x&gt;"));
+  EXPECT_THAT(svg, HasSubstr("stroke-dasharray"));
+  EXPECT_THAT(svg, HasSubstr("</svg>"));
+}
+
+}  // namespace
+}  // namespace evasion
