@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include "evasion/model.h"
@@ -216,6 +217,9 @@ struct PairOutcome {
   // e.g. two captures above give the same total whatever v_{k-1}) nor clear
   // (|diff| > kMargin * scale). Such cases are not scored.
   bool ambiguous = false;
+  // A cooperative candidate ties the greedy pair within rounding (structural: e.g. both
+  // captures above give the same total whatever v_{k-1}).
+  bool cooperative_tie = false;
 };
 
 constexpr double kTie = 1e-12;
@@ -255,12 +259,18 @@ PairOutcome EvaluatePair(const PursuerState& state, Point a, Point b, double u_m
 
   PairOutcome out;
   double best = greedy;
-  if (!(gi == 0 && gj == 1) && judge.Compare(total[0][1], best) > 0) {
-    best = total[0][1];
-    out.eval = Cooperation::kCase1;
+  if (!(gi == 0 && gj == 1)) {
+    const int cmp = judge.Compare(total[0][1], best);
+    out.cooperative_tie = cmp == 0;
+    if (cmp > 0) {
+      best = total[0][1];
+      out.eval = Cooperation::kCase1;
+    }
   }
-  if (!(gi == 1 && gj == 0) && judge.Compare(total[1][0], best) > 0) {
-    out.eval = Cooperation::kCase2;
+  if (!(gi == 1 && gj == 0)) {
+    const int cmp = judge.Compare(total[1][0], best);
+    out.cooperative_tie = out.cooperative_tie || cmp == 0;
+    if (cmp > 0) out.eval = Cooperation::kCase2;
   }
 
   int bi = gi, bj = gj;
@@ -611,6 +621,82 @@ TEST(SeqGreC, PassesToFixedPointAndGapToExact) {
                 better, equal, worse, optimal2, ratio_sum / instances, ratio_min,
                 greedy_ratio_sum / instances);
   }
+}
+
+// Algorithm 1 driven by the corrected closed forms alone (greedy start, pairs in order,
+// the sandwiched rule as in seq_grec.cc) reproduces SEQ_GREC's evaluation-driven speeds.
+TEST(SeqGreC, ClosedFormDrivenPassEqualsEvaluationDrivenPass) {
+  std::mt19937_64 rng(502);
+  int compared = 0, skipped = 0, tied = 0, tied_differ = 0, cooperating = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const std::size_t n = 2 + rng() % 9;
+    const Scenario sc = RandomScenario(rng, n);
+    const double scale = Scale(sc);
+    std::vector<double> v(n);
+    PursuerState state{0.0, sc.pursuer};
+    PairPrefix prefix{sc.pursuer, 0.0, 0.0};
+    for (std::size_t k = 0; k < n; ++k) {  // step 1: greedy
+      v[k] = KEvaderGreedySpeed(prefix.prev, sc.evaders[k], prefix.v_prev, state.time,
+                                sc.u_min, sc.u_max);
+      state = StepM(state, sc.evaders[k], v[k]);
+      prefix = {sc.evaders[k], v[k], state.time};
+    }
+    bool boundary = false, tie = false, previous_cooperated = false, any = false;
+    state = {0.0, sc.pursuer};
+    prefix = {sc.pursuer, 0.0, 0.0};
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      const Point a = sc.evaders[k], b = sc.evaders[k + 1];
+      bool cooperated = false;
+      if (previous_cooperated) {
+        const PursuerState s1 = StepM(state, a, v[k]);
+        v[k + 1] = KEvaderGreedySpeed(a, b, v[k], s1.time, sc.u_min, sc.u_max);
+      } else {
+        const CooperationCheck c =
+            KEvaderCooperationCorrected(prefix, a, b, sc.u_min, sc.u_max);
+        const double sc_k = std::max(scale, state.time);
+        // seq_grec.cc compares with a strict '>' and no tolerance, so at a structural tie
+        // rounding noise decides; such instances are counted, not scored.
+        const PairOutcome ref = EvaluatePair(state, a, b, sc.u_min, sc.u_max, sc_k);
+        boundary = boundary || c.slack < kMargin * sc_k || ref.ambiguous;
+        tie = tie || ref.cooperative_tie;
+        if (c.decision == Cooperation::kNone) {
+          v[k] = KEvaderGreedySpeed(prefix.prev, a, prefix.v_prev, state.time, sc.u_min,
+                                    sc.u_max);
+          const PursuerState s1 = StepM(state, a, v[k]);
+          v[k + 1] = KEvaderGreedySpeed(a, b, v[k], s1.time, sc.u_min, sc.u_max);
+        } else {
+          std::tie(v[k], v[k + 1]) = CooperativeSpeeds(c.decision, sc.u_min, sc.u_max);
+          cooperated = any = true;
+        }
+      }
+      previous_cooperated = cooperated;
+      state = StepM(state, a, v[k]);
+      prefix = {a, v[k], state.time};
+    }
+    if (boundary) {
+      ++skipped;
+      continue;
+    }
+    StrategyOptions opt;
+    opt.algorithm = Algorithm::kSeqGreC;
+    opt.seq_grec_max_passes = 1;
+    auto seq = ComputeStrategy(sc, opt);
+    ASSERT_TRUE(seq.ok()) << seq.status();
+    if (tie) {
+      ++tied;
+      tied_differ += v != seq->speeds;
+      continue;
+    }
+    ++compared;
+    cooperating += any;
+    ASSERT_EQ(v, seq->speeds) << "instance " << i << " (n = " << n << ")";
+  }
+  std::printf("[ counts ] closed-form Algorithm 1 = SEQ_GREC in %d/%d instances (%d with "
+              "cooperation; not scored: %d at a boundary, %d with a cooperative candidate "
+              "tying the greedy pair within 1e-12, of which %d differ, seed 502)\n",
+              compared, compared, cooperating, skipped, tied, tied_differ);
+  EXPECT_GT(compared, 1500);
+  EXPECT_GT(cooperating, 300);
 }
 
 // ---------------------------------------------------------------------------------------
