@@ -90,6 +90,7 @@ void RunSims(Flags& f) {
   ThrowIfError(rows.status());
   ThrowIfError(Write(f, "sims.csv", SimsCsv(*rows)));
   ThrowIfError(Write(f, "sims.svg", RenderSvg(SimsPlot(*rows, f.options))));
+  ThrowIfError(Write(f, "sims_ratio.svg", RenderSvg(SimsRatioPlot(*rows, f.options))));
 }
 
 void RunUpperBound(Flags& f) {

@@ -98,6 +98,8 @@ struct Plot {
 std::string RenderSvg(const Plot& plot);
 
 Plot SimsPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& options);
+// Each heuristic's mean total divided by EXACT's mean total.
+Plot SimsRatioPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& options);
 Plot UpperBoundPlot(const std::vector<UpperBoundRow>& rows, const ExperimentOptions& options);
 
 }  // namespace evasion

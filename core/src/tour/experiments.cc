@@ -412,7 +412,7 @@ Plot UpperBoundPlot(const std::vector<UpperBoundRow>& rows, const ExperimentOpti
                                o.side * o.side, o.u_min, o.u_max);
   plot.x_label = "number of evaders n";
   plot.y_label = "time to capture all evaders";
-  PlotSeries rnd = MakeSeries("tour, n_max random (mean+-sd)", "#ff7f0e"),
+  PlotSeries rnd = MakeSeries("tour, random n_max, sd", "#ff7f0e"),
              st = MakeSeries("tour, n_max = n_max*", "#9467bd"),
              am = MakeSeries("tour, n_max = argmax", "#2ca02c"),
              bs = MakeSeries("bound at n_max*", "#1f77b4", true),
@@ -427,6 +427,28 @@ Plot UpperBoundPlot(const std::vector<UpperBoundRow>& rows, const ExperimentOpti
     ba.y.push_back(r.bound_argmax);
   }
   plot.series = {ba, bs, am, st, rnd};
+  return plot;
+}
+
+}  // namespace evasion
+
+namespace evasion {
+
+Plot SimsRatioPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& o) {
+  Plot plot;
+  plot.title = absl::StrFormat("Mean total time / EXACT's mean, %u trials, u in [%g, %g]",
+                               o.trials, o.u_min, o.u_max);
+  plot.x_label = "number of evaders n";
+  plot.y_label = "fraction of the optimum";
+  PlotSeries seq = MakeSeries("SEQ_GREC", "#1f77b4"),
+             rs = MakeSeries("RANDOM_SAMPLING", "#ff7f0e"), gr = MakeSeries("GREEDY", "#2ca02c");
+  for (const SimsRow& r : rows) {
+    for (PlotSeries* s : {&seq, &rs, &gr}) s->x.push_back(r.n);
+    seq.y.push_back(r.seq_grec.mean / r.exact.mean);
+    rs.y.push_back(r.random_sampling.mean / r.exact.mean);
+    gr.y.push_back(r.greedy.mean / r.exact.mean);
+  }
+  plot.series = {seq, rs, gr};
   return plot;
 }
 
