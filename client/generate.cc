@@ -40,7 +40,7 @@ absl::StatusOr<v1::ComputeStrategyRequest> GenerateRequest(const GenerateOptions
   request.mutable_pursuer()->set_x(RoundMicro(options.side * Uniform01(rng)));
   request.mutable_pursuer()->set_y(RoundMicro(options.side * Uniform01(rng)));
   request.mutable_evaders()->Reserve(static_cast<int>(options.n));
-  for (uint64_t i = 0; i < options.n; ++i) {
+  for (int64_t i = 0; i < options.n; ++i) {
     v1::Point* p = request.add_evaders();
     p->set_x(RoundMicro(options.side * Uniform01(rng)));
     p->set_y(RoundMicro(options.side * Uniform01(rng)));

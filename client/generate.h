@@ -16,7 +16,7 @@ namespace evasion::cli {
 
 struct GenerateOptions {
   // REQUIRES: 1 <= n <= kMaxGenerateN.
-  uint64_t n = 0;
+  int64_t n = 0;
   uint64_t seed = 0;
   // REQUIRES: 0 < side <= kMaxGenerateSide. Default: 100.
   double side = 100.0;
@@ -27,7 +27,7 @@ struct GenerateOptions {
   v1::Pursuit pursuit = v1::PURSUIT_UNSPECIFIED;
 };
 
-inline constexpr uint64_t kMaxGenerateN = 10'000'000;
+inline constexpr int64_t kMaxGenerateN = 10'000'000;
 inline constexpr double kMaxGenerateSide = 1e9;
 
 // Coordinates are rounded to 6 decimal places so the JSON stays short.

@@ -172,7 +172,11 @@ int Main(int argc, char** argv) {
   CLI::App* generate =
       app.add_subcommand("generate", "write a random ComputeStrategyRequest (uniform in a square)");
   generate->add_option("--n", gen.options.n, "number of evaders")->required();
-  generate->add_option("--seed", gen.options.seed, "random seed")->capture_default_str();
+  generate->add_option("--seed", gen.options.seed, "random seed (0 .. 2^64-1)")
+      ->check([](const std::string& v) {
+        return !v.empty() && v[0] == '-' ? "must be in 0 .. 2^64-1 (got " + v + ")" : std::string();
+      })
+      ->capture_default_str();
   generate->add_option("--side", gen.options.side, "side of the square [0, side]^2")
       ->capture_default_str();
   generate->add_option("--u-min", gen.options.u_min, "minimum evader speed")
@@ -203,6 +207,20 @@ int Main(int argc, char** argv) {
   RegisterExperimentCommands(app);
 #endif
 
+  // CLI11 reports a mistyped subcommand only as "A subcommand is required"; name it.
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || sub->check_name(word);
+    }
+    if (!known) {
+      return Fail(kExitBadInput,
+                  absl::StrCat("unknown subcommand '", word, "' (one of: ", names, ")"));
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

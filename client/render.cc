@@ -70,6 +70,26 @@ Range Padded(Range r) {
   return r;
 }
 
+// Round tick positions (1, 2 or 5 times a power of ten), at most about kTicks + 1 of them.
+std::vector<double> NiceTicks(const Range& r) {
+  const double span = r.Span();
+  std::vector<double> ticks;
+  if (!(span > 0.0) || !std::isfinite(span)) return {r.lo};
+  const double raw = span / kTicks;
+  const double power = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = power * 10.0;
+  for (double m : {1.0, 2.0, 5.0}) {
+    if (power * m >= raw) {
+      step = power * m;
+      break;
+    }
+  }
+  for (double t = std::ceil(r.lo / step) * step; t <= r.hi && ticks.size() < 20; t += step) {
+    ticks.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
+  }
+  return ticks;
+}
+
 std::string Name(v1::Algorithm a) {
   std::string n = v1::Algorithm_Name(a);
   return n.rfind("ALGORITHM_", 0) == 0 ? n.substr(10) : n;
@@ -146,13 +166,13 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
   svg += absl::StrCat("<g class=\"axes\" stroke=\"#999\" fill=\"none\">\n<rect x=\"", F(fx0),
                       "\" y=\"", F(fy0), "\" width=\"", F(fx1 - fx0), "\" height=\"",
                       F(fy1 - fy0), "\"/>\n</g>\n<g class=\"ticks\" fill=\"#555\" font-size=\"11\">\n");
-  for (int t = 0; t <= kTicks; ++t) {
-    const double x = xr.lo + xr.Span() * t / kTicks;
-    const double y = yr.lo + yr.Span() * t / kTicks;
+  for (double x : NiceTicks(xr)) {
     svg += absl::StrCat("<line x1=\"", F(X(x)), "\" y1=\"", F(fy1), "\" x2=\"", F(X(x)),
                         "\" y2=\"", F(fy1 + 5), "\" stroke=\"#999\"/>\n");
     svg += absl::StrCat("<text x=\"", F(X(x)), "\" y=\"", F(fy1 + 18),
                         "\" text-anchor=\"middle\">", Escape(G(x, 4)), "</text>\n");
+  }
+  for (double y : NiceTicks(yr)) {
     svg += absl::StrCat("<line x1=\"", F(fx0 - 5), "\" y1=\"", F(Y(y)), "\" x2=\"", F(fx0),
                         "\" y2=\"", F(Y(y)), "\" stroke=\"#999\"/>\n");
     svg += absl::StrCat("<text x=\"", F(fx0 - 8), "\" y=\"", F(Y(y) + 4),

@@ -1,1 +1,3 @@
 # Cross-cutting and end-to-end tests; each owner adds a subdirectory.
+add_subdirectory(cli)
+add_subdirectory(server)

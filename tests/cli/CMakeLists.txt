@@ -1,0 +1,15 @@
+# End-to-end tests of the built `evasion` binary (exit codes, one-line errors, generate,
+# render, table) and, when evasion-server is built, in-process vs --server equality.
+set(EVASION_SERVER_BIN "")
+if(TARGET evasion-server)
+  set(EVASION_SERVER_BIN $<TARGET_FILE:evasion-server>)
+endif()
+evasion_test(cli_e2e_test cli_e2e_test.cc evasion_api)
+target_compile_definitions(cli_e2e_test PRIVATE
+  EVASION_CLI_BIN="$<TARGET_FILE:evasion>"
+  EVASION_SERVER_BIN="${EVASION_SERVER_BIN}"
+  EVASION_PYTHON="/usr/bin/python3")
+add_dependencies(cli_e2e_test evasion)
+if(TARGET evasion-server)
+  add_dependencies(cli_e2e_test evasion-server)
+endif()
