@@ -19,6 +19,12 @@ constexpr int kMaxReceiveBytes = 512 * 1024 * 1024;
 
 using Clock = std::chrono::steady_clock;
 
+// The same words in-process and remote, so the two print the same error line.
+absl::Status DeadlineError(double seconds) {
+  return absl::DeadlineExceededError(
+      absl::StrCat("deadline of ", seconds, " s (--timeout) exceeded"));
+}
+
 class LocalBackend final : public Backend {
  public:
   LocalBackend(const api::Limits& limits, double timeout_seconds)
@@ -47,10 +53,7 @@ class LocalBackend final : public Backend {
                                              std::chrono::duration<double>(timeout_seconds_));
     const double seconds = timeout_seconds_;
     return [deadline, seconds]() -> absl::Status {
-      if (Clock::now() >= deadline) {
-        return absl::DeadlineExceededError(
-            absl::StrCat("deadline of ", seconds, " s (--timeout) exceeded"));
-      }
+      if (Clock::now() >= deadline) return DeadlineError(seconds);
       return absl::OkStatus();
     };
   }
@@ -59,8 +62,14 @@ class LocalBackend final : public Backend {
   double timeout_seconds_;
 };
 
-absl::Status FromGrpc(const grpc::Status& status) {
+// gRPC and absl share the canonical code numbers. The client's own deadline expiry carries
+// gRPC's generic text; say which flag set it instead.
+absl::Status FromGrpc(const grpc::Status& status, double timeout_seconds) {
   if (status.ok()) return absl::OkStatus();
+  if (status.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED &&
+      status.error_message() == "Deadline Exceeded") {
+    return DeadlineError(timeout_seconds);
+  }
   return absl::Status(static_cast<absl::StatusCode>(status.error_code()),
                       status.error_message());
 }
@@ -109,7 +118,7 @@ class RemoteBackend final : public Backend {
     SetDeadline(&context, timeout_seconds_);
     Response response;
     const grpc::Status status = ((*stub_).*method)(&context, request, &response);
-    if (!status.ok()) return FromGrpc(status);
+    if (!status.ok()) return FromGrpc(status, timeout_seconds_);
     return response;
   }
 
@@ -136,7 +145,7 @@ absl::StatusOr<std::string> CheckHealth(const std::string& target, const std::st
   request.set_service(service);
   grpc::health::v1::HealthCheckResponse response;
   const grpc::Status status = stub->Check(&context, request, &response);
-  if (!status.ok()) return FromGrpc(status);
+  if (!status.ok()) return FromGrpc(status, timeout_seconds);
   return grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
 }
 

@@ -475,6 +475,52 @@ TEST_F(ServerTest, ErrorsAreTheSameInProcessAndRemote) {
   ExpectOneLineError(remote, 1, "exceeds the limit of 24 for EXHAUSTIVE");
 }
 
+TEST_F(ServerTest, DeadlineGivesTheSameErrorInProcessAndRemote) {
+  // 2^24 assignments x 24 stages take far longer than 50 ms on any machine.
+  std::string slow = R"({"u_min":0.1,"u_max":0.9,"algorithm":"ALGORITHM_EXHAUSTIVE","evaders":[)";
+  for (int i = 0; i < 24; ++i) {
+    slow += (i ? "," : "") + std::string(R"({"x":)") + std::to_string(i % 3) + R"(,"y":1})";
+  }
+  slow += "]}";
+  const std::string file = dir_.Write("slow.json", slow);
+  const Result local = RunCli(dir_, "strategy --timeout 0.05 --input " + file);
+  const Result remote = RunCli(dir_, "strategy --timeout 0.05 --server " + target_ + " --input " + file);
+  ExpectOneLineError(local, 1, "deadline of 0.05 s (--timeout) exceeded");
+  ExpectOneLineError(remote, 1, "deadline");
+  // The server stays healthy afterwards (the computation was abandoned, not crashed).
+  EXPECT_EQ(RunCli(dir_, "health --server " + target_).code, 0);
+}
+
+TEST_F(ServerTest, UpperBoundAndCaptureTourAreTheSameInProcessAndRemote) {
+  const std::string bound = dir_.Write(
+      "ub.json", R"({"n":20,"u_min":0.1,"u_max":0.5,"area":100,"delta_x":1,"delta_y":1,)"
+                 R"("include_curve":true})");
+  Result local = RunCli(dir_, "upper-bound --input " + bound);
+  Result remote = RunCli(dir_, "upper-bound --server " + target_ + " --input " + bound);
+  ASSERT_EQ(local.code, 0) << local.err;
+  ASSERT_EQ(remote.code, 0) << remote.err;
+  EXPECT_EQ(WithoutComputeSeconds<evasion::v1::UpperBoundResponse>(local.out),
+            WithoutComputeSeconds<evasion::v1::UpperBoundResponse>(remote.out));
+
+  const std::string tour = dir_.Write(
+      "ct.json", R"({"pursuer":{"x":0,"y":0},"evaders":[{"x":3,"y":4},{"x":-2,"y":1},)"
+                 R"({"x":5,"y":-3},{"x":1,"y":1}],"u_min":0.2,"u_max":0.6,)"
+                 R"("fast":[true,false,true,false]})");
+  local = RunCli(dir_, "capture-tour --input " + tour);
+  remote = RunCli(dir_, "capture-tour --server " + target_ + " --input " + tour);
+  ASSERT_EQ(local.code, 0) << local.err;
+  ASSERT_EQ(remote.code, 0) << remote.err;
+  EXPECT_EQ(WithoutComputeSeconds<evasion::v1::CaptureTourResponse>(local.out),
+            WithoutComputeSeconds<evasion::v1::CaptureTourResponse>(remote.out));
+
+  const std::string bad = dir_.Write("bad.json", R"({"n":1,"u_min":0.1,"u_max":0.5,"area":100})");
+  local = RunCli(dir_, "upper-bound --input " + bad);
+  remote = RunCli(dir_, "upper-bound --server " + target_ + " --input " + bad);
+  ExpectOneLineError(local, 2, "n");
+  EXPECT_EQ(local.err, remote.err);
+  EXPECT_EQ(local.code, remote.code);
+}
+
 TEST_F(ServerTest, RenderThroughTheServerMatchesInProcess) {
   const std::string req = (dir_ / "r.json").string();
   ASSERT_EQ(RunCli(dir_, "generate --n 9 --seed 4 --out " + req).code, 0);
