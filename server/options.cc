@@ -108,6 +108,9 @@ void AddFlags(CLI::App& app, ServerOptions* o) {
   app.add_option("--max-tour-points", o->limits.max_tour_points,
                  "Most evaders for CaptureTour")
       ->capture_default_str();
+  app.add_option("--max-seq-grec-passes", o->limits.max_seq_grec_passes,
+                 "Largest seq_grec_max_passes for SEQ_GREC")
+      ->capture_default_str();
 }
 
 }  // namespace evasion::server

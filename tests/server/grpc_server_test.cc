@@ -1,0 +1,324 @@
+// In-process gRPC tests against a real EvasionServer on free loopback ports: every RPC
+// matches the api handler it wraps, every error code reaches the client, deadlines and
+// cancellation stop the server's work, health, metrics and the graceful shutdown.
+#include <future>
+#include <thread>
+
+#include "gmock/gmock.h"
+#include "google/protobuf/util/message_differencer.h"
+#include "grpcpp/generic/generic_stub.h"
+#include "grpcpp/grpcpp.h"
+#include "gtest/gtest.h"
+#include "evasion/v1/evasion.grpc.pb.h"
+#include "server_test_util.h"
+
+namespace evasion::server {
+namespace {
+
+using ::testing::AnyOf;
+using ::testing::HasSubstr;
+using namespace evasion::server::testing;  // NOLINT
+
+class GrpcServerTest : public ::testing::Test {
+ protected:
+  void StartWith(const ServerOptions& o) {
+    options_ = o;
+    server_ = StartServer(o);
+    channel_ = grpc::CreateChannel("127.0.0.1:" + std::to_string(server_->grpc_port()),
+                                   grpc::InsecureChannelCredentials());
+    stub_ = v1::EvasionService::NewStub(channel_);
+  }
+  void SetUp() override { StartWith(TestOptions()); }
+
+  static void SetDeadline(grpc::ClientContext* ctx, int ms = 20'000) {
+    ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(ms));
+  }
+
+  template <class M>
+  static void ExpectSameIgnoringTime(M got, M want) {
+    got.set_compute_seconds(0);
+    want.set_compute_seconds(0);
+    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(got, want))
+        << "got:\n" << got.DebugString() << "want:\n" << want.DebugString();
+  }
+
+  double InFlight() const {
+    return MetricValue(server_->metrics(), "evasion_requests_in_flight", {{"transport", "grpc"}});
+  }
+
+  ServerOptions options_;
+  std::unique_ptr<EvasionServer> server_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::EvasionService::Stub> stub_;
+};
+
+TEST_F(GrpcServerTest, ComputeStrategyMatchesTheHandlerForEveryAlgorithm) {
+  for (v1::Algorithm a : {v1::ALGORITHM_UNSPECIFIED, v1::ALGORITHM_EXACT, v1::ALGORITHM_SEQ_GREC,
+                          v1::ALGORITHM_GREEDY, v1::ALGORITHM_RANDOM_SAMPLING,
+                          v1::ALGORITHM_EXHAUSTIVE}) {
+    SCOPED_TRACE(v1::Algorithm_Name(a));
+    const v1::ComputeStrategyRequest request = StrategyRequest(8, a);
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx);
+    v1::ComputeStrategyResponse response;
+    const grpc::Status s = stub_->ComputeStrategy(&ctx, request, &response);
+    ASSERT_TRUE(s.ok()) << s.error_message();
+    const auto want = api::ComputeStrategy(request, options_.limits);
+    ASSERT_TRUE(want.ok()) << want.status();
+    ExpectSameIgnoringTime(response, *want);
+    EXPECT_NE(response.algorithm_used(), v1::ALGORITHM_UNSPECIFIED);
+    EXPECT_GE(response.compute_seconds(), 0.0);
+    EXPECT_EQ(response.speeds_size(), 8);
+    EXPECT_GT(response.total_time(), 0.0);
+  }
+}
+
+TEST_F(GrpcServerTest, InterceptTimeOfOneEvaderIsTheClosedForm) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::InterceptTimeResponse response;
+  const grpc::Status s = stub_->InterceptTime(&ctx, SingleEvaderIntercept(), &response);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_NEAR(response.total_time(), kSingleEvaderTime, 1e-12);
+  ASSERT_EQ(response.intercepts_size(), 1);
+  EXPECT_NEAR(response.intercepts(0).point().y(), 4 + 0.5 * 14, 1e-12);
+  EXPECT_GE(response.compute_seconds(), 0.0);
+}
+
+TEST_F(GrpcServerTest, UpperBoundMatchesTheHandler) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::UpperBoundResponse response;
+  const grpc::Status s = stub_->UpperBound(&ctx, BoundRequest(), &response);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  const auto want = api::UpperBound(BoundRequest(), options_.limits);
+  ASSERT_TRUE(want.ok()) << want.status();
+  ExpectSameIgnoringTime(response, *want);
+  EXPECT_GT(response.bound(), 0.0);
+}
+
+TEST_F(GrpcServerTest, CaptureTourMatchesTheHandler) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::CaptureTourResponse response;
+  const grpc::Status s = stub_->CaptureTour(&ctx, TourRequest(9), &response);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  const auto want = api::CaptureTour(TourRequest(9), options_.limits);
+  ASSERT_TRUE(want.ok()) << want.status();
+  ExpectSameIgnoringTime(response, *want);
+  EXPECT_EQ(response.order_size(), 9);
+}
+
+TEST_F(GrpcServerTest, BadFieldIsInvalidArgumentNamingTheField) {
+  v1::ComputeStrategyRequest request = StrategyRequest(3, v1::ALGORITHM_EXACT);
+  request.set_u_max(1.2);
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::ComputeStrategyResponse response;
+  const grpc::Status s = stub_->ComputeStrategy(&ctx, request, &response);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("u_max"));
+  EXPECT_EQ(Requests(server_->metrics(), "ComputeStrategy", "INVALID_ARGUMENT", "grpc"), 1.0);
+}
+
+TEST_F(GrpcServerTest, ExhaustiveOverItsLimitIsResourceExhaustedNamingTheLimit) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::ComputeStrategyResponse response;
+  const grpc::Status s =
+      stub_->ComputeStrategy(&ctx, StrategyRequest(25, v1::ALGORITHM_EXHAUSTIVE), &response);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(s.error_message(), HasSubstr("24"));
+  EXPECT_THAT(s.error_message(), HasSubstr("evaders"));
+}
+
+TEST_F(GrpcServerTest, MaxEvadersFlagIsEnforced) {
+  ServerOptions o = TestOptions();
+  o.limits.max_evaders = 5;
+  server_.reset();
+  StartWith(o);
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::ComputeStrategyResponse response;
+  const grpc::Status s =
+      stub_->ComputeStrategy(&ctx, StrategyRequest(6, v1::ALGORITHM_GREEDY), &response);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(s.error_message(), HasSubstr("5"));
+}
+
+TEST_F(GrpcServerTest, MessageOverMaxBytesIsResourceExhausted) {
+  ServerOptions o = TestOptions();
+  o.max_message_bytes = 2048;
+  server_.reset();
+  StartWith(o);
+  const v1::ComputeStrategyRequest request = StrategyRequest(400, v1::ALGORITHM_GREEDY);
+  ASSERT_GT(request.ByteSizeLong(), 2048u);
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::ComputeStrategyResponse response;
+  const grpc::Status s = stub_->ComputeStrategy(&ctx, request, &response);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(s.error_message(), HasSubstr("2048"));
+}
+
+TEST_F(GrpcServerTest, DeadlineStopsExhaustiveOnTheServer) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, 50);
+  v1::ComputeStrategyResponse response;
+  const grpc::Status s =
+      stub_->ComputeStrategy(&ctx, StrategyRequest(24, v1::ALGORITHM_EXHAUSTIVE), &response);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  // The server itself ends the call with DEADLINE_EXCEEDED (not OK after finishing).
+  EXPECT_TRUE(WaitFor([&] {
+    return Requests(server_->metrics(), "ComputeStrategy", "DEADLINE_EXCEEDED", "grpc") == 1.0;
+  }));
+  EXPECT_TRUE(WaitFor([&] { return InFlight() == 0.0; }));
+  EXPECT_EQ(Requests(server_->metrics(), "ComputeStrategy", "OK", "grpc"), 0.0);
+}
+
+TEST_F(GrpcServerTest, RandomSamplingStopsAtTheDeadline) {
+  ServerOptions o = TestOptions();
+  o.limits.max_sampling_work = 50'000'000'000ULL;
+  server_.reset();
+  StartWith(o);
+  v1::ComputeStrategyRequest request = StrategyRequest(2000, v1::ALGORITHM_RANDOM_SAMPLING);
+  request.set_delta(1e-9);  // ~ 10 n ln(2e9) = 4.3e5 samples of 2000 evaders: minutes
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, 100);
+  v1::ComputeStrategyResponse response;
+  const grpc::Status s = stub_->ComputeStrategy(&ctx, request, &response);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_TRUE(WaitFor([&] {
+    return Requests(server_->metrics(), "ComputeStrategy", "DEADLINE_EXCEEDED", "grpc") == 1.0;
+  }));
+}
+
+TEST_F(GrpcServerTest, ClientCancellationStopsServerWork) {
+  ServerOptions o = TestOptions();
+  o.limits.max_exhaustive_n = 32;  // 2^32 assignments: hours unless the call is stopped
+  server_.reset();
+  StartWith(o);
+  grpc::ClientContext ctx;  // no deadline: only the cancellation can stop it
+  v1::ComputeStrategyResponse response;
+  std::future<grpc::Status> call = std::async(std::launch::async, [&] {
+    return stub_->ComputeStrategy(&ctx, StrategyRequest(32, v1::ALGORITHM_EXHAUSTIVE),
+                                  &response);
+  });
+  ASSERT_TRUE(WaitFor([&] { return InFlight() == 1.0; }));
+  ctx.TryCancel();
+  EXPECT_EQ(call.get().error_code(), grpc::StatusCode::CANCELLED);
+  EXPECT_TRUE(WaitFor([&] {
+    return Requests(server_->metrics(), "ComputeStrategy", "CANCELLED", "grpc") == 1.0;
+  }));
+  EXPECT_TRUE(WaitFor([&] { return InFlight() == 0.0; }));
+}
+
+// grpc.health.v1.Health/Check through a generic stub: the request is field 1 (service),
+// the response field 1 (status: 1 SERVING).
+std::pair<grpc::Status, std::string> HealthCheck(grpc::Channel* channel,
+                                                 const std::string& service) {
+  std::string request;
+  request.push_back(0x0A);
+  request.push_back(static_cast<char>(service.size()));
+  request += service;
+  grpc::Slice slice(request);
+  grpc::ByteBuffer in(&slice, 1), out;
+  grpc::GenericStub stub(channel->shared_from_this());
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  std::promise<grpc::Status> done;
+  stub.UnaryCall(&ctx, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &in, &out,
+                 [&done](grpc::Status s) { done.set_value(s); });
+  const grpc::Status s = done.get_future().get();
+  std::vector<grpc::Slice> slices;
+  std::string bytes;
+  if (s.ok() && out.Dump(&slices).ok()) {
+    for (const auto& sl : slices) bytes.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
+  }
+  return {s, bytes};
+}
+
+TEST_F(GrpcServerTest, HealthReportsTheServiceAsServing) {
+  auto [status, bytes] = HealthCheck(channel_.get(), kServiceName);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(bytes, std::string("\x08\x01", 2));
+  auto [unknown, ignored] = HealthCheck(channel_.get(), "no.such.Service");
+  EXPECT_EQ(unknown.error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST_F(GrpcServerTest, MetricsCountEveryCallOnce) {
+  constexpr int kCalls = 7;
+  for (int i = 0; i < kCalls; ++i) {
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx);
+    v1::InterceptTimeResponse response;
+    ASSERT_TRUE(stub_->InterceptTime(&ctx, SingleEvaderIntercept(), &response).ok());
+  }
+  const Metrics& m = server_->metrics();
+  EXPECT_EQ(Requests(m, "InterceptTime", "OK", "grpc"), kCalls);
+  EXPECT_EQ(MetricValue(m, "evasion_request_duration_seconds", {{"method", "InterceptTime"}}),
+            kCalls);
+  EXPECT_EQ(MetricValue(m, "evasion_request_evaders", {{"method", "InterceptTime"}}), kCalls);
+  EXPECT_EQ(MetricValue(m, "evasion_build_info", {}), 1.0);
+  EXPECT_EQ(InFlight(), 0.0);
+}
+
+TEST_F(GrpcServerTest, LatencyIsLabelledWithTheAlgorithmUsed) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::ComputeStrategyResponse response;
+  ASSERT_TRUE(
+      stub_->ComputeStrategy(&ctx, StrategyRequest(5, v1::ALGORITHM_SEQ_GREC), &response).ok());
+  EXPECT_EQ(MetricValue(server_->metrics(), "evasion_request_duration_seconds",
+                        {{"method", "ComputeStrategy"}, {"algorithm", "SEQ_GREC"}}),
+            1.0);
+}
+
+TEST_F(GrpcServerTest, ShutdownLetsAnInFlightCallFinish) {
+  const int n = CalibratedExhaustiveN(0.8);
+  ServerOptions o = TestOptions();
+  o.drain_seconds = 60;
+  o.limits.max_exhaustive_n = 26;
+  server_.reset();
+  StartWith(o);
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, 120'000);
+  v1::ComputeStrategyResponse response;
+  std::future<grpc::Status> call = std::async(std::launch::async, [&] {
+    return stub_->ComputeStrategy(&ctx, StrategyRequest(n, v1::ALGORITHM_EXHAUSTIVE),
+                                  &response);
+  });
+  ASSERT_TRUE(WaitFor([&] { return InFlight() == 1.0; }));
+  server_->Shutdown();
+  const grpc::Status s = call.get();
+  EXPECT_TRUE(s.ok()) << "n=" << n << ": " << s.error_message();
+  EXPECT_EQ(response.speeds_size(), n);
+  // New calls are refused once the server has stopped.
+  grpc::ClientContext late;
+  SetDeadline(&late, 2000);
+  v1::InterceptTimeResponse r2;
+  EXPECT_FALSE(stub_->InterceptTime(&late, SingleEvaderIntercept(), &r2).ok());
+}
+
+TEST_F(GrpcServerTest, ShutdownCancelsCallsStillRunningAfterTheDrain) {
+  ServerOptions o = TestOptions();
+  o.drain_seconds = 0.2;
+  o.limits.max_exhaustive_n = 32;
+  server_.reset();
+  StartWith(o);
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, 120'000);
+  v1::ComputeStrategyResponse response;
+  std::future<grpc::Status> call = std::async(std::launch::async, [&] {
+    return stub_->ComputeStrategy(&ctx, StrategyRequest(32, v1::ALGORITHM_EXHAUSTIVE),
+                                  &response);
+  });
+  ASSERT_TRUE(WaitFor([&] { return InFlight() == 1.0; }));
+  server_->Shutdown();  // returns only once the computation has stopped
+  EXPECT_THAT(call.get().error_code(),
+              AnyOf(grpc::StatusCode::CANCELLED, grpc::StatusCode::UNAVAILABLE));
+  EXPECT_EQ(InFlight(), 0.0);
+}
+
+}  // namespace
+}  // namespace evasion::server
