@@ -98,7 +98,10 @@ std::string TableFor(const v1::ComputeStrategyResponse& r) {
   if (r.frontier_max() != 0) totals.push_back({"frontier_max", absl::StrCat(r.frontier_max())});
   if (r.passes() != 0) totals.push_back({"passes", absl::StrCat(r.passes())});
   totals.push_back({"compute_seconds", Num(r.compute_seconds())});
-  for (const auto& row : totals) out += absl::StrCat(row[0], std::string(17 - row[0].size(), ' '), row[1], "\n");
+  constexpr std::size_t kKeyWidth = 17;  // "optimality_note" + two spaces
+  for (const auto& row : totals) {
+    out += absl::StrCat(row[0], std::string(kKeyWidth - row[0].size(), ' '), row[1], "\n");
+  }
   return out;
 }
 
