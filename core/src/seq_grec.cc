@@ -7,6 +7,7 @@
 // already cooperated as the second member of the previous pair keeps its speed (Remark
 // "Sandwiched evader"); its partner then moves greedily. Step 3 repeats step 2 until a pass
 // changes nothing or seq_grec_max_passes passes have run.
+#include <algorithm>
 #include <vector>
 
 #include "internal/search.h"
@@ -40,7 +41,7 @@ absl::StatusOr<SeqGreCResult> SeqGreC(const Scenario& sc, const StrategyOptions&
   }
   for (int pass = 1; pass <= opt.seq_grec_max_passes && n >= 2; ++pass) {
     result.passes = pass;
-    bool changed = false;
+    const std::vector<double> before = v;
     bool previous_cooperated = false;
     PursuerState state{0.0, sc.pursuer};
     for (std::size_t k = 0; k + 1 < n; ++k) {
@@ -63,26 +64,28 @@ absl::StatusOr<SeqGreCResult> SeqGreC(const Scenario& sc, const StrategyOptions&
         vk = gk;
         vk1 = gk1;
         double best = greedy;
-        // Cooperation must be strictly better; a tie keeps the greedy pair.
-        if (case1 > best && !(gk == sc.u_min && gk1 == sc.u_max)) {
+        // Cooperation must be better by more than rounding: when both captures of the pair
+        // are from below, the pair total is the same for either first speed, and a bare
+        // `>` would let the last bit decide (and, through the sandwich rule, the rest).
+        const double tie = 1e-12 * std::max(1.0, state.time + greedy);
+        if (case1 > best + tie && !(gk == sc.u_min && gk1 == sc.u_max)) {
           best = case1;
           vk = sc.u_min;
           vk1 = sc.u_max;
           cooperated = true;
         }
-        if (case2 > best && !(gk == sc.u_max && gk1 == sc.u_min)) {
+        if (case2 > best + tie && !(gk == sc.u_max && gk1 == sc.u_min)) {
           vk = sc.u_max;
           vk1 = sc.u_min;
           cooperated = true;
         }
       }
-      changed = changed || vk != v[k] || vk1 != v[k + 1];
       v[k] = vk;
       v[k + 1] = vk1;
       previous_cooperated = cooperated;
       state = Step(pursuit, state, ek, vk);
     }
-    if (!changed) break;
+    if (v == before) break;
   }
   return result;
 }
