@@ -19,12 +19,9 @@ CallControl EvasionGrpcService::ControlFor(grpc::ServerContext* context) const {
   }
   control.deadline = DeadlineAfter(control.deadline_ms, max_deadline_ms_);
   control.deadline_ms = std::min(control.deadline_ms, max_deadline_ms_);
-  // gRPC also marks a call cancelled when its deadline passes. That is not a client
-  // leaving: the deadline check reports it as DEADLINE_EXCEEDED within a millisecond.
-  control.client_gone = [context]() {
-    return context->IsCancelled() &&
-           std::chrono::system_clock::now() < context->deadline();
-  };
+  // gRPC also marks a call cancelled when its deadline passes (here or, a little
+  // earlier, at the client); CheckCall reports that as DEADLINE_EXCEEDED.
+  control.client_gone = [context]() { return context->IsCancelled(); };
   return control;
 }
 

@@ -12,11 +12,17 @@ absl::Status CheckCall(const CallControl& c) {
     return absl::UnavailableError(
         "server is shutting down and the drain period has passed; retry elsewhere");
   }
-  if (c.deadline != Clock::time_point::max() && Clock::now() >= c.deadline) {
+  const bool has_deadline = c.deadline != Clock::time_point::max();
+  const Clock::time_point now = Clock::now();
+  if (has_deadline && now >= c.deadline) {
     return absl::DeadlineExceededError(
         absl::StrCat("deadline of ", c.deadline_ms, " ms exceeded"));
   }
   if (c.client_gone && c.client_gone()) {
+    if (has_deadline && now + c.deadline_slack >= c.deadline) {
+      return absl::DeadlineExceededError(
+          absl::StrCat("deadline of ", c.deadline_ms, " ms exceeded (client timed out)"));
+    }
     return absl::CancelledError("the client cancelled the call or disconnected");
   }
   return absl::OkStatus();

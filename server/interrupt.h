@@ -23,12 +23,16 @@ struct CallControl {
   int64_t deadline_ms = 0;
   // Returns true once the client has gone (cancelled, disconnected). May be empty.
   std::function<bool()> client_gone;
+  // A client that goes this close to the deadline is reported as DEADLINE_EXCEEDED: its
+  // own deadline timer fires (and cancels the call) before the server's does.
+  Clock::duration deadline_slack = std::chrono::milliseconds(50);
   // Set by the server when the drain period of a shutdown has run out. May be null.
   const std::atomic<bool>* abort = nullptr;
 };
 
 // Polled order: abort (UNAVAILABLE), deadline (DEADLINE_EXCEEDED), client gone
-// (CANCELLED). Messages name the deadline, e.g. "deadline of 50 ms exceeded".
+// (CANCELLED, or DEADLINE_EXCEEDED within deadline_slack of the deadline). Messages name
+// the deadline, e.g. "deadline of 50 ms exceeded".
 absl::Status CheckCall(const CallControl& control);
 
 Interrupt MakeInterrupt(CallControl control);

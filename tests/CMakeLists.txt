@@ -1,3 +1,4 @@
 # Cross-cutting and end-to-end tests; each owner adds a subdirectory.
 add_subdirectory(cli)
 add_subdirectory(server)
+add_subdirectory(e2e)

@@ -31,6 +31,19 @@ TEST(CheckCall, ClientGoneIsCancelled) {
   EXPECT_EQ(CheckCall(c).code(), absl::StatusCode::kCancelled);
 }
 
+TEST(CheckCall, ClientGoneJustBeforeTheDeadlineIsADeadline) {
+  CallControl c;
+  c.deadline = Clock::now() + std::chrono::milliseconds(20);
+  c.deadline_ms = 50;
+  c.deadline_slack = std::chrono::milliseconds(50);
+  c.client_gone = [] { return true; };
+  const absl::Status s = CheckCall(c);
+  EXPECT_EQ(s.code(), absl::StatusCode::kDeadlineExceeded);
+  EXPECT_THAT(std::string(s.message()), HasSubstr("client timed out"));
+  c.deadline = Clock::now() + std::chrono::seconds(60);
+  EXPECT_EQ(CheckCall(c).code(), absl::StatusCode::kCancelled);
+}
+
 TEST(CheckCall, AbortWinsOverDeadlineAndCancellation) {
   std::atomic<bool> abort{true};
   CallControl c;

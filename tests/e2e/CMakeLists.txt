@@ -1,0 +1,18 @@
+# End-to-end tests against the real evasion-server binary (owned by the server engineer):
+# Python grpcio interop (stubs generated from proto/ at test time), HTTP/JSON and
+# /metrics, graceful shutdown. They need Debian's /usr/bin/python3 with python3-grpcio
+# (the python3 on PATH may be another interpreter without grpc).
+find_program(EVASION_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT EVASION_SYSTEM_PYTHON3)
+  message(WARNING "tests/e2e: /usr/bin/python3 not found; e2e tests not registered")
+  return()
+endif()
+
+foreach(test grpc_interop http shutdown)
+  add_test(NAME e2e_${test}
+    COMMAND ${EVASION_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/${test}_test.py)
+  set_tests_properties(e2e_${test} PROPERTIES
+    ENVIRONMENT "EVASION_SERVER=$<TARGET_FILE:evasion-server>;EVASION_PROTO_DIR=${PROJECT_SOURCE_DIR}/proto;PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 300
+    LABELS e2e)
+endforeach()

@@ -1,0 +1,181 @@
+"""Shared helpers for the end-to-end tests against the real evasion-server binary.
+
+Starts the binary on free ports (port 0; the bound ports are read back from the startup
+log line), generates Python gRPC stubs from proto/ into a temporary directory, scrapes
+Prometheus text, and stops the server with SIGTERM. Run with /usr/bin/python3 (grpcio).
+Environment: EVASION_SERVER (path to the binary), EVASION_PROTO_DIR (the repo's proto/).
+"""
+
+import importlib
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.error
+import urllib.request
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+SERVER = os.environ.get("EVASION_SERVER", os.path.join(REPO, "build", "bin", "evasion-server"))
+PROTO_DIR = os.environ.get("EVASION_PROTO_DIR", os.path.join(REPO, "proto"))
+TEST_PROTOS = os.path.join(HERE, "protos")
+
+_STUB_DIR = None
+
+
+def load_stubs():
+    """Generates evasion/health/reflection stubs once per process and imports them.
+
+    The test protos sit at the root of protos/ (health.proto, reflection.proto) so their
+    modules do not live under a "grpc" package, which would shadow grpcio itself.
+    """
+    global _STUB_DIR
+    if _STUB_DIR is None:
+        _STUB_DIR = tempfile.mkdtemp(prefix="evasion-e2e-stubs-")
+        protos = ["evasion/v1/evasion.proto", "health.proto", "reflection.proto"]
+        plugin = shutil.which("grpc_python_plugin") or "/usr/bin/grpc_python_plugin"
+        protoc = shutil.which("protoc")
+        if protoc and os.path.exists(plugin):
+            cmd = [protoc, f"-I{PROTO_DIR}", f"-I{TEST_PROTOS}", f"--python_out={_STUB_DIR}",
+                   f"--grpc_out={_STUB_DIR}", f"--plugin=protoc-gen-grpc={plugin}"] + protos
+        else:
+            cmd = [sys.executable, "-m", "grpc_tools.protoc", f"-I{PROTO_DIR}",
+                   f"-I{TEST_PROTOS}", f"--python_out={_STUB_DIR}",
+                   f"--grpc_python_out={_STUB_DIR}"] + protos
+        subprocess.run(cmd, check=True)
+        for sub in ["evasion", "evasion/v1"]:
+            open(os.path.join(_STUB_DIR, sub, "__init__.py"), "a").close()
+        sys.path.insert(0, _STUB_DIR)
+    names = {"evasion_pb2": "evasion.v1.evasion_pb2",
+             "evasion_pb2_grpc": "evasion.v1.evasion_pb2_grpc",
+             "health_pb2": "health_pb2", "health_pb2_grpc": "health_pb2_grpc",
+             "reflection_pb2": "reflection_pb2", "reflection_pb2_grpc": "reflection_pb2_grpc"}
+    return {short: importlib.import_module(full) for short, full in names.items()}
+
+
+class Server:
+    """The evasion-server binary on free loopback ports; use as a context manager."""
+
+    def __init__(self, *extra_args, log_format="json"):
+        self.log_format = log_format
+        self.log_path = tempfile.mktemp(prefix="evasion-server-", suffix=".log")
+        self.args = [SERVER, "--bind-address", "127.0.0.1", "--grpc-port", "0",
+                     "--http-port", "0", "--metrics-port", "0", "--log-format", log_format,
+                     "--log-level", "info"] + list(extra_args)
+        self.proc = None
+        self.grpc_port = self.http_port = self.metrics_port = None
+
+    def __enter__(self):
+        self.log = open(self.log_path, "w")
+        self.proc = subprocess.Popen(self.args, stdout=self.log, stderr=subprocess.STDOUT)
+        deadline = time.time() + 30
+        while time.time() < deadline:
+            started = self.find_event("started")
+            if started:
+                self.grpc_port = int(started["grpc_port"])
+                self.http_port = int(started["http_port"])
+                self.metrics_port = int(started["metrics_port"])
+                return self
+            if self.proc.poll() is not None:
+                raise RuntimeError(f"server exited with {self.proc.returncode}:\n{self.read_log()}")
+            time.sleep(0.02)
+        raise RuntimeError("server did not log its ports within 30 s:\n" + self.read_log())
+
+    def __exit__(self, *exc):
+        if self.proc and self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        self.log.close()
+        return False
+
+    def read_log(self):
+        with open(self.log_path) as f:
+            return f.read()
+
+    def events(self):
+        """Parsed log lines: JSON objects, or key=value pairs for the text format."""
+        out = []
+        for line in self.read_log().splitlines():
+            if self.log_format == "json":
+                try:
+                    out.append(json.loads(line))
+                except json.JSONDecodeError:
+                    pass
+            else:
+                fields = dict(re.findall(r'(\w+)=("(?:[^"\\]|\\.)*"|\S+)', line))
+                out.append({k: v.strip('"') for k, v in fields.items()})
+        return out
+
+    def find_event(self, name):
+        for e in self.events():
+            if e.get("event") == name:
+                return e
+        return None
+
+    def url(self, path):
+        return f"http://127.0.0.1:{self.http_port}{path}"
+
+    def grpc_target(self):
+        return f"127.0.0.1:{self.grpc_port}"
+
+
+def http(method, url, body=None, headers=None, timeout=30):
+    """Returns (status, body_text, headers) without raising on HTTP errors."""
+    data = body.encode() if isinstance(body, str) else body
+    req = urllib.request.Request(url, data=data, method=method, headers=headers or {})
+    if data is not None and "Content-Type" not in (headers or {}):
+        req.add_header("Content-Type", "application/json")
+    try:
+        with urllib.request.urlopen(req, timeout=timeout) as r:
+            return r.status, r.read().decode(), dict(r.headers)
+    except urllib.error.HTTPError as e:
+        return e.code, e.read().decode(), dict(e.headers)
+
+
+def scrape(server):
+    """Prometheus text -> {(name, frozenset(labels.items())): value}."""
+    _, text, _ = http("GET", f"http://127.0.0.1:{server.metrics_port}/metrics")
+    samples = {}
+    for line in text.splitlines():
+        if not line or line.startswith("#"):
+            continue
+        m = re.match(r'^([a-zA-Z_:][\w:]*)(?:\{(.*)\})?\s+(\S+)$', line)
+        if not m:
+            continue
+        labels = frozenset(re.findall(r'(\w+)="((?:[^"\\]|\\.)*)"', m.group(2) or ""))
+        samples[(m.group(1), labels)] = float(m.group(3))
+    return samples
+
+
+def metric(samples, name, **labels):
+    """Sum of the samples of `name` whose labels include `labels`."""
+    want = set(labels.items())
+    return sum(v for (n, ls), v in samples.items() if n == name and want <= set(ls))
+
+
+def strategy_request(n, algorithm="ALGORITHM_EXACT", seed=7):
+    """n evaders on a seeded pseudo-random layout, as a proto3 JSON dict."""
+    import random
+    rnd = random.Random(seed)
+    return {"pursuer": {"x": 0, "y": 0},
+            "evaders": [{"x": rnd.uniform(-10, 10), "y": rnd.uniform(-10, 10)}
+                        for _ in range(n)],
+            "u_min": 0.2, "u_max": 0.6, "algorithm": algorithm}
+
+
+def wait_for(predicate, timeout=20.0, step=0.01):
+    end = time.time() + timeout
+    while time.time() < end:
+        if predicate():
+            return True
+        time.sleep(step)
+    return predicate()
