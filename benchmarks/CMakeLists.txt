@@ -9,3 +9,12 @@ target_link_libraries(evasion-core-bench PRIVATE evasion_core benchmark::benchma
 add_executable(evasion-loadgen loadgen.cc)
 target_link_libraries(evasion-loadgen PRIVATE evasion_proto gRPC::grpc++ CLI11::CLI11
   Threads::Threads evasion_warnings)
+
+# Functional smoke tests of both programs (they assert behaviour, never timing).
+if(EVASION_BUILD_TESTS)
+  add_test(NAME benchmarks.core_smoke
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.sh core $<TARGET_FILE_DIR:evasion-core-bench>)
+  add_test(NAME benchmarks.loadgen_smoke
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.sh loadgen $<TARGET_FILE_DIR:evasion-loadgen>)
+  set_tests_properties(benchmarks.core_smoke benchmarks.loadgen_smoke PROPERTIES TIMEOUT 120)
+endif()

@@ -35,6 +35,7 @@ cleanup() {
   if [[ "$compose_up" == 1 ]]; then
     EVASION_IMAGE="$tag" "${compose[@]}" down -t 5 >/dev/null 2>&1
   fi
+  podman network rm -f "${project}_default" >/dev/null 2>&1
   podman rmi -f "$tag" >/dev/null 2>&1
   exit "$status"
 }
@@ -44,8 +45,12 @@ step "base image"
 deploy/make-base-image.sh
 
 step "podman build"
-podman build --isolation=chroot --format docker --build-arg GIT_REVISION="$revision" \
-  -t "$tag" -f Dockerfile .
+# --layers=false leaves no ~900 MB build-stage images behind; EVASION_KEEP_BUILD_CACHE=1
+# keeps layers as a cache for the next local run instead.
+layers=false
+[[ "${EVASION_KEEP_BUILD_CACHE:-0}" == 1 ]] && layers=true
+podman build --isolation=chroot --format docker --layers="$layers" \
+  --build-arg GIT_REVISION="$revision" -t "$tag" -f Dockerfile .
 label="$(podman image inspect --format '{{index .Config.Labels "org.opencontainers.image.revision"}}' "$tag")"
 [[ "$label" == "$revision" ]] || fail "image label revision is '$label', want '$revision'"
 size="$(podman image inspect --format '{{.Size}}' "$tag")"
@@ -53,7 +58,8 @@ echo "image $tag: revision $label, $((size / 1000000)) MB"
 
 step "podman run with ports published on 127.0.0.1"
 read -r grpc_port http_port metrics_port < <(scripts/free_ports.sh 3)
-podman run -d --name "$name" \
+# The HEALTHCHECK is run once by hand below: without systemd podman cannot schedule it.
+podman run -d --name "$name" --health-interval=disable \
   -p "127.0.0.1:$grpc_port:50051" -p "127.0.0.1:$http_port:8080" \
   -p "127.0.0.1:$metrics_port:9464" "$tag" >/dev/null
 ready=0
@@ -77,11 +83,11 @@ curl -fsS --max-time 5 "http://127.0.0.1:$http_port/healthz" >/dev/null
 request="$(podman exec "$name" evasion generate --n 8 --seed 1)"
 response="$(curl -fsS --max-time 10 -H 'Content-Type: application/json' \
   --data "$request" "http://127.0.0.1:$http_port/v1/strategy")"
-n_speeds="$(jq '.speeds | length' <<<"$response")"
-[[ "$n_speeds" == 8 ]] || fail "POST /v1/strategy gave $n_speeds speeds, want 8: $response"
-total="$(jq -r '.totalTime' <<<"$response")"
-awk -v t="$total" 'BEGIN { exit !(t > 0) }' || fail "totalTime '$total' is not > 0"
-echo "POST /v1/strategy: totalTime $total"
+jq -e '(.speeds | length) == 8 and (.total_time | type) == "number" and .total_time > 0
+       and .proven_optimal == true' <<<"$response" >/dev/null ||
+  fail "POST /v1/strategy: want 8 speeds, a positive total_time, proven_optimal: $response"
+total="$(jq -r '.total_time' <<<"$response")"
+echo "POST /v1/strategy: total_time $total"
 code="$(curl -sS -o /dev/null -w '%{http_code}' --max-time 5 -H 'Content-Type: application/json' \
   --data '{"evaders": [' "http://127.0.0.1:$http_port/v1/strategy")"
 [[ "$code" == 400 ]] || fail "malformed body gave HTTP $code, want 400"
@@ -90,10 +96,10 @@ step "gRPC from the host"
 host_cli="${EVASION_BUILD_DIR:-build}/bin/evasion"
 if [[ -x "$host_cli" ]]; then
   grpc_total="$("$host_cli" strategy --server "127.0.0.1:$grpc_port" --input - <<<"$request" |
-    jq -r '.totalTime')"
-  [[ "$grpc_total" == "$total" ]] || fail "gRPC totalTime $grpc_total differs from HTTP $total"
+    jq -r '.total_time')"
+  [[ "$grpc_total" == "$total" ]] || fail "gRPC total_time $grpc_total differs from HTTP $total"
   "$host_cli" health --server "127.0.0.1:$grpc_port" >/dev/null
-  echo "gRPC ComputeStrategy via $host_cli: totalTime $grpc_total (same as HTTP)"
+  echo "gRPC ComputeStrategy via $host_cli: total_time $grpc_total (same as HTTP)"
 else
   echo "no host CLI at $host_cli; gRPC checked through the container's HEALTHCHECK only"
 fi
@@ -112,9 +118,14 @@ export EVASION_IMAGE="$tag" EVASION_GRPC_PORT="$c_grpc" EVASION_HTTP_PORT="$c_ht
   EVASION_METRICS_PORT="$c_metrics" GIT_REVISION="$revision"
 compose_up=1
 "${compose[@]}" up -d server
-client_out="$("${compose[@]}" run --rm client)" || fail "compose client failed: $client_out"
+# --no-deps: the server is up already (otherwise podman-compose rebuilds it); -T: no tty.
+client_out="$("${compose[@]}" run --rm --no-deps -T client 2>&1)" ||
+  fail "compose client failed: $client_out"
 echo "$client_out"
-grep -q '8' <<<"$client_out" || fail "compose client printed no table"
+# The table has one row per evader (rows start with 1..8) and the summary lines.
+rows="$(grep -cE '^[1-8] +[0-7] +0\.[0-9]' <<<"$client_out" || true)"
+[[ "$rows" == 8 ]] || fail "compose client printed $rows table rows, want 8"
+grep -qE '^proven_optimal +yes' <<<"$client_out" || fail "compose client: not proven optimal"
 for _ in $(seq 1 40); do
   curl -fsS --max-time 1 "http://127.0.0.1:$c_http/readyz" >/dev/null 2>&1 && break
   sleep 0.5

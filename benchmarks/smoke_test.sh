@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Functional smoke test of the benchmark programs (no timing is asserted):
+#   smoke_test.sh core BIN_DIR     every core benchmark runs once, none reports an error,
+#                                  and the ratio tables are printed;
+#   smoke_test.sh loadgen BIN_DIR  evasion-loadgen refuses non-loopback targets and bad
+#                                  flags, and completes exactly --requests calls against a
+#                                  real evasion-server on free loopback ports.
+set -euo pipefail
+mode="$1"
+bin="$2"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+case "$mode" in
+core)
+  out="$("$bin/evasion-core-bench" --benchmark_min_time=0.001 \
+           --benchmark_filter='/(16|20)$')"
+  echo "$out"
+  if grep -q "ERROR OCCURRED" <<<"$out"; then fail "a benchmark reported an error"; fi
+  for family in BM_Evaluate BM_Exact BM_Greedy BM_SeqGrec BM_Small_Exact \
+                BM_Small_Greedy BM_Small_SeqGrec BM_Small_Exhaustive; do
+    grep -qE "^$family/(16|20) " <<<"$out" || fail "$family did not run"
+  done
+  grep -q "^Scaling within this run" <<<"$out" || fail "no scaling table"
+  grep -q "^Speed-up over BM_Small_Exhaustive" <<<"$out" || fail "no speed-up table"
+  # EXACT and EXHAUSTIVE agree: of_optimum is exactly 1 for both at n = 16 and 20.
+  for n in 16 20; do
+    for family in BM_Small_Exact BM_Small_Exhaustive; do
+      awk -v f="$family/$n" '$1 == f { found = 1; if ($NF != 1) exit 1 } END { exit !found }' \
+        <<<"$out" || fail "$family/$n of_optimum is not 1"
+    done
+  done
+  ;;
+loadgen)
+  status=0
+  "$bin/evasion-loadgen" --server 192.0.2.1:50051 --requests 1 2>/tmp/loadgen.$$ || status=$?
+  [[ "$status" == 2 ]] || fail "non-loopback --server gave exit $status, want 2"
+  grep -q "must be loopback" /tmp/loadgen.$$ || fail "no loopback message"
+  status=0
+  "$bin/evasion-loadgen" --algorithm NOPE --requests 1 2>/tmp/loadgen.$$ || status=$?
+  [[ "$status" == 2 ]] || fail "bad --algorithm gave exit $status, want 2"
+  rm -f /tmp/loadgen.$$
+
+  read -r grpc_port http_port metrics_port < <("$here/../scripts/free_ports.sh" 3)
+  "$bin/evasion-server" --grpc-port "$grpc_port" --http-port "$http_port" \
+    --metrics-port "$metrics_port" --log-level warn &
+  server_pid=$!
+  trap 'kill -TERM "$server_pid" 2>/dev/null; wait "$server_pid" 2>/dev/null' EXIT
+  for _ in $(seq 1 100); do
+    curl -fsS --max-time 1 "http://127.0.0.1:$http_port/readyz" >/dev/null 2>&1 && break
+    sleep 0.1
+  done
+  out="$("$bin/evasion-loadgen" --server "127.0.0.1:$grpc_port" --channels 3 \
+           --requests 60 --duration 30 --n 12 --json)"
+  echo "$out"
+  jq -e '.ok == 60 and .failed == 0 and .channels == 3 and .p50_ms > 0
+         and .p50_ms <= .p90_ms and .p90_ms <= .p99_ms and .p99_ms <= .max_ms' \
+    <<<"$out" >/dev/null || fail "loadgen result: $out"
+  out="$("$bin/evasion-loadgen" --server "127.0.0.1:$grpc_port" --channels 2 \
+           --requests 10 --n 3 --algorithm SEQ_GREC --json)"
+  jq -e '.ok == 10 and .failed == 0' <<<"$out" >/dev/null || fail "SEQ_GREC run: $out"
+  ;;
+*)
+  fail "mode must be core or loadgen (got '$mode')"
+  ;;
+esac
+echo "PASS: $mode"
