@@ -11,6 +11,7 @@
 #include <charconv>
 #include <cstdlib>
 #include <cstring>
+#include <type_traits>
 
 #include "absl/strings/str_cat.h"
 #include "api/json.h"
@@ -22,6 +23,8 @@ namespace evasion::server {
 namespace {
 
 constexpr std::string_view kJson = "application/json";
+
+absl::string_view A(std::string_view s) { return absl::string_view(s.data(), s.size()); }
 
 // Port of a sockaddr (IPv4 or IPv6), or -1.
 int PortOf(const sockaddr_storage& a) {
@@ -133,7 +136,8 @@ HttpService::~HttpService() {
 }
 
 template <class Request>
-void HttpService::HandleApi(const httplib::Request& req, httplib::Response& res) {
+void HttpService::HandleApi(const httplib::Request& req, httplib::Response& res,
+                            const httplib::ContentReader& reader) {
   using Traits = MethodTraits<Request>;
   const Clock::time_point started = Clock::now();
 
@@ -158,16 +162,38 @@ void HttpService::HandleApi(const httplib::Request& req, httplib::Response& res)
   auto watch = std::make_shared<DisconnectWatch>(req.local_port, req.remote_port);
   control.client_gone = [watch]() { return watch->Gone(); };
 
-  if (static_cast<int64_t>(req.body.size()) > options_.max_message_bytes) {
-    const absl::Status big = absl::ResourceExhaustedError(
-        absl::StrCat("request body must be at most --max-message-bytes = ",
-                     options_.max_message_bytes, " bytes (got ", req.body.size(), ")"));
+  std::string body;
+  const std::size_t max = static_cast<std::size_t>(options_.max_message_bytes);
+  const std::string length = req.get_header_value("Content-Length");
+  std::size_t declared = 0;
+  bool too_big = std::from_chars(length.data(), length.data() + length.size(), declared).ec ==
+                     std::errc() &&
+                 declared > max;
+  const bool read = too_big || reader([&](const char* data, std::size_t length) {
+    if (body.size() + length > max) {
+      too_big = true;
+      return false;
+    }
+    body.append(data, length);
+    return true;
+  });
+  if (too_big) {
+    const absl::Status big = absl::ResourceExhaustedError(absl::StrCat(
+        "request body must be at most --max-message-bytes = ", max, " bytes",
+        length.empty() ? "" : absl::StrCat(" (got ", length, ")")));
     dispatcher_->RecordRejected(Traits::kName, Transport::kHttp, big, started);
     SetError(res, big);
     return;
   }
+  if (!read) {
+    const absl::Status bad = absl::InvalidArgumentError(absl::StrCat(
+        "request body could not be read (got ", body.size(), " bytes before the error)"));
+    dispatcher_->RecordRejected(Traits::kName, Transport::kHttp, bad, started);
+    SetError(res, bad);
+    return;
+  }
   Request request;
-  if (absl::Status parsed = api::ParseJson(req.body, &request); !parsed.ok()) {
+  if (absl::Status parsed = api::ParseJson(body, &request); !parsed.ok()) {
     dispatcher_->RecordRejected(Traits::kName, Transport::kHttp, parsed, started);
     SetError(res, parsed);
     return;
@@ -186,12 +212,12 @@ void HttpService::HandleError(const httplib::Request& req, httplib::Response& re
   const std::string_view method = MethodAt(req.path);
   const bool known_get = req.path == "/healthz" || req.path == "/readyz";
   absl::Status status;
-  if (res.status == 404 && (!method.empty() || known_get)) {
+  const std::string_view allowed = !method.empty() ? "POST" : known_get ? "GET" : "";
+  if (!allowed.empty() && req.method != allowed && (res.status == 404 || res.status == 400)) {
     res.status = 405;
-    res.set_header("Allow", method.empty() ? "GET" : "POST");
-    const std::string message =
-        absl::StrCat("method ", req.method, " is not allowed on ", req.path, "; use ",
-                     method.empty() ? "GET" : "POST");
+    res.set_header("Allow", std::string(allowed));
+    const std::string message = absl::StrCat("method ", req.method, " is not allowed on ",
+                                             req.path, "; use ", A(allowed));
     res.set_content(ErrorBody("METHOD_NOT_ALLOWED", message), std::string(kJson));
     return;
   }
@@ -205,9 +231,10 @@ void HttpService::HandleError(const httplib::Request& req, httplib::Response& re
     return;
   }
   if (res.status == 413) {
-    status = absl::ResourceExhaustedError(
-        absl::StrCat("request body must be at most --max-message-bytes = ",
-                     options_.max_message_bytes, " bytes"));
+    const std::string length = req.get_header_value("Content-Length");
+    status = absl::ResourceExhaustedError(absl::StrCat(
+        "request body must be at most --max-message-bytes = ", options_.max_message_bytes,
+        " bytes", length.empty() ? "" : absl::StrCat(" (got ", length, ")")));
     if (!method.empty()) {
       dispatcher_->RecordRejected(method, Transport::kHttp, status, Clock::now());
     }
@@ -231,22 +258,24 @@ absl::StatusOr<int> HttpService::Start(const std::string& address, int port) {
   s.set_read_timeout(10, 0);
   s.set_write_timeout(10, 0);
 
-  s.Post(std::string(MethodTraits<v1::ComputeStrategyRequest>::kHttpPath),
-         [this](const httplib::Request& q, httplib::Response& r) {
-           HandleApi<v1::ComputeStrategyRequest>(q, r);
-         });
-  s.Post(std::string(MethodTraits<v1::InterceptTimeRequest>::kHttpPath),
-         [this](const httplib::Request& q, httplib::Response& r) {
-           HandleApi<v1::InterceptTimeRequest>(q, r);
-         });
-  s.Post(std::string(MethodTraits<v1::UpperBoundRequest>::kHttpPath),
-         [this](const httplib::Request& q, httplib::Response& r) {
-           HandleApi<v1::UpperBoundRequest>(q, r);
-         });
-  s.Post(std::string(MethodTraits<v1::CaptureTourRequest>::kHttpPath),
-         [this](const httplib::Request& q, httplib::Response& r) {
-           HandleApi<v1::CaptureTourRequest>(q, r);
-         });
+  // Content-reader handlers: httplib then hands us the raw body whatever its
+  // Content-Type (its own body reading caps x-www-form-urlencoded bodies, curl's default
+  // for -d, at 8 KiB).
+  auto route = [this, &s](std::string_view path, auto tag) {
+    using Request = typename decltype(tag)::type;
+    s.Post(std::string(path), [this](const httplib::Request& q, httplib::Response& r,
+                                     const httplib::ContentReader& reader) {
+      HandleApi<Request>(q, r, reader);
+    });
+  };
+  route(MethodTraits<v1::ComputeStrategyRequest>::kHttpPath,
+        std::type_identity<v1::ComputeStrategyRequest>{});
+  route(MethodTraits<v1::InterceptTimeRequest>::kHttpPath,
+        std::type_identity<v1::InterceptTimeRequest>{});
+  route(MethodTraits<v1::UpperBoundRequest>::kHttpPath,
+        std::type_identity<v1::UpperBoundRequest>{});
+  route(MethodTraits<v1::CaptureTourRequest>::kHttpPath,
+        std::type_identity<v1::CaptureTourRequest>{});
   s.Get("/healthz", [](const httplib::Request&, httplib::Response& r) {
     r.set_content(R"({"status": "SERVING"})", std::string(kJson));
   });

@@ -16,6 +16,7 @@
 #include "server/options.h"
 
 namespace httplib {
+class ContentReader;
 class Server;
 struct Request;
 struct Response;
@@ -41,7 +42,8 @@ class HttpService final {
 
  private:
   template <class Request>
-  void HandleApi(const httplib::Request& req, httplib::Response& res);
+  void HandleApi(const httplib::Request& req, httplib::Response& res,
+                 const httplib::ContentReader& reader);
   void HandleError(const httplib::Request& req, httplib::Response& res);
 
   const ServerOptions options_;

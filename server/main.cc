@@ -17,7 +17,12 @@ int main(int argc, char** argv) {
       "evasion-server: cooperative evasion strategy service (gRPC, HTTP/JSON, "
       "Prometheus metrics)"};
   evasion::server::AddFlags(app, &options);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints --help, or the error
+    return code == 0 ? 0 : 2;
+  }
 
   if (absl::Status s = options.Validate(); !s.ok()) {
     std::fprintf(stderr, "evasion-server: %s\n", std::string(s.message()).c_str());

@@ -77,7 +77,7 @@ void AddFlags(CLI::App& app, ServerOptions* o) {
                  "Prometheus /metrics port (0 = pick a free port, -1 = disabled)")
       ->capture_default_str();
   app.add_option("--workers", o->workers,
-                 "Worker threads per transport (0 = number of cores, at least 2)")
+                 "Computations run at once (0 = number of cores, at least 2)")
       ->capture_default_str();
   app.add_option("--max-message-bytes", o->max_message_bytes,
                  "Largest gRPC message or HTTP body in bytes")

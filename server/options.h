@@ -22,7 +22,8 @@ struct ServerOptions {
   int http_port = 8080;
   int metrics_port = 9464;
 
-  // Worker threads for each transport. 0 means the number of cores. Default: 0.
+  // Computations run at once (both transports share these slots); I/O threads are
+  // sized from it. 0 means the number of cores (at least 2). Default: 0.
   int workers = 0;
 
   // Largest request message (gRPC) or body (HTTP). Default: 4 MiB.

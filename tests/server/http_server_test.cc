@@ -61,6 +61,20 @@ TEST_F(HttpServerTest, StrategyAnswersLikeTheHandler) {
   EXPECT_THAT(res->body, HasSubstr("\"algorithm_used\""));
 }
 
+TEST_F(HttpServerTest, LargeBodyIsAcceptedWhateverItsContentType) {
+  // curl -d sends application/x-www-form-urlencoded; such bodies must not hit httplib's
+  // 8 KiB form limit.
+  const v1::ComputeStrategyRequest request = StrategyRequest(400, v1::ALGORITHM_GREEDY);
+  const std::string body = api::ToJson(request);
+  ASSERT_GT(body.size(), 8192u);
+  auto res = client_->Post("/v1/strategy", body, "application/x-www-form-urlencoded");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  v1::ComputeStrategyResponse got;
+  ASSERT_TRUE(api::ParseJson(res->body, &got).ok());
+  EXPECT_EQ(got.speeds_size(), 400);
+}
+
 TEST_F(HttpServerTest, InterceptTimeOfOneEvaderIsTheClosedForm) {
   auto res = Post("/v1/intercept-time", api::ToJson(SingleEvaderIntercept()));
   ASSERT_TRUE(res);
@@ -123,6 +137,7 @@ TEST_F(HttpServerTest, BodyOverMaxMessageBytesIs413) {
   EXPECT_EQ(res->status, 413);
   EXPECT_THAT(res->body, HasSubstr("RESOURCE_EXHAUSTED"));
   EXPECT_THAT(res->body, HasSubstr("2048"));
+  EXPECT_THAT(res->body, HasSubstr("(got " + std::to_string(body.size()) + ")"));
   EXPECT_EQ(Requests(server_->metrics(), "ComputeStrategy", "RESOURCE_EXHAUSTED", "http"), 1.0);
 }
 
