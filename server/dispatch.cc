@@ -65,7 +65,10 @@ void Dispatcher::Finish(std::string_view method, Transport transport, std::size_
               {"status", code},
               {"latency_ms", seconds * 1e3}});
   } else {
-    LogEvent(spdlog::level::warn, "request",
+    const bool server_fault = status.code() == absl::StatusCode::kInternal ||
+                              status.code() == absl::StatusCode::kUnknown ||
+                              status.code() == absl::StatusCode::kDataLoss;
+    LogEvent(server_fault ? spdlog::level::err : spdlog::level::warn, "request",
              {{"method", method},
               {"transport", TransportName(transport)},
               {"n", static_cast<int64_t>(n)},

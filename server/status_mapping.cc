@@ -1,6 +1,11 @@
 #include "server/status_mapping.h"
 
+#include <cctype>
 #include <cstdio>
+
+#include "google/rpc/error_details.pb.h"
+#include "google/rpc/status.pb.h"
+#include "grpcpp/support/error_details.h"
 
 namespace evasion::server {
 
@@ -27,9 +32,44 @@ grpc::StatusCode ToGrpcCode(absl::StatusCode code) {
   }
 }
 
-grpc::Status ToGrpcStatus(const absl::Status& status) {
+std::string LeadingField(std::string_view message, const google::protobuf::Message& request) {
+  std::size_t end = 0;
+  while (end < message.size() &&
+         (std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '_' ||
+          message[end] == '.' || message[end] == '[' || message[end] == ']')) {
+    ++end;
+  }
+  std::string_view path = message.substr(0, end);
+  while (!path.empty() && path.back() == '.') path.remove_suffix(1);
+  const std::string_view top = path.substr(0, path.find_first_of(".["));
+  if (top.empty() || request.GetDescriptor()->FindFieldByName(std::string(top)) == nullptr) {
+    return {};
+  }
+  return std::string(path);
+}
+
+grpc::Status ToGrpcStatus(const absl::Status& status, const google::protobuf::Message* request) {
   if (status.ok()) return grpc::Status::OK;
-  return grpc::Status(ToGrpcCode(status.code()), std::string(status.message()));
+  const grpc::StatusCode code = ToGrpcCode(status.code());
+  const std::string message(status.message());
+  const bool field_error = code == grpc::StatusCode::INVALID_ARGUMENT ||
+                           code == grpc::StatusCode::OUT_OF_RANGE ||
+                           code == grpc::StatusCode::FAILED_PRECONDITION ||
+                           code == grpc::StatusCode::RESOURCE_EXHAUSTED;
+  const std::string field = field_error && request != nullptr ? LeadingField(message, *request)
+                                                              : std::string();
+  if (field.empty()) return grpc::Status(code, message);
+  google::rpc::BadRequest bad_request;
+  google::rpc::BadRequest::FieldViolation* v = bad_request.add_field_violations();
+  v->set_field(field);
+  v->set_description(message);
+  google::rpc::Status details;
+  details.set_code(static_cast<int>(code));
+  details.set_message(message);
+  details.add_details()->PackFrom(bad_request);
+  grpc::Status out;
+  grpc::SetErrorDetails(details, &out);
+  return out;
 }
 
 int ToHttpStatus(grpc::StatusCode code) {

@@ -10,13 +10,23 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
+#include "google/protobuf/message.h"
 #include "grpcpp/support/status.h"
 
 namespace evasion::server {
 
 // gRPC codes share their numeric values with absl codes; this makes it explicit.
 grpc::StatusCode ToGrpcCode(absl::StatusCode code);
-grpc::Status ToGrpcStatus(const absl::Status& status);
+// With `request`, a field error (INVALID_ARGUMENT, OUT_OF_RANGE, FAILED_PRECONDITION,
+// RESOURCE_EXHAUSTED) whose message starts with a field of the request ("u_max must be
+// < 1", "evaders[3].y must be finite", "evaders: 30 exceeds ...") also carries a
+// google.rpc.Status with a google.rpc.BadRequest naming that field.
+grpc::Status ToGrpcStatus(const absl::Status& status,
+                          const google::protobuf::Message* request = nullptr);
+
+// The request field an error message starts with ("evaders[3].y"), or empty when the
+// message does not start with a field of `request`'s type.
+std::string LeadingField(std::string_view message, const google::protobuf::Message& request);
 
 // HTTP status for a gRPC code, e.g. INVALID_ARGUMENT -> 400, DEADLINE_EXCEEDED -> 504.
 int ToHttpStatus(grpc::StatusCode code);

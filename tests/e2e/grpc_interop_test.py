@@ -90,6 +90,14 @@ class GrpcInteropTest(unittest.TestCase):
             self.stub.ComputeStrategy(req, timeout=10)
         self.assertEqual(e.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
         self.assertIn("u_max", e.exception.details())
+        # google.rpc.BadRequest in the grpc-status-details-bin trailer names the field.
+        rd = STUBS["rpc_details_pb2"]
+        trailer = dict(e.exception.trailing_metadata())["grpc-status-details-bin"]
+        status = rd.Status.FromString(trailer)
+        self.assertEqual(status.code, grpc.StatusCode.INVALID_ARGUMENT.value[0])
+        bad = rd.BadRequest()
+        self.assertTrue(status.details[0].Unpack(bad))
+        self.assertEqual([v.field for v in bad.field_violations], ["u_max"])
 
     def test_exhaustive_limit_is_resource_exhausted(self):
         with self.assertRaises(grpc.RpcError) as e:

@@ -37,11 +37,13 @@ def load_stubs():
     global _STUB_DIR
     if _STUB_DIR is None:
         _STUB_DIR = tempfile.mkdtemp(prefix="evasion-e2e-stubs-")
-        protos = ["evasion/v1/evasion.proto", "health.proto", "reflection.proto"]
+        protos = ["evasion/v1/evasion.proto", "health.proto", "reflection.proto",
+                  "rpc_details.proto"]
         plugin = shutil.which("grpc_python_plugin") or "/usr/bin/grpc_python_plugin"
         protoc = shutil.which("protoc")
         if protoc and os.path.exists(plugin):
-            cmd = [protoc, f"-I{PROTO_DIR}", f"-I{TEST_PROTOS}", f"--python_out={_STUB_DIR}",
+            cmd = [protoc, f"-I{PROTO_DIR}", f"-I{TEST_PROTOS}", "-I/usr/include",
+                   f"--python_out={_STUB_DIR}",
                    f"--grpc_out={_STUB_DIR}", f"--plugin=protoc-gen-grpc={plugin}"] + protos
         else:
             cmd = [sys.executable, "-m", "grpc_tools.protoc", f"-I{PROTO_DIR}",
@@ -54,7 +56,8 @@ def load_stubs():
     names = {"evasion_pb2": "evasion.v1.evasion_pb2",
              "evasion_pb2_grpc": "evasion.v1.evasion_pb2_grpc",
              "health_pb2": "health_pb2", "health_pb2_grpc": "health_pb2_grpc",
-             "reflection_pb2": "reflection_pb2", "reflection_pb2_grpc": "reflection_pb2_grpc"}
+             "reflection_pb2": "reflection_pb2", "reflection_pb2_grpc": "reflection_pb2_grpc",
+             "rpc_details_pb2": "rpc_details_pb2"}
     return {short: importlib.import_module(full) for short, full in names.items()}
 
 

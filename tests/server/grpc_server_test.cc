@@ -6,7 +6,10 @@
 
 #include "gmock/gmock.h"
 #include "google/protobuf/util/message_differencer.h"
+#include "google/rpc/error_details.pb.h"
+#include "google/rpc/status.pb.h"
 #include "grpcpp/generic/generic_stub.h"
+#include "grpcpp/support/error_details.h"
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
 #include "evasion/v1/evasion.grpc.pb.h"
@@ -119,6 +122,13 @@ TEST_F(GrpcServerTest, BadFieldIsInvalidArgumentNamingTheField) {
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(s.error_message(), HasSubstr("u_max"));
   EXPECT_EQ(Requests(server_->metrics(), "ComputeStrategy", "INVALID_ARGUMENT", "grpc"), 1.0);
+  google::rpc::Status details;
+  ASSERT_TRUE(grpc::ExtractErrorDetails(s, &details).ok());
+  google::rpc::BadRequest bad;
+  ASSERT_EQ(details.details_size(), 1);
+  ASSERT_TRUE(details.details(0).UnpackTo(&bad));
+  ASSERT_EQ(bad.field_violations_size(), 1);
+  EXPECT_EQ(bad.field_violations(0).field(), "u_max");
 }
 
 TEST_F(GrpcServerTest, ExhaustiveOverItsLimitIsResourceExhaustedNamingTheLimit) {
