@@ -47,9 +47,13 @@ std::string CheckLoopback(const std::string& server) {
     return "--server must be HOST:PORT (got '" + server + "')";
   }
   const std::string host = server.substr(0, colon);
-  if (host != "127.0.0.1" && host != "localhost" && host != "[::1]") {
-    return "--server host must be loopback (127.0.0.1, localhost or [::1]; got '" + host +
-           "')";
+  if (host != "127.0.0.1") {
+    return "--server host must be loopback 127.0.0.1 (got '" + host + "')";
+  }
+  const std::string port = server.substr(colon + 1);
+  if (port.find_first_not_of("0123456789") != std::string::npos || port.size() > 5 ||
+      std::stoi(port) < 1 || std::stoi(port) > 65535) {
+    return "--server port must be 1..65535 (got '" + port + "')";
   }
   return "";
 }
@@ -85,7 +89,7 @@ double Percentile(const std::vector<double>& sorted, double p) {
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"evasion-loadgen: gRPC load against evasion-server on loopback"};
-  app.add_option("--server", o.server, "HOST:PORT, loopback only")->capture_default_str();
+  app.add_option("--server", o.server, "127.0.0.1:PORT (loopback only)")->capture_default_str();
   app.add_option("--channels", o.channels, "concurrent channels (one thread each)")
       ->check(CLI::Range(1, 256))->capture_default_str();
   app.add_option("--requests", o.requests, "stop after this many requests in total")

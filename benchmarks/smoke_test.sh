@@ -39,6 +39,10 @@ loadgen)
   status=0
   "$bin/evasion-loadgen" --algorithm NOPE --requests 1 2>/tmp/loadgen.$$ || status=$?
   [[ "$status" == 2 ]] || fail "bad --algorithm gave exit $status, want 2"
+  status=0
+  "$bin/evasion-loadgen" --server 127.0.0.1:99999 --requests 1 2>/tmp/loadgen.$$ || status=$?
+  [[ "$status" == 2 ]] || fail "port 99999 gave exit $status, want 2"
+  grep -q "port must be 1..65535" /tmp/loadgen.$$ || fail "no port message"
   rm -f /tmp/loadgen.$$
 
   read -r grpc_port http_port metrics_port < <("$here/../scripts/free_ports.sh" 3)
