@@ -223,6 +223,37 @@ TEST_F(GrpcServerTest, ClientCancellationStopsServerWork) {
   EXPECT_TRUE(WaitFor([&] { return InFlight() == 0.0; }));
 }
 
+TEST_F(GrpcServerTest, CallQueuedForAComputeSlotHonoursItsDeadline) {
+  ServerOptions o = TestOptions();
+  o.workers = 1;
+  o.limits.max_exhaustive_n = 32;
+  server_.reset();
+  StartWith(o);
+  grpc::ClientContext slow_ctx;
+  v1::ComputeStrategyResponse slow_response;
+  std::future<grpc::Status> slow = std::async(std::launch::async, [&] {
+    return stub_->ComputeStrategy(&slow_ctx, StrategyRequest(32, v1::ALGORITHM_EXHAUSTIVE),
+                                  &slow_response);
+  });
+  ASSERT_TRUE(WaitFor([&] { return InFlight() == 1.0; }));
+  // The one slot is busy: a cheap call waits for it and gives up at its deadline.
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, 200);
+  v1::InterceptTimeResponse response;
+  EXPECT_EQ(stub_->InterceptTime(&ctx, SingleEvaderIntercept(), &response).error_code(),
+            grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_TRUE(WaitFor([&] {
+    return Requests(server_->metrics(), "InterceptTime", "DEADLINE_EXCEEDED", "grpc") == 1.0;
+  }));
+  slow_ctx.TryCancel();
+  EXPECT_EQ(slow.get().error_code(), grpc::StatusCode::CANCELLED);
+  // With the slot free again, the same call succeeds.
+  grpc::ClientContext again;
+  SetDeadline(&again);
+  ASSERT_TRUE(WaitFor([&] { return InFlight() == 0.0; }));
+  EXPECT_TRUE(stub_->InterceptTime(&again, SingleEvaderIntercept(), &response).ok());
+}
+
 // grpc.health.v1.Health/Check through a generic stub: the request is field 1 (service),
 // the response field 1 (status: 1 SERVING).
 std::pair<grpc::Status, std::string> HealthCheck(grpc::Channel* channel,
