@@ -169,12 +169,12 @@ void HttpService::HandleApi(const httplib::Request& req, httplib::Response& res,
   bool too_big = std::from_chars(length.data(), length.data() + length.size(), declared).ec ==
                      std::errc() &&
                  declared > max;
-  const bool read = too_big || reader([&](const char* data, std::size_t length) {
-    if (body.size() + length > max) {
+  const bool read = too_big || reader([&](const char* data, std::size_t n) {
+    if (body.size() + n > max) {
       too_big = true;
       return false;
     }
-    body.append(data, length);
+    body.append(data, n);
     return true;
   });
   if (too_big) {
