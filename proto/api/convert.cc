@@ -41,22 +41,6 @@ v1::Algorithm AlgorithmToProto(Algorithm algorithm) {
   return v1::ALGORITHM_UNSPECIFIED;
 }
 
-absl::string_view AlgorithmShortName(Algorithm algorithm) {
-  switch (algorithm) {
-    case Algorithm::kExact:
-      return "EXACT";
-    case Algorithm::kSeqGreC:
-      return "SEQ_GREC";
-    case Algorithm::kGreedy:
-      return "GREEDY";
-    case Algorithm::kRandomSampling:
-      return "RANDOM_SAMPLING";
-    case Algorithm::kExhaustive:
-      return "EXHAUSTIVE";
-  }
-  return "UNKNOWN";
-}
-
 absl::StatusOr<Pursuit> PursuitFromProto(int value, absl::string_view field) {
   switch (value) {
     case v1::PURSUIT_UNSPECIFIED:

@@ -27,9 +27,6 @@ v1::Algorithm AlgorithmToProto(Algorithm algorithm);
 absl::StatusOr<Pursuit> PursuitFromProto(int value, absl::string_view field = "pursuit");
 v1::Pursuit PursuitToProto(Pursuit pursuit);
 
-// The schema's names without the prefix ("EXACT", "MANHATTAN"), for messages.
-absl::string_view AlgorithmShortName(Algorithm algorithm);
-
 Point FromProto(const v1::Point& point);
 void ToProto(Point point, v1::Point* out);
 std::vector<Point> FromProto(const google::protobuf::RepeatedPtrField<v1::Point>& points);
