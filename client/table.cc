@@ -132,7 +132,7 @@ std::string TableFor(const v1::UpperBoundResponse& r) {
       rows.push_back({absl::StrCat(p.n_max()), Num(p.t_nmax()), Num(p.t_transition()),
                       Num(p.t_nmin()), Num(p.total())});
     }
-    out += "\n" + FormatTable(rows);
+    absl::StrAppend(&out, "\n", FormatTable(rows));
   }
   return out;
 }
