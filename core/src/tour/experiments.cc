@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "Eigen/Core"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "evasion/model.h"
@@ -64,14 +65,12 @@ std::vector<bool> RandomSubset(std::mt19937_64& rng, uint32_t n, uint32_t k) {
 Stat Summarise(const std::vector<double>& v) {
   Stat s;
   if (v.empty()) return s;
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  s.mean = sum / v.size();
-  double ss = 0.0;
-  for (double x : v) ss += (x - s.mean) * (x - s.mean);
-  s.sd = v.size() > 1 ? std::sqrt(ss / (v.size() - 1)) : 0.0;
-  s.min = *std::min_element(v.begin(), v.end());
-  s.max = *std::max_element(v.begin(), v.end());
+  const Eigen::Map<const Eigen::ArrayXd> a(v.data(), static_cast<Eigen::Index>(v.size()));
+  s.mean = a.mean();
+  // Sample standard deviation (n - 1), as the paper's "mean and standard deviation".
+  s.sd = a.size() > 1 ? std::sqrt((a - s.mean).square().sum() / (a.size() - 1)) : 0.0;
+  s.min = a.minCoeff();
+  s.max = a.maxCoeff();
   return s;
 }
 
