@@ -31,7 +31,11 @@ struct Node {
 absl::StatusOr<FrontierResult> FrontierSweep(const Scenario& sc, const StrategyOptions& opt) {
   const std::size_t n = sc.evaders.size();
   InterruptPoller poller(opt.interrupt);
-  std::vector<std::vector<Node>> stages(n);
+  // Every stage's frontier, back to back; stage k starts at offsets[k]. One flat vector
+  // keeps the sweep free of per-stage allocations.
+  std::vector<Node> history;
+  std::vector<std::size_t> offsets(n + 1, 0);
+  history.reserve(3 * n);
   std::vector<Node> frontier{{0.0, sc.pursuer.y, -sc.pursuer.y, sc.pursuer.y, 0, 0}};
   std::vector<Node> candidates;
   Point from{sc.pursuer.x, 0.0};
@@ -75,7 +79,8 @@ absl::StatusOr<FrontierResult> FrontierSweep(const Scenario& sc, const StrategyO
           ", over the limit of ", opt.max_frontier));
     }
     result.frontier_max = std::max(result.frontier_max, frontier.size());
-    stages[k] = frontier;
+    offsets[k] = history.size();
+    history.insert(history.end(), frontier.begin(), frontier.end());
     from = Point{e.x, 0.0};
   }
   // T_n = (a + b) / 2: the frontier state with the latest capture time wins.
@@ -85,7 +90,7 @@ absl::StatusOr<FrontierResult> FrontierSweep(const Scenario& sc, const StrategyO
   }
   result.choice.assign(n, 0);
   for (std::size_t k = n; k-- > 0;) {
-    const Node& node = stages[k][best];
+    const Node& node = history[offsets[k] + best];
     result.choice[k] = node.bit;
     best = node.parent;
   }
