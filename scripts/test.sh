@@ -2,7 +2,8 @@
 # The README's test command: install missing packages, configure with warnings as errors,
 # build, and run every ctest-registered test (unit, property, service and interop tests).
 # Environment: EVASION_BUILD_DIR (default build), EVASION_JOBS (default 2),
-# EVASION_TEST_TIMEOUT seconds per test (default 300), EVASION_SANITIZE=ON for ASan/UBSan.
+# EVASION_TEST_TIMEOUT seconds per test (default 300), EVASION_SANITIZE=ON for ASan/UBSan,
+# EVASION_CTEST_ARGS extra ctest arguments (e.g. "-E e2e_" to leave out a group).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -26,6 +27,8 @@ echo "test.sh: configure+build took $((built - start)) s"
 
 # ctest prints its own summary ("N% tests passed, F tests failed out of T") last.
 status=0
-ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout "$timeout" || status=$?
+# shellcheck disable=SC2086  # EVASION_CTEST_ARGS is a word list on purpose
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout "$timeout" \
+  ${EVASION_CTEST_ARGS:-} || status=$?
 echo "test.sh: ctest took $(( $(date +%s) - built )) s, exit status $status"
 exit "$status"
