@@ -98,7 +98,7 @@ void AddFlags(CLI::App& app, ServerOptions* o) {
   app.add_option("--max-evaders", o->limits.max_evaders, "Most evaders in any request")
       ->capture_default_str();
   app.add_option("--max-exhaustive-n", o->limits.max_exhaustive_n,
-                 "Most evaders for EXHAUSTIVE (and EXACT's Euclidean fallback)")
+                 "Most evaders for EXHAUSTIVE (2^n assignments)")
       ->capture_default_str();
   app.add_option("--max-sampling-work", o->limits.max_sampling_work,
                  "Largest samples x n for RANDOM_SAMPLING")

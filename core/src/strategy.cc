@@ -177,9 +177,9 @@ absl::StatusOr<StrategyResult> ComputeStrategy(const Scenario& sc, const Strateg
       const double work = static_cast<double>(samples) * static_cast<double>(n);
       if (work > static_cast<double>(opt.max_sampling_work)) {
         return absl::ResourceExhaustedError(absl::StrCat(
-            "evaders: RANDOM_SAMPLING with n=", n, " and delta=", opt.delta, " needs ", samples,
-            " samples x ", n, " evaders = ", work, " evaluations, over the limit of ",
-            opt.max_sampling_work));
+            "evaders: ", n, " with delta ", opt.delta, " needs ", samples, " samples x ", n,
+            " evaders = ", work, " evaluations, over the limit of ", opt.max_sampling_work,
+            " for RANDOM_SAMPLING"));
       }
       absl::StatusOr<std::vector<uint8_t>> bits = RandomSampling(sc, opt, samples);
       if (!bits.ok()) return bits.status();
@@ -191,8 +191,9 @@ absl::StatusOr<StrategyResult> ComputeStrategy(const Scenario& sc, const Strateg
     }
     case Algorithm::kExhaustive: {
       if (n > static_cast<std::size_t>(opt.max_exhaustive_n)) {
-        return absl::ResourceExhaustedError(absl::StrCat(
-            "evaders: EXHAUSTIVE is limited to n <= ", opt.max_exhaustive_n, " (got n=", n, ")"));
+        return absl::ResourceExhaustedError(absl::StrCat("evaders: ", n, " exceeds the limit of ",
+                                                         opt.max_exhaustive_n,
+                                                         " for EXHAUSTIVE (2^n assignments)"));
       }
       absl::StatusOr<std::vector<uint8_t>> bits = Exhaustive(sc, opt);
       if (!bits.ok()) return bits.status();

@@ -168,10 +168,10 @@ TEST(ComputeStrategy, RefusesExhaustiveAboveTheLimit) {
   opt.algorithm = Algorithm::kExhaustive;
   EXPECT_THAT(ComputeStrategy(RandomScenario(rng, 25), opt).status(),
               StatusIs(absl::StatusCode::kResourceExhausted,
-                       HasSubstr("EXHAUSTIVE is limited to n <= 24 (got n=25)")));
+                       HasSubstr("evaders: 25 exceeds the limit of 24 for EXHAUSTIVE")));
   opt.max_exhaustive_n = 10;
   EXPECT_THAT(ComputeStrategy(RandomScenario(rng, 11), opt).status(),
-              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("n <= 10")));
+              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("limit of 10 for EXHAUSTIVE")));
 }
 
 TEST(ComputeStrategy, RefusesSamplingAboveTheWorkLimit) {

@@ -46,28 +46,6 @@ absl::Status CheckScheduleFinite(const Schedule& schedule) {
   return absl::OkStatus();
 }
 
-// Algorithm-specific policy limits, checked before any work is done.
-absl::Status CheckAlgorithmLimits(Algorithm algorithm, std::size_t n, double delta,
-                                  const Limits& limits) {
-  if (algorithm == Algorithm::kExhaustive &&
-      n > static_cast<std::size_t>(limits.max_exhaustive_n)) {
-    return absl::ResourceExhaustedError(absl::StrCat("evaders: ", n, " exceeds the limit of ",
-                                                     limits.max_exhaustive_n,
-                                                     " for EXHAUSTIVE (2^n assignments)"));
-  }
-  if (algorithm == Algorithm::kRandomSampling) {
-    const uint64_t samples = RandomSampleCount(n, delta);
-    const double work = static_cast<double>(samples) * static_cast<double>(n);
-    if (work > static_cast<double>(limits.max_sampling_work)) {
-      return absl::ResourceExhaustedError(absl::StrCat(
-          "evaders: ", n, " with delta ", delta, " needs ", samples, " samples x ", n,
-          " evaders = ", work, " evaluations, over the limit of ", limits.max_sampling_work,
-          " for RANDOM_SAMPLING"));
-    }
-  }
-  return absl::OkStatus();
-}
-
 }  // namespace
 
 absl::Status Limits::Validate() const {
@@ -125,10 +103,6 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
     return absl::ResourceExhaustedError(
         absl::StrCat("seq_grec_max_passes: ", passes, " exceeds the limit of ",
                      limits.max_seq_grec_passes));
-  }
-  if (absl::Status s = CheckAlgorithmLimits(*algorithm, scenario.evaders.size(), delta, limits);
-      !s.ok()) {
-    return s;
   }
 
   StrategyOptions options;

@@ -19,7 +19,7 @@ namespace evasion::api {
 struct Limits {
   // Maximum evaders in any request. Default: 100000.
   uint32_t max_evaders = 100'000;
-  // EXHAUSTIVE (and EXACT's Euclidean fallback) refuses n above this. Default: 24.
+  // EXHAUSTIVE refuses n above this. Default: 24.
   int max_exhaustive_n = 24;
   // RANDOM_SAMPLING refuses samples * n above this. Default: 2e8.
   uint64_t max_sampling_work = 200'000'000;

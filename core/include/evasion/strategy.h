@@ -34,7 +34,7 @@ struct StrategyOptions {
   double delta = 0.1;
   // RANDOM_SAMPLING seed; the same seed gives the same samples. Default: 0.
   uint64_t seed = 0;
-  // EXHAUSTIVE refuses n above this (also EXACT's fallback limit for Euclidean pursuit).
+  // EXHAUSTIVE refuses n above this (EXACT needs no such limit, for either pursuit).
   // REQUIRES: 1 <= max_exhaustive_n <= 40. Default: 24.
   int max_exhaustive_n = 24;
   // RANDOM_SAMPLING refuses samples * n above this. Default: 2e8.
