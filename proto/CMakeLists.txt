@@ -35,4 +35,5 @@ target_link_libraries(evasion_api PUBLIC evasion_proto evasion_core PRIVATE evas
 if(EVASION_BUILD_TESTS)
   evasion_test(api_handlers_test api/handlers_test.cc evasion_api)
   evasion_test(api_json_test api/json_test.cc evasion_api)
+  evasion_test(api_robustness_test api/robustness_test.cc evasion_api)
 endif()
