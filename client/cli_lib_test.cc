@@ -1,6 +1,7 @@
 // Unit tests for the CLI's pure pieces: generate determinism, tables, SVG structure.
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "client/generate.h"
@@ -174,6 +175,53 @@ TEST(Render, RejectsAResponseForOtherEvaders) {
   auto r = TwoEvaderResponse(&request);
   r.mutable_intercepts()->RemoveLast();
   EXPECT_EQ(RenderSvg(request, r).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+// The cy of each capture marker, in capture order.
+std::vector<double> InterceptYs(const std::string& svg) {
+  std::vector<double> ys;
+  for (std::size_t p = svg.find("class=\"intercept\""); p != std::string::npos;
+       p = svg.find("class=\"intercept\"", p + 1)) {
+    const std::size_t at = svg.find("cy=\"", p) + 4;
+    ys.push_back(std::stod(svg.substr(at, svg.find('"', at) - at)));
+  }
+  return ys;
+}
+
+TEST(Render, SymlogKeepsTheOrderOfHeightsAndLabelsDecades) {
+  v1::ComputeStrategyRequest request;
+  request.set_u_min(0.1);
+  request.set_u_max(0.9);
+  v1::ComputeStrategyResponse response;
+  const double heights[] = {5.0, 120.0, 3.0e4, 2.0e6};  // spans six decades
+  for (int i = 0; i < 4; ++i) {
+    v1::Point* e = request.add_evaders();
+    e->set_x(i);
+    e->set_y(-i);
+    v1::Intercept* c = response.add_intercepts();
+    c->set_evader_index(i);
+    c->mutable_point()->set_x(i);
+    c->mutable_point()->set_y(heights[i]);
+    c->set_time(heights[i]);
+  }
+  RenderOptions options;
+  options.symlog_y = true;
+  auto svg = RenderSvg(request, response, options);
+  ASSERT_TRUE(svg.ok()) << svg.status();
+  const std::vector<double> ys = InterceptYs(*svg);
+  ASSERT_EQ(ys.size(), 4u);
+  // SVG y grows downwards: higher captures have smaller cy, strictly.
+  for (int i = 1; i < 4; ++i) EXPECT_LT(ys[i], ys[i - 1]);
+  // On a log scale each decade takes the same room: 120 -> 3e4 (2.4 decades) and
+  // 3e4 -> 2e6 (1.8 decades) are far closer than on a linear scale, where the first
+  // three captures would sit within 1.5% of the plot height of each other.
+  EXPECT_GT((ys[1] - ys[2]) / (ys[2] - ys[3]), 1.0);
+  EXPECT_THAT(*svg, HasSubstr(">1e+06<"));
+  EXPECT_THAT(*svg, HasSubstr("y: symlog, linear to"));
+  auto linear = RenderSvg(request, response);
+  ASSERT_TRUE(linear.ok());
+  const std::vector<double> ly = InterceptYs(*linear);
+  EXPECT_LT((ly[0] - ly[2]) / (ly[0] - ly[3]), 0.02);
 }
 
 }  // namespace

@@ -111,7 +111,7 @@ absl::Status RunGenerate(const GlobalFlags& flags, GenerateFlags g) {
 }
 
 absl::Status RunRender(const GlobalFlags& flags, const std::string& input,
-                       const std::string& out) {
+                       const std::string& out, const std::string& y_scale) {
   if (absl::Status s = CheckFlags(flags); !s.ok()) return s;
   absl::StatusOr<std::string> text = ReadInput(input);
   if (!text.ok()) return text.status();
@@ -120,7 +120,9 @@ absl::Status RunRender(const GlobalFlags& flags, const std::string& input,
   std::unique_ptr<Backend> backend = MakeBackend(flags);
   absl::StatusOr<v1::ComputeStrategyResponse> response = backend->ComputeStrategy(request);
   if (!response.ok()) return response.status();
-  absl::StatusOr<std::string> svg = RenderSvg(request, *response);
+  RenderOptions options;
+  options.symlog_y = y_scale == "symlog";
+  absl::StatusOr<std::string> svg = RenderSvg(request, *response, options);
   if (!svg.ok()) return svg.status();
   return WriteOutput(out, *svg);
 }
@@ -190,12 +192,17 @@ int Main(int argc, char** argv) {
   generate->add_option("--out,-o", gen.out, "output file, or - for stdout")->capture_default_str();
   generate->callback([&] { action = [&] { return RunGenerate(flags, gen); }; });
 
-  std::string render_input, render_out;
+  std::string render_input, render_out, render_y_scale = "linear";
   CLI::App* render = app.add_subcommand(
       "render", "compute a strategy and draw it as SVG (paths, tracks, intercepts)");
   render->add_option("--input,-i", render_input, "ComputeStrategyRequest JSON, or -")->required();
   render->add_option("--out,-o", render_out, "SVG file to write, or - for stdout")->required();
-  render->callback([&] { action = [&] { return RunRender(flags, render_input, render_out); }; });
+  render->add_option("--y-scale", render_y_scale,
+                     "linear, or symlog for captures that grow exponentially with n")
+      ->check(CLI::IsMember({"linear", "symlog"}));
+  render->callback([&] {
+    action = [&] { return RunRender(flags, render_input, render_out, render_y_scale); };
+  });
 
   std::string health_service;
   CLI::App* health = app.add_subcommand("health", "grpc.health.v1 Check against --server");

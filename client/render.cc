@@ -102,20 +102,30 @@ std::string Name(v1::Pursuit p) {
 }  // namespace
 
 absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
-                                      const v1::ComputeStrategyResponse& response) {
+                                      const v1::ComputeStrategyResponse& response,
+                                      const RenderOptions& options) {
   const int n = request.evaders_size();
   if (response.intercepts_size() != n) {
     return absl::InvalidArgumentError(absl::StrCat("render: response has ",
                                                    response.intercepts_size(),
                                                    " intercepts for ", n, " evaders"));
   }
+  // World y -> plotted y: the identity, or the symmetric log of RenderOptions.
+  double c = 1.0;
+  if (options.symlog_y) {
+    c = std::max(c, std::abs(request.pursuer().y()));
+    for (const v1::Point& e : request.evaders()) c = std::max(c, std::abs(e.y()));
+  }
+  auto T = [&](double y) {
+    return options.symlog_y ? std::copysign(std::log10(1.0 + std::abs(y) / c), y) : y;
+  };
   Range xr, yr;
   auto add = [&](const v1::Point& p, const std::string& what) -> absl::Status {
     if (!std::isfinite(p.x()) || !std::isfinite(p.y())) {
       return absl::OutOfRangeError(absl::StrCat("render: ", what, " is not finite"));
     }
     xr.Add(p.x());
-    yr.Add(p.y());
+    yr.Add(T(p.y()));
     return absl::OkStatus();
   };
   if (absl::Status s = add(request.pursuer(), "pursuer"); !s.ok()) return s;
@@ -143,12 +153,13 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
   double sx = pw / xr.Span();
   double sy = ph / yr.Span();
   const double s = std::min(sx, sy);
-  const bool equal = xr.Span() * s >= 0.25 * pw && yr.Span() * s >= 0.25 * ph;
+  const bool equal =
+      !options.symlog_y && xr.Span() * s >= 0.25 * pw && yr.Span() * s >= 0.25 * ph;
   if (equal) sx = sy = s;
   const double ox = kLeft + (pw - xr.Span() * sx) / 2.0;
   const double oy = kTop + (ph - yr.Span() * sy) / 2.0;
   auto X = [&](double x) { return ox + (x - xr.lo) * sx; };
-  auto Y = [&](double y) { return oy + (yr.hi - y) * sy; };
+  auto Y = [&](double y) { return oy + (yr.hi - T(y)) * sy; };
 
   std::string svg;
   svg += absl::StrCat(
@@ -162,7 +173,8 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
                       "\" fill=\"white\"/>\n");
 
   // Frame and ticks.
-  const double fx0 = X(xr.lo), fx1 = X(xr.hi), fy0 = Y(yr.hi), fy1 = Y(yr.lo);
+  const double fx0 = X(xr.lo), fx1 = X(xr.hi);
+  const double fy0 = oy, fy1 = oy + yr.Span() * sy;  // top and bottom of the frame
   svg += absl::StrCat("<g class=\"axes\" stroke=\"#999\" fill=\"none\">\n<rect x=\"", F(fx0),
                       "\" y=\"", F(fy0), "\" width=\"", F(fx1 - fx0), "\" height=\"",
                       F(fy1 - fy0), "\"/>\n</g>\n<g class=\"ticks\" fill=\"#555\" font-size=\"11\">\n");
@@ -172,7 +184,21 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
     svg += absl::StrCat("<text x=\"", F(X(x)), "\" y=\"", F(fy1 + 18),
                         "\" text-anchor=\"middle\">", Escape(G(x, 4)), "</text>\n");
   }
-  for (double y : NiceTicks(yr)) {
+  std::vector<double> yticks;
+  if (options.symlog_y) {
+    // 0 and ±10^k from the linear threshold up: one tick per decade.
+    for (double sign : {-1.0, 1.0}) {
+      for (double v = std::pow(10.0, std::floor(std::log10(c)));
+           std::isfinite(v) && yticks.size() < 40; v *= 10.0) {
+        const double t = T(sign * v);
+        if (t >= yr.lo && t <= yr.hi) yticks.push_back(sign * v);
+      }
+    }
+    if (0.0 >= yr.lo && 0.0 <= yr.hi) yticks.push_back(0.0);
+  } else {
+    yticks = NiceTicks(yr);
+  }
+  for (double y : yticks) {
     svg += absl::StrCat("<line x1=\"", F(fx0 - 5), "\" y1=\"", F(Y(y)), "\" x2=\"", F(fx0),
                         "\" y2=\"", F(Y(y)), "\" stroke=\"#999\"/>\n");
     svg += absl::StrCat("<text x=\"", F(fx0 - 8), "\" y=\"", F(Y(y) + 4),
@@ -253,7 +279,12 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
   line(absl::StrCat("pursuit: ", Name(response.pursuit())));
   line(absl::StrCat("evaders: ", n, ", speeds in [", G(request.u_min()), ", ",
                     G(request.u_max()), "]"));
-  if (!equal) line("x and y scaled separately", " font-style=\"italic\" fill=\"#666\"");
+  if (options.symlog_y) {
+    line(absl::StrCat("y: symlog, linear to ±", G(c, 3)),
+         " font-style=\"italic\" fill=\"#666\"");
+  } else if (!equal) {
+    line("x and y scaled separately", " font-style=\"italic\" fill=\"#666\"");
+  }
   ly += 10;
   auto key = [&](const std::string& shape, const std::string& text) {
     svg += shape;

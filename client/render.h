@@ -13,12 +13,20 @@
 
 namespace evasion::cli {
 
+struct RenderOptions {
+  // Draw y on a symmetric log scale, sign(y) log10(1 + |y|/c) with c the largest |y| of the
+  // start points (at least 1), so the start layout stays roughly linear while captures
+  // thousands of times higher stay on the page. Default: linear.
+  bool symlog_y = false;
+};
+
 // One <circle class="intercept"> per captured evader, one <circle class="evader-start"> and
 // one <line class="track"> per evader, one <polyline class="pursuer-path">.
 // InvalidArgument when the response does not match the request (intercept count or
 // indices); OutOfRange when a coordinate is not finite.
 absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
-                                      const v1::ComputeStrategyResponse& response);
+                                      const v1::ComputeStrategyResponse& response,
+                                      const RenderOptions& options = {});
 
 }  // namespace evasion::cli
 
