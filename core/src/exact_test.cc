@@ -55,6 +55,31 @@ TEST(ExactMap, MatchesStageFormulas) {
   }
 }
 
+// The dominance lemma behind EXACT (docs/exact.md), tested directly for both pursuits: a
+// state that is later by at least its height difference (a2 >= a1 and b2 >= b1) never
+// captures the next evader earlier, and the post-capture states stay ordered.
+TEST(ExactMap, DominanceIsPreservedByOneStageForBothPursuits) {
+  std::mt19937_64 rng(31);
+  for (Pursuit pursuit : {Pursuit::kManhattan, Pursuit::kEuclidean}) {
+    for (int trial = 0; trial < 50000; ++trial) {
+      const double t1 = Uniform(rng, 0, 30);
+      const Point p1{Uniform(rng, -10, 10), Uniform(rng, -10, 20)};
+      const double dp = Uniform(rng, -5, 5);
+      const double t2 = t1 + std::abs(dp) + (trial % 4 == 0 ? 0.0 : Uniform(rng, 0, 3));
+      const Point p2{p1.x, p1.y + dp};
+      const Point e{Uniform(rng, -10, 10), Uniform(rng, -10, 10)};
+      const double v = Uniform(rng, 0.01, 0.99);
+      const Stage s1 = PursuitStage(pursuit, PursuerState{t1, p1}, e, v);
+      const Stage s2 = PursuitStage(pursuit, PursuerState{t2, p2}, e, v);
+      const double T1 = t1 + s1.duration, T2 = t2 + s2.duration;
+      const double tol = 1e-9 * std::max(1.0, T2);
+      ASSERT_GE(T2 + tol, T1) << PursuitName(pursuit) << " trial " << trial;
+      ASSERT_GE((T2 - s2.point.y) + tol, T1 - s1.point.y) << PursuitName(pursuit);
+      ASSERT_GE((T2 + s2.point.y) + tol, T1 + s1.point.y) << PursuitName(pursuit);
+    }
+  }
+}
+
 TEST(Exact, EqualsExhaustiveOnThousandsOfInstances) {
   std::mt19937_64 rng(22);
   int count = 0;
