@@ -158,6 +158,33 @@ TEST(Exact, EuclideanExtremesAlsoBeatTheGridEmpirically) {
   }
 }
 
+// For larger n than a full grid allows: no single evader can improve EXACT's answer by
+// moving to any of 33 continuous speeds. For Manhattan this follows from the proof; for
+// Euclidean it is the evidence behind "no counterexample found" in docs/exact.md.
+TEST(Exact, NoSingleContinuousSpeedChangeImprovesTheAnswer) {
+  std::mt19937_64 rng(32);
+  for (Pursuit pursuit : {Pursuit::kManhattan, Pursuit::kEuclidean}) {
+    for (int trial = 0; trial < 150; ++trial) {
+      const Scenario sc = RandomScenario(rng, 4 + trial % 7);
+      StrategyOptions opt;
+      opt.pursuit = pursuit;
+      absl::StatusOr<StrategyResult> r = ComputeStrategy(sc, opt);
+      ASSERT_TRUE(r.ok()) << r.status();
+      const double best = r->schedule.total_time;
+      std::vector<double> speeds = r->speeds;
+      for (std::size_t i = 0; i < speeds.size(); ++i) {
+        const double keep = speeds[i];
+        for (int j = 0; j <= 32; ++j) {
+          speeds[i] = sc.u_min + (sc.u_max - sc.u_min) * j / 32;
+          ASSERT_LE(Total(sc, speeds, pursuit), best * (1 + 1e-12))
+              << PursuitName(pursuit) << " trial " << trial << " evader " << i;
+        }
+        speeds[i] = keep;
+      }
+    }
+  }
+}
+
 TEST(Exact, ReportsProvenOptimalOnlyForManhattan) {
   std::mt19937_64 rng(27);
   const Scenario sc = RandomScenario(rng, 6);
