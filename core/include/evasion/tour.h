@@ -22,16 +22,8 @@ namespace evasion {
 // Held-Karp refuses more points than this (2^(m-1) (m-1) doubles of memory).
 inline constexpr std::size_t kHeldKarpMaxPoints = 16;
 
-struct EmhpOptions {
-  // Index of the fixed first point. REQUIRES: < points.size(). Default: 0.
-  std::size_t start = 0;
-  // When set, the path must end at this index (REQUIRES: != start unless m == 1).
-  // Default: free end.
-  std::optional<std::size_t> end;
-  // Free end only: the objective is length + end_weight_y * points[last].y. TMHP uses
-  // v (the drift term v (y_f - y_s)/(1-v^2) in mapped coordinates). REQUIRES: finite,
-  // |end_weight_y| < 1 (keeps the objective a metric-like path cost). Default: 0.
-  double end_weight_y = 0.0;
+// Search effort of the EMHP solver, shared by the TMHP and capture-tour solvers.
+struct TourOptions {
   // Held-Karp (proven optimal) when m <= this. REQUIRES: <= kHeldKarpMaxPoints.
   // Default: 12.
   std::size_t exact_max_points = 12;
@@ -49,6 +41,22 @@ struct EmhpOptions {
   // Optional; polled during construction and local search.
   Interrupt interrupt;
 
+  absl::Status Validate() const;
+};
+
+// An EMHP problem: the search effort plus the end-point rules.
+struct EmhpOptions : TourOptions {
+  // Index of the fixed first point. REQUIRES: < points.size(). Default: 0.
+  std::size_t start = 0;
+  // When set, the path must end at this index (REQUIRES: != start unless m == 1).
+  // Default: free end.
+  std::optional<std::size_t> end;
+  // Free end only: the objective is length + end_weight_y * points[last].y. TMHP uses
+  // v (the drift term v (y_f - y_s)/(1-v^2) in mapped coordinates). REQUIRES: finite,
+  // |end_weight_y| < 1 (keeps the objective a metric-like path cost). Default: 0.
+  double end_weight_y = 0.0;
+
+  // The end-point rules, then TourOptions::Validate().
   absl::Status Validate() const;
 };
 
@@ -77,17 +85,6 @@ double PathLength(absl::Span<const Point> points, absl::Span<const std::size_t> 
 // C_v(x, y) = (x / sqrt(1 - v^2), y / (1 - v^2)). REQUIRES: 0 <= v < 1.
 Point TranslationalMap(Point p, double v);
 
-// Options of the TMHP and capture-tour solvers (forwarded to SolveEmhp).
-struct TourOptions {
-  std::size_t exact_max_points = 12;  // see EmhpOptions
-  int neighbours = 10;
-  double kicks_per_point = 1.0;
-  std::size_t max_kicks = 200'000;
-  uint64_t seed = 1;
-  Interrupt interrupt;
-
-  absl::Status Validate() const;
-};
 
 // A TMHP from a fixed start (a point translating with the targets, or the pursuer's
 // position at the moment the chase starts) through every target, free end.

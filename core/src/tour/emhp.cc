@@ -582,6 +582,10 @@ absl::Status EmhpOptions::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("end_weight_y must be 0 when end is fixed (got ", end_weight_y, ")"));
   }
+  return TourOptions::Validate();
+}
+
+absl::Status TourOptions::Validate() const {
   if (exact_max_points > kHeldKarpMaxPoints) {
     return absl::InvalidArgumentError(absl::StrCat("exact_max_points must be <= ",
                                                    kHeldKarpMaxPoints, " (got ",

@@ -30,14 +30,9 @@ absl::Status ValidateFinite(Point p, const std::string& field) {
 
 EmhpOptions ToEmhp(const TourOptions& options, double v) {
   EmhpOptions e;
+  static_cast<TourOptions&>(e) = options;
   e.start = 0;
   e.end_weight_y = v;
-  e.exact_max_points = options.exact_max_points;
-  e.neighbours = options.neighbours;
-  e.kicks_per_point = options.kicks_per_point;
-  e.max_kicks = options.max_kicks;
-  e.seed = options.seed;
-  e.interrupt = options.interrupt;
   return e;
 }
 
@@ -50,10 +45,6 @@ double Leg(Point from, Point to, double v) {
 
 }  // namespace
 
-absl::Status TourOptions::Validate() const {
-  EmhpOptions e = ToEmhp(*this, 0.0);
-  return e.Validate();
-}
 
 double TmhpTime(Point start, absl::Span<const Point> targets,
                 absl::Span<const std::size_t> order, double v) {
