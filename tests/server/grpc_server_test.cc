@@ -37,14 +37,6 @@ class GrpcServerTest : public ::testing::Test {
     ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(ms));
   }
 
-  template <class M>
-  static void ExpectSameIgnoringTime(M got, M want) {
-    got.set_compute_seconds(0);
-    want.set_compute_seconds(0);
-    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(got, want))
-        << "got:\n" << got.DebugString() << "want:\n" << want.DebugString();
-  }
-
   double InFlight() const {
     return MetricValue(server_->metrics(), "evasion_requests_in_flight", {{"transport", "grpc"}});
   }

@@ -31,14 +31,6 @@ class HttpServerTest : public ::testing::Test {
     return client_->Post(path.c_str(), headers, body, "application/json");
   }
 
-  template <class M>
-  static void ExpectSameIgnoringTime(M got, M want) {
-    got.set_compute_seconds(0);
-    want.set_compute_seconds(0);
-    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(got, want))
-        << "got:\n" << got.DebugString() << "want:\n" << want.DebugString();
-  }
-
   double InFlight() const {
     return MetricValue(server_->metrics(), "evasion_requests_in_flight", {{"transport", "http"}});
   }

@@ -14,6 +14,7 @@
 
 #include "api/handlers.h"
 #include "evasion/v1/evasion.pb.h"
+#include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
 #include "prometheus/metric_family.h"
 #include "server/metrics.h"
@@ -159,6 +160,16 @@ inline int CalibratedExhaustiveN(double seconds) {
       1e-4, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   const int n = 14 + static_cast<int>(std::ceil(std::log2(seconds / t14)));
   return std::clamp(n, 14, 26);
+}
+
+// Responses from two paths (transport vs direct handler call) must be identical except for
+// the measured computation time.
+template <class M>
+void ExpectSameIgnoringTime(M got, M want) {
+  got.set_compute_seconds(0);
+  want.set_compute_seconds(0);
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(got, want))
+      << "got:\n" << got.DebugString() << "want:\n" << want.DebugString();
 }
 
 }  // namespace evasion::server::testing

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "evasion/model.h"
@@ -27,6 +28,14 @@ inline Scenario RandomScenario(std::mt19937_64& rng, std::size_t n, double side 
   sc.u_min = Uniform(rng, 0.02, 0.85);
   sc.u_max = Uniform(rng, sc.u_min + 0.05, 0.95);
   return sc;
+}
+
+// m points uniform in [0, side)^2 (the tour tests' instances).
+inline std::vector<Point> UniformPoints(std::mt19937_64& rng, std::size_t m, double side) {
+  std::uniform_real_distribution<double> u(0.0, side);
+  std::vector<Point> pts(m);
+  for (Point& p : pts) p = {u(rng), u(rng)};
+  return pts;
 }
 
 inline ::testing::AssertionResult RelNear(double expected, double actual, double rel) {

@@ -10,18 +10,14 @@
 #include "evasion/tour.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "../internal/test_util.h"
 
 namespace evasion {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::vector<Point> UniformPoints(std::mt19937_64& rng, std::size_t m, double side) {
-  std::uniform_real_distribution<double> u(0.0, side);
-  std::vector<Point> pts(m);
-  for (Point& p : pts) p = {u(rng), u(rng)};
-  return pts;
-}
+using ::evasion::testing::UniformPoints;
 
 // Brute force over all orders: start first, optional fixed end last.
 double BruteForce(const std::vector<Point>& pts, const EmhpOptions& o) {

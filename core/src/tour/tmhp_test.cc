@@ -9,18 +9,14 @@
 #include "evasion/tour.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "../internal/test_util.h"
 
 namespace evasion {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::vector<Point> UniformPoints(std::mt19937_64& rng, std::size_t m, double side) {
-  std::uniform_real_distribution<double> u(0.0, side);
-  std::vector<Point> pts(m);
-  for (Point& p : pts) p = {u(rng), u(rng)};
-  return pts;
-}
+using ::evasion::testing::UniformPoints;
 
 // Independent of EuclideanStage: the earliest tau with |target(t0 + tau) - P| = tau, by
 // bisection on tau - distance, which increases strictly because v < 1.
