@@ -66,6 +66,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(proto)
+add_subdirectory(api)
 add_subdirectory(client)
 add_subdirectory(server)
 if(EVASION_BUILD_TESTS)

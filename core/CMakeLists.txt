@@ -8,10 +8,12 @@ add_library(evasion_core
 target_include_directories(evasion_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(evasion_core
   PUBLIC absl::status absl::statusor absl::span absl::strings
-  PRIVATE Eigen3::Eigen evasion_warnings)
+  PRIVATE Eigen3::Eigen absl::str_format evasion_warnings)
 
-# Fundamental limit (Sec. IV): EMHP/TMHP tours, Held-Karp, the upper bound, experiments.
+# Tours (Sec. IV), the upper bound (Sec. IV) and the experiments (Sec. V).
 add_subdirectory(src/tour)
+add_subdirectory(src/bound)
+add_subdirectory(src/experiments)
 
 if(EVASION_BUILD_TESTS)
   evasion_test(model_test src/model_test.cc evasion_core)

@@ -1,6 +1,5 @@
 # evasion_proto: generated messages and gRPC stubs for proto/evasion/v1/evasion.proto.
-# evasion_api: the one binding between the schema and the core (proto <-> core types,
-# strict JSON), used by both the CLI (in-process) and the server.
+# proto/ holds schemas only; the binding to the core is api/.
 set(EVASION_PROTO ${CMAKE_CURRENT_SOURCE_DIR}/evasion/v1/evasion.proto)
 set(EVASION_PROTO_OUT ${CMAKE_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${EVASION_PROTO_OUT})
@@ -23,17 +22,3 @@ add_custom_command(
 add_library(evasion_proto ${EVASION_PROTO_SRCS})
 target_include_directories(evasion_proto PUBLIC ${EVASION_PROTO_OUT})
 target_link_libraries(evasion_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
-
-add_library(evasion_api
-  api/convert.cc
-  api/handlers.cc
-  api/handlers_bound.cc
-  api/json.cc)
-target_include_directories(evasion_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(evasion_api PUBLIC evasion_proto evasion_core PRIVATE evasion_warnings)
-
-if(EVASION_BUILD_TESTS)
-  evasion_test(api_handlers_test api/handlers_test.cc evasion_api)
-  evasion_test(api_json_test api/json_test.cc evasion_api)
-  evasion_test(api_robustness_test api/robustness_test.cc evasion_api)
-endif()

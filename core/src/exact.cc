@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "internal/search.h"
+#include "internal/solvers.h"
 
 namespace evasion::internal {
 namespace {

@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "internal/search.h"
+#include "internal/solvers.h"
 
 namespace evasion::internal {
 namespace {

@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
-#include "internal/search.h"
+#include "internal/solvers.h"
 
 namespace evasion {
 namespace {

@@ -13,7 +13,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "evasion/strategy.h"
+#include "evasion/interrupt.h"
 
 namespace evasion {
 

@@ -7,12 +7,12 @@
 #define EVASION_STRATEGY_H_
 
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "evasion/interrupt.h"
 #include "evasion/model.h"
 
 namespace evasion {
@@ -20,10 +20,6 @@ namespace evasion {
 enum class Algorithm { kExact, kSeqGreC, kGreedy, kRandomSampling, kExhaustive };
 
 const char* AlgorithmName(Algorithm a);
-
-// Polled by long computations. Returns OK to continue; a non-OK status (Cancelled,
-// DeadlineExceeded) stops the computation, which then returns that status.
-using Interrupt = std::function<absl::Status()>;
 
 struct StrategyOptions {
   // Default: EXACT.

@@ -14,8 +14,8 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
+#include "evasion/interrupt.h"
 #include "evasion/model.h"
-#include "evasion/strategy.h"
 
 namespace evasion {
 

@@ -1,22 +1,11 @@
-# Fundamental limit (paper Sec. IV) and experiments (Sec. V): EMHP/TMHP tours, Held-Karp,
-# the capture tour, the upper-bound theorem and the Monte Carlo experiments.
+# Translational and Euclidean minimum Hamiltonian paths (paper Sec. IV): Held-Karp, the
+# EMHP heuristic, the TMHP lemma and the capture tour.
 target_sources(evasion_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/emhp.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/tmhp.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/upper_bound.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/experiments.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/tmhp.cc)
 target_include_directories(evasion_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 if(EVASION_BUILD_TESTS)
   evasion_test(emhp_test ${CMAKE_CURRENT_SOURCE_DIR}/emhp_test.cc evasion_core)
   evasion_test(tmhp_test ${CMAKE_CURRENT_SOURCE_DIR}/tmhp_test.cc evasion_core)
-  evasion_test(upper_bound_test ${CMAKE_CURRENT_SOURCE_DIR}/upper_bound_test.cc evasion_core)
-  evasion_test(experiments_test ${CMAKE_CURRENT_SOURCE_DIR}/experiments_test.cc evasion_core)
 endif()
-
-# The UpperBound/CaptureTour handlers' test lives beside handlers_bound.cc (proto/api/);
-# registered here so that proto/CMakeLists.txt stays with its owner.
-if(EVASION_BUILD_TESTS)
-  evasion_test(api_bound_test ${PROJECT_SOURCE_DIR}/proto/api/handlers_bound_test.cc evasion_api)
-endif()
-target_link_libraries(evasion_core PRIVATE absl::str_format)

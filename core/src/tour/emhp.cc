@@ -19,7 +19,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "evasion/tour.h"
-#include "internal/search.h"
+#include "internal/solvers.h"
 #include "nanoflann.hpp"
 
 namespace evasion {

@@ -5,7 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "evasion/model.h"
-#include "internal/search.h"
+#include "internal/solvers.h"
 
 namespace evasion {
 namespace {

@@ -1,8 +1,9 @@
-// Internal helpers shared by the strategy implementations: stepping the pursuer state one
-// capture at a time, greedy choice between the two extreme speeds, and interrupt polling.
-// Header-only, no state; thread-safe.
-#ifndef EVASION_INTERNAL_SEARCH_H_
-#define EVASION_INTERNAL_SEARCH_H_
+// Internal solvers and helpers shared by the strategy implementations: the EXACT
+// Pareto-frontier sweep (docs/exact.md) and SEQ_GREC (the paper's Algorithm 1), plus
+// stepping the pursuer one capture at a time, the greedy extreme-speed choice (Lemma
+// "Evader k's greedy strategy") and interrupt polling. Thread-safe; no state.
+#ifndef EVASION_INTERNAL_SOLVERS_H_
+#define EVASION_INTERNAL_SOLVERS_H_
 
 #include <cmath>
 #include <cstdint>
@@ -66,4 +67,4 @@ absl::StatusOr<SeqGreCResult> SeqGreC(const Scenario& scenario, const StrategyOp
 
 }  // namespace evasion::internal
 
-#endif  // EVASION_INTERNAL_SEARCH_H_
+#endif  // EVASION_INTERNAL_SOLVERS_H_

@@ -1,0 +1,17 @@
+# evasion_api: the one binding between the schema and the core (proto <-> core types,
+# strict JSON, the service's Limits, the handlers), used by both the CLI (in-process) and
+# the server.
+add_library(evasion_api
+  convert.cc
+  handlers.cc
+  handlers_bound.cc
+  json.cc)
+target_include_directories(evasion_api PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(evasion_api PUBLIC evasion_proto evasion_core PRIVATE evasion_warnings)
+
+if(EVASION_BUILD_TESTS)
+  evasion_test(api_handlers_test handlers_test.cc evasion_api)
+  evasion_test(api_bound_test handlers_bound_test.cc evasion_api)
+  evasion_test(api_json_test json_test.cc evasion_api)
+  evasion_test(api_robustness_test robustness_test.cc evasion_api)
+endif()
