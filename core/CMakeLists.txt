@@ -1,5 +1,6 @@
 # evasion_core: pure C++20 mathematics of the paper; no RPC, JSON or logging.
 add_library(evasion_core
+  src/field_error.cc
   src/model.cc
   src/strategy.cc
   src/exact.cc
@@ -7,7 +8,7 @@ add_library(evasion_core
   src/closed_form.cc)
 target_include_directories(evasion_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(evasion_core
-  PUBLIC absl::status absl::statusor absl::span absl::strings
+  PUBLIC absl::status absl::statusor absl::span absl::strings absl::cord
   PRIVATE Eigen3::Eigen absl::str_format evasion_warnings)
 
 # Tours (Sec. IV), the upper bound (Sec. IV) and the experiments (Sec. V).

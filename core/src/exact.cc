@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "evasion/field_error.h"
 #include "internal/solvers.h"
 
 namespace evasion::internal {
@@ -74,9 +75,10 @@ absl::StatusOr<FrontierResult> FrontierSweep(const Scenario& sc, const StrategyO
       }
     }
     if (frontier.size() > opt.max_frontier) {
-      return absl::ResourceExhaustedError(absl::StrCat(
-          "evaders: EXACT frontier reached ", frontier.size(), " states at evader ", k,
-          ", over the limit of ", opt.max_frontier));
+      return FieldError(
+          absl::StatusCode::kResourceExhausted, "evaders",
+          absl::StrCat("evaders: EXACT frontier reached ", frontier.size(), " states at evader ", k,
+                       ", over the limit of ", opt.max_frontier));
     }
     result.frontier_max = std::max(result.frontier_max, frontier.size());
     offsets[k] = history.size();

@@ -4,24 +4,38 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
+#include "evasion/field_error.h"
 
 namespace evasion {
 namespace {
 
-absl::Status RequireFinite(double value, const std::string& field) {
+absl::Status RequireFinite(double value, absl::string_view field) {
   if (!std::isfinite(value)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, " must be finite (got ", value, ")"));
+    return InvalidFieldError(field, absl::StrCat(field, " must be finite (got ", value, ")"));
   }
   return absl::OkStatus();
 }
 
-absl::Status ValidatePoint(const Point& p, const std::string& field) {
-  if (auto s = RequireFinite(p.x, field + ".x"); !s.ok()) return s;
-  return RequireFinite(p.y, field + ".y");
+}  // namespace
+
+absl::Status ValidatePoint(Point p, absl::string_view field) {
+  if (auto s = RequireFinite(p.x, absl::StrCat(field, ".x")); !s.ok()) return s;
+  return RequireFinite(p.y, absl::StrCat(field, ".y"));
 }
 
-}  // namespace
+absl::Status ValidatePositions(Point pursuer, absl::Span<const Point> evaders) {
+  if (evaders.empty()) {
+    return InvalidFieldError("evaders", "evaders must contain at least 1 evader (got 0)");
+  }
+  if (auto s = ValidatePoint(pursuer, "pursuer"); !s.ok()) return s;
+  for (std::size_t i = 0; i < evaders.size(); ++i) {
+    if (auto s = ValidatePoint(evaders[i], absl::StrCat("evaders[", i, "]")); !s.ok()) {
+      return s;
+    }
+  }
+  return absl::OkStatus();
+}
 
 const char* PursuitName(Pursuit p) {
   switch (p) {
@@ -37,28 +51,20 @@ absl::Status ValidateSpeedRange(double u_min, double u_max) {
   if (auto s = RequireFinite(u_min, "u_min"); !s.ok()) return s;
   if (auto s = RequireFinite(u_max, "u_max"); !s.ok()) return s;
   if (!(u_min > 0.0)) {
-    return absl::InvalidArgumentError(absl::StrCat("u_min must be > 0 (got ", u_min, ")"));
+    return InvalidFieldError("u_min", absl::StrCat("u_min must be > 0 (got ", u_min, ")"));
   }
   if (!(u_max < 1.0)) {
-    return absl::InvalidArgumentError(absl::StrCat("u_max must be < 1 (got ", u_max, ")"));
+    return InvalidFieldError("u_max", absl::StrCat("u_max must be < 1 (got ", u_max, ")"));
   }
   if (!(u_min < u_max)) {
-    return absl::InvalidArgumentError(absl::StrCat("u_min must be < u_max (got u_min=",
-                                                   u_min, ", u_max=", u_max, ")"));
+    return InvalidFieldError(
+        "u_min", absl::StrCat("u_min must be < u_max (got u_min=", u_min, ", u_max=", u_max, ")"));
   }
   return absl::OkStatus();
 }
 
 absl::Status Scenario::Validate() const {
-  if (auto s = ValidatePoint(pursuer, "pursuer"); !s.ok()) return s;
-  if (evaders.empty()) {
-    return absl::InvalidArgumentError("evaders must contain at least 1 evader (got 0)");
-  }
-  for (std::size_t i = 0; i < evaders.size(); ++i) {
-    if (auto s = ValidatePoint(evaders[i], absl::StrCat("evaders[", i, "]")); !s.ok()) {
-      return s;
-    }
-  }
+  if (auto s = ValidatePositions(pursuer, evaders); !s.ok()) return s;
   return ValidateSpeedRange(u_min, u_max);
 }
 
@@ -95,22 +101,38 @@ Stage PursuitStage(Pursuit pursuit, const PursuerState& from, Point evader0, dou
 }
 
 absl::Status OverflowError(std::size_t index) {
-  return absl::OutOfRangeError(absl::StrCat(
-      "total_time exceeds the range of double at evader ", index, " (evaders[", index,
-      "]); the capture times grow exponentially with n when cooperation pays"));
+  return FieldError(
+      absl::StatusCode::kOutOfRange, absl::StrCat("evaders[", index, "]"),
+      absl::StrCat("total_time exceeds the range of double at evader ", index, " (evaders[", index,
+                   "]); the capture times grow exponentially with n when cooperation pays"));
 }
 
 absl::StatusOr<Schedule> Evaluate(Point pursuer, absl::Span<const Point> evaders,
-                                  absl::Span<const double> speeds, Pursuit pursuit) {
+                                  absl::Span<const double> speeds, Pursuit pursuit,
+                                  std::optional<SpeedRange> range) {
+  if (evaders.empty()) return ValidatePositions(pursuer, evaders);
   if (speeds.size() != evaders.size()) {
-    return absl::InvalidArgumentError(absl::StrCat("speeds must have one entry per evader (got ",
-                                                   speeds.size(), " speeds for ",
-                                                   evaders.size(), " evaders)"));
+    return InvalidFieldError(
+        "speeds", absl::StrCat("speeds must have one entry per evader (got ", speeds.size(),
+                               " speeds for ", evaders.size(), " evaders)"));
+  }
+  if (auto s = ValidatePositions(pursuer, evaders); !s.ok()) return s;
+  if (range) {
+    if (auto s = ValidateSpeedRange(range->u_min, range->u_max); !s.ok()) return s;
   }
   for (std::size_t i = 0; i < speeds.size(); ++i) {
-    if (!(speeds[i] > 0.0 && speeds[i] < 1.0)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("speeds[", i, "] must be in (0, 1) (got ", speeds[i], ")"));
+    const double v = speeds[i];
+    const std::string field = absl::StrCat("speeds[", i, "]");
+    if (!std::isfinite(v)) {
+      return InvalidFieldError(field, absl::StrCat(field, " must be finite (got ", v, ")"));
+    }
+    if (range && !(v >= range->u_min && v <= range->u_max)) {
+      return InvalidFieldError(
+          field, absl::StrCat(field, " must be in [u_min, u_max] = [", range->u_min, ", ",
+                              range->u_max, "] (got ", v, ")"));
+    }
+    if (!(v > 0.0 && v < 1.0)) {
+      return InvalidFieldError(field, absl::StrCat(field, " must be in (0, 1) (got ", v, ")"));
     }
   }
   Schedule schedule;

@@ -162,10 +162,18 @@ TEST(Evaluate, RejectsSpeedCountMismatch) {
 
 TEST(Evaluate, RejectsSpeedOutsideUnitInterval) {
   const std::vector<Point> evaders{{1, 1}, {2, 2}};
-  for (double bad : {0.0, 1.0, -0.1, double(NAN), double(INFINITY)}) {
+  for (double bad : {0.0, 1.0, -0.1}) {
     const std::vector<double> speeds{0.5, bad};
     EXPECT_THAT(Evaluate({0, 0}, evaders, speeds, Pursuit::kManhattan).status(),
                 StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speeds[1] must be in (0, 1)")));
+  }
+  // Non-finite speeds get the finiteness message that InterceptTime always gave (the
+  // check now lives here only).
+  for (double bad : {double(NAN), double(INFINITY)}) {
+    const std::vector<double> speeds{0.5, bad};
+    EXPECT_THAT(
+        Evaluate({0, 0}, evaders, speeds, Pursuit::kManhattan).status(),
+        StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speeds[1] must be finite")));
   }
 }
 

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "evasion/field_error.h"
 #include "internal/solvers.h"
 
 namespace evasion {
@@ -129,20 +130,25 @@ const char* AlgorithmName(Algorithm a) {
 }
 
 absl::Status StrategyOptions::Validate() const {
+  if (!std::isfinite(delta)) {
+    return InvalidFieldError("delta", absl::StrCat("delta must be finite (got ", delta, ")"));
+  }
   if (!(delta > 0.0 && delta < 1.0)) {
-    return absl::InvalidArgumentError(absl::StrCat("delta must be in (0, 1) (got ", delta, ")"));
+    return InvalidFieldError("delta", absl::StrCat("delta must be in (0, 1) (got ", delta, ")"));
   }
   if (max_exhaustive_n < 1 || max_exhaustive_n > 40) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "max_exhaustive_n must be in [1, 40] (got ", max_exhaustive_n, ")"));
+    return InvalidFieldError(
+        "max_exhaustive_n",
+        absl::StrCat("max_exhaustive_n must be in [1, 40] (got ", max_exhaustive_n, ")"));
   }
   if (seq_grec_max_passes < 1) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "seq_grec_max_passes must be >= 1 (got ", seq_grec_max_passes, ")"));
+    return InvalidFieldError(
+        "seq_grec_max_passes",
+        absl::StrCat("seq_grec_max_passes must be >= 1 (got ", seq_grec_max_passes, ")"));
   }
   if (max_frontier < 2) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_frontier must be >= 2 (got ", max_frontier, ")"));
+    return InvalidFieldError("max_frontier",
+                             absl::StrCat("max_frontier must be >= 2 (got ", max_frontier, ")"));
   }
   return absl::OkStatus();
 }
@@ -176,10 +182,11 @@ absl::StatusOr<StrategyResult> ComputeStrategy(const Scenario& sc, const Strateg
       const uint64_t samples = RandomSampleCount(n, opt.delta);
       const double work = static_cast<double>(samples) * static_cast<double>(n);
       if (work > static_cast<double>(opt.max_sampling_work)) {
-        return absl::ResourceExhaustedError(absl::StrCat(
-            "evaders: ", n, " with delta ", opt.delta, " needs ", samples, " samples x ", n,
-            " evaders = ", work, " evaluations, over the limit of ", opt.max_sampling_work,
-            " for RANDOM_SAMPLING"));
+        return FieldError(
+            absl::StatusCode::kResourceExhausted, "evaders",
+            absl::StrCat("evaders: ", n, " with delta ", opt.delta, " needs ", samples,
+                         " samples x ", n, " evaders = ", work, " evaluations, over the limit of ",
+                         opt.max_sampling_work, " for RANDOM_SAMPLING"));
       }
       absl::StatusOr<std::vector<uint8_t>> bits = RandomSampling(sc, opt, samples);
       if (!bits.ok()) return bits.status();
@@ -191,9 +198,9 @@ absl::StatusOr<StrategyResult> ComputeStrategy(const Scenario& sc, const Strateg
     }
     case Algorithm::kExhaustive: {
       if (n > static_cast<std::size_t>(opt.max_exhaustive_n)) {
-        return absl::ResourceExhaustedError(absl::StrCat("evaders: ", n, " exceeds the limit of ",
-                                                         opt.max_exhaustive_n,
-                                                         " for EXHAUSTIVE (2^n assignments)"));
+        return FieldError(absl::StatusCode::kResourceExhausted, "evaders",
+                          absl::StrCat("evaders: ", n, " exceeds the limit of ",
+                                       opt.max_exhaustive_n, " for EXHAUSTIVE (2^n assignments)"));
       }
       absl::StatusOr<std::vector<uint8_t>> bits = Exhaustive(sc, opt);
       if (!bits.ok()) return bits.status();

@@ -185,13 +185,19 @@ TEST(ComputeStrategy, RefusesSamplingAboveTheWorkLimit) {
 
 TEST(ComputeStrategy, RejectsDeltaOutsideTheOpenUnitInterval) {
   std::mt19937_64 rng(42);
-  for (double delta : {0.0, 1.0, -0.5, 2.0, double(NAN)}) {
+  for (double delta : {0.0, 1.0, -0.5, 2.0}) {
     StrategyOptions opt;
     opt.algorithm = Algorithm::kRandomSampling;
     opt.delta = delta;
     EXPECT_THAT(ComputeStrategy(RandomScenario(rng, 3), opt).status(),
                 StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("delta must be in (0, 1)")));
   }
+  // NaN gets the finiteness message the service always gave (one check now, here).
+  StrategyOptions opt;
+  opt.delta = NAN;
+  EXPECT_THAT(
+      ComputeStrategy(RandomScenario(rng, 3), opt).status(),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("delta must be finite (got nan)")));
 }
 
 TEST(ComputeStrategy, RejectsAnInvalidScenarioForEveryAlgorithm) {

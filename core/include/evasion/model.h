@@ -7,10 +7,12 @@
 #define EVASION_MODEL_H_
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "absl/types/span.h"
 
 namespace evasion {
@@ -35,13 +37,23 @@ struct Scenario {
   double u_min = 0.0;
   double u_max = 0.0;
 
-  // Checks finiteness of every coordinate, the speed rules and n >= 1. The message names
-  // the field, e.g. "evaders[3].y must be finite (got nan)".
+  // ValidatePositions, then ValidateSpeedRange. Every error carries its field
+  // (evasion/field_error.h), e.g. "evaders[3].y must be finite (got nan)".
   absl::Status Validate() const;
 };
 
+// Checks that both coordinates are finite; names `field` + ".x" / ".y".
+absl::Status ValidatePoint(Point p, absl::string_view field);
+// Checks n >= 1 ("evaders"), then the pursuer ("pursuer") and every evader
+// ("evaders[i]") with ValidatePoint. The one check of positions for every entry point.
+absl::Status ValidatePositions(Point pursuer, absl::Span<const Point> evaders);
 // Checks 0 < u_min < u_max < 1 with finite values; names "u_min"/"u_max".
 absl::Status ValidateSpeedRange(double u_min, double u_max);
+
+struct SpeedRange {
+  double u_min = 0.0;
+  double u_max = 0.0;
+};
 
 // Pursuer state right after a capture (or at the start): time, position.
 struct PursuerState {
@@ -80,11 +92,14 @@ struct Schedule {
   double total_time = 0.0;
 };
 
-// Evaluates a complete speed assignment stage by stage. speeds.size() must equal
-// evaders.size(); every speed must be finite and in (0, 1). Returns OutOfRange naming the
-// evader when a time leaves the range of double (possible: totals grow exponentially).
+// Evaluates a complete speed assignment stage by stage: the entry point that validates
+// its input once (ValidatePositions; speeds.size() == evaders.size(); with `range`,
+// ValidateSpeedRange and every speed in [u_min, u_max]; every speed finite and in (0, 1)).
+// Returns OutOfRange naming the evader when a time leaves the range of double (possible:
+// totals grow exponentially), so every schedule it returns is finite.
 absl::StatusOr<Schedule> Evaluate(Point pursuer, absl::Span<const Point> evaders,
-                                  absl::Span<const double> speeds, Pursuit pursuit);
+                                  absl::Span<const double> speeds, Pursuit pursuit,
+                                  std::optional<SpeedRange> range = std::nullopt);
 
 // Error for a non-finite time at evader `index` (0-based); shared by every algorithm.
 absl::Status OverflowError(std::size_t index);

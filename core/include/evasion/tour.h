@@ -110,8 +110,10 @@ absl::StatusOr<TmhpPath> SolveTmhp(Point start, absl::Span<const Point> targets,
 
 // Direct simulation: the pursuer starts at `pursuer` at time 0 and intercepts
 // evaders[order[k]] (initial position at time 0, speed speeds[order[k]]) in turn by
-// straight-line pursuit (evasion::EuclideanStage). Intercept::evader is the original
-// index. Errors: InvalidArgument for sizes/indices, OutOfRange for overflow.
+// straight-line pursuit: Evaluate(kEuclidean) of the evaders in capture order, so the
+// stages are evasion::EuclideanStage. Intercept::evader is the original index. Errors:
+// InvalidArgument for indices (names "order"), then Evaluate's errors, whose indices are
+// positions in `order`. An empty order gives an empty schedule.
 absl::StatusOr<Schedule> SimulateTour(Point pursuer, absl::Span<const Point> evaders,
                                       absl::Span<const double> speeds,
                                       absl::Span<const std::size_t> order);

@@ -60,6 +60,8 @@ struct UpperBoundResult {
 };
 
 // Errors: InvalidArgument for params (names the field), InvalidArgument when n_max > n,
+// OutOfRange when T(k) leaves the range of double for some k in 0..n (so every result
+// is finite),
 // the interrupt's status (polled every 65536 evaluations).
 absl::StatusOr<UpperBoundResult> ComputeUpperBound(const UpperBoundParams& params,
                                                    std::optional<uint32_t> n_max,

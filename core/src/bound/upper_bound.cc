@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "evasion/field_error.h"
 #include "evasion/model.h"
 #include "internal/solvers.h"
 
@@ -12,8 +13,8 @@ namespace {
 
 absl::Status PositiveFinite(double value, const char* field) {
   if (!std::isfinite(value) || !(value > 0.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, " must be finite and > 0 (got ", value, ")"));
+    return InvalidFieldError(field,
+                             absl::StrCat(field, " must be finite and > 0 (got ", value, ")"));
   }
   return absl::OkStatus();
 }
@@ -21,15 +22,15 @@ absl::Status PositiveFinite(double value, const char* field) {
 }  // namespace
 
 absl::Status UpperBoundParams::Validate() const {
-  if (n < 2) return absl::InvalidArgumentError(absl::StrCat("n must be >= 2 (got ", n, ")"));
+  if (n < 2) return InvalidFieldError("n", absl::StrCat("n must be >= 2 (got ", n, ")"));
   if (absl::Status s = ValidateSpeedRange(u_min, u_max); !s.ok()) return s;
   if (absl::Status s = PositiveFinite(area_max, "area_max"); !s.ok()) return s;
   if (absl::Status s = PositiveFinite(area_min, "area_min"); !s.ok()) return s;
   if (!std::isfinite(delta_x)) {
-    return absl::InvalidArgumentError(absl::StrCat("delta_x must be finite (got ", delta_x, ")"));
+    return InvalidFieldError("delta_x", absl::StrCat("delta_x must be finite (got ", delta_x, ")"));
   }
   if (!std::isfinite(delta_y)) {
-    return absl::InvalidArgumentError(absl::StrCat("delta_y must be finite (got ", delta_y, ")"));
+    return InvalidFieldError("delta_y", absl::StrCat("delta_y must be finite (got ", delta_y, ")"));
   }
   return absl::OkStatus();
 }
@@ -70,8 +71,8 @@ absl::StatusOr<UpperBoundResult> ComputeUpperBound(const UpperBoundParams& param
                                                    const Interrupt& interrupt) {
   if (absl::Status s = params.Validate(); !s.ok()) return s;
   if (n_max.has_value() && *n_max > params.n) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("n_max must be <= n (", params.n, ", got ", *n_max, ")"));
+    return InvalidFieldError("n_max",
+                             absl::StrCat("n_max must be <= n (", params.n, ", got ", *n_max, ")"));
   }
   UpperBoundResult out;
   out.n_max_star_real = PaperNMaxStar(params);
@@ -86,6 +87,10 @@ absl::StatusOr<UpperBoundResult> ComputeUpperBound(const UpperBoundParams& param
   for (uint32_t k = 0;; ++k) {
     if (absl::Status s = poller.Tick(); !s.ok()) return s;
     const BoundTerms t = EvaluateUpperBound(params, k);
+    if (!std::isfinite(t.total)) {
+      return absl::OutOfRangeError(
+          absl::StrCat("bound exceeds the range of double at n_max = ", k, " (got ", t.total, ")"));
+    }
     if (first || t.total > out.at_argmax.total) out.at_argmax = t;  // ties: smallest n_max
     first = false;
     if (include_curve) out.curve.push_back(t);

@@ -5,6 +5,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "evasion/field_error.h"
 #include "evasion/tour.h"
 
 namespace evasion {
@@ -12,18 +13,7 @@ namespace {
 
 absl::Status ValidateSpeed(double v, const char* field) {
   if (!std::isfinite(v) || !(v > 0.0) || !(v < 1.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, " must be in (0, 1) (got ", v, ")"));
-  }
-  return absl::OkStatus();
-}
-
-absl::Status ValidateFinite(Point p, const std::string& field) {
-  if (!std::isfinite(p.x)) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ".x must be finite (got ", p.x, ")"));
-  }
-  if (!std::isfinite(p.y)) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ".y must be finite (got ", p.y, ")"));
+    return InvalidFieldError(field, absl::StrCat(field, " must be in (0, 1) (got ", v, ")"));
   }
   return absl::OkStatus();
 }
@@ -64,9 +54,9 @@ absl::StatusOr<TmhpPath> SolveTmhp(Point start, absl::Span<const Point> targets,
                                    const TourOptions& options) {
   if (absl::Status s = ValidateSpeed(v, "v"); !s.ok()) return s;
   if (absl::Status s = options.Validate(); !s.ok()) return s;
-  if (absl::Status s = ValidateFinite(start, "start"); !s.ok()) return s;
+  if (absl::Status s = ValidatePoint(start, "start"); !s.ok()) return s;
   for (std::size_t i = 0; i < targets.size(); ++i) {
-    if (absl::Status s = ValidateFinite(targets[i], absl::StrCat("targets[", i, "]")); !s.ok()) {
+    if (absl::Status s = ValidatePoint(targets[i], absl::StrCat("targets[", i, "]")); !s.ok()) {
       return s;
     }
   }
@@ -93,46 +83,33 @@ absl::StatusOr<TmhpPath> SolveTmhp(Point start, absl::Span<const Point> targets,
 absl::StatusOr<Schedule> SimulateTour(Point pursuer, absl::Span<const Point> evaders,
                                       absl::Span<const double> speeds,
                                       absl::Span<const std::size_t> order) {
-  if (speeds.size() != evaders.size()) {
-    return absl::InvalidArgumentError(absl::StrCat("speeds must have one entry per evader (got ",
-                                                   speeds.size(), " speeds for ",
-                                                   evaders.size(), " evaders)"));
-  }
   std::vector<bool> seen(evaders.size(), false);
   for (std::size_t k = 0; k < order.size(); ++k) {
     if (order[k] >= evaders.size()) {
-      return absl::InvalidArgumentError(absl::StrCat("order[", k, "] must be < ",
-                                                     evaders.size(), " (got ", order[k], ")"));
+      return InvalidFieldError("order", absl::StrCat("order[", k, "] must be < ", evaders.size(),
+                                                     " (got ", order[k], ")"));
     }
     if (seen[order[k]]) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("order[", k, "] repeats evader ", order[k]));
+      return InvalidFieldError("order", absl::StrCat("order[", k, "] repeats evader ", order[k]));
     }
     seen[order[k]] = true;
-    if (absl::Status s = ValidateSpeed(speeds[order[k]], "speed"); !s.ok()) {
-      return absl::InvalidArgumentError(absl::StrCat("speeds[", order[k], "] must be in (0, 1) (got ",
-                                                     speeds[order[k]], ")"));
+  }
+  if (order.empty()) return Schedule{};
+  // Replay is Evaluate on the evaders in capture order (straight-line stages).
+  std::vector<Point> chased(order.size());
+  std::vector<double> chased_speeds(order.size());
+  if (speeds.size() == evaders.size()) {
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      chased[k] = evaders[order[k]];
+      chased_speeds[k] = speeds[order[k]];
     }
   }
-  Schedule schedule;
-  schedule.intercepts.reserve(order.size());
-  PursuerState state{0.0, pursuer};
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const std::size_t i = order[k];
-    const Stage stage = EuclideanStage(state, evaders[i], speeds[i]);
-    state.time += stage.duration;
-    state.position = stage.point;
-    if (!std::isfinite(state.time)) return OverflowError(i);
-    Intercept ic;
-    ic.evader = i;
-    ic.speed = speeds[i];
-    ic.stage_time = stage.duration;
-    ic.time = state.time;
-    ic.point = stage.point;
-    ic.above = stage.above;
-    schedule.intercepts.push_back(ic);
-  }
-  schedule.total_time = state.time;
+  absl::StatusOr<Schedule> schedule =
+      speeds.size() == evaders.size()
+          ? Evaluate(pursuer, chased, chased_speeds, Pursuit::kEuclidean)
+          : Evaluate(pursuer, evaders, speeds, Pursuit::kEuclidean);  // the count error
+  if (!schedule.ok()) return schedule.status();
+  for (Intercept& ic : schedule->intercepts) ic.evader = order[ic.evader];
   return schedule;
 }
 
@@ -148,9 +125,9 @@ absl::StatusOr<CaptureTourResult> ComputeCaptureTour(Point pursuer,
   scenario.u_max = u_max;
   if (absl::Status s = scenario.Validate(); !s.ok()) return s;
   if (fast.size() != evaders.size()) {
-    return absl::InvalidArgumentError(absl::StrCat("fast must have one entry per evader (got ",
-                                                   fast.size(), " for ", evaders.size(),
-                                                   " evaders)"));
+    return InvalidFieldError(
+        "fast", absl::StrCat("fast must have one entry per evader (got ", fast.size(), " for ",
+                             evaders.size(), " evaders)"));
   }
   if (absl::Status s = options.Validate(); !s.ok()) return s;
 
@@ -186,6 +163,11 @@ absl::StatusOr<CaptureTourResult> ComputeCaptureTour(Point pursuer,
     for (std::size_t j : tour->order) out.order.push_back(slow_idx[j]);
   }
   out.total_time = out.t_fast + out.t_transition + out.t_slow;
+  if (!std::isfinite(out.total_time)) {
+    return absl::OutOfRangeError(
+        absl::StrCat("total_time exceeds the range of double (t_fast = ", out.t_fast,
+                     ", t_transition = ", out.t_transition, ", t_slow = ", out.t_slow, ")"));
+  }
 
   std::vector<double> speeds(evaders.size());
   for (std::size_t i = 0; i < evaders.size(); ++i) speeds[i] = fast[i] ? u_max : u_min;
