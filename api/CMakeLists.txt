@@ -7,7 +7,7 @@ add_library(evasion_api
   handlers_bound.cc
   json.cc)
 target_include_directories(evasion_api PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(evasion_api PUBLIC evasion_proto evasion_core PRIVATE evasion_warnings)
+target_link_libraries(evasion_api PUBLIC evasion_proto evasion_core PRIVATE absl::str_format evasion_warnings)
 
 if(EVASION_BUILD_TESTS)
   evasion_test(api_handlers_test handlers_test.cc evasion_api)

@@ -1,8 +1,7 @@
 #include "api/convert.h"
 
-#include <cmath>
-
 #include "absl/strings/str_cat.h"
+#include "evasion/field_error.h"
 
 namespace evasion::api {
 
@@ -20,9 +19,9 @@ absl::StatusOr<Algorithm> AlgorithmFromProto(int value, absl::string_view field)
     case v1::ALGORITHM_EXHAUSTIVE:
       return Algorithm::kExhaustive;
   }
-  return absl::InvalidArgumentError(
-      absl::StrCat(field, " must be one of ALGORITHM_UNSPECIFIED..ALGORITHM_EXHAUSTIVE (0..",
-                   static_cast<int>(v1::Algorithm_MAX), ", got ", value, ")"));
+  return InvalidFieldError(
+      field, absl::StrCat(field, " must be one of ALGORITHM_UNSPECIFIED..ALGORITHM_EXHAUSTIVE (0..",
+                          static_cast<int>(v1::Algorithm_MAX), ", got ", value, ")"));
 }
 
 v1::Algorithm AlgorithmToProto(Algorithm algorithm) {
@@ -49,9 +48,9 @@ absl::StatusOr<Pursuit> PursuitFromProto(int value, absl::string_view field) {
     case v1::PURSUIT_EUCLIDEAN:
       return Pursuit::kEuclidean;
   }
-  return absl::InvalidArgumentError(
-      absl::StrCat(field, " must be one of PURSUIT_UNSPECIFIED..PURSUIT_EUCLIDEAN (0..",
-                   static_cast<int>(v1::Pursuit_MAX), ", got ", value, ")"));
+  return InvalidFieldError(
+      field, absl::StrCat(field, " must be one of PURSUIT_UNSPECIFIED..PURSUIT_EUCLIDEAN (0..",
+                          static_cast<int>(v1::Pursuit_MAX), ", got ", value, ")"));
 }
 
 v1::Pursuit PursuitToProto(Pursuit pursuit) {
@@ -94,18 +93,6 @@ void ToProto(absl::Span<const Intercept> intercepts,
   for (const Intercept& i : intercepts) ToProto(i, out->Add());
 }
 
-absl::Status ValidateFinitePoint(const v1::Point& point, absl::string_view field) {
-  if (!std::isfinite(point.x())) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, ".x must be finite (got ", point.x(), ")"));
-  }
-  if (!std::isfinite(point.y())) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, ".y must be finite (got ", point.y(), ")"));
-  }
-  return absl::OkStatus();
-}
-
 Scenario ScenarioFromProto(const v1::ComputeStrategyRequest& request) {
   Scenario s;
   s.pursuer = FromProto(request.pursuer());
@@ -113,6 +100,18 @@ Scenario ScenarioFromProto(const v1::ComputeStrategyRequest& request) {
   s.u_min = request.u_min();
   s.u_max = request.u_max();
   return s;
+}
+
+absl::StatusOr<std::optional<SpeedRange>> SpeedRangeFromProto(
+    const v1::InterceptTimeRequest& request) {
+  if (request.has_u_min() != request.has_u_max()) {
+    const absl::string_view missing = request.has_u_min() ? "u_max" : "u_min";
+    return InvalidFieldError(missing, absl::StrCat(missing, " must be set when ",
+                                                   request.has_u_min() ? "u_min" : "u_max",
+                                                   " is set (set both or neither)"));
+  }
+  if (!request.has_u_min()) return std::nullopt;
+  return SpeedRange{request.u_min(), request.u_max()};
 }
 
 }  // namespace evasion::api

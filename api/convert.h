@@ -5,6 +5,7 @@
 #ifndef EVASION_API_CONVERT_H_
 #define EVASION_API_CONVERT_H_
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,11 +36,15 @@ void ToProto(const Intercept& intercept, v1::Intercept* out);
 void ToProto(absl::Span<const Intercept> intercepts,
              google::protobuf::RepeatedPtrField<v1::Intercept>* out);
 
-// Checks that x and y are finite; the message names `field` ("pursuer", "evaders[3]").
-absl::Status ValidateFinitePoint(const v1::Point& point, absl::string_view field);
-
-// Scenario from the request's pursuer, evaders and speed range (not validated).
+// Scenario from the request's pursuer, evaders and speed range (not validated: the core
+// does that).
 Scenario ScenarioFromProto(const v1::ComputeStrategyRequest& request);
+
+// The optional [u_min, u_max] of an InterceptTime request: none when neither is set,
+// InvalidArgument naming the missing one when only one is (its values are checked by
+// Evaluate).
+absl::StatusOr<std::optional<SpeedRange>> SpeedRangeFromProto(
+    const v1::InterceptTimeRequest& request);
 
 }  // namespace evasion::api
 

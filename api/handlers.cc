@@ -3,74 +3,58 @@
 #include "api/handlers.h"
 
 #include <chrono>
-#include <cmath>
+#include <optional>
 #include <string>
-#include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 #include "api/convert.h"
-#include "api/json.h"
+#include "evasion/field_error.h"
 
 namespace evasion::api {
 namespace {
-
-constexpr double kDefaultDelta = 0.1;
-constexpr uint32_t kDefaultSeqGreCPasses = 2;
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-absl::Status CheckEvaderCount(int n, const Limits& limits) {
-  if (n == 0) return absl::InvalidArgumentError("evaders must contain at least 1 evader (got 0)");
-  if (static_cast<uint64_t>(n) > limits.max_evaders) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "evaders: ", n, " exceeds the limit of ", limits.max_evaders, " per request"));
-  }
-  return absl::OkStatus();
-}
-
-// The core reports a non-finite time with OverflowError naming the evader; this is the
-// last line of defence so that inf or nan never reaches a client as an answer.
-absl::Status CheckScheduleFinite(const Schedule& schedule) {
-  for (std::size_t k = 0; k < schedule.intercepts.size(); ++k) {
-    const Intercept& i = schedule.intercepts[k];
-    if (!std::isfinite(i.time) || !std::isfinite(i.stage_time) || !std::isfinite(i.point.x) ||
-        !std::isfinite(i.point.y)) {
-      return OverflowError(i.evader);
-    }
-  }
-  if (!std::isfinite(schedule.total_time)) {
-    return OverflowError(schedule.intercepts.empty() ? 0 : schedule.intercepts.back().evader);
-  }
-  return absl::OkStatus();
+absl::Status CheckEvaderLimit(int n, const Limits& limits) {
+  return CheckLimit("evaders", static_cast<uint64_t>(n), limits.max_evaders, " per request");
 }
 
 }  // namespace
 
+absl::Status CheckLimit(absl::string_view field, uint64_t value, uint64_t limit,
+                        absl::string_view context) {
+  if (value <= limit) return absl::OkStatus();
+  return FieldError(absl::StatusCode::kResourceExhausted, field,
+                    absl::StrCat(field, ": ", value, " exceeds the limit of ", limit, context));
+}
+
 absl::Status Limits::Validate() const {
   if (max_evaders < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_evaders must be >= 1 (got ", max_evaders, ")"));
+    return InvalidFieldError("max_evaders",
+                             absl::StrCat("max_evaders must be >= 1 (got ", max_evaders, ")"));
   }
-  if (max_exhaustive_n < 1 || max_exhaustive_n > 40) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_exhaustive_n must be in [1, 40] (got ", max_exhaustive_n, ")"));
-  }
+  StrategyOptions options;
+  options.max_exhaustive_n = max_exhaustive_n;
+  if (absl::Status s = options.Validate(); !s.ok()) return s;
   if (max_sampling_work < 1) {
-    return absl::InvalidArgumentError(
+    return InvalidFieldError(
+        "max_sampling_work",
         absl::StrCat("max_sampling_work must be >= 1 (got ", max_sampling_work, ")"));
   }
   if (max_bound_n < 2) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_bound_n must be >= 2 (got ", max_bound_n, ")"));
+    return InvalidFieldError("max_bound_n",
+                             absl::StrCat("max_bound_n must be >= 2 (got ", max_bound_n, ")"));
   }
   if (max_tour_points < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_tour_points must be >= 1 (got ", max_tour_points, ")"));
+    return InvalidFieldError("max_tour_points", absl::StrCat("max_tour_points must be >= 1 (got ",
+                                                             max_tour_points, ")"));
   }
   if (max_seq_grec_passes < 1) {
-    return absl::InvalidArgumentError(
+    return InvalidFieldError(
+        "max_seq_grec_passes",
         absl::StrCat("max_seq_grec_passes must be >= 1 (got ", max_seq_grec_passes, ")"));
   }
   return absl::OkStatus();
@@ -80,45 +64,32 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
     const v1::ComputeStrategyRequest& request, const Limits& limits,
     const Interrupt& interrupt) {
   const auto start = std::chrono::steady_clock::now();
+  StrategyOptions options;  // its defaults stand for the request's zeros
   absl::StatusOr<Algorithm> algorithm = AlgorithmFromProto(request.algorithm());
   if (!algorithm.ok()) return algorithm.status();
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
-  if (absl::Status s = CheckEvaderCount(request.evaders_size(), limits); !s.ok()) return s;
-
-  const Scenario scenario = ScenarioFromProto(request);
-  if (absl::Status s = scenario.Validate(); !s.ok()) return s;
-
-  const double delta = request.delta() == 0.0 ? kDefaultDelta : request.delta();
-  if (!std::isfinite(delta)) {
-    return absl::InvalidArgumentError(absl::StrCat("delta must be finite (got ", delta, ")"));
+  if (absl::Status s = CheckEvaderLimit(request.evaders_size(), limits); !s.ok()) return s;
+  if (request.seq_grec_max_passes() != 0) {
+    if (absl::Status s = CheckLimit("seq_grec_max_passes", request.seq_grec_max_passes(),
+                                    limits.max_seq_grec_passes);
+        !s.ok()) {
+      return s;
+    }
+    options.seq_grec_max_passes = static_cast<int>(request.seq_grec_max_passes());
   }
-  if (!(delta > 0.0 && delta < 1.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("delta must be in (0, 1) (got ", delta, ")"));
-  }
-  const uint32_t passes = request.seq_grec_max_passes() == 0 ? kDefaultSeqGreCPasses
-                                                             : request.seq_grec_max_passes();
-  if (passes > limits.max_seq_grec_passes) {
-    return absl::ResourceExhaustedError(
-        absl::StrCat("seq_grec_max_passes: ", passes, " exceeds the limit of ",
-                     limits.max_seq_grec_passes));
-  }
-
-  StrategyOptions options;
   options.algorithm = *algorithm;
   options.pursuit = *pursuit;
-  options.delta = delta;
+  if (request.delta() != 0.0) options.delta = request.delta();
   options.seed = request.seed();
   options.max_exhaustive_n = limits.max_exhaustive_n;
   options.max_sampling_work = limits.max_sampling_work;
-  options.seq_grec_max_passes = static_cast<int>(passes);
   options.interrupt = interrupt;
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
 
-  absl::StatusOr<StrategyResult> result = evasion::ComputeStrategy(scenario, options);
+  // The core validates the scenario and the options (the one place that does).
+  absl::StatusOr<StrategyResult> result =
+      evasion::ComputeStrategy(ScenarioFromProto(request), options);
   if (!result.ok()) return result.status();
-  if (absl::Status s = CheckScheduleFinite(result->schedule); !s.ok()) return s;
 
   v1::ComputeStrategyResponse response;
   response.mutable_speeds()->Assign(result->speeds.begin(), result->speeds.end());
@@ -131,7 +102,6 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
   response.set_samples(result->samples);
   response.set_frontier_max(static_cast<uint32_t>(result->frontier_max));
   response.set_passes(static_cast<uint32_t>(result->passes));
-  if (absl::Status s = CheckAllFinite(response); !s.ok()) return s;
   response.set_compute_seconds(SecondsSince(start));
   return response;
 }
@@ -142,62 +112,24 @@ absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeR
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
-  const int n = request.evaders_size();
-  if (absl::Status s = CheckEvaderCount(n, limits); !s.ok()) return s;
-  if (request.speeds_size() != n) {
-    return absl::InvalidArgumentError(absl::StrCat("speeds must have one entry per evader (got ",
-                                                   request.speeds_size(), " speeds for ", n,
-                                                   " evaders)"));
-  }
-  if (absl::Status s = ValidateFinitePoint(request.pursuer(), "pursuer"); !s.ok()) return s;
-  for (int i = 0; i < n; ++i) {
-    if (absl::Status s = ValidateFinitePoint(request.evaders(i), absl::StrCat("evaders[", i, "]"));
-        !s.ok()) {
-      return s;
-    }
-  }
-  if (request.has_u_min() != request.has_u_max()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        request.has_u_min() ? "u_max" : "u_min", " must be set when ",
-        request.has_u_min() ? "u_min" : "u_max", " is set (set both or neither)"));
-  }
-  const bool ranged = request.has_u_min();
-  if (ranged) {
-    if (absl::Status s = ValidateSpeedRange(request.u_min(), request.u_max()); !s.ok()) return s;
-  }
-  for (int i = 0; i < n; ++i) {
-    const double v = request.speeds(i);
-    if (!std::isfinite(v)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("speeds[", i, "] must be finite (got ", v, ")"));
-    }
-    if (ranged && !(v >= request.u_min() && v <= request.u_max())) {
-      return absl::InvalidArgumentError(absl::StrCat("speeds[", i, "] must be in [u_min, u_max] = [",
-                                                     request.u_min(), ", ", request.u_max(),
-                                                     "] (got ", v, ")"));
-    }
-    if (!(v > 0.0 && v < 1.0)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("speeds[", i, "] must be in (0, 1) (got ", v, ")"));
-    }
-  }
+  if (absl::Status s = CheckEvaderLimit(request.evaders_size(), limits); !s.ok()) return s;
+  absl::StatusOr<std::optional<SpeedRange>> range = SpeedRangeFromProto(request);
+  if (!range.ok()) return range.status();
+
+  // Evaluate validates positions, speeds and the range.
+  absl::StatusOr<Schedule> schedule = Evaluate(
+      FromProto(request.pursuer()), FromProto(request.evaders()),
+      absl::MakeConstSpan(request.speeds().data(), request.speeds_size()), *pursuit, *range);
+  if (!schedule.ok()) return schedule.status();
   // Evaluation is O(n) and does not poll; honour a deadline that has already passed.
   if (interrupt) {
     if (absl::Status s = interrupt(); !s.ok()) return s;
   }
 
-  const std::vector<Point> evaders = FromProto(request.evaders());
-  absl::StatusOr<Schedule> schedule =
-      Evaluate(FromProto(request.pursuer()), evaders,
-               absl::MakeConstSpan(request.speeds().data(), request.speeds_size()), *pursuit);
-  if (!schedule.ok()) return schedule.status();
-  if (absl::Status s = CheckScheduleFinite(*schedule); !s.ok()) return s;
-
   v1::InterceptTimeResponse response;
   response.set_total_time(schedule->total_time);
   ToProto(schedule->intercepts, response.mutable_intercepts());
   response.set_pursuit(PursuitToProto(*pursuit));
-  if (absl::Status s = CheckAllFinite(response); !s.ok()) return s;
   response.set_compute_seconds(SecondsSince(start));
   return response;
 }

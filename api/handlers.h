@@ -1,8 +1,9 @@
-// The single binding between the evasion.v1 schema and the core: each handler validates
-// a request against the service limits, runs the core and builds the response. Both the
-// CLI (in-process) and the server call these, so both give the same answers and the same
-// errors. Thread-safe; no state. Errors are absl::Status with the most specific code and
-// a message that names the field and the limit.
+// The single binding between the evasion.v1 schema and the core: each handler applies
+// the service limits, converts the request, runs the core (which validates its input
+// once, at its entry point) and builds the response. Both the CLI (in-process) and the
+// server call these, so both give the same answers and the same errors. Thread-safe; no
+// state. Errors are absl::Status with the most specific code, a message that names the
+// field and the limit, and the field as structure (evasion/field_error.h).
 #ifndef EVASION_API_HANDLERS_H_
 #define EVASION_API_HANDLERS_H_
 
@@ -10,6 +11,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "evasion/strategy.h"
 #include "evasion/v1/evasion.pb.h"
 
@@ -19,10 +21,10 @@ namespace evasion::api {
 struct Limits {
   // Maximum evaders in any request. Default: 100000.
   uint32_t max_evaders = 100'000;
-  // EXHAUSTIVE refuses n above this. Default: 24.
-  int max_exhaustive_n = 24;
-  // RANDOM_SAMPLING refuses samples * n above this. Default: 2e8.
-  uint64_t max_sampling_work = 200'000'000;
+  // EXHAUSTIVE refuses n above this. Default: the core's (StrategyOptions).
+  int max_exhaustive_n = StrategyOptions{}.max_exhaustive_n;
+  // RANDOM_SAMPLING refuses samples * n above this. Default: the core's (StrategyOptions).
+  uint64_t max_sampling_work = StrategyOptions{}.max_sampling_work;
   // UpperBound refuses n above this (include_curve returns n+1 rows). Default: 10^7.
   uint32_t max_bound_n = 10'000'000;
   // CaptureTour refuses more evaders than this. Default: 200000.
@@ -32,6 +34,11 @@ struct Limits {
 
   absl::Status Validate() const;
 };
+
+// ResourceExhausted "FIELD: VALUE exceeds the limit of LIMIT<context>" carrying `field`
+// when value > limit; the one wording of every service limit.
+absl::Status CheckLimit(absl::string_view field, uint64_t value, uint64_t limit,
+                        absl::string_view context = "");
 
 absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
     const v1::ComputeStrategyRequest& request, const Limits& limits,

@@ -8,7 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "api/convert.h"
 #include "api/handlers.h"
-#include "api/json.h"
+#include "evasion/field_error.h"
 #include "evasion/tour.h"
 #include "evasion/upper_bound.h"
 
@@ -36,15 +36,15 @@ absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& r
                                                   const Limits& limits,
                                                   const Interrupt& interrupt) {
   const auto start = std::chrono::steady_clock::now();
-  if (request.n() > limits.max_bound_n) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "n: ", request.n(), " exceeds the limit of ", limits.max_bound_n, " for UpperBound"));
+  if (absl::Status s = CheckLimit("n", request.n(), limits.max_bound_n, " for UpperBound");
+      !s.ok()) {
+    return s;
   }
   // `area` is required unless both per-group areas are given.
   if (!(request.has_area_max() && request.has_area_min()) &&
       !(std::isfinite(request.area()) && request.area() > 0.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("area must be finite and > 0 (got ", request.area(), ")"));
+    return InvalidFieldError(
+        "area", absl::StrCat("area must be finite and > 0 (got ", request.area(), ")"));
   }
   UpperBoundParams params;
   params.n = request.n();
@@ -71,7 +71,6 @@ absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& r
   if (result->at_n_max) ToProto(*result->at_n_max, response.mutable_at_n_max());
   response.mutable_curve()->Reserve(static_cast<int>(result->curve.size()));
   for (const BoundTerms& t : result->curve) ToProto(t, response.add_curve());
-  if (absl::Status s = CheckAllFinite(response); !s.ok()) return s;
   response.set_compute_seconds(SecondsSince(start));
   return response;
 }
@@ -81,29 +80,15 @@ absl::StatusOr<v1::CaptureTourResponse> CaptureTour(const v1::CaptureTourRequest
                                                     const Interrupt& interrupt) {
   const auto start = std::chrono::steady_clock::now();
   const int n = request.evaders_size();
-  if (n == 0) return absl::InvalidArgumentError("evaders must contain at least 1 evader (got 0)");
-  if (static_cast<uint64_t>(n) > limits.max_tour_points) {
-    return absl::ResourceExhaustedError(absl::StrCat("evaders: ", n, " exceeds the limit of ",
-                                                     limits.max_tour_points,
-                                                     " for CaptureTour"));
-  }
-  if (request.fast_size() != n) {
-    return absl::InvalidArgumentError(absl::StrCat("fast must have one entry per evader (got ",
-                                                   request.fast_size(), " for ", n,
-                                                   " evaders)"));
+  if (absl::Status s = CheckLimit("evaders", static_cast<uint64_t>(n), limits.max_tour_points,
+                                  " for CaptureTour");
+      !s.ok()) {
+    return s;
   }
   if (request.max_passes() > kMaxTourPasses) {
-    return absl::InvalidArgumentError(absl::StrCat("max_passes must be <= ", kMaxTourPasses,
-                                                   " (got ", request.max_passes(), ")"));
+    return InvalidFieldError("max_passes", absl::StrCat("max_passes must be <= ", kMaxTourPasses,
+                                                        " (got ", request.max_passes(), ")"));
   }
-  if (absl::Status s = ValidateFinitePoint(request.pursuer(), "pursuer"); !s.ok()) return s;
-  for (int i = 0; i < n; ++i) {
-    if (absl::Status s = ValidateFinitePoint(request.evaders(i), absl::StrCat("evaders[", i, "]"));
-        !s.ok()) {
-      return s;
-    }
-  }
-  if (absl::Status s = ValidateSpeedRange(request.u_min(), request.u_max()); !s.ok()) return s;
 
   TourOptions options;
   if (request.max_passes() > 0) options.kicks_per_point = request.max_passes();
@@ -126,7 +111,6 @@ absl::StatusOr<v1::CaptureTourResponse> CaptureTour(const v1::CaptureTourRequest
   response.set_n_fast(static_cast<uint32_t>(tour->n_fast));
   response.set_fast_optimal(tour->fast_optimal);
   response.set_slow_optimal(tour->slow_optimal);
-  if (absl::Status s = CheckAllFinite(response); !s.ok()) return s;
   response.set_compute_seconds(SecondsSince(start));
   return response;
 }

@@ -8,6 +8,7 @@
 
 #include "absl/status/status.h"
 #include "api/handlers.h"
+#include "evasion/testing/status_matchers.h"
 #include "evasion/tour.h"
 #include "evasion/upper_bound.h"
 #include "gmock/gmock.h"
@@ -16,14 +17,9 @@
 namespace evasion::api {
 namespace {
 
+using ::evasion::testing::HasErrorField;
+using ::evasion::testing::StatusIs;
 using ::testing::HasSubstr;
-
-#define EXPECT_STATUS(expr, expected_code, substr)                   \
-  do {                                                               \
-    const absl::Status status_ = (expr).status();                    \
-    EXPECT_EQ(status_.code(), expected_code) << status_;             \
-    EXPECT_THAT(std::string(status_.message()), HasSubstr(substr));  \
-  } while (0)
 
 v1::UpperBoundRequest BoundRequest() {
   v1::UpperBoundRequest r;
@@ -95,40 +91,62 @@ TEST(UpperBoundHandler, SeparateAreasOverrideArea) {
 TEST(UpperBoundHandler, RejectsBadRequestsNamingTheField) {
   v1::UpperBoundRequest r = BoundRequest();
   r.set_n(1);
-  EXPECT_STATUS(UpperBound(r, Limits{}), absl::StatusCode::kInvalidArgument,
-                "n must be >= 2 (got 1)");
+  EXPECT_THAT(UpperBound(r, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("n must be >= 2 (got 1)")));
   r = BoundRequest();
   r.set_area(-1.0);
-  EXPECT_STATUS(UpperBound(r, Limits{}), absl::StatusCode::kInvalidArgument,
-                "area must be finite and > 0 (got -1)");
+  EXPECT_THAT(UpperBound(r, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument,
+                                                HasSubstr("area must be finite and > 0 (got -1)")));
   r = BoundRequest();
   r.set_area_max(std::numeric_limits<double>::quiet_NaN());
-  EXPECT_STATUS(UpperBound(r, Limits{}), absl::StatusCode::kInvalidArgument,
-                "area_max must be finite and > 0 (got nan)");
+  EXPECT_THAT(UpperBound(r, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("area_max must be finite and > 0 (got nan)")));
   r = BoundRequest();
   r.set_delta_y(std::numeric_limits<double>::infinity());
-  EXPECT_STATUS(UpperBound(r, Limits{}), absl::StatusCode::kInvalidArgument,
-                "delta_y must be finite (got inf)");
+  EXPECT_THAT(UpperBound(r, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument,
+                                                HasSubstr("delta_y must be finite (got inf)")));
   r = BoundRequest();
   r.set_u_max(1.0);
-  EXPECT_STATUS(UpperBound(r, Limits{}), absl::StatusCode::kInvalidArgument,
-                "u_max must be < 1 (got 1)");
+  EXPECT_THAT(UpperBound(r, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("u_max must be < 1 (got 1)")));
   r = BoundRequest();
   r.set_n_max(201);
-  EXPECT_STATUS(UpperBound(r, Limits{}), absl::StatusCode::kInvalidArgument,
-                "n_max must be <= n (200, got 201)");
+  EXPECT_THAT(UpperBound(r, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument,
+                                                HasSubstr("n_max must be <= n (200, got 201)")));
   r = BoundRequest();
   Limits limits;
   limits.max_bound_n = 100;
-  EXPECT_STATUS(UpperBound(r, limits), absl::StatusCode::kResourceExhausted,
-                "n: 200 exceeds the limit of 100");
+  EXPECT_THAT(UpperBound(r, limits), StatusIs(absl::StatusCode::kResourceExhausted,
+                                              HasSubstr("n: 200 exceeds the limit of 100")));
+}
+
+TEST(Handlers, BoundAndTourErrorsCarryTheirField) {
+  v1::UpperBoundRequest b = BoundRequest();
+  b.set_area_max(-1.0);
+  EXPECT_THAT(UpperBound(b, Limits{}), HasErrorField("area_max"));
+  b = BoundRequest();
+  b.set_area(0.0);
+  EXPECT_THAT(UpperBound(b, Limits{}), HasErrorField("area"));
+  b = BoundRequest();
+  b.set_n_max(201);
+  EXPECT_THAT(UpperBound(b, Limits{}), HasErrorField("n_max"));
+  v1::CaptureTourRequest t = TourRequest(5);
+  t.mutable_fast()->RemoveLast();
+  EXPECT_THAT(CaptureTour(t, Limits{}), HasErrorField("fast"));
+  t = TourRequest(5);
+  t.mutable_pursuer()->set_y(std::numeric_limits<double>::infinity());
+  EXPECT_THAT(CaptureTour(t, Limits{}), HasErrorField("pursuer.y"));
+  Limits limits;
+  limits.max_tour_points = 4;
+  EXPECT_THAT(CaptureTour(TourRequest(5), limits), HasErrorField("evaders"));
 }
 
 TEST(UpperBoundHandler, StopsWhenInterrupted) {
   v1::UpperBoundRequest r = BoundRequest();
   r.set_n(2'000'000);
-  EXPECT_STATUS(UpperBound(r, Limits{}, [] { return absl::DeadlineExceededError("late"); }),
-                absl::StatusCode::kDeadlineExceeded, "late");
+  EXPECT_THAT(UpperBound(r, Limits{}, [] { return absl::DeadlineExceededError("late"); }),
+              StatusIs(absl::StatusCode::kDeadlineExceeded, HasSubstr("late")));
 }
 
 TEST(CaptureTourHandler, ReturnsAConsistentTour) {
@@ -155,32 +173,36 @@ TEST(CaptureTourHandler, ReturnsAConsistentTour) {
 TEST(CaptureTourHandler, RejectsBadRequestsAndRespectsTheLimit) {
   v1::CaptureTourRequest r = TourRequest(5);
   r.mutable_fast()->RemoveLast();
-  EXPECT_STATUS(CaptureTour(r, Limits{}), absl::StatusCode::kInvalidArgument,
-                "fast must have one entry per evader (got 4 for 5 evaders)");
+  EXPECT_THAT(CaptureTour(r, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("fast must have one entry per evader (got 4 for 5 evaders)")));
   r = TourRequest(5);
   r.mutable_evaders(2)->set_x(std::numeric_limits<double>::infinity());
-  EXPECT_STATUS(CaptureTour(r, Limits{}), absl::StatusCode::kInvalidArgument,
-                "evaders[2].x must be finite (got inf)");
+  EXPECT_THAT(CaptureTour(r, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("evaders[2].x must be finite (got inf)")));
   r = TourRequest(5);
   r.set_u_min(0.0);
-  EXPECT_STATUS(CaptureTour(r, Limits{}), absl::StatusCode::kInvalidArgument,
-                "u_min must be > 0 (got 0)");
+  EXPECT_THAT(CaptureTour(r, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("u_min must be > 0 (got 0)")));
   r = TourRequest(5);
   r.set_max_passes(101);
-  EXPECT_STATUS(CaptureTour(r, Limits{}), absl::StatusCode::kInvalidArgument,
-                "max_passes must be <= 100 (got 101)");
-  EXPECT_STATUS(CaptureTour(v1::CaptureTourRequest{}, Limits{}),
-                absl::StatusCode::kInvalidArgument, "evaders must contain at least 1 evader");
+  EXPECT_THAT(CaptureTour(r, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument,
+                                                 HasSubstr("max_passes must be <= 100 (got 101)")));
+  EXPECT_THAT(CaptureTour(v1::CaptureTourRequest{}, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("evaders must contain at least 1 evader")));
   Limits limits;
   limits.max_tour_points = 4;
-  EXPECT_STATUS(CaptureTour(TourRequest(5), limits), absl::StatusCode::kResourceExhausted,
-                "evaders: 5 exceeds the limit of 4 for CaptureTour");
+  EXPECT_THAT(CaptureTour(TourRequest(5), limits),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       HasSubstr("evaders: 5 exceeds the limit of 4 for CaptureTour")));
 }
 
 TEST(CaptureTourHandler, StopsWhenInterrupted) {
-  EXPECT_STATUS(CaptureTour(TourRequest(3000), Limits{},
-                            [] { return absl::CancelledError("client went away"); }),
-                absl::StatusCode::kCancelled, "client went away");
+  EXPECT_THAT(CaptureTour(TourRequest(3000), Limits{},
+                          [] { return absl::CancelledError("client went away"); }),
+              StatusIs(absl::StatusCode::kCancelled, HasSubstr("client went away")));
 }
 
 }  // namespace

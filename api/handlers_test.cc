@@ -8,24 +8,19 @@
 #include "absl/status/status.h"
 #include "evasion/model.h"
 #include "evasion/strategy.h"
+#include "evasion/testing/status_matchers.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
 namespace evasion::api {
 namespace {
 
+using ::evasion::testing::HasErrorField;
+using ::evasion::testing::StatusIs;
 using ::testing::HasSubstr;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Exact code and a substring of the message.
-#define EXPECT_STATUS(expr, expected_code, substr)                   \
-  do {                                                               \
-    const absl::Status status_ = (expr).status();                    \
-    EXPECT_EQ(status_.code(), expected_code) << status_;             \
-    EXPECT_THAT(std::string(status_.message()), HasSubstr(substr));  \
-  } while (0)
 
 v1::ComputeStrategyRequest Request(int n, uint64_t seed = 1) {
   std::mt19937_64 rng(seed);
@@ -138,28 +133,32 @@ TEST(ComputeStrategy, ResponseEqualsTheCoreForEveryAlgorithm) {
 
 TEST(ComputeStrategy, RejectsNoEvaders) {
   v1::ComputeStrategyRequest req = Request(0);
-  EXPECT_STATUS(ComputeStrategy(req, Limits{}), absl::StatusCode::kInvalidArgument,
-                "evaders must contain at least 1 evader");
+  EXPECT_THAT(ComputeStrategy(req, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("evaders must contain at least 1 evader")));
 }
 
 TEST(ComputeStrategy, RejectsMoreEvadersThanTheLimit) {
   Limits limits;
   limits.max_evaders = 5;
-  EXPECT_STATUS(ComputeStrategy(Request(6), limits), absl::StatusCode::kResourceExhausted,
-                "evaders: 6 exceeds the limit of 5");
+  EXPECT_THAT(ComputeStrategy(Request(6), limits),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       HasSubstr("evaders: 6 exceeds the limit of 5")));
 }
 
 TEST(ComputeStrategy, RejectsExhaustiveOverItsLimit) {
   v1::ComputeStrategyRequest req = Request(30);
   req.set_algorithm(v1::ALGORITHM_EXHAUSTIVE);
-  EXPECT_STATUS(ComputeStrategy(req, Limits{}), absl::StatusCode::kResourceExhausted,
-                "evaders: 30 exceeds the limit of 24 for EXHAUSTIVE");
+  EXPECT_THAT(ComputeStrategy(req, Limits{}),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       HasSubstr("evaders: 30 exceeds the limit of 24 for EXHAUSTIVE")));
   Limits limits;
   limits.max_exhaustive_n = 4;
   req = Request(5);
   req.set_algorithm(v1::ALGORITHM_EXHAUSTIVE);
-  EXPECT_STATUS(ComputeStrategy(req, limits), absl::StatusCode::kResourceExhausted,
-                "evaders: 5 exceeds the limit of 4 for EXHAUSTIVE");
+  EXPECT_THAT(ComputeStrategy(req, limits),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       HasSubstr("evaders: 5 exceeds the limit of 4 for EXHAUSTIVE")));
 }
 
 TEST(ComputeStrategy, RejectsRandomSamplingOverTheWorkLimit) {
@@ -168,8 +167,10 @@ TEST(ComputeStrategy, RejectsRandomSamplingOverTheWorkLimit) {
   req.set_algorithm(v1::ALGORITHM_RANDOM_SAMPLING);
   Limits limits;
   limits.max_sampling_work = 2999;
-  EXPECT_STATUS(ComputeStrategy(req, limits), absl::StatusCode::kResourceExhausted,
-                "300 samples x 10 evaders = 3000 evaluations, over the limit of 2999");
+  EXPECT_THAT(
+      ComputeStrategy(req, limits),
+      StatusIs(absl::StatusCode::kResourceExhausted,
+               HasSubstr("300 samples x 10 evaders = 3000 evaluations, over the limit of 2999")));
   limits.max_sampling_work = 3000;
   auto r = ComputeStrategy(req, limits);
   ASSERT_TRUE(r.ok()) << r.status();
@@ -179,12 +180,14 @@ TEST(ComputeStrategy, RejectsRandomSamplingOverTheWorkLimit) {
 TEST(ComputeStrategy, RejectsNonFiniteCoordinates) {
   v1::ComputeStrategyRequest req = Request(4);
   req.mutable_evaders(2)->set_y(kNaN);
-  EXPECT_STATUS(ComputeStrategy(req, Limits{}), absl::StatusCode::kInvalidArgument,
-                "evaders[2].y must be finite (got nan)");
+  EXPECT_THAT(ComputeStrategy(req, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("evaders[2].y must be finite (got nan)")));
   req = Request(4);
   req.mutable_pursuer()->set_x(-kInf);
-  EXPECT_STATUS(ComputeStrategy(req, Limits{}), absl::StatusCode::kInvalidArgument,
-                "pursuer.x must be finite (got -inf)");
+  EXPECT_THAT(ComputeStrategy(req, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("pursuer.x must be finite (got -inf)")));
 }
 
 TEST(ComputeStrategy, RejectsBadSpeedRangeWithTheCoreMessage) {
@@ -205,7 +208,8 @@ TEST(ComputeStrategy, RejectsBadSpeedRangeWithTheCoreMessage) {
     v1::ComputeStrategyRequest req = Request(3);
     req.set_u_min(c.u_min);
     req.set_u_max(c.u_max);
-    EXPECT_STATUS(ComputeStrategy(req, Limits{}), absl::StatusCode::kInvalidArgument, c.message);
+    EXPECT_THAT(ComputeStrategy(req, Limits{}),
+                StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(c.message)));
     EXPECT_EQ(ComputeStrategy(req, Limits{}).status(), ValidateSpeedRange(c.u_min, c.u_max));
   }
 }
@@ -218,12 +222,13 @@ TEST(ComputeStrategy, DeltaZeroMeansTheDefaultAndOthersMustLieInZeroOne) {
   EXPECT_EQ(r->samples(), RandomSampleCount(5, 0.1));
   for (double delta : {1.0, 1.5, -0.2}) {
     req.set_delta(delta);
-    EXPECT_STATUS(ComputeStrategy(req, Limits{}), absl::StatusCode::kInvalidArgument,
-                  "delta must be in (0, 1)");
+    EXPECT_THAT(ComputeStrategy(req, Limits{}),
+                StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("delta must be in (0, 1)")));
   }
   req.set_delta(kNaN);
-  EXPECT_STATUS(ComputeStrategy(req, Limits{}), absl::StatusCode::kInvalidArgument,
-                "delta must be finite (got nan)");
+  EXPECT_THAT(
+      ComputeStrategy(req, Limits{}),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("delta must be finite (got nan)")));
   req.set_delta(0.5);
   r = ComputeStrategy(req, Limits{});
   ASSERT_TRUE(r.ok()) << r.status();
@@ -233,28 +238,33 @@ TEST(ComputeStrategy, DeltaZeroMeansTheDefaultAndOthersMustLieInZeroOne) {
 TEST(ComputeStrategy, RejectsUnknownEnumValues) {
   v1::ComputeStrategyRequest req = Request(3);
   req.set_algorithm(static_cast<v1::Algorithm>(17));
-  EXPECT_STATUS(ComputeStrategy(req, Limits{}), absl::StatusCode::kInvalidArgument,
-                "algorithm must be one of");
+  EXPECT_THAT(ComputeStrategy(req, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("algorithm must be one of")));
   req = Request(3);
   req.set_pursuit(static_cast<v1::Pursuit>(-3));
-  EXPECT_STATUS(ComputeStrategy(req, Limits{}), absl::StatusCode::kInvalidArgument,
-                "pursuit must be one of PURSUIT_UNSPECIFIED..PURSUIT_EUCLIDEAN (0..2, got -3)");
+  EXPECT_THAT(
+      ComputeStrategy(req, Limits{}),
+      StatusIs(
+          absl::StatusCode::kInvalidArgument,
+          HasSubstr(
+              "pursuit must be one of PURSUIT_UNSPECIFIED..PURSUIT_EUCLIDEAN (0..2, got -3)")));
 }
 
 TEST(ComputeStrategy, RejectsTooManySeqGreCPasses) {
   v1::ComputeStrategyRequest req = Request(3);
   req.set_algorithm(v1::ALGORITHM_SEQ_GREC);
   req.set_seq_grec_max_passes(1001);
-  EXPECT_STATUS(ComputeStrategy(req, Limits{}), absl::StatusCode::kResourceExhausted,
-                "seq_grec_max_passes: 1001 exceeds the limit of 1000");
+  EXPECT_THAT(ComputeStrategy(req, Limits{}),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       HasSubstr("seq_grec_max_passes: 1001 exceeds the limit of 1000")));
 }
 
 TEST(ComputeStrategy, StopsWhenInterrupted) {
   v1::ComputeStrategyRequest req = Request(20);
   req.set_algorithm(v1::ALGORITHM_EXHAUSTIVE);
   Interrupt cancelled = [] { return absl::CancelledError("client went away"); };
-  EXPECT_STATUS(ComputeStrategy(req, Limits{}, cancelled), absl::StatusCode::kCancelled,
-                "client went away");
+  EXPECT_THAT(ComputeStrategy(req, Limits{}, cancelled),
+              StatusIs(absl::StatusCode::kCancelled, HasSubstr("client went away")));
 }
 
 TEST(ComputeStrategy, ReportsOverflowNamingTheEvader) {
@@ -267,8 +277,9 @@ TEST(ComputeStrategy, ReportsOverflowNamingTheEvader) {
   }
   req.set_u_min(0.01);
   req.set_u_max(0.99);
-  EXPECT_STATUS(ComputeStrategy(req, Limits{}), absl::StatusCode::kOutOfRange,
-                "exceeds the range of double at evader");
+  EXPECT_THAT(
+      ComputeStrategy(req, Limits{}),
+      StatusIs(absl::StatusCode::kOutOfRange, HasSubstr("exceeds the range of double at evader")));
 }
 
 TEST(InterceptTime, MatchesEvaluate) {
@@ -300,60 +311,69 @@ TEST(InterceptTime, DefaultPursuitIsManhattan) {
 TEST(InterceptTime, RejectsASpeedCountThatDiffersFromTheEvaderCount) {
   v1::InterceptTimeRequest req = TimeRequest(4, 0.5);
   req.add_speeds(0.5);
-  EXPECT_STATUS(InterceptTime(req, Limits{}), absl::StatusCode::kInvalidArgument,
-                "speeds must have one entry per evader (got 5 speeds for 4 evaders)");
+  EXPECT_THAT(
+      InterceptTime(req, Limits{}),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("speeds must have one entry per evader (got 5 speeds for 4 evaders)")));
 }
 
 TEST(InterceptTime, RejectsNoEvadersAndTooMany) {
-  EXPECT_STATUS(InterceptTime(TimeRequest(0, 0.5), Limits{}), absl::StatusCode::kInvalidArgument,
-                "evaders must contain at least 1 evader");
+  EXPECT_THAT(InterceptTime(TimeRequest(0, 0.5), Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("evaders must contain at least 1 evader")));
   Limits limits;
   limits.max_evaders = 3;
-  EXPECT_STATUS(InterceptTime(TimeRequest(4, 0.5), limits), absl::StatusCode::kResourceExhausted,
-                "evaders: 4 exceeds the limit of 3");
+  EXPECT_THAT(InterceptTime(TimeRequest(4, 0.5), limits),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       HasSubstr("evaders: 4 exceeds the limit of 3")));
 }
 
 TEST(InterceptTime, RejectsSpeedsOutsideTheUnitInterval) {
   for (double v : {0.0, 1.0, -0.5, 1.5}) {
     v1::InterceptTimeRequest req = TimeRequest(3, 0.5);
     req.set_speeds(1, v);
-    EXPECT_STATUS(InterceptTime(req, Limits{}), absl::StatusCode::kInvalidArgument,
-                  "speeds[1] must be in (0, 1)");
+    EXPECT_THAT(InterceptTime(req, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument,
+                                                       HasSubstr("speeds[1] must be in (0, 1)")));
   }
   v1::InterceptTimeRequest req = TimeRequest(3, 0.5);
   req.set_speeds(2, kNaN);
-  EXPECT_STATUS(InterceptTime(req, Limits{}), absl::StatusCode::kInvalidArgument,
-                "speeds[2] must be finite (got nan)");
+  EXPECT_THAT(InterceptTime(req, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("speeds[2] must be finite (got nan)")));
 }
 
 TEST(InterceptTime, RejectsSpeedsOutsideTheGivenRange) {
   v1::InterceptTimeRequest req = TimeRequest(3, 0.5);
   req.set_u_min(0.2);
   req.set_u_max(0.4);
-  EXPECT_STATUS(InterceptTime(req, Limits{}), absl::StatusCode::kInvalidArgument,
-                "speeds[0] must be in [u_min, u_max] = [0.2, 0.4] (got 0.5)");
+  EXPECT_THAT(InterceptTime(req, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("speeds[0] must be in [u_min, u_max] = [0.2, 0.4] (got 0.5)")));
   req.set_u_max(0.5);  // the bounds themselves are allowed
   EXPECT_TRUE(InterceptTime(req, Limits{}).ok());
   req.set_u_max(1.5);
-  EXPECT_STATUS(InterceptTime(req, Limits{}), absl::StatusCode::kInvalidArgument,
-                "u_max must be < 1 (got 1.5)");
+  EXPECT_THAT(InterceptTime(req, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument,
+                                                     HasSubstr("u_max must be < 1 (got 1.5)")));
 }
 
 TEST(InterceptTime, RejectsHalfARange) {
   v1::InterceptTimeRequest req = TimeRequest(3, 0.5);
   req.set_u_min(0.2);
-  EXPECT_STATUS(InterceptTime(req, Limits{}), absl::StatusCode::kInvalidArgument,
-                "u_max must be set when u_min is set");
+  EXPECT_THAT(InterceptTime(req, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("u_max must be set when u_min is set")));
 }
 
 TEST(InterceptTime, RejectsNonFiniteCoordinatesAndUnknownPursuit) {
   v1::InterceptTimeRequest req = TimeRequest(3, 0.5);
   req.mutable_evaders(1)->set_x(kInf);
-  EXPECT_STATUS(InterceptTime(req, Limits{}), absl::StatusCode::kInvalidArgument,
-                "evaders[1].x must be finite (got inf)");
+  EXPECT_THAT(InterceptTime(req, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("evaders[1].x must be finite (got inf)")));
   req = TimeRequest(3, 0.5);
   req.set_pursuit(static_cast<v1::Pursuit>(5));
-  EXPECT_STATUS(InterceptTime(req, Limits{}), absl::StatusCode::kInvalidArgument, "pursuit");
+  EXPECT_THAT(InterceptTime(req, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("pursuit")));
 }
 
 TEST(InterceptTime, ReportsOverflowAsOutOfRange) {
@@ -363,22 +383,23 @@ TEST(InterceptTime, ReportsOverflowAsOutOfRange) {
     p->set_x(i % 2);
     req.add_speeds(i % 2 == 0 ? 0.99 : 0.01);
   }
-  EXPECT_STATUS(InterceptTime(req, Limits{}), absl::StatusCode::kOutOfRange,
-                "exceeds the range of double at evader");
+  EXPECT_THAT(
+      InterceptTime(req, Limits{}),
+      StatusIs(absl::StatusCode::kOutOfRange, HasSubstr("exceeds the range of double at evader")));
 }
 
 TEST(InterceptTime, HonoursAnExpiredDeadline) {
   Interrupt expired = [] { return absl::DeadlineExceededError("deadline passed"); };
-  EXPECT_STATUS(InterceptTime(TimeRequest(3, 0.5), Limits{}, expired),
-                absl::StatusCode::kDeadlineExceeded, "deadline passed");
+  EXPECT_THAT(InterceptTime(TimeRequest(3, 0.5), Limits{}, expired),
+              StatusIs(absl::StatusCode::kDeadlineExceeded, HasSubstr("deadline passed")));
 }
 
 TEST(Limits, ValidateNamesTheField) {
   EXPECT_TRUE(Limits{}.Validate().ok());
   Limits l;
   l.max_exhaustive_n = 41;
-  EXPECT_EQ(l.Validate().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(l.Validate().message()), HasSubstr("max_exhaustive_n must be in [1, 40] (got 41)"));
+  EXPECT_THAT(l.Validate(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                     HasSubstr("max_exhaustive_n must be in [1, 40] (got 41)")));
   l = Limits{};
   l.max_evaders = 0;
   EXPECT_THAT(std::string(l.Validate().message()), HasSubstr("max_evaders"));
@@ -394,6 +415,35 @@ TEST(Limits, ValidateNamesTheField) {
   l = Limits{};
   l.max_seq_grec_passes = 0;
   EXPECT_THAT(std::string(l.Validate().message()), HasSubstr("max_seq_grec_passes"));
+}
+
+// The field travels as structure (evasion/field_error.h), for the service to name it in
+// google.rpc.BadRequest and in the HTTP body, whichever layer found the error.
+TEST(Handlers, ErrorsCarryTheFieldTheyNameAsStructure) {
+  v1::ComputeStrategyRequest req = Request(3);
+  req.set_u_max(1.2);
+  EXPECT_THAT(ComputeStrategy(req, Limits{}), HasErrorField("u_max"));
+  req = Request(3);
+  req.mutable_evaders(2)->set_y(kNaN);
+  EXPECT_THAT(ComputeStrategy(req, Limits{}), HasErrorField("evaders[2].y"));
+  req = Request(3);
+  req.set_delta(2.0);
+  EXPECT_THAT(ComputeStrategy(req, Limits{}), HasErrorField("delta"));
+  Limits limits;
+  limits.max_evaders = 2;
+  EXPECT_THAT(ComputeStrategy(Request(3), limits), HasErrorField("evaders"));
+  req = Request(3);
+  req.set_algorithm(static_cast<v1::Algorithm>(17));
+  EXPECT_THAT(ComputeStrategy(req, Limits{}), HasErrorField("algorithm"));
+  v1::InterceptTimeRequest t = TimeRequest(3, 0.5);
+  t.set_speeds(1, 1.5);
+  EXPECT_THAT(InterceptTime(t, Limits{}), HasErrorField("speeds[1]"));
+  t = TimeRequest(3, 0.5);
+  t.set_u_min(0.1);
+  EXPECT_THAT(InterceptTime(t, Limits{}), HasErrorField("u_max"));
+  // Errors about no field carry none.
+  Interrupt late = [] { return absl::DeadlineExceededError("late"); };
+  EXPECT_THAT(InterceptTime(TimeRequest(3, 0.5), Limits{}, late), HasErrorField(""));
 }
 
 }  // namespace

@@ -5,9 +5,11 @@
 #include <cmath>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/util/json_util.h"
 
@@ -218,69 +220,6 @@ std::string DoubleIndent(const std::string& json) {
   return out;
 }
 
-absl::Status NotFinite(const std::string& path, double value) {
-  return absl::OutOfRangeError(absl::StrCat(path, " is not finite (", value,
-                                            "): the result exceeds the range of double"));
-}
-
-absl::Status CheckFiniteRec(const Message& message, const std::string& prefix) {
-  const Reflection* reflection = message.GetReflection();
-  std::vector<const FieldDescriptor*> fields;
-  reflection->ListFields(message, &fields);
-  for (const FieldDescriptor* field : fields) {
-    const std::string name = prefix.empty() ? field->name() : absl::StrCat(prefix, ".", field->name());
-    if (field->is_repeated()) {
-      const int size = reflection->FieldSize(message, field);
-      for (int i = 0; i < size; ++i) {
-        const std::string item = absl::StrCat(name, "[", i, "]");
-        switch (field->cpp_type()) {
-          case FieldDescriptor::CPPTYPE_DOUBLE: {
-            const double v = reflection->GetRepeatedDouble(message, field, i);
-            if (!std::isfinite(v)) return NotFinite(item, v);
-            break;
-          }
-          case FieldDescriptor::CPPTYPE_FLOAT: {
-            const float v = reflection->GetRepeatedFloat(message, field, i);
-            if (!std::isfinite(v)) return NotFinite(item, v);
-            break;
-          }
-          case FieldDescriptor::CPPTYPE_MESSAGE:
-            if (absl::Status s =
-                    CheckFiniteRec(reflection->GetRepeatedMessage(message, field, i), item);
-                !s.ok()) {
-              return s;
-            }
-            break;
-          default:
-            break;
-        }
-      }
-      continue;
-    }
-    switch (field->cpp_type()) {
-      case FieldDescriptor::CPPTYPE_DOUBLE: {
-        const double v = reflection->GetDouble(message, field);
-        if (!std::isfinite(v)) return NotFinite(name, v);
-        break;
-      }
-      case FieldDescriptor::CPPTYPE_FLOAT: {
-        const float v = reflection->GetFloat(message, field);
-        if (!std::isfinite(v)) return NotFinite(name, v);
-        break;
-      }
-      case FieldDescriptor::CPPTYPE_MESSAGE:
-        if (absl::Status s = CheckFiniteRec(reflection->GetMessage(message, field), name);
-            !s.ok()) {
-          return s;
-        }
-        break;
-      default:
-        break;
-    }
-  }
-  return absl::OkStatus();
-}
-
 }  // namespace
 
 absl::Status ParseJson(std::string_view json, google::protobuf::Message* message) {
@@ -320,8 +259,72 @@ std::string ToJson(const google::protobuf::Message& message, bool pretty) {
   return pretty ? DoubleIndent(out) : out;
 }
 
-absl::Status CheckAllFinite(const google::protobuf::Message& message) {
-  return CheckFiniteRec(message, "");
+std::string JsonQuote(std::string_view s) {
+  std::string out = "\"";
+  out.reserve(s.size() + 8);
+  for (char c : s) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          out += absl::StrFormat("\\u%04x", static_cast<unsigned char>(c));
+        } else {
+          out += c;
+        }
+    }
+  }
+  out += '"';
+  return out;
+}
+
+void JsonObject::Key(std::string_view key) {
+  if (!first_) out_ += style_ == Style::kSpaced ? ", " : ",";
+  if (style_ == Style::kPretty) out_ += "\n  ";
+  first_ = false;
+  out_ += JsonQuote(key);
+  out_ += style_ == Style::kCompact ? ":" : ": ";
+}
+
+JsonObject& JsonObject::Add(std::string_view key, std::string_view value) {
+  Key(key);
+  out_ += JsonQuote(value);
+  return *this;
+}
+
+JsonObject& JsonObject::Add(std::string_view key, int64_t value) {
+  Key(key);
+  absl::StrAppend(&out_, value);
+  return *this;
+}
+
+JsonObject& JsonObject::AddFixed(std::string_view key, double value, int decimals) {
+  Key(key);
+  if (std::isfinite(value)) {
+    absl::StrAppendFormat(&out_, "%.*f", decimals, value);
+  } else {
+    out_ += "null";
+  }
+  return *this;
+}
+
+std::string JsonObject::Finish() {
+  if (style_ == Style::kPretty && !first_) out_ += "\n";
+  out_ += "}";
+  return std::move(out_);
 }
 
 }  // namespace evasion::api

@@ -1,9 +1,12 @@
 // Strict proto3 JSON for evasion.v1 messages: unknown fields and malformed JSON are
 // InvalidArgument errors; output uses the proto3 JSON mapping with original field names
 // and always prints fields that hold default values (so "total_time": 0 is visible).
+// JsonObject is the one writer of the other JSON the project prints (HTTP error bodies,
+// JSON log lines, the CLI's health answer). Thread-safe (no shared state).
 #ifndef EVASION_API_JSON_H_
 #define EVASION_API_JSON_H_
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -20,10 +23,37 @@ absl::Status ParseJson(std::string_view json, google::protobuf::Message* message
 // Prints `message` as JSON. `pretty` adds newlines and two-space indentation.
 std::string ToJson(const google::protobuf::Message& message, bool pretty = false);
 
-// Defensive check before a message leaves as an answer: every double/float field,
-// recursively, must be finite. Error: OutOfRange "intercepts[3].time is not finite (inf):
-// the result exceeds the range of double".
-absl::Status CheckAllFinite(const google::protobuf::Message& message);
+// A flat JSON object built key by key, in order: {"code": "X", "message": "..."}.
+// Strings are escaped (RFC 8259: quote, backslash, control characters).
+class JsonObject {
+ public:
+  enum class Style {
+    kSpaced,   // {"a": 1, "b": "x"}: error bodies
+    kCompact,  // {"a":1,"b":"x"}: log lines
+    kPretty,   // one member per line, two-space indent: the CLI's --pretty
+  };
+  explicit JsonObject(Style style = Style::kSpaced) : style_(style) {}
+
+  JsonObject& Add(std::string_view key, std::string_view value);
+  JsonObject& Add(std::string_view key, const char* value) {
+    return Add(key, std::string_view(value));
+  }
+  JsonObject& Add(std::string_view key, int64_t value);
+  // `value` with `decimals` digits after the point; non-finite values print as null.
+  JsonObject& AddFixed(std::string_view key, double value, int decimals);
+
+  // The object, closed. The writer is not used afterwards.
+  std::string Finish();
+
+ private:
+  void Key(std::string_view key);
+  Style style_;
+  std::string out_ = "{";
+  bool first_ = true;
+};
+
+// `s` as a JSON string literal, quotes included.
+std::string JsonQuote(std::string_view s);
 
 }  // namespace evasion::api
 

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "api/handlers.h"
+#include "api/test_util.h"
 #include "evasion/v1/evasion.pb.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -12,6 +13,7 @@
 namespace evasion::api {
 namespace {
 
+using ::evasion::testing::StatusIs;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -39,17 +41,18 @@ TEST(ParseJson, AcceptsCamelCaseNamesOfTheMapping) {
 TEST(ParseJson, RejectsUnknownFieldsNamingTheMessage) {
   v1::ComputeStrategyRequest r;
   const absl::Status s = ParseJson(R"({"evaders":[],"u_mni":0.1})", &r);
-  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(s.message()),
-              HasSubstr("request body is not valid JSON for evasion.v1.ComputeStrategyRequest"));
+  EXPECT_THAT(
+      s,
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("request body is not valid JSON for evasion.v1.ComputeStrategyRequest")));
   EXPECT_THAT(std::string(s.message()), HasSubstr("u_mni"));
 }
 
 TEST(ParseJson, RejectsUnknownNestedFields) {
   v1::InterceptTimeRequest r;
   const absl::Status s = ParseJson(R"({"pursuer":{"x":1,"z":2}})", &r);
-  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(s.message()), HasSubstr("evasion.v1.InterceptTimeRequest"));
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument,
+                          HasSubstr("evasion.v1.InterceptTimeRequest")));
 }
 
 TEST(ParseJson, RejectsMalformedJson) {
@@ -59,7 +62,7 @@ TEST(ParseJson, RejectsMalformedJson) {
         "{\"evaders\":[{\"x\":1},]}", "{\"u_min\":01}", "{\"u_min\":.5}", "{\"u_min\":0.1}x",
         "{'u_min':0.1}", "{\"u_min\":NaN}", "{\"evaders\":[{\"x\":1}"}) {
     const absl::Status s = ParseJson(bad, &r);
-    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << bad;
+    EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_)) << bad;
     EXPECT_THAT(std::string(s.message()),
                 HasSubstr("not valid JSON for evasion.v1.ComputeStrategyRequest"))
         << bad;
@@ -69,11 +72,10 @@ TEST(ParseJson, RejectsMalformedJson) {
 TEST(ParseJson, RejectsDuplicateKeysAndBareValuesForRepeatedFields) {
   v1::ComputeStrategyRequest r;
   absl::Status s = ParseJson(R"({"u_min":0.1,"uMin":0.2})", &r);
-  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(s.message()), HasSubstr("duplicate key 'uMin'"));
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("duplicate key 'uMin'")));
   s = ParseJson(R"({"evaders":{"x":1,"y":2}})", &r);
-  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(s.message()), HasSubstr("a repeated field needs a JSON array"));
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument,
+                          HasSubstr("a repeated field needs a JSON array")));
   EXPECT_TRUE(ParseJson(R"({"evaders":null})", &r).ok());
   EXPECT_TRUE(ParseJson(R"( {"evaders" : [ {"x":1e-3,"y":-0.5E+2} ] } )", &r).ok());
   EXPECT_EQ(r.evaders(0).y(), -50.0);
@@ -82,7 +84,7 @@ TEST(ParseJson, RejectsDuplicateKeysAndBareValuesForRepeatedFields) {
 TEST(ParseJson, RejectsUnknownEnumNames) {
   v1::ComputeStrategyRequest r;
   const absl::Status s = ParseJson(R"({"algorithm":"ALGORITHM_FASTEST"})", &r);
-  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
   // Lower case is not the proto3 mapping either.
   EXPECT_EQ(ParseJson(R"({"algorithm":"algorithm_exact"})", &r).code(),
             absl::StatusCode::kInvalidArgument);
@@ -95,10 +97,10 @@ TEST(ParseJson, UnknownEnumNumbersNeverReachTheCore) {
       R"({"evaders":[{"x":1,"y":1}],"u_min":0.1,"u_max":0.9,"algorithm":17})", &r);
   if (s.ok()) {
     const absl::Status h = ComputeStrategy(r, Limits{}).status();
-    EXPECT_EQ(h.code(), absl::StatusCode::kInvalidArgument);
-    EXPECT_THAT(std::string(h.message()), HasSubstr("algorithm must be one of"));
+    EXPECT_THAT(
+        h, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("algorithm must be one of")));
   } else {
-    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
   }
 }
 
@@ -107,19 +109,19 @@ TEST(ParseJson, NaNAndInfinityStringsAreRejectedByTheHandler) {
   ASSERT_TRUE(ParseJson(R"({"evaders":[{"x":1,"y":"NaN"}],"u_min":0.1,"u_max":0.9})", &r).ok());
   EXPECT_TRUE(std::isnan(r.evaders(0).y()));
   absl::Status h = ComputeStrategy(r, Limits{}).status();
-  EXPECT_EQ(h.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(h.message()), HasSubstr("evaders[0].y must be finite"));
+  EXPECT_THAT(
+      h, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("evaders[0].y must be finite")));
 
   ASSERT_TRUE(ParseJson(R"({"evaders":[{"x":1,"y":1}],"u_min":0.1,"u_max":"Infinity"})", &r).ok());
   h = ComputeStrategy(r, Limits{}).status();
-  EXPECT_EQ(h.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(h.message()), HasSubstr("u_max must be finite (got inf)"));
+  EXPECT_THAT(
+      h, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("u_max must be finite (got inf)")));
 
   v1::InterceptTimeRequest t;
   ASSERT_TRUE(ParseJson(R"({"evaders":[{"x":1,"y":1}],"speeds":["-Infinity"]})", &t).ok());
   h = InterceptTime(t, Limits{}).status();
-  EXPECT_EQ(h.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(h.message()), HasSubstr("speeds[0] must be finite (got -inf)"));
+  EXPECT_THAT(h, StatusIs(absl::StatusCode::kInvalidArgument,
+                          HasSubstr("speeds[0] must be finite (got -inf)")));
 }
 
 TEST(ParseJson, MissingEnumsAreUnspecifiedAndMeanTheDefaults) {
@@ -168,17 +170,18 @@ TEST(CheckAllFinite, NamesTheNonFiniteField) {
   r.set_total_time(2.0);
   r.add_intercepts()->set_time(1.0);
   r.add_intercepts()->set_time(std::numeric_limits<double>::infinity());
-  absl::Status s = CheckAllFinite(r);
-  EXPECT_EQ(s.code(), absl::StatusCode::kOutOfRange);
-  EXPECT_THAT(std::string(s.message()), HasSubstr("intercepts[1].time is not finite (inf)"));
+  absl::Status s = testing::CheckAllFinite(r);
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kOutOfRange,
+                          HasSubstr("intercepts[1].time is not finite (inf)")));
   r.mutable_intercepts(1)->set_time(3.0);
-  EXPECT_TRUE(CheckAllFinite(r).ok());
+  EXPECT_TRUE(testing::CheckAllFinite(r).ok());
   r.add_speeds(std::nan(""));
-  s = CheckAllFinite(r);
+  s = testing::CheckAllFinite(r);
   EXPECT_THAT(std::string(s.message()), HasSubstr("speeds[0] is not finite (nan)"));
   r.clear_speeds();
   r.mutable_intercepts(0)->mutable_point()->set_x(-std::numeric_limits<double>::infinity());
-  EXPECT_THAT(std::string(CheckAllFinite(r).message()), HasSubstr("intercepts[0].point.x"));
+  EXPECT_THAT(std::string(testing::CheckAllFinite(r).message()),
+              HasSubstr("intercepts[0].point.x"));
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 
 #include "api/handlers.h"
 #include "api/json.h"
+#include "api/test_util.h"
+#include "evasion/field_error.h"
 #include "evasion/v1/evasion.pb.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -67,10 +69,26 @@ std::string MutateNumber(std::string s, std::mt19937_64& rng) {
   return s.replace(b, e - b, kValues[rng() % (sizeof(kValues) / sizeof(kValues[0]))]);
 }
 
-bool ExpectedErrorCode(absl::StatusCode code) {
-  return code == absl::StatusCode::kInvalidArgument ||
-         code == absl::StatusCode::kOutOfRange ||
-         code == absl::StatusCode::kResourceExhausted;
+using testing::CheckAllFinite;
+
+// A field error: one of the expected codes, and a field (as structure) whose first
+// segment is a field of `request`'s type and which the message mentions.
+::testing::AssertionResult IsFieldError(const absl::Status& status,
+                                        const google::protobuf::Message& request) {
+  const absl::StatusCode code = status.code();
+  if (code != absl::StatusCode::kInvalidArgument && code != absl::StatusCode::kOutOfRange &&
+      code != absl::StatusCode::kResourceExhausted) {
+    return ::testing::AssertionFailure() << "unexpected code: " << status;
+  }
+  const std::string field = ErrorField(status);
+  const std::string top = field.substr(0, field.find_first_of(".["));
+  if (top.empty() || request.GetDescriptor()->FindFieldByName(top) == nullptr) {
+    return ::testing::AssertionFailure() << "no request field '" << field << "': " << status;
+  }
+  if (status.message().find(field) == absl::string_view::npos) {
+    return ::testing::AssertionFailure() << "message does not name '" << field << "': " << status;
+  }
+  return ::testing::AssertionSuccess();
 }
 
 TEST(Robustness, MutatedStrategyRequestsGiveAnAnswerOrAFieldError) {
@@ -85,14 +103,14 @@ TEST(Robustness, MutatedStrategyRequestsGiveAnAnswerOrAFieldError) {
     const absl::Status parse = ParseJson(body, &request);
     if (!parse.ok()) {
       ASSERT_EQ(parse.code(), absl::StatusCode::kInvalidArgument) << body;
-      ASSERT_FALSE(parse.message().empty());
+      ASSERT_THAT(std::string(parse.message()),
+                  ::testing::StartsWith("request body is not valid JSON"));
       continue;
     }
     ++parsed;
     absl::StatusOr<v1::ComputeStrategyResponse> r = ComputeStrategy(request, limits);
     if (!r.ok()) {
-      ASSERT_TRUE(ExpectedErrorCode(r.status().code())) << r.status() << "\n" << body;
-      ASSERT_FALSE(r.status().message().empty());
+      ASSERT_TRUE(IsFieldError(r.status(), request)) << body;
       continue;
     }
     ++answered;
@@ -121,7 +139,7 @@ TEST(Robustness, MutatedInterceptTimeRequestsGiveAnAnswerOrAFieldError) {
     if (!ParseJson(body, &request).ok()) continue;
     absl::StatusOr<v1::InterceptTimeResponse> r = InterceptTime(request, Limits{});
     if (!r.ok()) {
-      ASSERT_TRUE(ExpectedErrorCode(r.status().code())) << r.status() << "\n" << body;
+      ASSERT_TRUE(IsFieldError(r.status(), request)) << body;
       continue;
     }
     ++answered;

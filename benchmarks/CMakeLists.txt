@@ -7,7 +7,7 @@ target_link_libraries(evasion-core-bench PRIVATE evasion_core benchmark::benchma
 
 # Closed-loop gRPC load against a running evasion-server on loopback.
 add_executable(evasion-loadgen loadgen.cc)
-target_link_libraries(evasion-loadgen PRIVATE evasion_proto gRPC::grpc++ CLI11::CLI11
+target_link_libraries(evasion-loadgen PRIVATE evasion_api evasion_proto gRPC::grpc++ CLI11::CLI11
   Threads::Threads evasion_warnings)
 
 # Functional smoke tests of both programs (they assert behaviour, never timing).

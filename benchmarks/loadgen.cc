@@ -3,6 +3,8 @@
 // requests until --requests are done or --duration passes, then it prints throughput and
 // p50/p90/p99 latency. Targets loopback only. Threads share only atomics and their own
 // latency vectors, merged after join.
+#include <grpcpp/grpcpp.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -17,9 +19,8 @@
 #include <thread>
 #include <vector>
 
-#include <grpcpp/grpcpp.h>
-
 #include "CLI/CLI.hpp"
+#include "api/json.h"
 #include "evasion/v1/evasion.grpc.pb.h"
 #include "evasion/v1/evasion.pb.h"
 
@@ -189,11 +190,21 @@ int main(int argc, char** argv) {
   const double pmax = all.empty() ? 0.0 : all.back();
 
   if (o.json) {
-    std::printf("{\"server\":\"%s\",\"channels\":%d,\"n\":%d,\"algorithm\":\"%s\","
-                "\"ok\":%zu,\"failed\":%llu,\"elapsed_s\":%.3f,\"rps\":%.1f,"
-                "\"p50_ms\":%.3f,\"p90_ms\":%.3f,\"p99_ms\":%.3f,\"max_ms\":%.3f}\n",
-                o.server.c_str(), o.channels, o.n, o.algorithm.c_str(), all.size(),
-                static_cast<unsigned long long>(failed), elapsed, rps, p50, p90, p99, pmax);
+    const std::string line = evasion::api::JsonObject(evasion::api::JsonObject::Style::kCompact)
+                                 .Add("server", o.server)
+                                 .Add("channels", int64_t{o.channels})
+                                 .Add("n", int64_t{o.n})
+                                 .Add("algorithm", o.algorithm)
+                                 .Add("ok", static_cast<int64_t>(all.size()))
+                                 .Add("failed", static_cast<int64_t>(failed))
+                                 .AddFixed("elapsed_s", elapsed, 3)
+                                 .AddFixed("rps", rps, 1)
+                                 .AddFixed("p50_ms", p50, 3)
+                                 .AddFixed("p90_ms", p90, 3)
+                                 .AddFixed("p99_ms", p99, 3)
+                                 .AddFixed("max_ms", pmax, 3)
+                                 .Finish();
+    std::printf("%s\n", line.c_str());
   } else {
     std::printf("server %s  channels %d  n %d  algorithm %s\n", o.server.c_str(),
                 o.channels, o.n, o.algorithm.c_str());

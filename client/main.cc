@@ -14,13 +14,11 @@
 #include "api/handlers.h"
 #include "api/json.h"
 #include "client/backend.h"
+#include "client/experiment_cmd.h"
 #include "client/generate.h"
 #include "client/render.h"
 #include "client/table.h"
 #include "client/util.h"
-#if EVASION_HAVE_EXPERIMENTS
-#include "client/experiment_cmd.h"
-#endif
 
 namespace evasion::cli {
 namespace {
@@ -61,7 +59,6 @@ absl::Status RunRpc(const GlobalFlags& flags, const std::string& input,
   std::unique_ptr<Backend> backend = MakeBackend(flags);
   absl::StatusOr<Response> response = ((*backend).*method)(request);
   if (!response.ok()) return response.status();
-  if (absl::Status s = api::CheckAllFinite(*response); !s.ok()) return s;
   const std::string out = flags.format == "table" ? TableFor(*response)
                                                   : Json(*response, flags.pretty);
   return WriteOutput("-", out);
@@ -79,12 +76,10 @@ absl::Status RunHealth(const GlobalFlags& flags, const std::string& service) {
                                                " for service '", service, "'"));
   }
   if (flags.format == "table") return WriteOutput("-", *status + "\n");
-  const std::string sep = flags.pretty ? "\n  " : "";
-  const std::string end = flags.pretty ? "\n" : "";
-  const std::string colon = flags.pretty ? ": " : ":";
-  return WriteOutput("-", absl::StrCat("{", sep, "\"server\"", colon, "\"", flags.server, "\",",
-                                       sep, "\"service\"", colon, "\"", service, "\",", sep,
-                                       "\"status\"", colon, "\"", *status, "\"", end, "}\n"));
+  api::JsonObject json(flags.pretty ? api::JsonObject::Style::kPretty
+                                    : api::JsonObject::Style::kCompact);
+  json.Add("server", flags.server).Add("service", service).Add("status", *status);
+  return WriteOutput("-", json.Finish() + "\n");
 }
 
 struct GenerateFlags {
@@ -210,9 +205,7 @@ int Main(int argc, char** argv) {
                      "service name to check (empty: the whole server)");
   health->callback([&] { action = [&] { return RunHealth(flags, health_service); }; });
 
-#if EVASION_HAVE_EXPERIMENTS
   RegisterExperimentCommands(app);
-#endif
 
   // CLI11 reports a mistyped subcommand only as "A subcommand is required"; name it.
   if (argc > 1 && argv[1][0] != '-') {

@@ -3,28 +3,6 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
-# google.rpc.Status and BadRequest (error details on gRPC errors naming the bad field).
-set(EVASION_RPC_PROTO_OUT ${CMAKE_BINARY_DIR}/generated/server)
-file(MAKE_DIRECTORY ${EVASION_RPC_PROTO_OUT})
-set(EVASION_RPC_PROTO_SRCS
-  ${EVASION_RPC_PROTO_OUT}/google/rpc/status.pb.cc
-  ${EVASION_RPC_PROTO_OUT}/google/rpc/error_details.pb.cc)
-add_custom_command(
-  OUTPUT ${EVASION_RPC_PROTO_SRCS}
-    ${EVASION_RPC_PROTO_OUT}/google/rpc/status.pb.h
-    ${EVASION_RPC_PROTO_OUT}/google/rpc/error_details.pb.h
-  COMMAND protobuf::protoc
-    --proto_path=${CMAKE_CURRENT_SOURCE_DIR}/proto
-    --cpp_out=${EVASION_RPC_PROTO_OUT}
-    ${CMAKE_CURRENT_SOURCE_DIR}/proto/google/rpc/status.proto
-    ${CMAKE_CURRENT_SOURCE_DIR}/proto/google/rpc/error_details.proto
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/proto/google/rpc/status.proto
-    ${CMAKE_CURRENT_SOURCE_DIR}/proto/google/rpc/error_details.proto
-  COMMENT "Generating C++ from server/proto/google/rpc/*.proto")
-add_library(evasion_server_rpc_proto STATIC ${EVASION_RPC_PROTO_SRCS})
-target_include_directories(evasion_server_rpc_proto PUBLIC ${EVASION_RPC_PROTO_OUT})
-target_link_libraries(evasion_server_rpc_proto PUBLIC protobuf::libprotobuf)
-
 # Library for the in-process tests in tests/server; the binary only adds main.cc.
 add_library(evasion_server_lib
   dispatch.cc
@@ -41,7 +19,7 @@ target_link_libraries(evasion_server_lib
   PUBLIC
     evasion_api
     evasion_proto
-    evasion_server_rpc_proto
+    evasion_third_party_proto
     gRPC::grpc++
     gRPC::grpc++_reflection
     prometheus-cpp::core
@@ -50,7 +28,7 @@ target_link_libraries(evasion_server_lib
     CLI11::CLI11
     PkgConfig::HTTPLIB
     Threads::Threads
-  PRIVATE evasion_warnings)
+  PRIVATE absl::str_format absl::time evasion_warnings)
 target_compile_definitions(evasion_server_lib PRIVATE
   EVASION_VERSION="${PROJECT_VERSION}"
   EVASION_GIT_REVISION="${EVASION_GIT_REVISION}")

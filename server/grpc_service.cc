@@ -30,7 +30,7 @@ grpc::Status EvasionGrpcService::Serve(grpc::ServerContext* context, const Reque
                                        Response* response) {
   CallControl control = ControlFor(context);
   auto result = dispatcher_->Run(Transport::kGrpc, request, control);
-  if (!result.ok()) return ToGrpcStatus(result.status(), &request);
+  if (!result.ok()) return ToGrpcStatus(result.status());
   *response = *std::move(result);
   return grpc::Status::OK;
 }

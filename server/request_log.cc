@@ -1,11 +1,14 @@
 #include "server/request_log.h"
 
 #include <atomic>
-#include <cstdio>
 #include <memory>
+#include <string>
 
 #include "absl/strings/str_cat.h"
-#include "server/status_mapping.h"
+#include "absl/strings/str_format.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
+#include "api/json.h"
 #include "spdlog/sinks/stdout_sinks.h"
 
 namespace evasion::server {
@@ -16,20 +19,28 @@ std::atomic<bool> g_json{false};
 
 absl::string_view A(std::string_view s) { return absl::string_view(s.data(), s.size()); }
 
-void AppendValue(std::string& out, const LogField& f, bool json) {
+constexpr int kDecimals = 3;  // doubles (latencies in ms) print with three decimals
+
+// text: key=value, with the value quoted (and escaped) when it holds a space, '"' or '='.
+void AppendText(std::string& out, const LogField& f) {
+  absl::StrAppend(&out, " ", A(f.key), "=");
   if (const auto* s = std::get_if<std::string_view>(&f.value)) {
-    const bool quote = json || s->empty() || s->find_first_of(" \"=") != s->npos;
-    if (quote) {
-      absl::StrAppend(&out, "\"", JsonEscape(*s), "\"");
-    } else {
-      out.append(s->data(), s->size());
-    }
+    const bool quote = s->empty() || s->find_first_of(" \"=") != s->npos;
+    absl::StrAppend(&out, quote ? api::JsonQuote(*s) : std::string(*s));
   } else if (const auto* i = std::get_if<int64_t>(&f.value)) {
     absl::StrAppend(&out, *i);
   } else {
-    char buf[32];
-    std::snprintf(buf, sizeof(buf), "%.3f", std::get<double>(f.value));
-    out += buf;
+    absl::StrAppendFormat(&out, "%.*f", kDecimals, std::get<double>(f.value));
+  }
+}
+
+void AddJson(api::JsonObject& line, const LogField& f) {
+  if (const auto* s = std::get_if<std::string_view>(&f.value)) {
+    line.Add(f.key, *s);
+  } else if (const auto* i = std::get_if<int64_t>(&f.value)) {
+    line.Add(f.key, *i);
+  } else {
+    line.AddFixed(f.key, std::get<double>(f.value), kDecimals);
   }
 }
 
@@ -47,11 +58,8 @@ absl::Status ConfigureLogging(std::string_view format, std::string_view level) {
   g_json.store(format == "json");
   auto logger = std::make_shared<spdlog::logger>(
       "evasion", std::make_shared<spdlog::sinks::stderr_sink_mt>());
-  if (format == "json") {
-    logger->set_pattern(R"({"ts":"%Y-%m-%dT%H:%M:%S.%e%z","level":"%l",%v})");
-  } else {
-    logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e%z %l %v");
-  }
+  // JSON lines are whole objects from api::JsonObject; spdlog adds nothing to them.
+  logger->set_pattern(format == "json" ? "%v" : "%Y-%m-%dT%H:%M:%S.%e%z %l %v");
   logger->set_level(lvl);
   logger->flush_on(spdlog::level::trace);
   spdlog::set_default_logger(std::move(logger));
@@ -61,20 +69,18 @@ absl::Status ConfigureLogging(std::string_view format, std::string_view level) {
 void LogEvent(spdlog::level::level_enum level, std::string_view event,
               std::initializer_list<LogField> fields) {
   if (!spdlog::default_logger_raw()->should_log(level)) return;
-  const bool json = g_json.load(std::memory_order_relaxed);
   std::string line;
-  if (json) {
-    absl::StrAppend(&line, "\"event\":\"", JsonEscape(event), "\"");
-    for (const auto& f : fields) {
-      absl::StrAppend(&line, ",\"", JsonEscape(f.key), "\":");
-      AppendValue(line, f, true);
-    }
+  if (g_json.load(std::memory_order_relaxed)) {
+    const spdlog::string_view_t name = spdlog::level::to_string_view(level);
+    api::JsonObject json(api::JsonObject::Style::kCompact);
+    json.Add("ts", absl::FormatTime("%Y-%m-%dT%H:%M:%E3S%Ez", absl::Now(), absl::LocalTimeZone()))
+        .Add("level", std::string_view(name.data(), name.size()))
+        .Add("event", event);
+    for (const auto& f : fields) AddJson(json, f);
+    line = json.Finish();
   } else {
     absl::StrAppend(&line, "event=", A(event));
-    for (const auto& f : fields) {
-      absl::StrAppend(&line, " ", A(f.key), "=");
-      AppendValue(line, f, false);
-    }
+    for (const auto& f : fields) AppendText(line, f);
   }
   spdlog::default_logger_raw()->log(level, "{}", line);
 }

@@ -1,8 +1,7 @@
 #include "server/status_mapping.h"
 
-#include <cctype>
-#include <cstdio>
-
+#include "api/json.h"
+#include "evasion/field_error.h"
 #include "google/rpc/error_details.pb.h"
 #include "google/rpc/status.pb.h"
 #include "grpcpp/support/error_details.h"
@@ -32,32 +31,11 @@ grpc::StatusCode ToGrpcCode(absl::StatusCode code) {
   }
 }
 
-std::string LeadingField(std::string_view message, const google::protobuf::Message& request) {
-  std::size_t end = 0;
-  while (end < message.size() &&
-         (std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '_' ||
-          message[end] == '.' || message[end] == '[' || message[end] == ']')) {
-    ++end;
-  }
-  std::string_view path = message.substr(0, end);
-  while (!path.empty() && path.back() == '.') path.remove_suffix(1);
-  const std::string_view top = path.substr(0, path.find_first_of(".["));
-  if (top.empty() || request.GetDescriptor()->FindFieldByName(std::string(top)) == nullptr) {
-    return {};
-  }
-  return std::string(path);
-}
-
-grpc::Status ToGrpcStatus(const absl::Status& status, const google::protobuf::Message* request) {
+grpc::Status ToGrpcStatus(const absl::Status& status) {
   if (status.ok()) return grpc::Status::OK;
   const grpc::StatusCode code = ToGrpcCode(status.code());
   const std::string message(status.message());
-  const bool field_error = code == grpc::StatusCode::INVALID_ARGUMENT ||
-                           code == grpc::StatusCode::OUT_OF_RANGE ||
-                           code == grpc::StatusCode::FAILED_PRECONDITION ||
-                           code == grpc::StatusCode::RESOURCE_EXHAUSTED;
-  const std::string field = field_error && request != nullptr ? LeadingField(message, *request)
-                                                              : std::string();
+  const std::string field = ErrorField(status);
   if (field.empty()) return grpc::Status(code, message);
   google::rpc::BadRequest bad_request;
   google::rpc::BadRequest::FieldViolation* v = bad_request.add_field_violations();
@@ -124,41 +102,19 @@ std::string_view CodeName(grpc::StatusCode code) {
 
 std::string_view CodeName(absl::StatusCode code) { return CodeName(ToGrpcCode(code)); }
 
-std::string JsonEscape(std::string_view s) {
-  std::string out;
-  out.reserve(s.size() + 8);
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof(buf), "\\u%04x", static_cast<unsigned char>(c));
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out;
-}
-
-std::string ErrorBody(std::string_view code_name, std::string_view message) {
-  std::string body = "{\"code\": \"";
-  body += JsonEscape(code_name);
-  body += "\", \"message\": \"";
-  body += JsonEscape(message);
-  body += "\"}";
-  return body;
+std::string ErrorBody(std::string_view code_name, std::string_view message,
+                      std::string_view field) {
+  return api::JsonObject()
+      .Add("code", code_name)
+      .Add("message", message)
+      .Add("field", field)
+      .Finish();
 }
 
 std::string ErrorBody(const absl::Status& status) {
   const absl::string_view m = status.message();
-  return ErrorBody(CodeName(status.code()), std::string_view(m.data(), m.size()));
+  return ErrorBody(CodeName(status.code()), std::string_view(m.data(), m.size()),
+                   ErrorField(status));
 }
 
 }  // namespace evasion::server

@@ -1,5 +1,7 @@
 // The one place where errors change representation: absl::Status (from the api handlers)
-// -> grpc::Status -> HTTP status and JSON error body. Pure functions; thread-safe.
+// -> grpc::Status -> HTTP status and JSON error body. The field an error is about comes
+// from the status payload (evasion/field_error.h), never from its text. Pure functions;
+// thread-safe.
 // Policy: RESOURCE_EXHAUSTED (a request over a service limit) is HTTP 413, CANCELLED is
 // 499 (client closed request), UNAVAILABLE (shutting down) is 503.
 #ifndef EVASION_SERVER_STATUS_MAPPING_H_
@@ -10,23 +12,15 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
-#include "google/protobuf/message.h"
 #include "grpcpp/support/status.h"
 
 namespace evasion::server {
 
 // gRPC codes share their numeric values with absl codes; this makes it explicit.
 grpc::StatusCode ToGrpcCode(absl::StatusCode code);
-// With `request`, a field error (INVALID_ARGUMENT, OUT_OF_RANGE, FAILED_PRECONDITION,
-// RESOURCE_EXHAUSTED) whose message starts with a field of the request ("u_max must be
-// < 1", "evaders[3].y must be finite", "evaders: 30 exceeds ...") also carries a
-// google.rpc.Status with a google.rpc.BadRequest naming that field.
-grpc::Status ToGrpcStatus(const absl::Status& status,
-                          const google::protobuf::Message* request = nullptr);
-
-// The request field an error message starts with ("evaders[3].y"), or empty when the
-// message does not start with a field of `request`'s type.
-std::string LeadingField(std::string_view message, const google::protobuf::Message& request);
+// A status that carries a field (evasion::ErrorField) also carries a google.rpc.Status
+// with a google.rpc.BadRequest naming that field in grpc-status-details-bin.
+grpc::Status ToGrpcStatus(const absl::Status& status);
 
 // HTTP status for a gRPC code, e.g. INVALID_ARGUMENT -> 400, DEADLINE_EXCEEDED -> 504.
 int ToHttpStatus(grpc::StatusCode code);
@@ -36,12 +30,11 @@ int ToHttpStatus(const absl::Status& status);
 std::string_view CodeName(grpc::StatusCode code);
 std::string_view CodeName(absl::StatusCode code);
 
-// {"code": "INVALID_ARGUMENT", "message": "..."} with the message JSON-escaped.
-std::string ErrorBody(std::string_view code_name, std::string_view message);
+// The HTTP error body, an evasion.v1.Error: {"code": "INVALID_ARGUMENT", "message":
+// "...", "field": "u_max"}. "field" is always present, "" when the error names none.
+std::string ErrorBody(std::string_view code_name, std::string_view message,
+                      std::string_view field = "");
 std::string ErrorBody(const absl::Status& status);
-
-// Escapes `s` for use inside a JSON string literal (no surrounding quotes).
-std::string JsonEscape(std::string_view s);
 
 }  // namespace evasion::server
 

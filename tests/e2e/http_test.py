@@ -31,13 +31,16 @@ class HttpE2eTest(unittest.TestCase):
         cls.server.__exit__(None, None, None)
         assert cls.server.proc.returncode == 0, cls.server.read_log()
 
-    def assertError(self, result, status, code, *substrings):
+    def assertError(self, result, status, code, *substrings, field=None):
         got_status, body, headers = result
         self.assertEqual(got_status, status, body)
         self.assertTrue(headers.get("Content-Type", "").startswith("application/json"), headers)
         err = json.loads(body)
-        self.assertEqual(set(err), {"code", "message"})
+        # Every error body has the same three members (docs/service.md, "Errors").
+        self.assertEqual(list(err), ["code", "message", "field"])
         self.assertEqual(err["code"], code)
+        if field is not None:
+            self.assertEqual(err["field"], field, body)
         for s in substrings:
             self.assertIn(s, err["message"])
 
@@ -70,7 +73,7 @@ class HttpE2eTest(unittest.TestCase):
 
     def test_malformed_body_is_400(self):
         self.assertError(post(self.server, "/v1/strategy", '{"evaders": [}'), 400,
-                         "INVALID_ARGUMENT", "ComputeStrategyRequest")
+                         "INVALID_ARGUMENT", "ComputeStrategyRequest", field="")
         self.assertError(post(self.server, "/v1/strategy", ""), 400, "INVALID_ARGUMENT")
 
     def test_unknown_field_and_bad_value_are_400(self):
@@ -79,7 +82,11 @@ class HttpE2eTest(unittest.TestCase):
         bad = harness.strategy_request(3)
         bad["u_max"] = 1.2
         self.assertError(post(self.server, "/v1/strategy", bad), 400, "INVALID_ARGUMENT",
-                         "u_max")
+                         "u_max", field="u_max")
+        bad = harness.strategy_request(3)
+        bad["evaders"][2]["y"] = "NaN"
+        self.assertError(post(self.server, "/v1/strategy", bad), 400, "INVALID_ARGUMENT",
+                         "evaders[2].y must be finite", field="evaders[2].y")
 
     def test_body_over_max_message_bytes_is_413(self):
         big = json.dumps(harness.strategy_request(200))
@@ -90,13 +97,13 @@ class HttpE2eTest(unittest.TestCase):
     def test_limit_is_413(self):
         self.assertError(post(self.server, "/v1/strategy",
                               harness.strategy_request(25, "ALGORITHM_EXHAUSTIVE")),
-                         413, "RESOURCE_EXHAUSTED", "24")
+                         413, "RESOURCE_EXHAUSTED", "24", field="evaders")
 
     def test_deadline_is_504(self):
         self.assertError(post(self.server, "/v1/strategy",
                               harness.strategy_request(24, "ALGORITHM_EXHAUSTIVE"),
                               {"X-Request-Timeout-Ms": "50"}),
-                         504, "DEADLINE_EXCEEDED", "50 ms")
+                         504, "DEADLINE_EXCEEDED", "50 ms", field="")
 
     def test_bad_timeout_header_is_400(self):
         self.assertError(post(self.server, "/v1/upper-bound", {"n": 5},

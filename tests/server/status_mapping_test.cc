@@ -1,6 +1,8 @@
 // The one error mapping: absl code -> gRPC code -> HTTP status, names and JSON bodies.
 #include "server/status_mapping.h"
 
+#include "api/json.h"
+#include "evasion/field_error.h"
 #include "evasion/v1/evasion.pb.h"
 #include "gmock/gmock.h"
 #include "google/rpc/error_details.pb.h"
@@ -53,26 +55,27 @@ TEST(StatusMapping, ErrorBodyEscapesTheMessage) {
       ErrorBody(absl::InvalidArgumentError("bad \"x\"\nline\\two \x01"));
   EXPECT_EQ(body,
             "{\"code\": \"INVALID_ARGUMENT\", \"message\": \"bad \\\"x\\\"\\nline\\\\two "
-            "\\u0001\"}");
+            "\\u0001\", \"field\": \"\"}");
   EXPECT_THAT(ErrorBody("NOT_FOUND", "no endpoint"), HasSubstr("\"code\": \"NOT_FOUND\""));
 }
 
-TEST(LeadingField, FindsTheRequestFieldAMessageStartsWith) {
-  const v1::ComputeStrategyRequest r;
-  EXPECT_EQ(LeadingField("u_max must be < 1 (got 1.2)", r), "u_max");
-  EXPECT_EQ(LeadingField("evaders[3].y must be finite (got nan)", r), "evaders[3].y");
-  EXPECT_EQ(LeadingField("evaders: 30 exceeds the limit of 24", r), "evaders");
-  EXPECT_EQ(LeadingField("request body is not valid JSON", r), "");
-  EXPECT_EQ(LeadingField("speeds[0] must be in (0, 1)", r), "");  // not a strategy field
-  EXPECT_EQ(LeadingField("speeds[0] must be in (0, 1)", v1::InterceptTimeRequest()),
-            "speeds[0]");
-  EXPECT_EQ(LeadingField("", r), "");
+// The body is the schema's evasion.v1.Error: the strict parser (unknown fields rejected)
+// reads every body back, field included.
+TEST(StatusMapping, ErrorBodyIsAnErrorMessageOfTheSchemaWithTheField) {
+  v1::Error error;
+  ASSERT_TRUE(
+      api::ParseJson(ErrorBody(InvalidFieldError("u_max", "u_max must be < 1 (got 1.2)")), &error)
+          .ok());
+  EXPECT_EQ(error.code(), "INVALID_ARGUMENT");
+  EXPECT_EQ(error.message(), "u_max must be < 1 (got 1.2)");
+  EXPECT_EQ(error.field(), "u_max");
+  ASSERT_TRUE(api::ParseJson(ErrorBody(absl::DeadlineExceededError("late")), &error).ok());
+  EXPECT_EQ(error.code(), "DEADLINE_EXCEEDED");
+  EXPECT_EQ(error.field(), "");
 }
 
 TEST(StatusMapping, FieldErrorsCarryBadRequestDetails) {
-  const v1::ComputeStrategyRequest r;
-  const grpc::Status s =
-      ToGrpcStatus(absl::InvalidArgumentError("u_max must be < 1 (got 1.2)"), &r);
+  const grpc::Status s = ToGrpcStatus(InvalidFieldError("u_max", "u_max must be < 1 (got 1.2)"));
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(s.error_message(), "u_max must be < 1 (got 1.2)");
   google::rpc::Status details;
@@ -86,15 +89,19 @@ TEST(StatusMapping, FieldErrorsCarryBadRequestDetails) {
   EXPECT_EQ(bad.field_violations(0).description(), "u_max must be < 1 (got 1.2)");
 }
 
-TEST(StatusMapping, OtherErrorsCarryNoDetails) {
-  const v1::ComputeStrategyRequest r;
-  EXPECT_TRUE(ToGrpcStatus(absl::DeadlineExceededError("deadline of 5 ms exceeded"), &r)
+// The field comes from the payload only: a message that merely starts with a field name
+// carries no details, and any code with a field does.
+TEST(StatusMapping, OnlyErrorsCarryingAFieldHaveDetails) {
+  EXPECT_TRUE(ToGrpcStatus(absl::DeadlineExceededError("deadline of 5 ms exceeded"))
                   .error_details()
                   .empty());
-  EXPECT_TRUE(ToGrpcStatus(absl::InvalidArgumentError("request body is bad"), &r)
+  EXPECT_TRUE(ToGrpcStatus(absl::InvalidArgumentError("u_max must be < 1 (got 1.2)"))
                   .error_details()
                   .empty());
-  EXPECT_TRUE(ToGrpcStatus(absl::InvalidArgumentError("u_max bad")).error_details().empty());
+  EXPECT_FALSE(ToGrpcStatus(FieldError(absl::StatusCode::kOutOfRange, "evaders[3]",
+                                       "total_time exceeds the range of double at evader 3"))
+                   .error_details()
+                   .empty());
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// Test-only helpers: seeded random scenarios and a status matcher. Header-only.
+// Test-only helpers: seeded random scenarios and uniform points; the status matcher is
+// evasion/testing/status_matchers.h. Header-only.
 #ifndef EVASION_INTERNAL_TEST_UTIL_H_
 #define EVASION_INTERNAL_TEST_UTIL_H_
 
@@ -8,6 +9,7 @@
 
 #include "absl/status/status.h"
 #include "evasion/model.h"
+#include "evasion/testing/status_matchers.h"
 #include "gmock/gmock.h"
 
 namespace evasion::testing {
@@ -43,13 +45,6 @@ inline ::testing::AssertionResult RelNear(double expected, double actual, double
   if (std::abs(expected - actual) <= rel * scale) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "expected " << expected << " got " << actual
                                        << " (rel tol " << rel << ")";
-}
-
-MATCHER_P2(StatusIs, code, message_matcher, "") {
-  const absl::Status& s = arg;
-  return s.code() == code &&
-         ::testing::ExplainMatchResult(message_matcher, std::string(s.message()),
-                                       result_listener);
 }
 
 }  // namespace evasion::testing
