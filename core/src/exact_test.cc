@@ -1,9 +1,10 @@
 // EXACT (Pareto-frontier sweep) against EXHAUSTIVE search and against a continuous speed
 // grid; the (a, b) stage map of docs/exact.md against the stage formulas.
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "evasion/model.h"
@@ -212,8 +213,70 @@ TEST(Exact, DominatesEveryHeuristicOnLargeInstances) {
   }
 }
 
-TEST(Exact, FrontierStaysSmallOnRandomInstances) {
-  // The O(n * frontier) cost claim: record the largest frontier over many instances.
+// Brute force: the states (a, b) = (T - P, T + P) after evader k of all 2^(k+1) extreme
+// assignments, and the size of their Pareto set (distinct states not weakly dominated by
+// another). By the dominance lemma the sweep's frontier after evader k is exactly that
+// set, so frontier_max (the largest over k) must equal the brute-force maximum.
+std::size_t BruteForceLargestFrontier(const Scenario& sc, Pursuit pursuit) {
+  struct State {
+    double t, p;
+  };
+  std::vector<State> states{{0.0, sc.pursuer.y}};
+  double from_x = sc.pursuer.x;
+  std::size_t largest = 0;
+  for (const Point& e : sc.evaders) {
+    std::vector<State> next;
+    next.reserve(2 * states.size());
+    for (const State& s : states) {
+      for (double v : {sc.u_min, sc.u_max}) {
+        const Stage st = PursuitStage(pursuit, PursuerState{s.t, Point{from_x, s.p}}, e, v);
+        next.push_back({s.t + st.duration, st.point.y});
+      }
+    }
+    std::vector<std::pair<double, double>> ab;
+    for (const State& s : next) ab.emplace_back(s.t - s.p, s.t + s.p);
+    std::sort(ab.begin(), ab.end());
+    ab.erase(std::unique(ab.begin(), ab.end()), ab.end());
+    std::size_t pareto = 0;
+    for (const auto& q : ab) {
+      bool dominated = false;
+      for (const auto& o : ab) {
+        if (o != q && o.first >= q.first && o.second >= q.second) {
+          dominated = true;
+          break;
+        }
+      }
+      pareto += !dominated;
+    }
+    largest = std::max(largest, pareto);
+    states = std::move(next);
+    from_x = e.x;
+  }
+  return largest;
+}
+
+TEST(Exact, FrontierIsTheParetoSetOfAllExtremeAssignments) {
+  std::mt19937_64 rng(29);
+  std::size_t above_one = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Scenario sc = RandomScenario(rng, 1 + rng() % 10);
+    for (Pursuit pursuit : {Pursuit::kManhattan, Pursuit::kEuclidean}) {
+      StrategyOptions opt;
+      opt.pursuit = pursuit;
+      absl::StatusOr<StrategyResult> r = ComputeStrategy(sc, opt);
+      ASSERT_TRUE(r.ok()) << r.status();
+      const std::size_t brute = BruteForceLargestFrontier(sc, pursuit);
+      ASSERT_EQ(r->frontier_max, brute) << "trial " << trial << " " << PursuitName(pursuit);
+      above_one += brute > 1;
+    }
+  }
+  // Both kinds of instance occur: a single dominating state and a real trade-off.
+  EXPECT_GT(above_one, 30u);
+}
+
+TEST(Exact, LargeRandomInstancesFinishOrReportOverflow) {
+  // Records the largest frontier on n = 100 (docs/exact.md quotes it; not asserted: the
+  // frontier has no proven bound). Exponential growth may overflow double: OutOfRange.
   std::mt19937_64 rng(29);
   std::size_t largest = 0;
   int finished = 0;
@@ -222,7 +285,6 @@ TEST(Exact, FrontierStaysSmallOnRandomInstances) {
     StrategyOptions opt;
     absl::StatusOr<StrategyResult> r = ComputeStrategy(sc, opt);
     if (!r.ok()) {
-      // Exponential growth may overflow double; that must be OutOfRange.
       ASSERT_EQ(r.status().code(), absl::StatusCode::kOutOfRange) << r.status();
       continue;
     }
@@ -231,7 +293,6 @@ TEST(Exact, FrontierStaysSmallOnRandomInstances) {
   }
   std::printf("EXACT on %d finite instances of n=100: largest frontier %zu\n", finished, largest);
   EXPECT_GE(finished, 150);
-  EXPECT_LE(largest, 8u);
 }
 
 TEST(Exact, OverflowNamesTheEvader) {

@@ -1,8 +1,12 @@
 // CallControl -> Interrupt, and the compute slots a queued call waits for.
 #include "server/interrupt.h"
 
+#include <atomic>
+#include <chrono>
+#include <future>
 #include <thread>
 
+#include "evasion/testing/status_matchers.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "server/dispatch.h"
@@ -10,6 +14,7 @@
 namespace evasion::server {
 namespace {
 
+using ::evasion::testing::StatusIs;
 using ::testing::HasSubstr;
 
 TEST(CheckCall, OkWithoutDeadlineOrCancellation) {
@@ -21,14 +26,13 @@ TEST(CheckCall, PastDeadlineIsDeadlineExceededNamingTheDeadline) {
   c.deadline = Clock::now() - std::chrono::milliseconds(1);
   c.deadline_ms = 50;
   const absl::Status s = CheckCall(c);
-  EXPECT_EQ(s.code(), absl::StatusCode::kDeadlineExceeded);
-  EXPECT_THAT(std::string(s.message()), HasSubstr("50 ms"));
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kDeadlineExceeded, HasSubstr("50 ms")));
 }
 
 TEST(CheckCall, ClientGoneIsCancelled) {
   CallControl c;
   c.client_gone = [] { return true; };
-  EXPECT_EQ(CheckCall(c).code(), absl::StatusCode::kCancelled);
+  EXPECT_THAT(CheckCall(c), StatusIs(absl::StatusCode::kCancelled, ::testing::_));
 }
 
 TEST(CheckCall, ClientGoneJustBeforeTheDeadlineIsADeadline) {
@@ -38,10 +42,9 @@ TEST(CheckCall, ClientGoneJustBeforeTheDeadlineIsADeadline) {
   c.deadline_slack = std::chrono::milliseconds(50);
   c.client_gone = [] { return true; };
   const absl::Status s = CheckCall(c);
-  EXPECT_EQ(s.code(), absl::StatusCode::kDeadlineExceeded);
-  EXPECT_THAT(std::string(s.message()), HasSubstr("client timed out"));
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kDeadlineExceeded, HasSubstr("client timed out")));
   c.deadline = Clock::now() + std::chrono::seconds(60);
-  EXPECT_EQ(CheckCall(c).code(), absl::StatusCode::kCancelled);
+  EXPECT_THAT(CheckCall(c), StatusIs(absl::StatusCode::kCancelled, ::testing::_));
 }
 
 TEST(CheckCall, AbortWinsOverDeadlineAndCancellation) {
@@ -51,8 +54,7 @@ TEST(CheckCall, AbortWinsOverDeadlineAndCancellation) {
   c.deadline = Clock::now() - std::chrono::milliseconds(1);
   c.client_gone = [] { return true; };
   const absl::Status s = CheckCall(c);
-  EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable);
-  EXPECT_THAT(std::string(s.message()), HasSubstr("shutting down"));
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kUnavailable, HasSubstr("shutting down")));
 }
 
 TEST(MakeInterrupt, SeesCancellationThatHappensLater) {
@@ -62,7 +64,7 @@ TEST(MakeInterrupt, SeesCancellationThatHappensLater) {
   const Interrupt interrupt = MakeInterrupt(c);
   EXPECT_TRUE(interrupt().ok());
   gone->store(true);
-  EXPECT_EQ(interrupt().code(), absl::StatusCode::kCancelled);
+  EXPECT_THAT(interrupt(), StatusIs(absl::StatusCode::kCancelled, ::testing::_));
 }
 
 TEST(DeadlineAfter, IsCappedAtTheMaximum) {
@@ -78,21 +80,40 @@ TEST(ComputeSlots, QueuedCallGivesUpAtItsDeadline) {
   CallControl c;
   c.deadline = DeadlineAfter(30, 1000);
   c.deadline_ms = 30;
-  EXPECT_EQ(slots.Acquire(c).code(), absl::StatusCode::kDeadlineExceeded);
+  EXPECT_THAT(slots.Acquire(c), StatusIs(absl::StatusCode::kDeadlineExceeded, ::testing::_));
   slots.Release();
   EXPECT_TRUE(slots.Acquire(CallControl{}).ok());
   slots.Release();
 }
 
+// Only Release's notify can wake this waiter: its deadline is an hour away and its client
+// never leaves. Without the notify, Acquire (a condition-variable wait without polling)
+// would sleep for the hour, and the bounded wait below fails.
 TEST(ComputeSlots, ReleaseWakesAWaiter) {
   ComputeSlots slots(1);
   ASSERT_TRUE(slots.Acquire(CallControl{}).ok());
-  absl::Status waited = absl::UnknownError("not run");
-  std::thread waiter([&] { waited = slots.Acquire(CallControl{}); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  std::atomic<bool> checked{false};
+  CallControl c;
+  c.deadline = Clock::now() + std::chrono::hours(1);
+  c.client_gone = [&checked] {
+    checked.store(true);
+    return false;
+  };
+  std::promise<absl::Status> waited;
+  std::future<absl::Status> result = waited.get_future();
+  std::thread waiter([&] { waited.set_value(slots.Acquire(c)); });
+  // The waiter has checked its call (under the slots' lock) and waits; bounded in time.
+  for (int i = 0; i < 2000 && !checked.load(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_EQ(result.wait_for(std::chrono::milliseconds(50)), std::future_status::timeout)
+      << "Acquire returned while no slot was free";
   slots.Release();
+  const bool woke = result.wait_for(std::chrono::seconds(10)) == std::future_status::ready;
+  EXPECT_TRUE(woke) << "Release did not wake the waiter";
+  if (!woke) slots.Release();  // let the thread finish so the test can report
   waiter.join();
-  EXPECT_TRUE(waited.ok()) << waited;
+  EXPECT_TRUE(result.get().ok());
   slots.Release();
 }
 
@@ -106,7 +127,7 @@ TEST(ComputeSlots, QueuedCallLeavesWhenClientGoes) {
   std::thread waiter([&] { waited = slots.Acquire(c); });
   gone->store(true);
   waiter.join();
-  EXPECT_EQ(waited.code(), absl::StatusCode::kCancelled);
+  EXPECT_THAT(waited, StatusIs(absl::StatusCode::kCancelled, ::testing::_));
   slots.Release();
 }
 

@@ -1,12 +1,14 @@
 // Server flags: every limit flag reaches api::Limits, and Validate() names the flag.
 #include "server/options.h"
 
+#include "evasion/testing/status_matchers.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
 namespace evasion::server {
 namespace {
 
+using ::evasion::testing::StatusIs;
 using ::testing::HasSubstr;
 
 ServerOptions Parse(std::vector<std::string> args) {
@@ -65,8 +67,7 @@ TEST(ServerOptions, ValidateNamesTheFlag) {
            {{"--max-deadline-ms", "10", "--http-deadline-ms", "20"}, "--max-deadline-ms"},
            {{"--max-exhaustive-n", "41"}, "max_exhaustive_n"}}) {
     const absl::Status s = Parse(c.args).Validate();
-    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << c.needle;
-    EXPECT_THAT(std::string(s.message()), HasSubstr(c.needle));
+    EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(c.needle))) << c.needle;
   }
 }
 

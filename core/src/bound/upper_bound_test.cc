@@ -5,12 +5,14 @@
 #include <random>
 
 #include "absl/status/status.h"
+#include "evasion/testing/status_matchers.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
 namespace evasion {
 namespace {
 
+using ::evasion::testing::StatusIs;
 using ::testing::HasSubstr;
 
 UpperBoundParams Params(uint32_t n, double u_min, double u_max, double area = 100.0,
@@ -156,8 +158,7 @@ TEST(ComputeUpperBound, RejectsBadParamsNamingTheField) {
   auto code_and = [](const UpperBoundParams& p, const char* text,
                      std::optional<uint32_t> n_max = std::nullopt) {
     const absl::Status s = ComputeUpperBound(p, n_max, false).status();
-    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << text;
-    EXPECT_THAT(s.message(), HasSubstr(text));
+    EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(text))) << text;
   };
   code_and(Params(1, 0.1, 0.5), "n must be >= 2 (got 1)");
   code_and(Params(5, 0.1, 1.2), "u_max must be < 1 (got 1.2)");
@@ -176,7 +177,7 @@ TEST(ComputeUpperBound, StopsWhenInterrupted) {
   const absl::Status s =
       ComputeUpperBound(p, std::nullopt, false, [] { return absl::CancelledError("stop"); })
           .status();
-  EXPECT_EQ(s.code(), absl::StatusCode::kCancelled);
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kCancelled, ::testing::_));
 }
 
 }  // namespace

@@ -1,15 +1,42 @@
 #include "evasion/experiments.h"
 
+#include <cmath>
 #include <string>
 
 #include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "evasion/testing/status_matchers.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
 namespace evasion {
 namespace {
 
+using ::evasion::testing::StatusIs;
 using ::testing::HasSubstr;
+
+// Every number of the rows, at full precision: rows are equal when these are.
+std::string Key(const Stat& s) { return absl::StrFormat("%.17g,%.17g,%.17g,%.17g;", s.mean, s.sd, s.min, s.max); }
+std::string Key(const std::vector<SimsRow>& rows) {
+  std::string out;
+  for (const SimsRow& r : rows) {
+    absl::StrAppend(&out, r.n, ",", r.seq_grec_optimal, ",", r.random_sampling_optimal, ",",
+                    r.greedy_optimal, ",", r.samples, ":", Key(r.seq_grec), Key(r.random_sampling),
+                    Key(r.greedy), Key(r.exact), "\n");
+  }
+  return out;
+}
+std::string Key(const std::vector<UpperBoundRow>& rows) {
+  std::string out;
+  for (const UpperBoundRow& r : rows) {
+    absl::StrAppend(&out, r.n, ",", r.n_max_star, ",", r.n_max_argmax, ",",
+                    absl::StrFormat("%.17g,%.17g,%.17g,%.17g", r.mean_nmax, r.bound_star,
+                                    r.bound_argmax, r.max_rel_sim_gap),
+                    ":", Key(r.random_nmax), Key(r.at_star), Key(r.at_argmax), "\n");
+  }
+  return out;
+}
 
 ExperimentOptions Small() {
   ExperimentOptions o;
@@ -21,17 +48,17 @@ ExperimentOptions Small() {
   return o;
 }
 
-TEST(SimsExperiment, CsvIsReproducibleForASeedAndChangesWithIt) {
+TEST(SimsExperiment, RowsAreReproducibleForASeedAndChangeWithIt) {
   absl::StatusOr<std::vector<SimsRow>> a = RunSimsExperiment(Small());
   absl::StatusOr<std::vector<SimsRow>> b = RunSimsExperiment(Small());
   ASSERT_TRUE(a.ok()) << a.status();
   ASSERT_TRUE(b.ok());
-  EXPECT_EQ(SimsCsv(*a), SimsCsv(*b));
+  EXPECT_EQ(Key(*a), Key(*b));
   ExperimentOptions other = Small();
   other.seed = 78;
   absl::StatusOr<std::vector<SimsRow>> c = RunSimsExperiment(other);
   ASSERT_TRUE(c.ok());
-  EXPECT_NE(SimsCsv(*a), SimsCsv(*c));
+  EXPECT_NE(Key(*a), Key(*c));
   ASSERT_EQ(a->size(), 3u);  // n = 2, 5, 8
   EXPECT_EQ((*a)[2].n, 8u);
 }
@@ -42,7 +69,7 @@ TEST(SimsExperiment, RowsDoNotDependOnTheRange) {
   absl::StatusOr<std::vector<SimsRow>> a = RunSimsExperiment(Small());
   absl::StatusOr<std::vector<SimsRow>> b = RunSimsExperiment(one);
   ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_EQ(SimsCsv({(*a)[1]}), SimsCsv(*b));
+  EXPECT_EQ(Key(std::vector<SimsRow>{(*a)[1]}), Key(*b));
 }
 
 TEST(SimsExperiment, ExactIsNeverBeaten) {
@@ -52,8 +79,37 @@ TEST(SimsExperiment, ExactIsNeverBeaten) {
     EXPECT_GE(r.exact.mean, r.seq_grec.mean * (1 - 1e-12)) << r.n;
     EXPECT_GE(r.exact.mean, r.random_sampling.mean * (1 - 1e-12)) << r.n;
     EXPECT_GE(r.exact.mean, r.greedy.mean * (1 - 1e-12)) << r.n;
-    EXPECT_LE(r.seq_grec_optimal, 6u);
   }
+}
+
+// Each trial's heuristic total is at most EXACT's, so "optimal in every trial" holds
+// exactly when the means agree, and a count short of the trials leaves a gap in the mean.
+// This ties the counts to the totals they were computed from (and can fail either way).
+TEST(SimsExperiment, OptimalCountsAgreeWithTheMeans) {
+  ExperimentOptions o = Small();
+  o.n_min = 2;
+  o.n_max = 14;
+  o.n_step = 4;
+  absl::StatusOr<std::vector<SimsRow>> rows = RunSimsExperiment(o);
+  ASSERT_TRUE(rows.ok()) << rows.status();
+  int short_of_all = 0;
+  for (const SimsRow& r : *rows) {
+    const auto check = [&](const char* name, uint32_t count, const Stat& s) {
+      const bool means_agree = std::abs(s.mean - r.exact.mean) <= 1e-9 * r.exact.mean;
+      EXPECT_EQ(count == o.trials, means_agree) << name << " n=" << r.n << " count=" << count
+                                                << " mean=" << s.mean << " exact=" << r.exact.mean;
+      if (count < o.trials) {
+        ++short_of_all;
+        EXPECT_LT(s.mean, r.exact.mean) << name << " n=" << r.n;
+      }
+    };
+    check("SEQ_GREC", r.seq_grec_optimal, r.seq_grec);
+    check("RANDOM_SAMPLING", r.random_sampling_optimal, r.random_sampling);
+    check("GREEDY", r.greedy_optimal, r.greedy);
+  }
+  // The instances are hard enough that some heuristic misses the optimum somewhere, so
+  // both directions of the equivalence are exercised.
+  EXPECT_GT(short_of_all, 0);
   // n = 2: 2^2 = 4 assignments, ~60 samples: random sampling finds the optimum.
   EXPECT_EQ((*rows)[0].random_sampling_optimal, 6u);
 }
@@ -76,7 +132,7 @@ TEST(UpperBoundExperiment, IsReproducibleAndToursMatchSimulation) {
   o.progress = nullptr;
   absl::StatusOr<std::vector<UpperBoundRow>> b = RunUpperBoundExperiment(o);
   ASSERT_TRUE(b.ok());
-  EXPECT_EQ(UpperBoundCsv(*a), UpperBoundCsv(*b));
+  EXPECT_EQ(Key(*a), Key(*b));
   for (const UpperBoundRow& r : *a) {
     EXPECT_LT(r.max_rel_sim_gap, 1e-9);
     EXPECT_GE(r.bound_argmax, r.bound_star);
@@ -88,8 +144,8 @@ TEST(Experiments, RejectBadOptionsNamingTheField) {
   ExperimentOptions o = Small();
   o.n_max = 1;
   absl::Status s = RunSimsExperiment(o).status();
-  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(s.message(), HasSubstr("n_max must be >= n_min (got n_min=2, n_max=1)"));
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument,
+                          HasSubstr("n_max must be >= n_min (got n_min=2, n_max=1)")));
   o = Small();
   o.trials = 0;
   EXPECT_THAT(RunSimsExperiment(o).status().message(), HasSubstr("trials must be >= 1 (got 0)"));
@@ -103,30 +159,8 @@ TEST(Experiments, RejectBadOptionsNamingTheField) {
               HasSubstr("n_min must be >= 2 for the upper bound (got 1)"));
   o = Small();
   o.interrupt = [] { return absl::CancelledError("stop"); };
-  EXPECT_EQ(RunUpperBoundExperiment(o).status().code(), absl::StatusCode::kCancelled);
-}
-
-TEST(RenderSvg, DrawsEverySeriesWithItsLegend) {
-  Plot plot;
-  plot.title = "t <x>";
-  PlotSeries a;
-  a.name = "alpha";
-  a.color = "#123456";
-  a.x = {1, 2, 3};
-  a.y = {1, 4, 9};
-  a.err = {0.5, 0.5, 0.5};
-  PlotSeries b = a;
-  b.name = "beta";
-  b.err.clear();
-  b.dashed = true;
-  plot.series = {a, b};
-  const std::string svg = RenderSvg(plot);
-  EXPECT_THAT(svg, HasSubstr("<svg xmlns=\"http://www.w3.org/2000/svg\""));
-  EXPECT_THAT(svg, HasSubstr(">alpha</text>"));
-  EXPECT_THAT(svg, HasSubstr(">beta</text>"));
-  EXPECT_THAT(svg, HasSubstr("t &lt;x&gt;"));
-  EXPECT_THAT(svg, HasSubstr("stroke-dasharray"));
-  EXPECT_THAT(svg, HasSubstr("</svg>"));
+  EXPECT_THAT(RunUpperBoundExperiment(o).status(),
+              StatusIs(absl::StatusCode::kCancelled, ::testing::_));
 }
 
 }  // namespace

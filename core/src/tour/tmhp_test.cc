@@ -14,6 +14,7 @@
 namespace evasion {
 namespace {
 
+using ::evasion::testing::StatusIs;
 using ::testing::HasSubstr;
 
 using ::evasion::testing::UniformPoints;
@@ -151,17 +152,16 @@ TEST(ComputeCaptureTour, PartsAddUpAndMatchSimulation) {
 TEST(ComputeCaptureTour, RejectsBadInputNamingTheField) {
   const std::vector<Point> pts{{0, 1}, {2, 3}};
   absl::Status s = ComputeCaptureTour({0, 0}, pts, {true}, 0.2, 0.5, TourOptions{}).status();
-  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(s.message(), HasSubstr("fast must have one entry per evader (got 1 for 2"));
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument,
+                          HasSubstr("fast must have one entry per evader (got 1 for 2")));
   s = ComputeCaptureTour({0, 0}, pts, {true, false}, 0.2, 1.2, TourOptions{}).status();
-  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(s.message(), HasSubstr("u_max"));
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("u_max")));
   s = SolveTmhp({0, 0}, pts, 1.0, TourOptions{}).status();
-  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(s.message(), HasSubstr("v must be in (0, 1) (got 1)"));
+  EXPECT_THAT(
+      s, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("v must be in (0, 1) (got 1)")));
   s = SimulateTour({0, 0}, pts, {0.5, 0.5}, std::vector<std::size_t>{1, 1}).status();
-  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(s.message(), HasSubstr("order[1] repeats evader 1"));
+  EXPECT_THAT(s,
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("order[1] repeats evader 1")));
 }
 
 TEST(ComputeCaptureTour, StopsWhenInterrupted) {
@@ -171,7 +171,7 @@ TEST(ComputeCaptureTour, StopsWhenInterrupted) {
   o.interrupt = []() { return absl::DeadlineExceededError("deadline exceeded"); };
   absl::Status s =
       ComputeCaptureTour({0, 0}, pts, std::vector<bool>(5000, true), 0.2, 0.5, o).status();
-  EXPECT_EQ(s.code(), absl::StatusCode::kDeadlineExceeded);
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kDeadlineExceeded, ::testing::_));
 }
 
 }  // namespace
