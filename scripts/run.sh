@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The README's main command: install missing packages, build, start evasion-server on free
 # loopback ports, wait until GET /readyz answers, ask it for the strategy of a random
-# 8-evader scenario through the CLI, then stop the server with SIGTERM.
+# 8-evader scenario through the CLI, then keep the server in the foreground (its
+# addresses printed, its log followed) until Ctrl-C or SIGTERM, which stop it cleanly.
 # Environment: EVASION_BUILD_DIR (default build), EVASION_JOBS (default 2),
-# EVASION_DEFAULT_PORTS=1 to use 50051/8080/9464 instead of free ports.
+# EVASION_DEFAULT_PORTS=1 to use 50051/8080/9464 instead of free ports,
+# EVASION_RUN_ONCE=1 to stop the server right after the demo query (CI and tests).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -61,14 +63,39 @@ echo "\$ evasion generate --n 8 --seed 1 | evasion strategy --server 127.0.0.1:$
 "$bin/evasion" generate --n 8 --seed 1 |
   "$bin/evasion" strategy --server "127.0.0.1:$grpc_port" --input - --format table
 
-trap - EXIT
-kill -TERM "$server_pid"
-server_status=0
-wait "$server_pid" || server_status=$?
-if [[ "$server_status" != 0 ]]; then
-  echo "run.sh: evasion-server exited with status $server_status after SIGTERM; log:" >&2
-  cat "$log" >&2
-  exit 1
+# Stops the server with SIGTERM and checks that it drained and exited 0.
+finish() {
+  trap - EXIT INT TERM
+  kill -TERM "$server_pid" 2>/dev/null || true
+  server_status=0
+  wait "$server_pid" || server_status=$?
+  [[ -n "${tail_pid:-}" ]] && { kill "$tail_pid" 2>/dev/null || true; wait "$tail_pid" 2>/dev/null || true; }
+  if [[ "$server_status" != 0 ]]; then
+    echo "run.sh: evasion-server exited with status $server_status after SIGTERM; log:" >&2
+    cat "$log" >&2
+    exit 1
+  fi
+  echo "evasion-server stopped cleanly (SIGTERM, exit 0)"
+  rm -f "$log"
+  exit 0
+}
+
+if [[ "${EVASION_RUN_ONCE:-0}" == 1 ]]; then
+  finish
 fi
-echo "evasion-server stopped cleanly (SIGTERM, exit 0)"
-rm -f "$log"
+
+trap finish INT TERM
+echo
+echo "evasion-server is running (pid $server_pid): gRPC 127.0.0.1:$grpc_port," \
+  "HTTP http://127.0.0.1:$http_port, metrics http://127.0.0.1:$metrics_port/metrics"
+echo "Ctrl-C (or SIGTERM to pid $$) stops it. Its log ($log):"
+tail -n +1 -f --pid="$server_pid" "$log" &
+tail_pid=$!
+# `wait` returns early when a trapped signal arrives; finish then stops the server.
+while kill -0 "$server_pid" 2>/dev/null; do
+  wait "$server_pid" || true
+done
+trap - EXIT INT TERM
+[[ -n "${tail_pid:-}" ]] && wait "$tail_pid" 2>/dev/null || true
+echo "run.sh: evasion-server exited on its own; log: $log" >&2
+exit 1
