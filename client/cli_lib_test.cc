@@ -4,16 +4,19 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "api/handlers.h"
 #include "client/generate.h"
 #include "client/render.h"
 #include "client/table.h"
 #include "client/util.h"
+#include "evasion/testing/status_matchers.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
 namespace evasion::cli {
 namespace {
 
+using ::evasion::testing::StatusIs;
 using ::testing::HasSubstr;
 
 TEST(Generate, SameSeedGivesSameRequest) {
@@ -76,8 +79,8 @@ TEST(Generate, RejectsBadOptionsNamingTheFlag) {
   EXPECT_THAT(GenerateRequest(o).status().message(), HasSubstr("--n"));
   o.n = 3;
   o.side = -1;
-  EXPECT_EQ(GenerateRequest(o).status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(GenerateRequest(o).status().message(), HasSubstr("--side"));
+  EXPECT_THAT(GenerateRequest(o).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("--side")));
   o.side = 1;
   o.u_max = 1.2;
   EXPECT_THAT(GenerateRequest(o).status().message(), HasSubstr("u_max"));
@@ -87,7 +90,8 @@ TEST(Generate, ParsesAlgorithmAndPursuitNames) {
   EXPECT_EQ(*ParseAlgorithmName("seq-grec"), v1::ALGORITHM_SEQ_GREC);
   EXPECT_EQ(*ParseAlgorithmName("RANDOM_SAMPLING"), v1::ALGORITHM_RANDOM_SAMPLING);
   EXPECT_EQ(*ParseAlgorithmName("ALGORITHM_EXHAUSTIVE"), v1::ALGORITHM_EXHAUSTIVE);
-  EXPECT_EQ(ParseAlgorithmName("fastest").status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(ParseAlgorithmName("fastest").status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
   EXPECT_EQ(*ParsePursuitName("euclidean"), v1::PURSUIT_EUCLIDEAN);
   EXPECT_THAT(ParsePursuitName("taxi").status().message(), HasSubstr("--pursuit"));
 }
@@ -106,6 +110,11 @@ TEST(OneLine, CollapsesNewlines) {
   EXPECT_EQ(OneLine(""), "unknown error");
 }
 
+// A real schedule from the real solver (the in-process handler, EXACT). By hand
+// (Manhattan): evader 0 at (3, 1) chased from (0, 0) at 0.5 is caught at t = 8, y = 5
+// (X leg 3, then gap 2.5 at closing speed 0.5); at 0.1 at t = 4.44, y = 1.44. Either
+// way evader 1 at (-2, 4) at 0.5 is caught at t = 24, y = 16, the best of the four
+// extreme assignments (13.33 with 0.1 for evader 1).
 v1::ComputeStrategyResponse TwoEvaderResponse(v1::ComputeStrategyRequest* request) {
   request->mutable_pursuer()->set_x(0);
   request->mutable_pursuer()->set_y(0);
@@ -117,25 +126,18 @@ v1::ComputeStrategyResponse TwoEvaderResponse(v1::ComputeStrategyRequest* reques
   e->set_y(4);
   request->set_u_min(0.1);
   request->set_u_max(0.5);
-  v1::ComputeStrategyResponse r;
-  r.set_total_time(12.5);
-  r.set_algorithm_used(v1::ALGORITHM_EXACT);
-  r.set_pursuit(v1::PURSUIT_MANHATTAN);
-  auto* c = r.add_intercepts();
-  c->set_evader_index(0);
-  c->set_time(5);
-  c->set_stage_time(5);
-  c->set_speed(0.5);
-  c->mutable_point()->set_x(3);
-  c->mutable_point()->set_y(3.5);
-  c = r.add_intercepts();
-  c->set_evader_index(1);
-  c->set_time(12.5);
-  c->set_stage_time(7.5);
-  c->set_speed(0.1);
-  c->mutable_point()->set_x(-2);
-  c->mutable_point()->set_y(5.25);
-  return r;
+  absl::StatusOr<v1::ComputeStrategyResponse> r = api::ComputeStrategy(*request, api::Limits{});
+  EXPECT_TRUE(r.ok()) << r.status();
+  return r.ok() ? *r : v1::ComputeStrategyResponse{};
+}
+
+TEST(Fixture, IsTheScheduleComputedByHand) {
+  v1::ComputeStrategyRequest request;
+  const auto r = TwoEvaderResponse(&request);
+  ASSERT_EQ(r.intercepts_size(), 2);
+  EXPECT_NEAR(r.total_time(), 24.0, 1e-12);
+  EXPECT_NEAR(r.intercepts(1).point().y(), 16.0, 1e-12);
+  EXPECT_DOUBLE_EQ(r.intercepts(1).speed(), 0.5);
 }
 
 TEST(Table, HasOneRowPerInterceptAndTheTotals) {
@@ -143,9 +145,10 @@ TEST(Table, HasOneRowPerInterceptAndTheTotals) {
   const auto r = TwoEvaderResponse(&request);
   const std::string t = TableFor(r);
   EXPECT_THAT(t, HasSubstr("stage_time"));
-  EXPECT_THAT(t, HasSubstr("total_time       12.5"));
+  EXPECT_THAT(t, HasSubstr("total_time       24"));
   EXPECT_THAT(t, HasSubstr("algorithm_used   EXACT"));
-  EXPECT_THAT(t, HasSubstr("5.25"));
+  EXPECT_THAT(t, HasSubstr(Num(r.intercepts(0).point().y())));
+  EXPECT_THAT(t, HasSubstr(Num(r.intercepts(0).time())));
 }
 
 TEST(Render, DrawsOneMarkerPerEvaderAndAManhattanPath) {
@@ -162,7 +165,7 @@ TEST(Render, DrawsOneMarkerPerEvaderAndAManhattanPath) {
   EXPECT_EQ(count("class=\"evader-start\""), 2);
   EXPECT_EQ(count("class=\"track\""), 2);
   EXPECT_EQ(count("class=\"pursuer-path\""), 1);
-  EXPECT_THAT(*svg, HasSubstr("total time: 12.5"));
+  EXPECT_THAT(*svg, HasSubstr("total time: 24"));
   // Manhattan: start, X leg end, capture, X leg end, capture = 5 vertices.
   const std::size_t at = svg->find("points=\"");
   const std::size_t end = svg->find('"', at + 8);
@@ -174,7 +177,8 @@ TEST(Render, RejectsAResponseForOtherEvaders) {
   v1::ComputeStrategyRequest request;
   auto r = TwoEvaderResponse(&request);
   r.mutable_intercepts()->RemoveLast();
-  EXPECT_EQ(RenderSvg(request, r).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(RenderSvg(request, r).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
 }
 
 // The cy of each capture marker, in capture order.
@@ -222,6 +226,29 @@ TEST(Render, SymlogKeepsTheOrderOfHeightsAndLabelsDecades) {
   ASSERT_TRUE(linear.ok());
   const std::vector<double> ly = InterceptYs(*linear);
   EXPECT_LT((ly[0] - ly[2]) / (ly[0] - ly[3]), 0.02);
+}
+
+TEST(RenderSvg, DrawsEveryPlotSeriesWithItsLegend) {
+  Plot plot;
+  plot.title = "t <x>";
+  PlotSeries a;
+  a.name = "alpha";
+  a.color = "#123456";
+  a.x = {1, 2, 3};
+  a.y = {1, 4, 9};
+  a.err = {0.5, 0.5, 0.5};
+  PlotSeries b = a;
+  b.name = "beta";
+  b.err.clear();
+  b.dashed = true;
+  plot.series = {a, b};
+  const std::string svg = RenderSvg(plot);
+  EXPECT_THAT(svg, HasSubstr("<svg xmlns=\"http://www.w3.org/2000/svg\""));
+  EXPECT_THAT(svg, HasSubstr(">alpha</text>"));
+  EXPECT_THAT(svg, HasSubstr(">beta</text>"));
+  EXPECT_THAT(svg, HasSubstr("t &lt;x&gt;"));
+  EXPECT_THAT(svg, HasSubstr("stroke-dasharray"));
+  EXPECT_THAT(svg, HasSubstr("</svg>"));
 }
 
 }  // namespace

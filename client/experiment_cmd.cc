@@ -14,6 +14,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "client/render.h"
 #include "client/util.h"
 #include "evasion/experiments.h"
 #include "evasion/tour.h"

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 
 namespace evasion::cli {
 namespace {
@@ -309,5 +310,195 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
   svg += "</g>\n</svg>\n";
   return svg;
 }
+
+// ---- Experiment output (evasion/experiments.h rows): CSV tables and line plots. ----
+
+std::string SimsCsv(const std::vector<SimsRow>& rows) {
+  std::string out =
+      "n,trials_seq_grec_optimal,trials_random_sampling_optimal,trials_greedy_optimal,"
+      "samples,seq_grec_mean,seq_grec_sd,random_sampling_mean,random_sampling_sd,greedy_mean,"
+      "greedy_sd,exact_mean,exact_sd\n";
+  for (const SimsRow& r : rows) {
+    absl::StrAppend(&out, r.n, ",", r.seq_grec_optimal, ",", r.random_sampling_optimal, ",",
+                    r.greedy_optimal, ",", r.samples, ",", G(r.seq_grec.mean, 10), ",",
+                    G(r.seq_grec.sd, 10), ",", G(r.random_sampling.mean, 10), ",",
+                    G(r.random_sampling.sd, 10), ",", G(r.greedy.mean, 10), ",", G(r.greedy.sd, 10),
+                    ",", G(r.exact.mean, 10), ",", G(r.exact.sd, 10), "\n");
+  }
+  return out;
+}
+
+std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows) {
+  std::string out =
+      "n,mean_random_nmax,random_mean,random_sd,star_tour_mean,star_tour_sd,argmax_tour_mean,"
+      "argmax_tour_sd,n_max_star,bound_star,n_max_argmax,bound_argmax,max_rel_sim_gap\n";
+  for (const UpperBoundRow& r : rows) {
+    absl::StrAppend(&out, r.n, ",", G(r.mean_nmax, 10), ",", G(r.random_nmax.mean, 10), ",",
+                    G(r.random_nmax.sd, 10), ",", G(r.at_star.mean, 10), ",", G(r.at_star.sd, 10),
+                    ",", G(r.at_argmax.mean, 10), ",", G(r.at_argmax.sd, 10), ",", r.n_max_star,
+                    ",", G(r.bound_star, 10), ",", r.n_max_argmax, ",", G(r.bound_argmax, 10), ",",
+                    absl::StrFormat("%.3g", r.max_rel_sim_gap), "\n");
+  }
+  return out;
+}
+
+std::string RenderSvg(const Plot& plot) {
+  const double W = 720, H = 440, L = 80, R = 190, T = 40, B = 55;
+  double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
+  auto ty = [&](double v) { return plot.log_y ? std::log10(v) : v; };
+  for (const PlotSeries& s : plot.series) {
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      const double e = s.err.empty() ? 0.0 : s.err[i];
+      xlo = std::min(xlo, s.x[i]);
+      xhi = std::max(xhi, s.x[i]);
+      const double lo = s.y[i] - e;
+      ylo = std::min(ylo, ty(plot.log_y && lo <= 0 ? s.y[i] : lo));
+      yhi = std::max(yhi, ty(s.y[i] + e));
+    }
+  }
+  if (!(xhi > xlo)) xhi = xlo + 1;
+  if (!(yhi > ylo)) yhi = ylo + 1;
+  if (!plot.log_y) ylo = std::min(ylo, 0.0);
+  const double pad = 0.04 * (yhi - ylo);
+  yhi += pad;
+  if (plot.log_y) ylo -= pad;
+  auto X = [&](double v) { return L + (v - xlo) / (xhi - xlo) * (W - L - R); };
+  auto Y = [&](double v) { return H - B - (ty(v) - ylo) / (yhi - ylo) * (H - T - B); };
+  auto Yt = [&](double t) { return H - B - (t - ylo) / (yhi - ylo) * (H - T - B); };
+  std::string svg = absl::StrFormat(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
+      "viewBox=\"0 0 %.0f %.0f\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+      W, H, W, H);
+  absl::StrAppendFormat(&svg, "<text x=\"%.0f\" y=\"22\" font-size=\"15\" text-anchor=\"middle\">%s</text>\n",
+                        (L + W - R) / 2, Escape(plot.title));
+  for (double t : NiceTicks(Range{xlo, xhi})) {
+    absl::StrAppendFormat(&svg,
+                          "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>"
+                          "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%g</text>\n",
+                          X(t), T, X(t), H - B, X(t), H - B + 16, t);
+  }
+  for (double t : NiceTicks(Range{ylo, yhi})) {
+    const std::string label = plot.log_y ? absl::StrFormat("1e%g", t) : absl::StrFormat("%g", t);
+    absl::StrAppendFormat(&svg,
+                          "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>"
+                          "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%s</text>\n",
+                          L, Yt(t), W - R, Yt(t), L - 6, Yt(t) + 4, label);
+  }
+  absl::StrAppendFormat(&svg,
+                        "<rect x=\"%.0f\" y=\"%.0f\" width=\"%.0f\" height=\"%.0f\" fill=\"none\" "
+                        "stroke=\"black\"/>\n",
+                        L, T, W - L - R, H - T - B);
+  absl::StrAppendFormat(&svg, "<text x=\"%.0f\" y=\"%.0f\" text-anchor=\"middle\">%s</text>\n",
+                        (L + W - R) / 2, H - 14, Escape(plot.x_label));
+  absl::StrAppendFormat(&svg,
+                        "<text transform=\"translate(18,%.0f) rotate(-90)\" "
+                        "text-anchor=\"middle\">%s</text>\n",
+                        (T + H - B) / 2, Escape(plot.y_label));
+  for (std::size_t k = 0; k < plot.series.size(); ++k) {
+    const PlotSeries& s = plot.series[k];
+    std::string pts;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      absl::StrAppendFormat(&pts, "%.1f,%.1f ", X(s.x[i]), Y(s.y[i]));
+    }
+    absl::StrAppendFormat(&svg,
+                          "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"1.8\"%s "
+                          "points=\"%s\"/>\n",
+                          s.color, s.dashed ? " stroke-dasharray=\"6,4\"" : "", pts);
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!s.err.empty() && s.err[i] > 0) {
+        const double lo = plot.log_y ? std::max(s.y[i] - s.err[i], s.y[i] * 1e-3) : s.y[i] - s.err[i];
+        absl::StrAppendFormat(&svg,
+                              "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n",
+                              X(s.x[i]), Y(lo), X(s.x[i]), Y(s.y[i] + s.err[i]), s.color);
+      }
+      absl::StrAppendFormat(&svg, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"2.6\" fill=\"%s\"/>\n",
+                            X(s.x[i]), Y(s.y[i]), s.color);
+    }
+    const double ly = T + 14 + 20 * k;
+    absl::StrAppendFormat(&svg,
+                          "<line x1=\"%.0f\" y1=\"%.0f\" x2=\"%.0f\" y2=\"%.0f\" stroke=\"%s\" "
+                          "stroke-width=\"2\"%s/><text x=\"%.0f\" y=\"%.0f\">%s</text>\n",
+                          W - R + 10, ly, W - R + 34, ly, s.color,
+                          s.dashed ? " stroke-dasharray=\"6,4\"" : "", W - R + 40, ly + 4,
+                          Escape(s.name));
+  }
+  svg += "</svg>\n";
+  return svg;
+}
+
+namespace {
+PlotSeries MakeSeries(const char* name, const char* color, bool dashed = false) {
+  PlotSeries s;
+  s.name = name;
+  s.color = color;
+  s.dashed = dashed;
+  return s;
+}
+}  // namespace
+
+Plot SimsPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& o) {
+  Plot plot;
+  plot.title = absl::StrFormat("Mean total intercept time, %u trials, u in [%g, %g]", o.trials,
+                               o.u_min, o.u_max);
+  plot.x_label = "number of evaders n";
+  plot.y_label = "mean total time (log scale)";
+  plot.log_y = true;
+  PlotSeries seq = MakeSeries("SEQ_GREC", "#1f77b4"),
+             rs = MakeSeries("RANDOM_SAMPLING", "#ff7f0e"), gr = MakeSeries("GREEDY", "#2ca02c"),
+             ex = MakeSeries("EXACT (optimum)", "#000000", true);
+  for (const SimsRow& r : rows) {
+    for (PlotSeries* s : {&seq, &rs, &gr, &ex}) s->x.push_back(r.n);
+    seq.y.push_back(r.seq_grec.mean);
+    rs.y.push_back(r.random_sampling.mean);
+    gr.y.push_back(r.greedy.mean);
+    ex.y.push_back(r.exact.mean);
+  }
+  plot.series = {ex, seq, rs, gr};
+  return plot;
+}
+
+Plot UpperBoundPlot(const std::vector<UpperBoundRow>& rows, const ExperimentOptions& o) {
+  Plot plot;
+  plot.title = absl::StrFormat("Capture-tour time vs the bound, A = %g, u in [%g, %g]",
+                               o.side * o.side, o.u_min, o.u_max);
+  plot.x_label = "number of evaders n";
+  plot.y_label = "time to capture all evaders";
+  PlotSeries rnd = MakeSeries("tour, random n_max, sd", "#ff7f0e"),
+             st = MakeSeries("tour, n_max = n_max*", "#9467bd"),
+             am = MakeSeries("tour, n_max = argmax", "#2ca02c"),
+             bs = MakeSeries("bound at n_max*", "#1f77b4", true),
+             ba = MakeSeries("bound at argmax", "#d62728", true);
+  for (const UpperBoundRow& r : rows) {
+    for (PlotSeries* s : {&rnd, &st, &am, &bs, &ba}) s->x.push_back(r.n);
+    rnd.y.push_back(r.random_nmax.mean);
+    rnd.err.push_back(r.random_nmax.sd);
+    st.y.push_back(r.at_star.mean);
+    am.y.push_back(r.at_argmax.mean);
+    bs.y.push_back(r.bound_star);
+    ba.y.push_back(r.bound_argmax);
+  }
+  plot.series = {ba, bs, am, st, rnd};
+  return plot;
+}
+
+Plot SimsRatioPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& o) {
+  Plot plot;
+  plot.title = absl::StrFormat("Mean total time / EXACT's mean, %u trials, u in [%g, %g]",
+                               o.trials, o.u_min, o.u_max);
+  plot.x_label = "number of evaders n";
+  plot.y_label = "fraction of the optimum";
+  PlotSeries seq = MakeSeries("SEQ_GREC", "#1f77b4"),
+             rs = MakeSeries("RANDOM_SAMPLING", "#ff7f0e"), gr = MakeSeries("GREEDY", "#2ca02c");
+  for (const SimsRow& r : rows) {
+    for (PlotSeries* s : {&seq, &rs, &gr}) s->x.push_back(r.n);
+    seq.y.push_back(r.seq_grec.mean / r.exact.mean);
+    rs.y.push_back(r.random_sampling.mean / r.exact.mean);
+    gr.y.push_back(r.greedy.mean / r.exact.mean);
+  }
+  plot.series = {seq, rs, gr};
+  return plot;
+}
+
 
 }  // namespace evasion::cli

@@ -1,14 +1,17 @@
-// `evasion render`: a hand-written SVG of one strategy: the evaders' start points and
-// vertical tracks up to their capture, the pursuer's path (Manhattan: X leg then Y leg;
-// Euclidean: straight segments), numbered intercept points and a legend with the total
-// time and the algorithm. World y points up; the viewBox is fitted to the data.
-// Pure function; thread-safe.
+// The CLI's one SVG/CSV module. `evasion render`: a hand-written SVG of one strategy: the
+// evaders' start points and vertical tracks up to their capture, the pursuer's path
+// (Manhattan: X leg then Y leg; Euclidean: straight segments), numbered intercept points
+// and a legend with the total time and the algorithm; world y points up, the viewBox is
+// fitted to the data. `evasion experiment`: CSV tables and SVG line plots of the rows of
+// evasion/experiments.h. Pure functions; thread-safe.
 #ifndef EVASION_CLIENT_RENDER_H_
 #define EVASION_CLIENT_RENDER_H_
 
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
+#include "evasion/experiments.h"
 #include "evasion/v1/evasion.pb.h"
 
 namespace evasion::cli {
@@ -27,6 +30,30 @@ struct RenderOptions {
 absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
                                       const v1::ComputeStrategyResponse& response,
                                       const RenderOptions& options = {});
+
+
+std::string SimsCsv(const std::vector<SimsRow>& rows);
+std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows);
+
+// A minimal self-contained SVG line plot (no dependencies).
+struct PlotSeries {
+  std::string name;
+  std::string color;  // CSS colour
+  std::vector<double> x, y;
+  std::vector<double> err;  // optional +- bars (same size as y, or empty)
+  bool dashed = false;
+};
+struct Plot {
+  std::string title, x_label, y_label;
+  bool log_y = false;
+  std::vector<PlotSeries> series;
+};
+std::string RenderSvg(const Plot& plot);
+
+Plot SimsPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& options);
+// Each heuristic's mean total divided by EXACT's mean total.
+Plot SimsRatioPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& options);
+Plot UpperBoundPlot(const std::vector<UpperBoundRow>& rows, const ExperimentOptions& options);
 
 }  // namespace evasion::cli
 

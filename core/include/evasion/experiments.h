@@ -1,6 +1,7 @@
-// The paper's Monte Carlo experiments (Sec. V) and their CSV/SVG rendering: "sims" (SEQ_GREC
-// vs RANDOM_SAMPLING, plus GREEDY and EXACT, Fig. "sims") and "upperbound" (capture-tour
-// time with n_max uniform at random vs the theorem's bound, Fig. "upperbound").
+// The paper's Monte Carlo experiments (Sec. V): "sims" (SEQ_GREC vs RANDOM_SAMPLING, plus
+// GREEDY and EXACT, Fig. "sims") and "upperbound" (capture-tour time with n_max uniform at
+// random vs the theorem's bound, Fig. "upperbound"). Their CSV and SVG output is the CLI's
+// (client/render.h).
 // Deterministic for a seed: every (n, trial) draws from its own generator seeded from
 // (seed, n, trial), so rows do not depend on the range or on other rows. Thread-safe.
 #ifndef EVASION_EXPERIMENTS_H_
@@ -78,29 +79,6 @@ struct UpperBoundRow {
 
 absl::StatusOr<std::vector<UpperBoundRow>> RunUpperBoundExperiment(
     const ExperimentOptions& options);
-
-std::string SimsCsv(const std::vector<SimsRow>& rows);
-std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows);
-
-// A minimal self-contained SVG line plot (no dependencies).
-struct PlotSeries {
-  std::string name;
-  std::string color;  // CSS colour
-  std::vector<double> x, y;
-  std::vector<double> err;  // optional +- bars (same size as y, or empty)
-  bool dashed = false;
-};
-struct Plot {
-  std::string title, x_label, y_label;
-  bool log_y = false;
-  std::vector<PlotSeries> series;
-};
-std::string RenderSvg(const Plot& plot);
-
-Plot SimsPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& options);
-// Each heuristic's mean total divided by EXACT's mean total.
-Plot SimsRatioPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& options);
-Plot UpperBoundPlot(const std::vector<UpperBoundRow>& rows, const ExperimentOptions& options);
 
 }  // namespace evasion
 
