@@ -13,7 +13,7 @@ RUN apt-get update \
       build-essential cmake ninja-build pkg-config \
       libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler \
       libabsl-dev libeigen3-dev libspdlog-dev prometheus-cpp-dev \
-      libcli11-dev libcpp-httplib-dev libnanoflann-dev \
+      libcli11-dev libcpp-httplib-dev libnanoflann-dev grpc-proto \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .

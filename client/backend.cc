@@ -8,7 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "evasion/v1/evasion.grpc.pb.h"
 #include "grpcpp/grpcpp.h"
-#include "health.grpc.pb.h"
+#include "grpc/health/v1/health.grpc.pb.h"
 
 namespace evasion::cli {
 namespace {

@@ -1,5 +1,6 @@
 # evasion_proto: generated messages and gRPC stubs for proto/evasion/v1/evasion.proto.
-# proto/ holds schemas only; the binding to the core is api/.
+# proto/ holds schemas only; the binding to the core is api/. Third-party protos are in
+# third_party/ (one target, evasion_third_party_proto).
 set(EVASION_PROTO ${CMAKE_CURRENT_SOURCE_DIR}/evasion/v1/evasion.proto)
 set(EVASION_PROTO_OUT ${CMAKE_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${EVASION_PROTO_OUT})
@@ -22,3 +23,5 @@ add_custom_command(
 add_library(evasion_proto ${EVASION_PROTO_SRCS})
 target_include_directories(evasion_proto PUBLIC ${EVASION_PROTO_OUT})
 target_link_libraries(evasion_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+
+add_subdirectory(third_party)

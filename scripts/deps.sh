@@ -11,6 +11,7 @@ EVASION_APT_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libcpp-httplib-dev libnanoflann-dev
   python3 python3-grpcio python3-grpc-tools
+  grpc-proto golang-go golang-google-grpc-dev
   curl jq ca-certificates
 )
 

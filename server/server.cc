@@ -10,6 +10,7 @@
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/health_check_service_interface.h"
+#include "grpc/health/v1/health.pb.h"
 #include "grpcpp/resource_quota.h"
 #include "prometheus/exposer.h"
 #include "server/dispatch.h"
@@ -55,6 +56,10 @@ absl::Status EvasionServer::Start() {
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  // grpc++'s health service does not register grpc/health/v1/health.proto with the
+  // generated pool; touching one of its generated messages links that file in (from
+  // evasion_third_party_proto), so reflection resolves the Health service it lists.
+  (void)grpc::health::v1::HealthCheckRequest::descriptor();
   grpc_service_ = std::make_unique<EvasionGrpcService>(dispatcher_.get(), &abort_,
                                                        options_.max_deadline_ms);
   grpc::ServerBuilder builder;

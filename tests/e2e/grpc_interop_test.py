@@ -91,11 +91,10 @@ class GrpcInteropTest(unittest.TestCase):
         self.assertEqual(e.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
         self.assertIn("u_max", e.exception.details())
         # google.rpc.BadRequest in the grpc-status-details-bin trailer names the field.
-        rd = STUBS["rpc_details_pb2"]
         trailer = dict(e.exception.trailing_metadata())["grpc-status-details-bin"]
-        status = rd.Status.FromString(trailer)
+        status = STUBS["status_pb2"].Status.FromString(trailer)
         self.assertEqual(status.code, grpc.StatusCode.INVALID_ARGUMENT.value[0])
-        bad = rd.BadRequest()
+        bad = STUBS["error_details_pb2"].BadRequest()
         self.assertTrue(status.details[0].Unpack(bad))
         self.assertEqual([v.field for v in bad.field_violations], ["u_max"])
 

@@ -23,32 +23,38 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
 SERVER = os.environ.get("EVASION_SERVER", os.path.join(REPO, "build", "bin", "evasion-server"))
 PROTO_DIR = os.environ.get("EVASION_PROTO_DIR", os.path.join(REPO, "proto"))
-TEST_PROTOS = os.path.join(HERE, "protos")
+THIRD_PARTY = os.path.join(PROTO_DIR, "third_party")  # google.rpc, as the server has it
+GRPC_PROTO_DIR = "/usr/share/grpc-proto"  # Debian's grpc-proto
 
 _STUB_DIR = None
 
 
 def load_stubs():
-    """Generates evasion/health/reflection stubs once per process and imports them.
+    """Generates evasion/health/reflection/google.rpc stubs once per process and imports them.
 
-    The test protos sit at the root of protos/ (health.proto, reflection.proto) so their
-    modules do not live under a "grpc" package, which would shadow grpcio itself.
+    The schema is proto/; google.rpc comes from proto/third_party/ (the server's own copy);
+    grpc.health.v1 and grpc.reflection.v1alpha from Debian's grpc-proto. Those two are
+    copied to the root of a temporary include directory first so that their modules do not
+    live under a "grpc" package, which would shadow grpcio itself.
     """
     global _STUB_DIR
     if _STUB_DIR is None:
         _STUB_DIR = tempfile.mkdtemp(prefix="evasion-e2e-stubs-")
+        flat = os.path.join(_STUB_DIR, "_protos")
+        os.makedirs(flat)
+        shutil.copy(os.path.join(GRPC_PROTO_DIR, "grpc/health/v1/health.proto"), flat)
+        shutil.copy(os.path.join(GRPC_PROTO_DIR, "grpc/reflection/v1alpha/reflection.proto"), flat)
         protos = ["evasion/v1/evasion.proto", "health.proto", "reflection.proto",
-                  "rpc_details.proto"]
+                  "google/rpc/status.proto", "google/rpc/error_details.proto"]
+        includes = [f"-I{PROTO_DIR}", f"-I{flat}", f"-I{THIRD_PARTY}"]
         plugin = shutil.which("grpc_python_plugin") or "/usr/bin/grpc_python_plugin"
         protoc = shutil.which("protoc")
         if protoc and os.path.exists(plugin):
-            cmd = [protoc, f"-I{PROTO_DIR}", f"-I{TEST_PROTOS}", "-I/usr/include",
-                   f"--python_out={_STUB_DIR}",
+            cmd = [protoc] + includes + ["-I/usr/include", f"--python_out={_STUB_DIR}",
                    f"--grpc_out={_STUB_DIR}", f"--plugin=protoc-gen-grpc={plugin}"] + protos
         else:
-            cmd = [sys.executable, "-m", "grpc_tools.protoc", f"-I{PROTO_DIR}",
-                   f"-I{TEST_PROTOS}", f"--python_out={_STUB_DIR}",
-                   f"--grpc_python_out={_STUB_DIR}"] + protos
+            cmd = [sys.executable, "-m", "grpc_tools.protoc"] + includes + [
+                   f"--python_out={_STUB_DIR}", f"--grpc_python_out={_STUB_DIR}"] + protos
         subprocess.run(cmd, check=True)
         for sub in ["evasion", "evasion/v1"]:
             open(os.path.join(_STUB_DIR, sub, "__init__.py"), "a").close()
@@ -57,7 +63,8 @@ def load_stubs():
              "evasion_pb2_grpc": "evasion.v1.evasion_pb2_grpc",
              "health_pb2": "health_pb2", "health_pb2_grpc": "health_pb2_grpc",
              "reflection_pb2": "reflection_pb2", "reflection_pb2_grpc": "reflection_pb2_grpc",
-             "rpc_details_pb2": "rpc_details_pb2"}
+             "status_pb2": "google.rpc.status_pb2",
+             "error_details_pb2": "google.rpc.error_details_pb2"}
     return {short: importlib.import_module(full) for short, full in names.items()}
 
 

@@ -8,6 +8,7 @@
 #include "google/protobuf/util/message_differencer.h"
 #include "google/rpc/error_details.pb.h"
 #include "google/rpc/status.pb.h"
+#include "grpc/health/v1/health.grpc.pb.h"
 #include "grpcpp/generic/generic_stub.h"
 #include "grpcpp/support/error_details.h"
 #include "grpcpp/grpcpp.h"
@@ -246,37 +247,26 @@ TEST_F(GrpcServerTest, CallQueuedForAComputeSlotHonoursItsDeadline) {
   EXPECT_TRUE(stub_->InterceptTime(&again, SingleEvaderIntercept(), &response).ok());
 }
 
-// grpc.health.v1.Health/Check through a generic stub: the request is field 1 (service),
-// the response field 1 (status: 1 SERVING).
-std::pair<grpc::Status, std::string> HealthCheck(grpc::Channel* channel,
-                                                 const std::string& service) {
-  std::string request;
-  request.push_back(0x0A);
-  request.push_back(static_cast<char>(service.size()));
-  request += service;
-  grpc::Slice slice(request);
-  grpc::ByteBuffer in(&slice, 1), out;
-  grpc::GenericStub stub(channel->shared_from_this());
+// grpc.health.v1.Health/Check with the stub generated from grpc-proto's health.proto.
+grpc::Status HealthCheck(grpc::Channel* channel, const std::string& service,
+                         grpc::health::v1::HealthCheckResponse* response) {
+  auto stub = grpc::health::v1::Health::NewStub(channel->shared_from_this());
   grpc::ClientContext ctx;
   ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
-  std::promise<grpc::Status> done;
-  stub.UnaryCall(&ctx, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &in, &out,
-                 [&done](grpc::Status s) { done.set_value(s); });
-  const grpc::Status s = done.get_future().get();
-  std::vector<grpc::Slice> slices;
-  std::string bytes;
-  if (s.ok() && out.Dump(&slices).ok()) {
-    for (const auto& sl : slices) bytes.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
-  }
-  return {s, bytes};
+  grpc::health::v1::HealthCheckRequest request;
+  request.set_service(service);
+  return stub->Check(&ctx, request, response);
 }
 
 TEST_F(GrpcServerTest, HealthReportsTheServiceAsServing) {
-  auto [status, bytes] = HealthCheck(channel_.get(), kServiceName);
+  grpc::health::v1::HealthCheckResponse response;
+  const grpc::Status status = HealthCheck(channel_.get(), kServiceName, &response);
   ASSERT_TRUE(status.ok()) << status.error_message();
-  EXPECT_EQ(bytes, std::string("\x08\x01", 2));
-  auto [unknown, ignored] = HealthCheck(channel_.get(), "no.such.Service");
-  EXPECT_EQ(unknown.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  ASSERT_TRUE(HealthCheck(channel_.get(), "", &response).ok());
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  EXPECT_EQ(HealthCheck(channel_.get(), "no.such.Service", &response).error_code(),
+            grpc::StatusCode::NOT_FOUND);
 }
 
 TEST_F(GrpcServerTest, MetricsCountEveryCallOnce) {
