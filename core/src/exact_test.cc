@@ -213,17 +213,25 @@ TEST(Exact, DominatesEveryHeuristicOnLargeInstances) {
   }
 }
 
-// Brute force: the states (a, b) = (T - P, T + P) after evader k of all 2^(k+1) extreme
-// assignments, and the size of their Pareto set (distinct states not weakly dominated by
-// another). By the dominance lemma the sweep's frontier after evader k is exactly that
-// set, so frontier_max (the largest over k) must equal the brute-force maximum.
-std::size_t BruteForceLargestFrontier(const Scenario& sc, Pursuit pursuit) {
+// Brute force over all 2^(k+1) extreme assignments after evader k: the states
+// (a, b) = (T - P, T + P) and two counts that bracket the sweep's frontier. By the
+// dominance lemma the frontier after evader k is the Pareto set of those states; in
+// floating point the same state reached along two paths can differ in the last bits, so
+//   lower = clusters (within rel 1e-9) of the states no other state beats by more than
+//           that tolerance: each is a real trade-off the sweep must keep;
+//   upper = the number of such states: the sweep keeps no state that another beats by
+//           more than rounding.
+struct FrontierBracket {
+  std::size_t lower = 0, upper = 0;  // maxima over k
+};
+
+FrontierBracket BruteForceFrontier(const Scenario& sc, Pursuit pursuit) {
   struct State {
     double t, p;
   };
   std::vector<State> states{{0.0, sc.pursuer.y}};
   double from_x = sc.pursuer.x;
-  std::size_t largest = 0;
+  FrontierBracket out;
   for (const Point& e : sc.evaders) {
     std::vector<State> next;
     next.reserve(2 * states.size());
@@ -237,27 +245,39 @@ std::size_t BruteForceLargestFrontier(const Scenario& sc, Pursuit pursuit) {
     for (const State& s : next) ab.emplace_back(s.t - s.p, s.t + s.p);
     std::sort(ab.begin(), ab.end());
     ab.erase(std::unique(ab.begin(), ab.end()), ab.end());
-    std::size_t pareto = 0;
+    const auto tol = [](double x) { return 1e-9 * std::max(1.0, std::abs(x)); };
+    std::vector<std::pair<double, double>> kept;  // not beaten by more than rounding
     for (const auto& q : ab) {
-      bool dominated = false;
+      bool beaten = false;
       for (const auto& o : ab) {
-        if (o != q && o.first >= q.first && o.second >= q.second) {
-          dominated = true;
+        if (o.first >= q.first && o.second >= q.second &&
+            (o.first > q.first + tol(q.first) || o.second > q.second + tol(q.second))) {
+          beaten = true;
           break;
         }
       }
-      pareto += !dominated;
+      if (!beaten) kept.push_back(q);
     }
-    largest = std::max(largest, pareto);
+    std::vector<std::pair<double, double>> clusters;
+    for (const auto& q : kept) {
+      bool near = false;
+      for (const auto& c : clusters) {
+        near = near || (std::abs(c.first - q.first) <= tol(q.first) &&
+                        std::abs(c.second - q.second) <= tol(q.second));
+      }
+      if (!near) clusters.push_back(q);
+    }
+    out.lower = std::max(out.lower, clusters.size());
+    out.upper = std::max(out.upper, kept.size());
     states = std::move(next);
     from_x = e.x;
   }
-  return largest;
+  return out;
 }
 
 TEST(Exact, FrontierIsTheParetoSetOfAllExtremeAssignments) {
   std::mt19937_64 rng(29);
-  std::size_t above_one = 0;
+  std::size_t trade_offs = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const Scenario sc = RandomScenario(rng, 1 + rng() % 10);
     for (Pursuit pursuit : {Pursuit::kManhattan, Pursuit::kEuclidean}) {
@@ -265,13 +285,14 @@ TEST(Exact, FrontierIsTheParetoSetOfAllExtremeAssignments) {
       opt.pursuit = pursuit;
       absl::StatusOr<StrategyResult> r = ComputeStrategy(sc, opt);
       ASSERT_TRUE(r.ok()) << r.status();
-      const std::size_t brute = BruteForceLargestFrontier(sc, pursuit);
-      ASSERT_EQ(r->frontier_max, brute) << "trial " << trial << " " << PursuitName(pursuit);
-      above_one += brute > 1;
+      const FrontierBracket brute = BruteForceFrontier(sc, pursuit);
+      ASSERT_GE(r->frontier_max, brute.lower) << "trial " << trial << " " << PursuitName(pursuit);
+      ASSERT_LE(r->frontier_max, brute.upper) << "trial " << trial << " " << PursuitName(pursuit);
+      trade_offs += brute.lower > 1;
     }
   }
-  // Both kinds of instance occur: a single dominating state and a real trade-off.
-  EXPECT_GT(above_one, 30u);
+  // Both kinds of instance occur: a single dominating state and real trade-offs.
+  EXPECT_GT(trade_offs, 30u);
 }
 
 TEST(Exact, LargeRandomInstancesFinishOrReportOverflow) {
