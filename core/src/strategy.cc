@@ -154,7 +154,11 @@ absl::Status StrategyOptions::Validate() const {
 }
 
 uint64_t RandomSampleCount(std::size_t n, double delta) {
-  return static_cast<uint64_t>(std::ceil(10.0 * static_cast<double>(n) * std::log(2.0 / delta)));
+  const double count = std::ceil(10.0 * static_cast<double>(n) * std::log(2.0 / delta));
+  // A delta near the smallest double overflows 2/delta: saturate (converting inf or a
+  // value >= 2^64 to uint64_t is undefined); the work limit then refuses the request.
+  if (!(count < 0x1p64)) return std::numeric_limits<uint64_t>::max();
+  return static_cast<uint64_t>(count);
 }
 
 absl::StatusOr<StrategyResult> ComputeStrategy(const Scenario& sc, const StrategyOptions& opt) {

@@ -3,6 +3,8 @@
 #include "evasion/strategy.h"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -198,6 +200,19 @@ TEST(ComputeStrategy, RejectsDeltaOutsideTheOpenUnitInterval) {
   EXPECT_THAT(
       ComputeStrategy(RandomScenario(rng, 3), opt).status(),
       StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("delta must be finite (got nan)")));
+}
+
+// Found by the api robustness test: delta = 5e-324 made 2/delta overflow and the sample
+// count an undefined float-to-integer conversion (0 samples, then no speeds at all).
+TEST(ComputeStrategy, ATinyDeltaIsOverTheSamplingLimitNotUndefined) {
+  EXPECT_EQ(RandomSampleCount(2, 5e-324), std::numeric_limits<uint64_t>::max());
+  EXPECT_EQ(RandomSampleCount(2, 1e-300), static_cast<uint64_t>(std::ceil(20 * std::log(2e300))));
+  std::mt19937_64 rng(44);
+  StrategyOptions opt;
+  opt.algorithm = Algorithm::kRandomSampling;
+  opt.delta = 5e-324;
+  EXPECT_THAT(ComputeStrategy(RandomScenario(rng, 2), opt).status(),
+              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("over the limit of")));
 }
 
 TEST(ComputeStrategy, RejectsAnInvalidScenarioForEveryAlgorithm) {
