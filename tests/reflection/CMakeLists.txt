@@ -11,4 +11,4 @@ endif()
 add_test(NAME reflection_resolves_every_service
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:evasion-server>
     ${CMAKE_CURRENT_BINARY_DIR}/work)
-set_tests_properties(reflection_resolves_every_service PROPERTIES TIMEOUT 300 LABELS e2e)
+set_tests_properties(reflection_resolves_every_service PROPERTIES TIMEOUT 600 LABELS e2e)

@@ -7,10 +7,10 @@
 # Usage: run.sh SERVER_BINARY WORK_DIR
 set -euo pipefail
 server_bin="$1"
-work="$2"
+mkdir -p "$2"
+work="$(cd "$2" && pwd)"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-mkdir -p "$work"
 client="$work/reflection_client"
 GO111MODULE=off GOPATH=/usr/share/gocode GOCACHE="$work/gocache" \
   go build -o "$client" "$here/reflection_client.go"
