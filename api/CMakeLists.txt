@@ -5,6 +5,7 @@ add_library(evasion_api
   convert.cc
   handlers.cc
   handlers_bound.cc
+  budget.cc
   json.cc)
 target_include_directories(evasion_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evasion_api PUBLIC evasion_proto evasion_core PRIVATE evasion_warnings)
@@ -14,4 +15,5 @@ if(EVASION_BUILD_TESTS)
   evasion_test(api_bound_test handlers_bound_test.cc evasion_api)
   evasion_test(api_json_test json_test.cc evasion_api)
   evasion_test(api_robustness_test robustness_test.cc evasion_api)
+  evasion_test(api_budget_test budget_test.cc evasion_api)
 endif()

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "api/budget.h"
 #include "api/convert.h"
 #include "api/json.h"
 
@@ -16,6 +17,9 @@ namespace {
 
 constexpr double kDefaultDelta = 0.1;
 constexpr uint32_t kDefaultSeqGreCPasses = 2;
+constexpr char kNoInterceptsRemedy[] =
+    "set include_intercepts: false, send fewer evaders or raise the limit";
+constexpr char kFewerRemedy[] = "send fewer evaders or raise the limit";
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -73,6 +77,14 @@ absl::Status Limits::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("max_seq_grec_passes must be >= 1 (got ", max_seq_grec_passes, ")"));
   }
+  if (max_response_bytes < 1024) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_response_bytes must be >= 1024 (got ", max_response_bytes, ")"));
+  }
+  if (max_call_memory_bytes < (uint64_t{1} << 20)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_call_memory_bytes must be >= 1 MiB (got ", max_call_memory_bytes, ")"));
+  }
   return absl::OkStatus();
 }
 
@@ -85,6 +97,13 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
   if (absl::Status s = CheckEvaderCount(request.evaders_size(), limits); !s.ok()) return s;
+  const bool with_intercepts = WantsIntercepts(request);
+  if (absl::Status s = CheckBudget(BudgetOf(request), limits,
+                                   absl::StrCat("evaders (", request.evaders_size(), ")"),
+                                   with_intercepts ? kNoInterceptsRemedy : kFewerRemedy);
+      !s.ok()) {
+    return s;
+  }
 
   const Scenario scenario = ScenarioFromProto(request);
   if (absl::Status s = scenario.Validate(); !s.ok()) return s;
@@ -123,7 +142,7 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
   v1::ComputeStrategyResponse response;
   response.mutable_speeds()->Assign(result->speeds.begin(), result->speeds.end());
   response.set_total_time(result->schedule.total_time);
-  ToProto(result->schedule.intercepts, response.mutable_intercepts());
+  if (with_intercepts) ToProto(result->schedule.intercepts, response.mutable_intercepts());
   response.set_proven_optimal(result->proven_optimal);
   response.set_algorithm_used(AlgorithmToProto(result->algorithm_used));
   response.set_pursuit(PursuitToProto(*pursuit));
@@ -148,6 +167,12 @@ absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeR
     return absl::InvalidArgumentError(absl::StrCat("speeds must have one entry per evader (got ",
                                                    request.speeds_size(), " speeds for ", n,
                                                    " evaders)"));
+  }
+  const bool with_intercepts = WantsIntercepts(request);
+  if (absl::Status s = CheckBudget(BudgetOf(request), limits, absl::StrCat("evaders (", n, ")"),
+                                   with_intercepts ? kNoInterceptsRemedy : kFewerRemedy);
+      !s.ok()) {
+    return s;
   }
   if (absl::Status s = ValidateFinitePoint(request.pursuer(), "pursuer"); !s.ok()) return s;
   for (int i = 0; i < n; ++i) {
@@ -195,7 +220,7 @@ absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeR
 
   v1::InterceptTimeResponse response;
   response.set_total_time(schedule->total_time);
-  ToProto(schedule->intercepts, response.mutable_intercepts());
+  if (with_intercepts) ToProto(schedule->intercepts, response.mutable_intercepts());
   response.set_pursuit(PursuitToProto(*pursuit));
   if (absl::Status s = CheckAllFinite(response); !s.ok()) return s;
   response.set_compute_seconds(SecondsSince(start));

@@ -29,6 +29,13 @@ struct Limits {
   uint32_t max_tour_points = 200'000;
   // ComputeStrategy refuses seq_grec_max_passes above this. Default: 1000.
   uint32_t max_seq_grec_passes = 1000;
+  // Every handler refuses, before any work, a request whose response could encode to more
+  // than this (api/budget.h). The server sets it to --max-message-bytes, so that every
+  // answer fits a standard gRPC client's receive limit. Default: 4 MiB.
+  uint64_t max_response_bytes = 4 * 1024 * 1024;
+  // Every handler refuses, before any work, a request whose estimated working memory
+  // (core, response message and its JSON text) passes this. Default: 256 MiB.
+  uint64_t max_call_memory_bytes = 256 * 1024 * 1024;
 
   absl::Status Validate() const;
 };

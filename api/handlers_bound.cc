@@ -3,9 +3,11 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "api/budget.h"
 #include "api/convert.h"
 #include "api/handlers.h"
 #include "api/json.h"
@@ -17,6 +19,17 @@ namespace {
 
 // CaptureTourRequest.max_passes is kicks per point of the EMHP local search.
 constexpr uint32_t kMaxTourPasses = 100;
+
+// The n_max values of the curve: every one of 0..n, or `points` of them spread evenly.
+std::vector<uint32_t> CurveAt(uint32_t n, uint32_t points) {
+  const uint64_t all = uint64_t{n} + 1;
+  const uint64_t m = (points == 0 || points >= all) ? all : points;
+  std::vector<uint32_t> at;
+  at.reserve(static_cast<std::size_t>(m));
+  // floor(i n / (m - 1)) is strictly increasing when m - 1 <= n, and ends at n.
+  for (uint64_t i = 0; i < m; ++i) at.push_back(static_cast<uint32_t>(i * n / (m - 1)));
+  return at;
+}
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -46,6 +59,27 @@ absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& r
     return absl::InvalidArgumentError(
         absl::StrCat("area must be finite and > 0 (got ", request.area(), ")"));
   }
+  if (request.curve_points() != 0 && !request.include_curve()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "curve_points needs include_curve: true (got curve_points ", request.curve_points(),
+        " without it)"));
+  }
+  if (request.curve_points() == 1) {
+    return absl::InvalidArgumentError(
+        "curve_points must be 0 (every n_max) or >= 2 (got 1)");
+  }
+  {
+    const uint64_t rows = CurveRows(request);
+    const std::string field =
+        request.curve_points() == 0
+            ? absl::StrCat("include_curve (n + 1 = ", rows, " rows)")
+            : absl::StrCat("curve_points (", rows, " rows)");
+    if (absl::Status s = CheckBudget(BudgetOf(request), limits, field,
+                                     "set curve_points to sample fewer rows");
+        !s.ok()) {
+      return s;
+    }
+  }
   UpperBoundParams params;
   params.n = request.n();
   params.u_min = request.u_min();
@@ -57,8 +91,18 @@ absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& r
   const std::optional<uint32_t> n_max =
       request.has_n_max() ? std::optional<uint32_t>(request.n_max()) : std::nullopt;
   absl::StatusOr<UpperBoundResult> result =
-      ComputeUpperBound(params, n_max, request.include_curve(), interrupt);
+      ComputeUpperBound(params, n_max, /*include_curve=*/false, interrupt);
   if (!result.ok()) return result.status();
+  if (request.include_curve()) {
+    const std::vector<uint32_t> at = CurveAt(params.n, request.curve_points());
+    result->curve.reserve(at.size());
+    for (std::size_t i = 0; i < at.size(); ++i) {
+      if (interrupt && (i & 0xffff) == 0) {
+        if (absl::Status s = interrupt(); !s.ok()) return s;
+      }
+      result->curve.push_back(EvaluateUpperBound(params, at[i]));
+    }
+  }
 
   v1::UpperBoundResponse response;
   response.set_n_max_star(result->at_star.n_max);
@@ -92,6 +136,15 @@ absl::StatusOr<v1::CaptureTourResponse> CaptureTour(const v1::CaptureTourRequest
                                                    request.fast_size(), " for ", n,
                                                    " evaders)"));
   }
+  const bool with_intercepts = WantsIntercepts(request);
+  if (absl::Status s = CheckBudget(
+          BudgetOf(request), limits, absl::StrCat("evaders (", n, ")"),
+          with_intercepts
+              ? "set include_intercepts: false, send fewer evaders or raise the limit"
+              : "send fewer evaders or raise the limit");
+      !s.ok()) {
+    return s;
+  }
   if (request.max_passes() > kMaxTourPasses) {
     return absl::InvalidArgumentError(absl::StrCat("max_passes must be <= ", kMaxTourPasses,
                                                    " (got ", request.max_passes(), ")"));
@@ -122,7 +175,7 @@ absl::StatusOr<v1::CaptureTourResponse> CaptureTour(const v1::CaptureTourRequest
   response.set_t_slow(tour->t_slow);
   response.set_total_time(tour->total_time);
   response.set_simulated_total_time(tour->simulated.total_time);
-  ToProto(tour->simulated.intercepts, response.mutable_intercepts());
+  if (with_intercepts) ToProto(tour->simulated.intercepts, response.mutable_intercepts());
   response.set_n_fast(static_cast<uint32_t>(tour->n_fast));
   response.set_fast_optimal(tour->fast_optimal);
   response.set_slow_optimal(tour->slow_optimal);
