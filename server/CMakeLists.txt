@@ -2,6 +2,8 @@
 # comes from the evasion_api handlers.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# TLS key/certificate checks and the token digests (server/tls.cc, server/auth.cc).
+find_package(OpenSSL REQUIRED)
 
 # google.rpc.Status and BadRequest (error details on gRPC errors naming the bad field).
 set(EVASION_RPC_PROTO_OUT ${CMAKE_BINARY_DIR}/generated/server)
@@ -35,7 +37,9 @@ add_library(evasion_server_lib
   options.cc
   request_log.cc
   server.cc
-  status_mapping.cc)
+  status_mapping.cc
+  auth.cc
+  tls.cc)
 target_include_directories(evasion_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evasion_server_lib
   PUBLIC
@@ -49,6 +53,8 @@ target_link_libraries(evasion_server_lib
     spdlog::spdlog
     CLI11::CLI11
     PkgConfig::HTTPLIB
+    OpenSSL::SSL
+    OpenSSL::Crypto
     Threads::Threads
   PRIVATE evasion_warnings)
 target_compile_definitions(evasion_server_lib PRIVATE

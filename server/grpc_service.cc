@@ -28,6 +28,18 @@ CallControl EvasionGrpcService::ControlFor(grpc::ServerContext* context) const {
 template <class Request, class Response>
 grpc::Status EvasionGrpcService::Serve(grpc::ServerContext* context, const Request& request,
                                        Response* response) {
+  if (tokens_ != nullptr) {
+    const auto& metadata = context->client_metadata();
+    const auto it = metadata.find("authorization");
+    const std::string_view header =
+        it == metadata.end() ? std::string_view()
+                             : std::string_view(it->second.data(), it->second.size());
+    if (absl::Status s = tokens_->Check(header); !s.ok()) {
+      dispatcher_->RecordRejected(MethodTraits<Request>::kName, Transport::kGrpc, s,
+                                  Clock::now());
+      return ToGrpcStatus(s, &request);
+    }
+  }
   CallControl control = ControlFor(context);
   auto result = dispatcher_->Run(Transport::kGrpc, request, control);
   if (!result.ok()) return ToGrpcStatus(result.status(), &request);

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "evasion/v1/evasion.grpc.pb.h"
+#include "server/auth.h"
 #include "server/dispatch.h"
 
 namespace evasion::server {
@@ -15,10 +16,15 @@ namespace evasion::server {
 class EvasionGrpcService final : public v1::EvasionService::Service {
  public:
   // `dispatcher` and `abort` must outlive the service. Deadlines beyond
-  // `max_deadline_ms` are shortened to it.
+  // `max_deadline_ms` are shortened to it. With `tokens` (which must outlive the service)
+  // every call needs metadata `authorization: Bearer <token>` (health and reflection are
+  // other services and stay open).
   EvasionGrpcService(Dispatcher* dispatcher, const std::atomic<bool>* abort,
-                     int64_t max_deadline_ms)
-      : dispatcher_(dispatcher), abort_(abort), max_deadline_ms_(max_deadline_ms) {}
+                     int64_t max_deadline_ms, const TokenSet* tokens = nullptr)
+      : dispatcher_(dispatcher),
+        abort_(abort),
+        max_deadline_ms_(max_deadline_ms),
+        tokens_(tokens) {}
 
   grpc::Status ComputeStrategy(grpc::ServerContext* context,
                                const v1::ComputeStrategyRequest* request,
@@ -41,6 +47,7 @@ class EvasionGrpcService final : public v1::EvasionService::Service {
   Dispatcher* dispatcher_;
   const std::atomic<bool>* abort_;
   int64_t max_deadline_ms_;
+  const TokenSet* tokens_;
 };
 
 }  // namespace evasion::server

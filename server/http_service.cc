@@ -16,6 +16,8 @@
 #include "absl/strings/str_cat.h"
 #include "api/json.h"
 #include "httplib.h"
+#include <openssl/err.h>
+#include <openssl/pem.h>
 #include "server/request_log.h"
 #include "server/status_mapping.h"
 
@@ -122,13 +124,57 @@ std::string_view MethodAt(std::string_view path) {
 
 }  // namespace
 
+// An HTTPS server from PEM text (httplib's file constructor takes paths only, and the
+// files were already read and checked at start).
+std::unique_ptr<httplib::Server> MakeHttpServer(const TlsFiles* tls) {
+  if (tls == nullptr) return std::make_unique<httplib::Server>();
+  const TlsFiles files = *tls;
+  return std::make_unique<httplib::SSLServer>([files](SSL_CTX& ctx) {
+    auto bio_of = [](const std::string& pem) {
+      return BIO_new_mem_buf(pem.data(), static_cast<int>(pem.size()));
+    };
+    bool ok = true;
+    BIO* b = bio_of(files.cert_pem);
+    X509* cert = PEM_read_bio_X509(b, nullptr, nullptr, nullptr);
+    ok = ok && cert != nullptr && SSL_CTX_use_certificate(&ctx, cert) == 1;
+    // The rest of the chain, if any.
+    while (X509* extra = PEM_read_bio_X509(b, nullptr, nullptr, nullptr)) {
+      if (SSL_CTX_add_extra_chain_cert(&ctx, extra) != 1) X509_free(extra);
+    }
+    ERR_clear_error();
+    BIO_free(b);
+    if (cert != nullptr) X509_free(cert);
+    b = bio_of(files.key_pem);
+    EVP_PKEY* key = PEM_read_bio_PrivateKey(b, nullptr, nullptr, nullptr);
+    ok = ok && key != nullptr && SSL_CTX_use_PrivateKey(&ctx, key) == 1;
+    BIO_free(b);
+    if (key != nullptr) EVP_PKEY_free(key);
+    SSL_CTX_set_min_proto_version(&ctx, TLS1_2_VERSION);
+    if (files.mutual()) {
+      X509_STORE* store = SSL_CTX_get_cert_store(&ctx);
+      b = bio_of(files.client_ca_pem);
+      while (X509* ca = PEM_read_bio_X509(b, nullptr, nullptr, nullptr)) {
+        ok = ok && X509_STORE_add_cert(store, ca) == 1;
+        X509_free(ca);
+      }
+      ERR_clear_error();
+      BIO_free(b);
+      SSL_CTX_set_verify(&ctx, SSL_VERIFY_PEER | SSL_VERIFY_FAIL_IF_NO_PEER_CERT, nullptr);
+    }
+    return ok;
+  });
+}
+
 HttpService::HttpService(const ServerOptions& options, Dispatcher* dispatcher,
-                         const std::atomic<bool>* abort, const std::atomic<bool>* ready)
+                         const std::atomic<bool>* abort, const std::atomic<bool>* ready,
+                         const TlsFiles* tls, const TokenSet* tokens)
     : options_(options),
       dispatcher_(dispatcher),
       abort_(abort),
       ready_(ready),
-      server_(std::make_unique<httplib::Server>()) {}
+      tls_(tls),
+      tokens_(tokens),
+      server_(MakeHttpServer(tls)) {}
 
 HttpService::~HttpService() {
   StopAccepting();
@@ -249,6 +295,27 @@ void HttpService::HandleError(const httplib::Request& req, httplib::Response& re
 
 absl::StatusOr<int> HttpService::Start(const std::string& address, int port) {
   httplib::Server& s = *server_;
+  if (!s.is_valid()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--tls-cert ", tls_ == nullptr ? "" : tls_->cert_path,
+        ": the HTTP server could not load the certificate and key"));
+  }
+  if (tokens_ != nullptr) {
+    // Probes stay open; everything else needs a token before any routing or body read.
+    s.set_pre_routing_handler([this](const httplib::Request& q, httplib::Response& r) {
+      if (q.path == "/healthz" || q.path == "/readyz") {
+        return httplib::Server::HandlerResponse::Unhandled;
+      }
+      const absl::Status s = tokens_->Check(q.get_header_value("Authorization"));
+      if (s.ok()) return httplib::Server::HandlerResponse::Unhandled;
+      if (const std::string_view method = MethodAt(q.path); !method.empty()) {
+        dispatcher_->RecordRejected(method, Transport::kHttp, s, Clock::now());
+      }
+      r.set_header("WWW-Authenticate", "Bearer");
+      SetError(r, s);
+      return httplib::Server::HandlerResponse::Handled;
+    });
+  }
   const int connection_threads = std::max(8, 4 * options_.ResolvedWorkers());
   s.new_task_queue = [connection_threads] {
     return new httplib::ThreadPool(static_cast<std::size_t>(connection_threads));

@@ -12,8 +12,10 @@
 #include <thread>
 
 #include "absl/status/statusor.h"
+#include "server/auth.h"
 #include "server/dispatch.h"
 #include "server/options.h"
+#include "server/tls.h"
 
 namespace httplib {
 class ContentReader;
@@ -26,9 +28,12 @@ namespace evasion::server {
 
 class HttpService final {
  public:
-  // Every pointer must outlive the service. `ready` drives /readyz.
+  // Every pointer must outlive the service. `ready` drives /readyz. With `tls` the port
+  // speaks HTTPS only (client certificates required when tls->mutual()); with `tokens`
+  // every path but /healthz and /readyz needs `Authorization: Bearer <token>` (401).
   HttpService(const ServerOptions& options, Dispatcher* dispatcher,
-              const std::atomic<bool>* abort, const std::atomic<bool>* ready);
+              const std::atomic<bool>* abort, const std::atomic<bool>* ready,
+              const TlsFiles* tls = nullptr, const TokenSet* tokens = nullptr);
   ~HttpService();
   HttpService(const HttpService&) = delete;
   HttpService& operator=(const HttpService&) = delete;
@@ -50,6 +55,8 @@ class HttpService final {
   Dispatcher* dispatcher_;
   const std::atomic<bool>* abort_;
   const std::atomic<bool>* ready_;
+  const TlsFiles* tls_;
+  const TokenSet* tokens_;
   std::unique_ptr<httplib::Server> server_;
   std::thread listener_;
   std::atomic<bool> listen_done_{false};

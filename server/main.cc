@@ -1,6 +1,6 @@
 // evasion-server: the gRPC + HTTP/JSON strategy service. SIGTERM/SIGINT are received by
 // a sigwait loop in main (never handled inside a signal handler) and start the graceful
-// shutdown; the process then exits 0.
+// shutdown; the process then exits 0. SIGHUP reloads --auth-token-file.
 #include <pthread.h>
 #include <signal.h>
 
@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   sigemptyset(&signals);
   sigaddset(&signals, SIGTERM);
   sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   signal(SIGPIPE, SIG_IGN);
 
@@ -47,10 +48,15 @@ int main(int argc, char** argv) {
   if (absl::Status s = server.Start(); !s.ok()) {
     evasion::server::LogEvent(spdlog::level::critical, "start_failed",
                               {{"message", s.message()}});
-    return 1;
+    // A flag's file that cannot be read or is not valid is bad input, like a bad flag.
+    return s.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
   }
   int received = 0;
-  sigwait(&signals, &received);
+  // SIGHUP reloads the token file (certificates need a restart); the others stop.
+  while (sigwait(&signals, &received) == 0 && received == SIGHUP) {
+    evasion::server::LogEvent(spdlog::level::info, "signal", {{"signal", "SIGHUP"}});
+    (void)server.ReloadTokens();
+  }
   evasion::server::LogEvent(spdlog::level::info, "signal",
                             {{"signal", received == SIGTERM ? "SIGTERM" : "SIGINT"}});
   server.Shutdown();

@@ -13,6 +13,12 @@ int ServerOptions::ResolvedWorkers() const {
   return std::max(2, cores);
 }
 
+api::Limits ServerOptions::HandlerLimits() const {
+  api::Limits l = limits;
+  l.max_response_bytes = static_cast<uint64_t>(max_message_bytes);
+  return l;
+}
+
 namespace {
 
 absl::Status CheckPort(const char* flag, int port, bool may_disable) {
@@ -62,12 +68,32 @@ absl::Status ServerOptions::Validate() const {
         "--log-level must be one of trace, debug, info, warn, error, critical, off (got ",
         log_level, ")"));
   }
-  return limits.Validate();
+  if (tls_cert.empty() != tls_key.empty()) {
+    return absl::InvalidArgumentError(
+        tls_cert.empty() ? "--tls-cert must be set when --tls-key is set"
+                         : "--tls-key must be set when --tls-cert is set");
+  }
+  if (!tls_client_ca.empty() && tls_cert.empty()) {
+    return absl::InvalidArgumentError(
+        "--tls-client-ca needs --tls-cert and --tls-key (mutual TLS runs over TLS)");
+  }
+  return HandlerLimits().Validate();
 }
 
 void AddFlags(CLI::App& app, ServerOptions* o) {
   app.add_option("--bind-address", o->bind_address, "Address all listeners bind to")
       ->capture_default_str();
+  app.add_option("--metrics-bind-address", o->metrics_bind_address,
+                 "Address the metrics listener binds to (empty = --bind-address)")
+      ->capture_default_str();
+  app.add_option("--tls-cert", o->tls_cert,
+                 "PEM server certificate (chain): TLS on the gRPC and HTTP ports");
+  app.add_option("--tls-key", o->tls_key, "PEM private key of --tls-cert");
+  app.add_option("--tls-client-ca", o->tls_client_ca,
+                 "PEM CA: require and verify client certificates (mutual TLS) on both ports");
+  app.add_option("--auth-token-file", o->auth_token_file,
+                 "Bearer tokens, one per line (SIGHUP reloads); calls need "
+                 "'authorization: Bearer <token>'");
   app.add_option("--grpc-port", o->grpc_port, "gRPC port (0 = pick a free port)")
       ->capture_default_str();
   app.add_option("--http-port", o->http_port,
@@ -107,6 +133,9 @@ void AddFlags(CLI::App& app, ServerOptions* o) {
       ->capture_default_str();
   app.add_option("--max-tour-points", o->limits.max_tour_points,
                  "Most evaders for CaptureTour")
+      ->capture_default_str();
+  app.add_option("--max-call-memory-bytes", o->limits.max_call_memory_bytes,
+                 "Largest estimated working memory of one call (refused before work)")
       ->capture_default_str();
   app.add_option("--max-seq-grec-passes", o->limits.max_seq_grec_passes,
                  "Largest seq_grec_max_passes for SEQ_GREC")

@@ -16,6 +16,8 @@ namespace evasion::server {
 struct ServerOptions {
   // Address every listener binds to. Default: 0.0.0.0.
   std::string bind_address = "0.0.0.0";
+  // Address of the metrics listener; empty means --bind-address. Default: empty.
+  std::string metrics_bind_address;
   // 0 picks a free port (the bound port is logged and returned by EvasionServer).
   // Default: 50051 / 8080 / 9464. REQUIRES: 0 <= port <= 65535; -1 disables HTTP/metrics.
   int grpc_port = 50051;
@@ -41,8 +43,20 @@ struct ServerOptions {
   // trace, debug, info, warn, error, critical, off. Default: info.
   std::string log_level = "info";
 
-  // Policy limits handed to every api handler.
+  // Policy limits handed to every api handler. The server sets
+  // limits.max_response_bytes to max_message_bytes (see HandlerLimits()).
   api::Limits limits;
+
+  // TLS and authentication (docs/security.md). PEM files; empty means off.
+  // tls_cert and tls_key go together; tls_client_ca REQUIRES them.
+  std::string tls_cert;
+  std::string tls_key;
+  std::string tls_client_ca;
+  // Bearer tokens, one per line; empty means no authentication. SIGHUP reloads it.
+  std::string auth_token_file;
+
+  // `limits` with the response bound tied to --max-message-bytes.
+  api::Limits HandlerLimits() const;
 
   // Resolved worker count (workers, or the number of cores, at least 2).
   int ResolvedWorkers() const;

@@ -35,17 +35,30 @@ absl::Status EvasionServer::Start() {
   if (started_) return absl::FailedPreconditionError("EvasionServer::Start called twice");
   if (absl::Status s = options_.Validate(); !s.ok()) return s;
   started_ = true;
+  absl::StatusOr<std::shared_ptr<const TlsFiles>> tls = LoadTlsFiles(options_);
+  if (!tls.ok()) return tls.status();
+  tls_ = *std::move(tls);
+  if (!options_.auth_token_file.empty()) {
+    absl::StatusOr<std::size_t> count = tokens_.Load(options_.auth_token_file);
+    if (!count.ok()) return count.status();
+    LogEvent(spdlog::level::info, "tokens_loaded",
+             {{"path", options_.auth_token_file}, {"tokens", static_cast<int64_t>(*count)}});
+  }
+  const TokenSet* tokens = options_.auth_token_file.empty() ? nullptr : &tokens_;
   const int workers = options_.ResolvedWorkers();
   metrics_ = std::make_unique<Metrics>(EVASION_VERSION, EVASION_GIT_REVISION);
-  dispatcher_ = std::make_unique<Dispatcher>(options_.limits, workers, metrics_.get());
+  dispatcher_ = std::make_unique<Dispatcher>(options_.HandlerLimits(), workers, metrics_.get());
 
+  const std::string& metrics_address = options_.metrics_bind_address.empty()
+                                           ? options_.bind_address
+                                           : options_.metrics_bind_address;
   if (options_.metrics_port >= 0) {
     try {
       exposer_ = std::make_unique<prometheus::Exposer>(
-          absl::StrCat(options_.bind_address, ":", options_.metrics_port), 1);
+          absl::StrCat(metrics_address, ":", options_.metrics_port), 1);
     } catch (const std::exception& e) {
       return absl::UnavailableError(absl::StrCat("--metrics-port: cannot bind ",
-                                                 options_.bind_address, ":",
+                                                 metrics_address, ":",
                                                  options_.metrics_port, ": ", e.what()));
     }
     exposer_->RegisterCollectable(metrics_->registry());
@@ -56,11 +69,14 @@ absl::Status EvasionServer::Start() {
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc_service_ = std::make_unique<EvasionGrpcService>(dispatcher_.get(), &abort_,
-                                                       options_.max_deadline_ms);
+                                                       options_.max_deadline_ms, tokens);
   grpc::ServerBuilder builder;
   builder.AddListeningPort(absl::StrCat(options_.bind_address, ":", options_.grpc_port),
-                           grpc::InsecureServerCredentials(), &grpc_port_);
+                           GrpcServerCredentials(tls_.get()), &grpc_port_);
   builder.SetMaxReceiveMessageSize(static_cast<int>(options_.max_message_bytes));
+  // The handlers refuse, before any work, a response that could pass this (api/budget.h);
+  // this is the backstop.
+  builder.SetMaxSendMessageSize(static_cast<int>(options_.max_message_bytes));
   // Threads do I/O and wait for a compute slot; the computing itself is bounded by the
   // dispatcher's `workers` slots. When the quota runs out gRPC answers
   // RESOURCE_EXHAUSTED at once instead of queueing without bound.
@@ -83,7 +99,8 @@ absl::Status EvasionServer::Start() {
   health->SetServingStatus(true);
 
   if (options_.http_port >= 0) {
-    http_ = std::make_unique<HttpService>(options_, dispatcher_.get(), &abort_, &ready_);
+    http_ = std::make_unique<HttpService>(options_, dispatcher_.get(), &abort_, &ready_,
+                                          tls_.get(), tokens);
     absl::StatusOr<int> port = http_->Start(options_.bind_address, options_.http_port);
     if (!port.ok()) return port.status();
     http_port_ = *port;
@@ -96,7 +113,22 @@ absl::Status EvasionServer::Start() {
             {"http_port", static_cast<int64_t>(http_port_)},
             {"metrics_port", static_cast<int64_t>(metrics_port_)},
             {"workers", static_cast<int64_t>(workers)},
+            {"tls", tls_ == nullptr ? "off" : tls_->mutual() ? "mutual" : "on"},
+            {"auth", tokens == nullptr ? "off" : "bearer"},
             {"bind_address", options_.bind_address}});
+  return absl::OkStatus();
+}
+
+absl::Status EvasionServer::ReloadTokens() {
+  if (options_.auth_token_file.empty()) return absl::OkStatus();
+  absl::StatusOr<std::size_t> count = tokens_.Load(options_.auth_token_file);
+  if (!count.ok()) {
+    LogEvent(spdlog::level::err, "tokens_reload_failed",
+             {{"path", options_.auth_token_file}, {"message", count.status().message()}});
+    return count.status();
+  }
+  LogEvent(spdlog::level::info, "tokens_reloaded",
+           {{"path", options_.auth_token_file}, {"tokens", static_cast<int64_t>(*count)}});
   return absl::OkStatus();
 }
 

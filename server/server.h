@@ -9,7 +9,9 @@
 #include <memory>
 
 #include "absl/status/status.h"
+#include "server/auth.h"
 #include "server/options.h"
+#include "server/tls.h"
 
 namespace grpc {
 class Server;
@@ -41,6 +43,10 @@ class EvasionServer final {
   // (they end with UNAVAILABLE or CANCELLED) and joins every thread. Idempotent.
   void Shutdown();
 
+  // Reads --auth-token-file again (SIGHUP). On error the previous tokens stay in force.
+  // No-op without the flag. Thread-safe.
+  absl::Status ReloadTokens();
+
   // Bound ports (useful with port 0); -1 for a disabled listener.
   int grpc_port() const { return grpc_port_; }
   int http_port() const { return http_port_; }
@@ -56,6 +62,8 @@ class EvasionServer final {
   int grpc_port_ = -1;
   int http_port_ = -1;
   int metrics_port_ = -1;
+  std::shared_ptr<const TlsFiles> tls_;
+  TokenSet tokens_;
   std::unique_ptr<Metrics> metrics_;
   std::unique_ptr<Dispatcher> dispatcher_;
   std::unique_ptr<EvasionGrpcService> grpc_service_;
