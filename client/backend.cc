@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <limits>
+#include <sstream>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -74,23 +76,55 @@ absl::Status FromGrpc(const grpc::Status& status, double timeout_seconds) {
                       status.error_message());
 }
 
-std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target) {
+std::shared_ptr<grpc::Channel> MakeChannel(const RemoteTarget& target) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(kMaxReceiveBytes);
   args.SetMaxSendMessageSize(-1);
-  return grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
+  std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
+  if (target.tls) {
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = target.ca_pem;
+    ssl.pem_private_key = target.key_pem;
+    ssl.pem_cert_chain = target.cert_pem;
+    credentials = grpc::SslCredentials(ssl);
+  }
+  return grpc::CreateCustomChannel(target.server, credentials, args);
 }
 
-void SetDeadline(grpc::ClientContext* context, double timeout_seconds) {
+// The deadline and, when there is one, the bearer token.
+void Prepare(grpc::ClientContext* context, const RemoteTarget& target, double timeout_seconds) {
   context->set_deadline(std::chrono::system_clock::now() +
                         std::chrono::duration_cast<std::chrono::system_clock::duration>(
                             std::chrono::duration<double>(timeout_seconds)));
+  if (!target.token.empty()) context->AddMetadata("authorization", "Bearer " + target.token);
+}
+
+absl::StatusOr<std::string> ReadFlagFile(const char* flag, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return absl::InvalidArgumentError(absl::StrCat(flag, " ", path, " cannot be read"));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The first line of `text` that is neither blank nor a '#' comment, trimmed.
+std::string FirstToken(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const std::size_t b = line.find_first_not_of(" \t\r");
+    if (b == std::string::npos || line[b] == '#') continue;
+    const std::size_t e = line.find_last_not_of(" \t\r");
+    return line.substr(b, e - b + 1);
+  }
+  return "";
 }
 
 class RemoteBackend final : public Backend {
  public:
-  RemoteBackend(const std::string& target, double timeout_seconds)
-      : stub_(v1::EvasionService::NewStub(MakeChannel(target))),
+  RemoteBackend(const RemoteTarget& target, double timeout_seconds)
+      : target_(target),
+        stub_(v1::EvasionService::NewStub(MakeChannel(target))),
         timeout_seconds_(timeout_seconds) {}
 
   absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
@@ -115,32 +149,94 @@ class RemoteBackend final : public Backend {
   template <typename Response, typename Method, typename Request>
   absl::StatusOr<Response> Call(Method method, const Request& request) {
     grpc::ClientContext context;
-    SetDeadline(&context, timeout_seconds_);
+    Prepare(&context, target_, timeout_seconds_);
     Response response;
     const grpc::Status status = ((*stub_).*method)(&context, request, &response);
     if (!status.ok()) return FromGrpc(status, timeout_seconds_);
     return response;
   }
 
+  RemoteTarget target_;
   std::unique_ptr<v1::EvasionService::Stub> stub_;
   double timeout_seconds_;
 };
 
 }  // namespace
 
+absl::StatusOr<RemoteTarget> LoadRemoteTarget(const std::string& server,
+                                              const std::string& tls_ca,
+                                              const std::string& tls_cert,
+                                              const std::string& tls_key,
+                                              const std::string& token_file,
+                                              const char* env_token) {
+  RemoteTarget t;
+  t.server = server;
+  if (tls_cert.empty() != tls_key.empty()) {
+    return absl::InvalidArgumentError(tls_cert.empty()
+                                          ? "--tls-cert must be set when --tls-key is set"
+                                          : "--tls-key must be set when --tls-cert is set");
+  }
+  t.tls = !tls_ca.empty() || !tls_cert.empty();
+  if (!tls_ca.empty()) {
+    absl::StatusOr<std::string> pem = ReadFlagFile("--tls-ca", tls_ca);
+    if (!pem.ok()) return pem.status();
+    t.ca_pem = *std::move(pem);
+  }
+  if (!tls_cert.empty()) {
+    absl::StatusOr<std::string> cert = ReadFlagFile("--tls-cert", tls_cert);
+    if (!cert.ok()) return cert.status();
+    absl::StatusOr<std::string> key = ReadFlagFile("--tls-key", tls_key);
+    if (!key.ok()) return key.status();
+    t.cert_pem = *std::move(cert);
+    t.key_pem = *std::move(key);
+  }
+  if (!token_file.empty()) {
+    absl::StatusOr<std::string> text = ReadFlagFile("--token-file", token_file);
+    if (!text.ok()) return text.status();
+    t.token = FirstToken(*text);
+    if (t.token.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--token-file ", token_file, " holds no token"));
+    }
+  } else if (env_token != nullptr) {
+    t.token = FirstToken(env_token);
+  }
+  for (char c : t.token) {
+    if (c <= ' ' || c > '~') {
+      return absl::InvalidArgumentError(
+          "the token (--token-file or EVASION_TOKEN) holds a space or a non-printable "
+          "character");
+    }
+  }
+  return t;
+}
+
 std::unique_ptr<Backend> MakeLocalBackend(const api::Limits& limits, double timeout_seconds) {
   return std::make_unique<LocalBackend>(limits, timeout_seconds);
 }
 
-std::unique_ptr<Backend> MakeRemoteBackend(const std::string& target, double timeout_seconds) {
+std::unique_ptr<Backend> MakeRemoteBackend(const RemoteTarget& target, double timeout_seconds) {
   return std::make_unique<RemoteBackend>(target, timeout_seconds);
+}
+
+std::unique_ptr<Backend> MakeRemoteBackend(const std::string& target, double timeout_seconds) {
+  RemoteTarget t;
+  t.server = target;
+  return MakeRemoteBackend(t, timeout_seconds);
 }
 
 absl::StatusOr<std::string> CheckHealth(const std::string& target, const std::string& service,
                                         double timeout_seconds) {
+  RemoteTarget t;
+  t.server = target;
+  return CheckHealth(t, service, timeout_seconds);
+}
+
+absl::StatusOr<std::string> CheckHealth(const RemoteTarget& target, const std::string& service,
+                                        double timeout_seconds) {
   auto stub = grpc::health::v1::Health::NewStub(MakeChannel(target));
   grpc::ClientContext context;
-  SetDeadline(&context, timeout_seconds);
+  Prepare(&context, target, timeout_seconds);
   grpc::health::v1::HealthCheckRequest request;
   request.set_service(service);
   grpc::health::v1::HealthCheckResponse response;

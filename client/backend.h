@@ -29,13 +29,37 @@ class Backend {
       const v1::CaptureTourRequest& request) = 0;
 };
 
+// How to reach a server. Plaintext unless a CA or a client certificate is given; then
+// TLS, trusting `ca_pem` (the system roots when empty). A non-empty token goes with every
+// call as metadata `authorization: Bearer <token>`.
+struct RemoteTarget {
+  std::string server;  // HOST:PORT
+  bool tls = false;
+  std::string ca_pem;                 // --tls-ca
+  std::string cert_pem, key_pem;      // --tls-cert, --tls-key (client certificate)
+  std::string token;                  // --token-file or EVASION_TOKEN
+};
+
+// Reads the files named by the CLI's flags into a RemoteTarget. The token comes from
+// `token_file` (its first non-blank line) or else from `env_token`. Errors: InvalidArgument
+// naming the flag (unreadable file, --tls-cert without --tls-key, ...); never the token.
+absl::StatusOr<RemoteTarget> LoadRemoteTarget(const std::string& server,
+                                              const std::string& tls_ca,
+                                              const std::string& tls_cert,
+                                              const std::string& tls_key,
+                                              const std::string& token_file,
+                                              const char* env_token);
+
 // REQUIRES: timeout_seconds > 0 and finite (see ValidateTimeout).
 std::unique_ptr<Backend> MakeLocalBackend(const api::Limits& limits, double timeout_seconds);
-// `target` is HOST:PORT; the channel is insecure (loopback / trusted network).
+std::unique_ptr<Backend> MakeRemoteBackend(const RemoteTarget& target, double timeout_seconds);
+// `target` is HOST:PORT; the channel is plaintext (loopback / trusted network).
 std::unique_ptr<Backend> MakeRemoteBackend(const std::string& target, double timeout_seconds);
 
 // grpc.health.v1.Health/Check against `target`. Returns the serving status name
 // ("SERVING", "NOT_SERVING", ...) or the RPC error.
+absl::StatusOr<std::string> CheckHealth(const RemoteTarget& target, const std::string& service,
+                                        double timeout_seconds);
 absl::StatusOr<std::string> CheckHealth(const std::string& target, const std::string& service,
                                         double timeout_seconds);
 

@@ -2,6 +2,7 @@
 // to an evasion-server over gRPC with --server HOST:PORT; output and exit codes are the
 // same either way (see util.h for the exit-code and one-line-error convention).
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <functional>
 #include <iostream>
@@ -27,6 +28,7 @@ namespace {
 
 struct GlobalFlags {
   std::string server;  // empty: in-process
+  std::string tls_ca, tls_cert, tls_key, token_file;  // remote calls only
   double timeout = 30.0;
   std::string format = "json";
   bool pretty = false;
@@ -35,12 +37,24 @@ struct GlobalFlags {
 absl::Status CheckFlags(const GlobalFlags& flags) {
   if (absl::Status s = ValidateTimeout(flags.timeout); !s.ok()) return s;
   if (!flags.server.empty()) return ValidateServer(flags.server);
+  if (!flags.tls_ca.empty() || !flags.tls_cert.empty() || !flags.tls_key.empty() ||
+      !flags.token_file.empty()) {
+    return absl::InvalidArgumentError(
+        "--tls-ca, --tls-cert, --tls-key and --token-file need --server HOST:PORT");
+  }
   return absl::OkStatus();
 }
 
-std::unique_ptr<Backend> MakeBackend(const GlobalFlags& flags) {
+absl::StatusOr<RemoteTarget> Remote(const GlobalFlags& flags) {
+  return LoadRemoteTarget(flags.server, flags.tls_ca, flags.tls_cert, flags.tls_key,
+                          flags.token_file, std::getenv("EVASION_TOKEN"));
+}
+
+absl::StatusOr<std::unique_ptr<Backend>> MakeBackend(const GlobalFlags& flags) {
   if (flags.server.empty()) return MakeLocalBackend(api::Limits{}, flags.timeout);
-  return MakeRemoteBackend(flags.server, flags.timeout);
+  absl::StatusOr<RemoteTarget> target = Remote(flags);
+  if (!target.ok()) return target.status();
+  return MakeRemoteBackend(*target, flags.timeout);
 }
 
 std::string Json(const google::protobuf::Message& message, bool pretty) {
@@ -58,8 +72,9 @@ absl::Status RunRpc(const GlobalFlags& flags, const std::string& input,
   if (!text.ok()) return text.status();
   Request request;
   if (absl::Status s = api::ParseJson(*text, &request); !s.ok()) return s;
-  std::unique_ptr<Backend> backend = MakeBackend(flags);
-  absl::StatusOr<Response> response = ((*backend).*method)(request);
+  absl::StatusOr<std::unique_ptr<Backend>> backend = MakeBackend(flags);
+  if (!backend.ok()) return backend.status();
+  absl::StatusOr<Response> response = ((**backend).*method)(request);
   if (!response.ok()) return response.status();
   if (absl::Status s = api::CheckAllFinite(*response); !s.ok()) return s;
   const std::string out = flags.format == "table" ? TableFor(*response)
@@ -72,7 +87,9 @@ absl::Status RunHealth(const GlobalFlags& flags, const std::string& service) {
     return absl::InvalidArgumentError("health needs --server HOST:PORT");
   }
   if (absl::Status s = CheckFlags(flags); !s.ok()) return s;
-  absl::StatusOr<std::string> status = CheckHealth(flags.server, service, flags.timeout);
+  absl::StatusOr<RemoteTarget> target = Remote(flags);
+  if (!target.ok()) return target.status();
+  absl::StatusOr<std::string> status = CheckHealth(*target, service, flags.timeout);
   if (!status.ok()) return status.status();
   if (*status != "SERVING") {
     return absl::UnavailableError(absl::StrCat("server ", flags.server, " reports ", *status,
@@ -117,8 +134,9 @@ absl::Status RunRender(const GlobalFlags& flags, const std::string& input,
   if (!text.ok()) return text.status();
   v1::ComputeStrategyRequest request;
   if (absl::Status s = api::ParseJson(*text, &request); !s.ok()) return s;
-  std::unique_ptr<Backend> backend = MakeBackend(flags);
-  absl::StatusOr<v1::ComputeStrategyResponse> response = backend->ComputeStrategy(request);
+  absl::StatusOr<std::unique_ptr<Backend>> backend = MakeBackend(flags);
+  if (!backend.ok()) return backend.status();
+  absl::StatusOr<v1::ComputeStrategyResponse> response = (*backend)->ComputeStrategy(request);
   if (!response.ok()) return response.status();
   RenderOptions options;
   options.symlog_y = y_scale == "symlog";
@@ -145,6 +163,13 @@ int Main(int argc, char** argv) {
   GlobalFlags flags;
   app.add_option("--server", flags.server,
                  "HOST:PORT of an evasion-server; without it everything runs in-process");
+  app.add_option("--tls-ca", flags.tls_ca,
+                 "PEM CA to trust the server: TLS instead of plaintext (with --server)");
+  app.add_option("--tls-cert", flags.tls_cert,
+                 "PEM client certificate for mutual TLS (with --tls-key and --server)");
+  app.add_option("--tls-key", flags.tls_key, "PEM private key of --tls-cert");
+  app.add_option("--token-file", flags.token_file,
+                 "file whose first line is a bearer token (else env EVASION_TOKEN)");
   app.add_option("--timeout", flags.timeout, "deadline in seconds for every call")
       ->capture_default_str();
   app.add_option("--format", flags.format, "output format")
