@@ -12,6 +12,8 @@ EVASION_APT_PACKAGES=(
   libcli11-dev libcpp-httplib-dev libnanoflann-dev
   python3 python3-grpcio python3-grpc-tools
   curl jq ca-certificates
+  libssl-dev openssl
+  clang-14 libclang-rt-14-dev
 )
 
 evasion_missing_packages() {
