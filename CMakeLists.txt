@@ -10,6 +10,7 @@ option(EVASION_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(EVASION_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(EVASION_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(EVASION_WERROR "Treat warnings as errors (CI)" OFF)
+option(EVASION_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -51,6 +52,17 @@ if(EVASION_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(EVASION_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "EVASION_FUZZ=ON needs clang (CXX=clang++-14; scripts/fuzz.sh)")
+  endif()
+  # Coverage for libFuzzer and ASan + UBSan on all of our code; Debian's libraries stay
+  # uninstrumented (vptr checks would misfire on their types).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr
+    -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 if(EVASION_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -69,6 +81,7 @@ add_subdirectory(proto)
 add_subdirectory(api)
 add_subdirectory(client)
 add_subdirectory(server)
+add_subdirectory(fuzz)
 if(EVASION_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

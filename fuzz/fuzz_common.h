@@ -1,0 +1,87 @@
+// Shared by the libFuzzer targets (fuzz/*_fuzzer.cc): small service limits and a time
+// budget per input, so that one execution stays in milliseconds while still reaching every
+// branch of validation and of the core, and the one call into the api handlers for each
+// request type. Not thread-safe (one fuzzing thread); no mathematics.
+#ifndef EVASION_FUZZ_FUZZ_COMMON_H_
+#define EVASION_FUZZ_FUZZ_COMMON_H_
+
+#include <chrono>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "api/handlers.h"
+#include "api/json.h"
+#include "evasion/v1/evasion.pb.h"
+
+namespace evasion::fuzz {
+
+inline api::Limits SmallLimits() {
+  api::Limits l;
+  l.max_evaders = 256;
+  l.max_exhaustive_n = 12;
+  l.max_sampling_work = 200'000;
+  l.max_bound_n = 1'000'000;
+  l.max_tour_points = 256;
+  l.max_seq_grec_passes = 8;
+  l.max_response_bytes = 64 * 1024;
+  l.max_call_memory_bytes = 16 * 1024 * 1024;
+  return l;
+}
+
+// Stops any computation 100 ms after it starts.
+inline Interrupt Budget() {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
+  return [end]() -> absl::Status {
+    if (std::chrono::steady_clock::now() > end) {
+      return absl::DeadlineExceededError("fuzz budget of 100 ms exceeded");
+    }
+    return absl::OkStatus();
+  };
+}
+
+// A handler's answer must be an error with a message, or a response that prints as JSON
+// and parses back into the same type (so every field that left is representable).
+template <class Response>
+void CheckAnswer(const absl::StatusOr<Response>& answer) {
+  if (!answer.ok()) {
+    if (answer.status().message().empty()) std::abort();
+    if (answer.status().code() == absl::StatusCode::kInternal) std::abort();
+    return;
+  }
+  const std::string json = api::ToJson(*answer);
+  Response back;
+  if (!api::ParseJson(json, &back).ok()) std::abort();
+}
+
+// Runs request type `selector % 4` on `request_bytes` parsed by `parse`.
+template <class Parse>
+void RunOne(uint8_t selector, Parse parse) {
+  const api::Limits limits = SmallLimits();
+  switch (selector % 4) {
+    case 0: {
+      v1::ComputeStrategyRequest r;
+      if (parse(&r)) CheckAnswer(api::ComputeStrategy(r, limits, Budget()));
+      break;
+    }
+    case 1: {
+      v1::InterceptTimeRequest r;
+      if (parse(&r)) CheckAnswer(api::InterceptTime(r, limits, Budget()));
+      break;
+    }
+    case 2: {
+      v1::UpperBoundRequest r;
+      if (parse(&r)) CheckAnswer(api::UpperBound(r, limits, Budget()));
+      break;
+    }
+    default: {
+      v1::CaptureTourRequest r;
+      if (parse(&r)) CheckAnswer(api::CaptureTour(r, limits, Budget()));
+      break;
+    }
+  }
+}
+
+}  // namespace evasion::fuzz
+
+#endif  // EVASION_FUZZ_FUZZ_COMMON_H_
