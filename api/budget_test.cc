@@ -6,6 +6,7 @@
 // rows at its n_max values.
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -259,6 +260,19 @@ TEST(Budget, TourAtMaxPointsIsRefusedWithInterceptsByTheResponseLimit) {
   r.set_include_intercepts(false);
   EXPECT_LE(BudgetOf(r).response_bytes, limits.max_response_bytes);
   EXPECT_LE(BudgetOf(r).memory_bytes, limits.max_call_memory_bytes);
+}
+
+// Found by fuzz_proto_request (fuzz/regressions/proto_request/): a subnormal delta made
+// the sample count inf and its conversion to an integer undefined.
+TEST(Budget, ASubnormalDeltaIsRefusedByTheSamplingLimit) {
+  std::mt19937_64 rng(3);
+  v1::ComputeStrategyRequest r = Strategy(2, rng);
+  r.set_algorithm(v1::ALGORITHM_RANDOM_SAMPLING);
+  for (double delta : {3.2e-312, std::numeric_limits<double>::denorm_min(), 1e-300}) {
+    r.set_delta(delta);
+    EXPECT_STATUS(ComputeStrategy(r, Limits{}), absl::StatusCode::kResourceExhausted,
+                  "for RANDOM_SAMPLING");
+  }
 }
 
 TEST(Budget, VarintBytesMatchesTheEncoding) {

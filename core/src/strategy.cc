@@ -148,7 +148,11 @@ absl::Status StrategyOptions::Validate() const {
 }
 
 uint64_t RandomSampleCount(std::size_t n, double delta) {
-  return static_cast<uint64_t>(std::ceil(10.0 * static_cast<double>(n) * std::log(2.0 / delta)));
+  // A subnormal delta makes 2 / delta infinite; saturate instead of converting inf (UB;
+  // found by fuzz/proto_request_fuzzer.cc), so the work limit refuses the request.
+  const double samples = std::ceil(10.0 * static_cast<double>(n) * std::log(2.0 / delta));
+  if (!(samples < 0x1.0p64)) return std::numeric_limits<uint64_t>::max();
+  return static_cast<uint64_t>(samples);
 }
 
 absl::StatusOr<StrategyResult> ComputeStrategy(const Scenario& sc, const StrategyOptions& opt) {
