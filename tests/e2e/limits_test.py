@@ -9,6 +9,7 @@ the byte sizes documented in docs/service.md, independently of api/budget.cc."""
 
 import json
 import math
+import socket
 import sys
 import time
 import unittest
@@ -64,9 +65,12 @@ ROWS = largest(lambda r: OVERHEAD + 3 * BOUND_ROW + r * BOUND_ROW <= MAX_MESSAGE
 N_SAMPLING = largest(lambda n: math.ceil(10.0 * n * math.log(2.0 / 0.1)) * n <= 2e8, 1, 10**5)
 
 
-def evaders_json(n):
-    # Small integer coordinates keep 100000 evaders well inside a 4 MiB body.
-    return ",".join('{"x":%d,"y":%d}' % (1 + i % 97, 1 + (i * 31) % 89) for i in range(n))
+def evaders_json(n, digits=2):
+    # Small integer coordinates keep 100000 evaders (200000 tour points with one digit)
+    # inside a 4 MiB body.
+    m = 97 if digits == 2 else 9
+    return ",".join('{"x":%d,"y":%d}' % (1 + i % m, 1 + (i * 31) % (m - 8 if m > 9 else 7))
+                    for i in range(n))
 
 
 def strategy(n, **extra):
@@ -89,7 +93,7 @@ def intercept(n, **extra):
 
 def tour(n, **extra):
     body = '{"evaders":[%s],"fast":[%s],"u_min":0.2,"u_max":0.6%s}' % (
-        evaders_json(n), ",".join("true" if i % 2 else "false" for i in range(n)),
+        evaders_json(n, digits=1 if n > 150000 else 2), ",".join("true" if i % 2 else "false" for i in range(n)),
         "".join(',"%s":%s' % (k, json.dumps(v)) for k, v in extra.items()))
     return "CaptureTour", body
 
@@ -210,7 +214,11 @@ class LimitsTest(unittest.TestCase):
         call = self.call_grpc if transport == "grpc" else self.call_http
         for name, (method, body), expected in CASES:
             with self.subTest(case=name, transport=transport):
-                self.assertLessEqual(len(body), MAX_MESSAGE, name)
+                if transport == "http":
+                    self.assertLessEqual(len(body), MAX_MESSAGE, name)
+                else:
+                    self.assertLessEqual(json_format.Parse(body, REQUESTS[method]()).ByteSize(),
+                                         MAX_MESSAGE, name)
                 code, elapsed, size, message = call(method, body)
                 self.report.append(f"limits: {transport:4} {name:34} {code:18} "
                                    f"{elapsed:6.2f} s {size:9d} B")
@@ -235,9 +243,32 @@ class LimitsTest(unittest.TestCase):
         padded = body + " " * (MAX_MESSAGE - len(body))
         code, elapsed, _, message = self.call_http(method, padded)
         self.assertEqual(code, "OK", message)
-        code, elapsed, _, message = self.call_http(method, padded + " ")
-        self.assertEqual(code, "RESOURCE_EXHAUSTED", message)
-        self.assertIn("--max-message-bytes", message)
+        # One byte more: the server answers 413 as soon as it reads the Content-Length and
+        # may close before the client has sent everything, so send raw and read what comes.
+        over = (padded + " ").encode()
+        head = (b"POST %s HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                b"Content-Length: %d\r\n\r\n" % (PATHS[method].encode(), len(over)))
+        start = time.monotonic()
+        with socket.create_connection(("127.0.0.1", self.server.http_port), timeout=30) as s:
+            s.sendall(head)
+            try:
+                s.sendall(over)
+            except OSError:
+                pass  # the server stopped reading after its answer
+            answer = b""
+            try:
+                while True:
+                    chunk = s.recv(65536)
+                    if not chunk:
+                        break
+                    answer += chunk
+            except OSError:
+                pass
+        self.assertLess(time.monotonic() - start, DEADLINE_S)
+        self.assertTrue(answer.startswith(b"HTTP/1.1 413"), answer[:200])
+        err = json.loads(answer.split(b"\r\n\r\n", 1)[1])
+        self.assertEqual(err["code"], "RESOURCE_EXHAUSTED")
+        self.assertIn("--max-message-bytes", err["message"])
         big = pb.InterceptTimeRequest(evaders=[pb.Point(x=1.5, y=2.5)] * 120000,
                                       speeds=[0.4] * 120000)
         self.assertGreater(big.ByteSize(), MAX_MESSAGE)
