@@ -21,6 +21,7 @@
 #include "server/http_service.h"
 #include "server/metrics.h"
 #include "server/options.h"
+#include "server/request_log.h"
 
 namespace {
 
@@ -34,6 +35,8 @@ struct Harness {
   int port = -1;
 
   Harness() {
+    // One log line per request would dominate the time per input.
+    if (!evasion::server::ConfigureLogging("text", "off").ok()) std::abort();
     options.workers = 2;
     options.max_message_bytes = 64 * 1024;
     options.http_deadline_ms = 200;
