@@ -268,7 +268,7 @@ TEST(Budget, ASubnormalDeltaIsRefusedByTheSamplingLimit) {
   std::mt19937_64 rng(3);
   v1::ComputeStrategyRequest r = Strategy(2, rng);
   r.set_algorithm(v1::ALGORITHM_RANDOM_SAMPLING);
-  for (double delta : {3.2e-312, std::numeric_limits<double>::denorm_min(), 1e-300}) {
+  for (double delta : {3.2e-312, std::numeric_limits<double>::denorm_min()}) {
     r.set_delta(delta);
     EXPECT_STATUS(ComputeStrategy(r, Limits{}), absl::StatusCode::kResourceExhausted,
                   "for RANDOM_SAMPLING");

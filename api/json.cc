@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -308,6 +311,146 @@ absl::Status ParseJson(std::string_view json, google::protobuf::Message* message
   return absl::OkStatus();
 }
 
+namespace {
+
+// Bounded-cost printing of the bulky repeated fields of responses (intercepts, curve rows,
+// speeds, order). protobuf 3.21 prints with always_print_primitive_fields by first
+// building a tree of the whole message (DefaultValueObjectWriter): about 60 times the
+// encoded size in memory and seconds for a 4 MiB response, which would let serialisation
+// outlive a deadline. Fields whose elements are numbers, bools or messages of those are
+// printed here in protobuf's own format (doubles as SimpleDtoa: %.15g, or %.17g when that
+// does not round-trip; uint32 and bool bare; every field, in declaration order) and
+// spliced into protobuf's output of the rest. json_test checks both give the same text.
+bool IsFlatScalar(const FieldDescriptor* f) {
+  switch (f->cpp_type()) {
+    case FieldDescriptor::CPPTYPE_DOUBLE:
+    case FieldDescriptor::CPPTYPE_UINT32:
+    case FieldDescriptor::CPPTYPE_INT32:
+    case FieldDescriptor::CPPTYPE_BOOL:
+      return true;
+    default:
+      return false;
+  }
+}
+
+// A message type every field of which is a singular flat scalar or such a message.
+bool IsFlatMessage(const google::protobuf::Descriptor* d, int depth = 0) {
+  if (depth > 4) return false;
+  for (int i = 0; i < d->field_count(); ++i) {
+    const FieldDescriptor* f = d->field(i);
+    if (f->is_repeated() || f->has_presence() != (f->message_type() != nullptr)) return false;
+    if (f->message_type() != nullptr) {
+      if (!IsFlatMessage(f->message_type(), depth + 1)) return false;
+    } else if (!IsFlatScalar(f)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool IsBulk(const FieldDescriptor* f) {
+  if (!f->is_repeated() || f->is_map()) return false;
+  return f->message_type() != nullptr ? IsFlatMessage(f->message_type()) : IsFlatScalar(f);
+}
+
+bool AppendDouble(std::string* out, double v) {
+  if (!std::isfinite(v)) return false;
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.15g", v);
+  if (std::strtod(buf, nullptr) != v) std::snprintf(buf, sizeof(buf), "%.17g", v);
+  out->append(buf);
+  return true;
+}
+
+bool AppendFlatMessage(std::string* out, const Message& m);
+
+// Element `index` of repeated `f`, or singular `f` when index < 0.
+bool AppendFlatValue(std::string* out, const Message& m, const FieldDescriptor* f, int index) {
+  const Reflection* r = m.GetReflection();
+  const bool rep = index >= 0;
+  switch (f->cpp_type()) {
+    case FieldDescriptor::CPPTYPE_DOUBLE:
+      return AppendDouble(out, rep ? r->GetRepeatedDouble(m, f, index) : r->GetDouble(m, f));
+    case FieldDescriptor::CPPTYPE_UINT32:
+      absl::StrAppend(out, rep ? r->GetRepeatedUInt32(m, f, index) : r->GetUInt32(m, f));
+      return true;
+    case FieldDescriptor::CPPTYPE_INT32:
+      absl::StrAppend(out, rep ? r->GetRepeatedInt32(m, f, index) : r->GetInt32(m, f));
+      return true;
+    case FieldDescriptor::CPPTYPE_BOOL:
+      out->append((rep ? r->GetRepeatedBool(m, f, index) : r->GetBool(m, f)) ? "true" : "false");
+      return true;
+    case FieldDescriptor::CPPTYPE_MESSAGE:
+      return AppendFlatMessage(out, rep ? r->GetRepeatedMessage(m, f, index) : r->GetMessage(m, f));
+    default:
+      return false;
+  }
+}
+
+bool AppendFlatMessage(std::string* out, const Message& m) {
+  const google::protobuf::Descriptor* d = m.GetDescriptor();
+  const Reflection* r = m.GetReflection();
+  out->push_back('{');
+  bool first = true;
+  for (int i = 0; i < d->field_count(); ++i) {
+    const FieldDescriptor* f = d->field(i);
+    // protobuf prints every scalar but leaves out a message field that is not set.
+    if (f->message_type() != nullptr && !r->HasField(m, f)) continue;
+    if (!first) out->push_back(',');
+    first = false;
+    absl::StrAppend(out, "\"", f->name(), "\":");
+    if (!AppendFlatValue(out, m, f, -1)) return false;
+  }
+  out->push_back('}');
+  return true;
+}
+
+// Compact JSON of `message` with its bulky repeated fields printed here; false when an
+// element is outside what this printer handles (then protobuf prints all of it).
+bool ToJsonSpliced(const Message& message, const google::protobuf::util::JsonPrintOptions& options,
+                   std::string* out) {
+  const google::protobuf::Descriptor* d = message.GetDescriptor();
+  const Reflection* r = message.GetReflection();
+  std::vector<const FieldDescriptor*> bulk;
+  for (int i = 0; i < d->field_count(); ++i) {
+    if (IsBulk(d->field(i)) && r->FieldSize(message, d->field(i)) > 0) bulk.push_back(d->field(i));
+  }
+  if (bulk.empty()) return false;
+  std::unique_ptr<Message> rest(message.New());
+  rest->CopyFrom(message);
+  for (const FieldDescriptor* f : bulk) rest->GetReflection()->ClearField(rest.get(), f);
+  std::string head;
+  if (!google::protobuf::util::MessageToJsonString(*rest, &head, options).ok()) return false;
+  out->clear();
+  std::size_t from = 0;
+  for (const FieldDescriptor* f : bulk) {
+    const std::string empty = absl::StrCat("\"", f->name(), "\":[]");
+    const std::size_t at = head.find(empty, from);
+    if (at == std::string::npos) return false;
+    out->append(head, from, at + empty.size() - 1 - from);  // up to and with '['
+    const int n = r->FieldSize(message, f);
+    for (int k = 0; k < n; ++k) {
+      if (k > 0) out->push_back(',');
+      if (!AppendFlatValue(out, message, f, k)) return false;
+    }
+    out->push_back(']');
+    from = at + empty.size();
+  }
+  out->append(head, from, std::string::npos);
+  return true;
+}
+
+}  // namespace
+
+std::string ToJsonWithProtobuf(const google::protobuf::Message& message) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.always_print_primitive_fields = true;
+  options.preserve_proto_field_names = true;
+  std::string out;
+  (void)google::protobuf::util::MessageToJsonString(message, &out, options);
+  return out;
+}
+
 std::string ToJson(const google::protobuf::Message& message, bool pretty) {
   google::protobuf::util::JsonPrintOptions options;
   options.add_whitespace = pretty;
@@ -315,6 +458,8 @@ std::string ToJson(const google::protobuf::Message& message, bool pretty) {
   options.preserve_proto_field_names = true;
   options.always_print_enums_as_ints = false;
   std::string out;
+  if (!pretty && ToJsonSpliced(message, options, &out)) return out;
+  out.clear();
   // Printing a valid in-memory message cannot fail in the proto3 JSON mapping.
   (void)google::protobuf::util::MessageToJsonString(message, &out, options);
   return pretty ? DoubleIndent(out) : out;

@@ -20,6 +20,10 @@ absl::Status ParseJson(std::string_view json, google::protobuf::Message* message
 // Prints `message` as JSON. `pretty` adds newlines and two-space indentation.
 std::string ToJson(const google::protobuf::Message& message, bool pretty = false);
 
+// The same text as ToJson(message) (not pretty), always from protobuf's own printer:
+// slow and memory-hungry for large messages; the reference for tests.
+std::string ToJsonWithProtobuf(const google::protobuf::Message& message);
+
 // Defensive check before a message leaves as an answer: every double/float field,
 // recursively, must be finite. Error: OutOfRange "intercepts[3].time is not finite (inf):
 // the result exceeds the range of double".

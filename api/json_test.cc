@@ -2,7 +2,9 @@
 #include "api/json.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <random>
 
 #include "api/handlers.h"
 #include "evasion/v1/evasion.pb.h"
@@ -179,6 +181,75 @@ TEST(CheckAllFinite, NamesTheNonFiniteField) {
   r.clear_speeds();
   r.mutable_intercepts(0)->mutable_point()->set_x(-std::numeric_limits<double>::infinity());
   EXPECT_THAT(std::string(CheckAllFinite(r).message()), HasSubstr("intercepts[0].point.x"));
+}
+
+// ToJson prints the bulky repeated fields itself (bounded memory and time); the text must
+// be exactly protobuf's, for every response type and for awkward doubles.
+double AwkwardDouble(std::mt19937_64& rng) {
+  switch (rng() % 8) {
+    case 0: return 0.0;
+    case 1: return -0.0;
+    case 2: return 0.1 * static_cast<double>(rng() % 100);
+    case 3: return std::ldexp(1.0, static_cast<int>(rng() % 2000) - 1000);
+    case 4: return std::numeric_limits<double>::denorm_min() * static_cast<double>(rng() % 5 + 1);
+    case 5: return 1e15 + static_cast<double>(rng() % 100);
+    case 6: {
+      uint64_t bits = rng();
+      double d;
+      std::memcpy(&d, &bits, sizeof d);
+      return std::isfinite(d) ? d : 1.5;
+    }
+    default: return static_cast<double>(rng() >> 11) * 0x1.0p-53 * 100.0;
+  }
+}
+
+TEST(ToJson, BulkFieldsPrintExactlyAsProtobufDoes) {
+  std::mt19937_64 rng(77);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = static_cast<int>(rng() % 40);
+    v1::ComputeStrategyResponse a;
+    for (int i = 0; i < n; ++i) {
+      a.add_speeds(AwkwardDouble(rng));
+      v1::Intercept* x = a.add_intercepts();
+      x->set_time(AwkwardDouble(rng));
+      x->set_stage_time(AwkwardDouble(rng));
+      x->mutable_point()->set_x(AwkwardDouble(rng));
+      if (rng() % 3 != 0) x->mutable_point()->set_y(AwkwardDouble(rng));
+      x->set_speed(AwkwardDouble(rng));
+      x->set_evader_index(static_cast<uint32_t>(rng()));
+      x->set_above(rng() % 2 == 0);
+    }
+    a.set_total_time(AwkwardDouble(rng));
+    a.set_optimality_note(trial % 2 ? "proven optimal: \"EXACT\" <dp>" : "");
+    a.set_samples(rng());
+    a.set_algorithm_used(v1::ALGORITHM_SEQ_GREC);
+    EXPECT_EQ(ToJson(a), ToJsonWithProtobuf(a)) << "trial " << trial;
+
+    v1::UpperBoundResponse b;
+    for (int i = 0; i < n; ++i) {
+      v1::BoundParts* p = b.add_curve();
+      p->set_n_max(static_cast<uint32_t>(rng() % 1000));
+      p->set_total(AwkwardDouble(rng));
+      p->set_t_nmin(AwkwardDouble(rng));
+    }
+    b.mutable_at_star()->set_total(AwkwardDouble(rng));
+    if (rng() % 2) b.mutable_at_n_max()->set_n_max(3);
+    EXPECT_EQ(ToJson(b), ToJsonWithProtobuf(b)) << "trial " << trial;
+
+    v1::CaptureTourResponse c;
+    for (int i = 0; i < n; ++i) c.add_order(static_cast<uint32_t>(rng()));
+    if (rng() % 2) *c.add_intercepts() = v1::Intercept();
+    c.set_fast_optimal(true);
+    EXPECT_EQ(ToJson(c), ToJsonWithProtobuf(c)) << "trial " << trial;
+  }
+}
+
+TEST(ToJson, AnInterceptWithoutAPointPrintsAsProtobufDoes) {
+  v1::InterceptTimeResponse r;
+  r.add_intercepts()->set_time(1.0);  // no point: left out, as protobuf does
+  EXPECT_EQ(ToJson(r), ToJsonWithProtobuf(r));
+  r.mutable_intercepts(0)->mutable_point()->set_x(2.0);
+  EXPECT_EQ(ToJson(r), ToJsonWithProtobuf(r));
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "server/http_service.h"
 
 #include <dirent.h>
+#include <malloc.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -209,6 +210,16 @@ void HttpService::HandleApi(const httplib::Request& req, httplib::Response& res,
   control.client_gone = [watch]() { return watch->Gone(); };
 
   std::string body;
+  // protobuf's JSON parser holds about 25 times a large body while parsing; give that
+  // back to the system on the way out rather than leave it in this connection thread's
+  // malloc arena (with many connection threads the arenas would add up).
+  struct TrimAfterLarge {
+    const std::string& body;
+    const httplib::Response& res;
+    ~TrimAfterLarge() {
+      if (body.size() + res.body.size() > (std::size_t{1} << 20)) malloc_trim(0);
+    }
+  } trim{body, res};
   const std::size_t max = static_cast<std::size_t>(options_.max_message_bytes);
   const std::string length = req.get_header_value("Content-Length");
   std::size_t declared = 0;
