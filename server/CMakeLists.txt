@@ -25,6 +25,12 @@ add_library(evasion_server_rpc_proto STATIC ${EVASION_RPC_PROTO_SRCS})
 target_include_directories(evasion_server_rpc_proto PUBLIC ${EVASION_RPC_PROTO_OUT})
 target_link_libraries(evasion_server_rpc_proto PUBLIC protobuf::libprotobuf)
 
+# The web playground: web/ embedded as bytes (explicit list in web/assets.cmake).
+include(${PROJECT_SOURCE_DIR}/web/assets.cmake)
+add_library(evasion_web_assets STATIC web_assets.cc ${EVASION_WEB_ASSETS_CC})
+target_include_directories(evasion_web_assets PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(evasion_web_assets PRIVATE evasion_warnings)
+
 # Library for the in-process tests in tests/server; the binary only adds main.cc.
 add_library(evasion_server_lib
   dispatch.cc
@@ -42,6 +48,7 @@ target_link_libraries(evasion_server_lib
     evasion_api
     evasion_proto
     evasion_server_rpc_proto
+    evasion_web_assets
     gRPC::grpc++
     gRPC::grpc++_reflection
     prometheus-cpp::core

@@ -18,6 +18,7 @@
 #include "httplib.h"
 #include "server/request_log.h"
 #include "server/status_mapping.h"
+#include "server/web_assets.h"
 
 namespace evasion::server {
 namespace {
@@ -287,6 +288,13 @@ absl::StatusOr<int> HttpService::Start(const std::string& address, int port) {
       r.set_content(ErrorBody("UNAVAILABLE", "server is starting or shutting down"),
                     std::string(kJson));
     }
+  });
+  // The web playground (web/, embedded): after /healthz and /readyz, which win.
+  s.Get(R"(/[^/]*)", [](const httplib::Request& q, httplib::Response& r) {
+    const WebAsset* asset = FindWebAsset(q.path);
+    if (asset == nullptr) return void(r.status = 404);  // HandleError writes the body
+    for (const auto& [k, v] : asset->headers) r.set_header(std::string(k), std::string(v));
+    r.set_content(asset->body.data(), asset->body.size(), std::string(asset->content_type));
   });
   s.set_error_handler([this](const httplib::Request& q, httplib::Response& r) {
     HandleError(q, r);
