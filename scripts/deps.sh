@@ -11,6 +11,7 @@ EVASION_APT_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libcpp-httplib-dev libnanoflann-dev
   python3 python3-grpcio python3-grpc-tools
+  chromium chromium-driver python3-selenium  # tests/web: the playground in a real browser
   curl jq ca-certificates
 )
 

@@ -2,3 +2,4 @@
 add_subdirectory(cli)
 add_subdirectory(server)
 add_subdirectory(e2e)
+add_subdirectory(web)

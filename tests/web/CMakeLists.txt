@@ -1,0 +1,22 @@
+# The web playground (web/, served by evasion-server at GET /).
+# web_assets_test: the embedded bytes are the files of web/, with their content types and
+# security headers. e2e_web_playground: the page in Debian's headless Chromium (selenium +
+# chromedriver) against the real server; exit code 77 (ctest: skipped) only when Chromium
+# cannot start on the machine.
+evasion_test(web_assets_test web_assets_test.cc evasion_web_assets)
+target_compile_definitions(web_assets_test PRIVATE
+  EVASION_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
+
+find_program(EVASION_WEB_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT EVASION_WEB_PYTHON3)
+  message(WARNING "tests/web: /usr/bin/python3 not found; browser test not registered")
+  return()
+endif()
+add_test(NAME e2e_web_playground
+  COMMAND ${EVASION_WEB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/playground_test.py)
+set_tests_properties(e2e_web_playground PROPERTIES
+  ENVIRONMENT "EVASION_SERVER=$<TARGET_FILE:evasion-server>;EVASION_CLI=$<TARGET_FILE:evasion>;EVASION_WEB_OUT=${CMAKE_BINARY_DIR}/tests/web;PYTHONDONTWRITEBYTECODE=1"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300
+  RUN_SERIAL TRUE
+  LABELS e2e)
