@@ -1,10 +1,20 @@
 #!/usr/bin/env bash
 # The README's main command: install missing packages, build, start evasion-server on free
 # loopback ports, wait until GET /readyz answers, ask it for the strategy of a random
-# 8-evader scenario through the CLI, then stop the server with SIGTERM.
+# 8-evader scenario through the CLI, print the web playground's address, then stop the
+# server with SIGTERM. With --serve (or EVASION_SERVE=1) it keeps serving until Ctrl-C,
+# so the playground can be opened in a browser.
 # Environment: EVASION_BUILD_DIR (default build), EVASION_JOBS (default 2),
 # EVASION_DEFAULT_PORTS=1 to use 50051/8080/9464 instead of free ports.
 set -euo pipefail
+
+serve="${EVASION_SERVE:-0}"
+for arg in "$@"; do
+  case "$arg" in
+    --serve) serve=1 ;;
+    *) echo "run.sh: unknown argument $arg (usage: run.sh [--serve])" >&2; exit 2 ;;
+  esac
+done
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -60,6 +70,22 @@ echo "\$ evasion generate --n 8 --seed 1 | evasion strategy --server 127.0.0.1:$
 
 "$bin/evasion" generate --n 8 --seed 1 |
   "$bin/evasion" strategy --server "127.0.0.1:$grpc_port" --input - --format table
+
+# The web playground is the server's GET / (web/, compiled in).
+if ! curl -fsS --max-time 5 "http://127.0.0.1:$http_port/" | grep -q 'data-role="total-time"'; then
+  echo "run.sh: GET / on 127.0.0.1:$http_port did not serve the web playground" >&2
+  exit 1
+fi
+echo "web playground: http://127.0.0.1:$http_port/"
+if [[ "$serve" == 1 ]]; then
+  echo "serving until Ctrl-C (the server stops with SIGTERM then)"
+  trap 'kill -TERM "$server_pid" 2>/dev/null || true' INT TERM
+  wait "$server_pid" || true
+  wait "$server_pid" 2>/dev/null || true
+  trap - EXIT
+  echo "evasion-server stopped"
+  exit 0
+fi
 
 trap - EXIT
 kill -TERM "$server_pid"
