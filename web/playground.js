@@ -586,12 +586,13 @@
     const { start, intercepts, color, role, stale } = route;
     const layer = svg('g', { class: stale ? 'stale-result' : '' });
     if (!stale) {
-      for (const c of intercepts) {
-        const e = state.evaders[c.evader_index];
-        if (!e) continue;
+      intercepts.forEach((c, k) => {
+        // A plan's `order` names the evaders (indices into the request) in capture order.
+        const e = state.evaders[route.order ? route.order[k] : c.evader_index];
+        if (!e) return;
         layer.append(svg('line', { class: 'track', x1: v.X(e.x), y1: v.Y(e.y),
           x2: v.X(c.point.x), y2: v.Y(c.point.y) }));
-      }
+      });
     }
     let px = start.x; let py = start.y;
     const pts = [`${v.X(px)},${v.Y(py)}`];
@@ -920,7 +921,8 @@
       const source = i === 0 ? 'strategy' : 'compare';
       if (s.status === 'fulfilled') {
         results.push({ algorithm: algorithms[i], request: requests[i], response: s.value });
-      } else if (!(s.reason && s.reason.name === 'AbortError')) {
+      } else if (!(s.reason && s.reason.name === 'AbortError') &&
+                 (i === 0 || settled[0].status === 'fulfilled')) {  // one message suffices
         setError(source, s.reason instanceof ApiError ? s.reason
           : new ApiError(0, 'INTERNAL', String(s.reason)));
       }
@@ -993,6 +995,7 @@
       const idx = p.pursuer_index ?? 0;
       drawRoute(g, v, {
         start: request.pursuers[idx] || { x: 0, y: 0 }, intercepts: p.intercepts || [],
+        order: (p.order || []).length === (p.intercepts || []).length ? p.order : null,
         color: PALETTE[idx % PALETTE.length], role: 'plan-intercept', stale: false,
       }, {
         euclidean: request.pursuit === 'PURSUIT_EUCLIDEAN', uMin: request.u_min,
@@ -1072,6 +1075,7 @@
       clearErrors('bound');
       setError('bound', e instanceof ApiError ? e : new ApiError(0, 'INTERNAL', String(e)));
       $('bound-plot').replaceChildren();
+      $('bound-plot').setAttribute('hidden', '');
       $('bound-summary').textContent = `No bound: ${e.message}`;
       $('bound-summary').className = 'status error';
       $('bound-readout').textContent = '';
@@ -1087,6 +1091,7 @@
   function drawBound(request, r) {
     const el = $('bound-plot');
     el.replaceChildren();
+    el.removeAttribute('hidden');
     const W = 800; const H = 320; const L = 64; const R = 20; const top = 26; const B = 42;
     const curve = Array.isArray(r.curve) ? r.curve : [];
     const n = request.n;

@@ -1,6 +1,7 @@
 # The web playground (web/, served by evasion-server at GET /).
 # web_assets_test: the embedded bytes are the files of web/, with their content types and
-# security headers. e2e_web_playground: the page in Debian's headless Chromium (selenium +
+# security headers. e2e_web_serving: the same through the real server's HTTP port, and the
+# API's 404/405 answers kept. e2e_web_playground: the page in Debian's headless Chromium (selenium +
 # chromedriver) against the real server; exit code 77 (ctest: skipped) only when Chromium
 # cannot start on the machine.
 evasion_test(web_assets_test web_assets_test.cc evasion_web_assets)
@@ -12,6 +13,12 @@ if(NOT EVASION_WEB_PYTHON3)
   message(WARNING "tests/web: /usr/bin/python3 not found; browser test not registered")
   return()
 endif()
+add_test(NAME e2e_web_serving
+  COMMAND ${EVASION_WEB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/serving_test.py)
+set_tests_properties(e2e_web_serving PROPERTIES
+  ENVIRONMENT "EVASION_SERVER=$<TARGET_FILE:evasion-server>;PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 120
+  LABELS e2e)
 add_test(NAME e2e_web_playground
   COMMAND ${EVASION_WEB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/playground_test.py)
 set_tests_properties(e2e_web_playground PROPERTIES

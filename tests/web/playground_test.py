@@ -142,24 +142,6 @@ class PlaygroundTest(unittest.TestCase):
 
     # -- the tests ------------------------------------------------------------------
 
-    def test_a_page_and_assets_are_served_with_a_strict_policy(self):
-        status, body, headers = harness.http("GET", self.server.url("/"))
-        self.assertEqual(status, 200)
-        self.assertTrue(headers["Content-Type"].startswith("text/html"), headers)
-        csp = headers["Content-Security-Policy"]
-        for directive in ["default-src 'none'", "script-src 'self'", "style-src 'self'",
-                          "connect-src 'self'"]:
-            self.assertIn(directive, csp)
-        self.assertNotIn("unsafe", csp)
-        self.assertEqual(headers["X-Content-Type-Options"], "nosniff")
-        self.assertIn('data-role="total-time"', body)
-        status, _, headers = harness.http("GET", self.server.url("/playground.js"))
-        self.assertEqual(status, 200)
-        self.assertTrue(headers["Content-Type"].startswith("text/javascript"), headers)
-        status, body, _ = harness.http("GET", self.server.url("/no-such-page"))
-        self.assertEqual(status, 404)
-        self.assertEqual(json.loads(body)["code"], "NOT_FOUND")
-
     def test_b_page_loads_with_no_console_errors(self):
         self.driver.get(self.server.url("/"))
         self.wait_for(lambda d: len(self.markers()) > 0, "intercept markers appear")
@@ -309,6 +291,27 @@ class PlaygroundTest(unittest.TestCase):
             makespan = float(self.driver.find_element(By.ID, "makespan").text)
             self.assertCloseRel(makespan, want["makespan"], 1e-9, "makespan")
             self.assertEqual(self.console_errors(), [])
+
+    def test_i_the_token_field_sends_a_bearer_header(self):
+        self.open_page()
+        # Record what the page hands to fetch (the server does not check tokens yet).
+        self.driver.execute_script("""
+            window.__sent = [];
+            const fetch0 = window.fetch;
+            window.fetch = (path, init) => {
+              window.__sent.push([path, (init && init.headers || {}).Authorization || null]);
+              return fetch0(path, init);
+            };""")
+        self.set_input("token", "t0ken-42")
+        self.wait_for(lambda d: ["/v1/strategy", "Bearer t0ken-42"] in
+                      d.execute_script("return window.__sent"), "a call with the token")
+        self.driver.execute_script("window.__sent = [];")
+        self.set_input("token", "")
+        self.wait_for(lambda d: ["/v1/strategy", None] in
+                      d.execute_script("return window.__sent"), "a call without it")
+        self.assertNotIn("Bearer t0ken-42",
+                         [a for _, a in self.driver.execute_script("return window.__sent")])
+        self.assertEqual(self.console_errors(), [])
 
     def pursuer_from_table(self, i):
         row = self.by(f'#points tr[data-row="pursuers[{i}]"] input')
