@@ -70,6 +70,27 @@
     return String(Number(v.toPrecision(digits)));
   }
 
+  // Tick and axis labels: short, with exponents for large or tiny magnitudes.
+  function compact(v) {
+    if (!Number.isFinite(v) || v === 0) return fmt(v);
+    const a = Math.abs(v);
+    if (a >= 1e6 || a < 1e-3) {
+      return v.toExponential(2).replace(/\.?0+e/, 'e').replace('e+', 'e');
+    }
+    return fmt(v, 4);
+  }
+
+  // The ticks to label: `values` at pixel positions `px(v)`, dropping those closer than
+  // `gap` pixels to one already kept; 0 first, then larger magnitudes (the decades).
+  function spacedTicks(values, px, gap) {
+    const order = [...values].sort((a, b) => (a === 0 ? -1 : b === 0 ? 1 : Math.abs(b) - Math.abs(a)));
+    const kept = [];
+    for (const v of order) {
+      if (kept.every((k) => Math.abs(px(k) - px(v)) >= gap)) kept.push(v);
+    }
+    return kept.sort((a, b) => a - b);
+  }
+
   function html(tag, attrs = {}, ...children) {
     const e = document.createElement(tag);
     for (const [k, v] of Object.entries(attrs)) {
@@ -561,15 +582,15 @@
       if (px < x0 - 0.5 || px > x1 + 0.5) continue;
       grid.append(svg('line', { x1: px, y1: y0, x2: px, y2: y1 }));
       labels.append(svg('text', { x: px, y: y1 + 16, 'text-anchor': 'middle',
-        class: 'tick-label' }, fmt(x, 4)));
+        class: 'tick-label' }, compact(x)));
     }
-    const yt = v.logY ? symlogTicks(v.ylo, v.yhi, v.c) : niceTicks(v.ylo, v.yhi, 7);
-    for (const y of yt) {
+    const yt = (v.logY ? symlogTicks(v.ylo, v.yhi, v.c) : niceTicks(v.ylo, v.yhi, 7))
+      .filter((y) => v.Y(y) >= y0 - 0.5 && v.Y(y) <= y1 + 0.5);
+    for (const y of spacedTicks(yt, v.Y, 14)) {
       const py = v.Y(y);
-      if (py < y0 - 0.5 || py > y1 + 0.5) continue;
       grid.append(svg('line', { x1: x0, y1: py, x2: x1, y2: py }));
       labels.append(svg('text', { x: x0 - 6, y: py + 4, 'text-anchor': 'end',
-        class: 'tick-label' }, fmt(y, 4)));
+        class: 'tick-label' }, compact(y)));
     }
     g.append(grid);
     g.append(svg('rect', { x: x0, y: y0, width: x1 - x0, height: y1 - y0, class: 'axis-frame' }));
@@ -577,7 +598,7 @@
     g.append(svg('text', { x: (x0 + x1) / 2, y: PLANE.H - 6, 'text-anchor': 'middle',
       class: 'axis-title' }, 'x'));
     g.append(svg('text', { x: 14, y: (y0 + y1) / 2, 'text-anchor': 'middle',
-      class: 'axis-title' }, v.logY ? 'y (symlog)' : 'y'));
+      class: 'axis-title' }, 'y'));  // the legend names the scale
   }
 
   // One pursuer's route: path from `start` through the intercepts (X leg, then Y leg, for
@@ -788,12 +809,12 @@
     const X = (t) => L + (tt(t) / tt(tmax)) * (W - L - R);
     const axisY = top + rows.length * rowH + 2;
     const g = svg('g', {});
-    const ticks = logT ? symlogTicks(0, tt(tmax), c) : niceTicks(0, tmax, 8);
-    for (const t of ticks) {
-      if (t < 0 || t > tmax * (1 + 1e-9)) continue;
+    const ticks = (logT ? symlogTicks(0, tt(tmax), c) : niceTicks(0, tmax, 8))
+      .filter((t) => t >= 0 && t <= tmax * (1 + 1e-9));
+    for (const t of spacedTicks(ticks, X, 44)) {
       g.append(svg('line', { class: 'timeline-axis', x1: X(t), y1: axisY, x2: X(t), y2: axisY + 5 }));
       g.append(svg('text', { class: 'tick-label', x: X(t), y: axisY + 17, 'text-anchor': 'middle' },
-        fmt(t, 4)));
+        compact(t)));
     }
     g.append(svg('line', { class: 'timeline-axis', x1: L, y1: axisY, x2: W - R, y2: axisY }));
     g.append(svg('text', { class: 'axis-title', x: W - R + 6, y: axisY + 4 },
@@ -814,7 +835,7 @@
           'text-anchor': 'middle' }, String(k + 1)));
       });
       g.append(svg('text', { class: 'tick-label', x: X(r.response.total_time) + 10, y: y + 4 },
-        fmt(r.response.total_time, 6)));
+        compact(r.response.total_time)));
     });
     el.append(g);
   }
@@ -1105,7 +1126,7 @@
     for (const t of niceTicks(0, ymax, 6)) {
       grid.append(svg('line', { x1: L, y1: Y(t), x2: W - R, y2: Y(t) }));
       g.append(svg('text', { class: 'tick-label', x: L - 6, y: Y(t) + 4, 'text-anchor': 'end' },
-        fmt(t, 4)));
+        compact(t)));
     }
     for (const k of niceTicks(0, n, 8)) {
       if (k !== Math.round(k) && n >= 8) continue;
