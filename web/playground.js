@@ -77,7 +77,7 @@
     if (a >= 1e6 || a < 1e-3) {
       return v.toExponential(2).replace(/\.?0+e/, 'e').replace('e+', 'e');
     }
-    return fmt(v, 4);
+    return fmt(v, 6);
   }
 
   // The ticks to label: `values` at pixel positions `px(v)`, dropping those closer than
