@@ -9,9 +9,10 @@ EVASION_APT_PACKAGES=(
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libabsl-dev libeigen3-dev libspdlog-dev prometheus-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev libcpp-httplib-dev libnanoflann-dev
+  libcli11-dev libboost-dev libssl-dev openssl libnanoflann-dev
   python3 python3-grpcio python3-grpc-tools
   curl jq ca-certificates
+  nghttp2-client
 )
 
 evasion_missing_packages() {

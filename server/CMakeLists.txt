@@ -1,7 +1,8 @@
 # evasion-server (owned by the server engineer): transport and policy only. Every answer
 # comes from the evasion_api handlers.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# HTTP/JSON on Boost.Beast/Asio (header-only, Debian's libboost-dev) with OpenSSL for TLS.
+find_package(Boost 1.74 REQUIRED)
+find_package(OpenSSL REQUIRED)
 
 # google.rpc.Status and BadRequest (error details on gRPC errors naming the bad field).
 set(EVASION_RPC_PROTO_OUT ${CMAKE_BINARY_DIR}/generated/server)
@@ -27,6 +28,7 @@ target_link_libraries(evasion_server_rpc_proto PUBLIC protobuf::libprotobuf)
 
 # Library for the in-process tests in tests/server; the binary only adds main.cc.
 add_library(evasion_server_lib
+  compute_pool.cc
   dispatch.cc
   grpc_service.cc
   http_service.cc
@@ -48,7 +50,8 @@ target_link_libraries(evasion_server_lib
     prometheus-cpp::pull
     spdlog::spdlog
     CLI11::CLI11
-    PkgConfig::HTTPLIB
+    Boost::boost
+    OpenSSL::SSL
     Threads::Threads
   PRIVATE evasion_warnings)
 target_compile_definitions(evasion_server_lib PRIVATE

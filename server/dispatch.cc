@@ -1,6 +1,5 @@
 #include "server/dispatch.h"
 
-#include <algorithm>
 
 #include "server/request_log.h"
 #include "server/status_mapping.h"
@@ -11,51 +10,39 @@ std::string_view TransportName(Transport t) {
   return t == Transport::kGrpc ? "grpc" : "http";
 }
 
-absl::Status ComputeSlots::Acquire(const CallControl& control) {
-  // Re-check the call between short waits so a queued call that times out or whose
-  // client leaves gives up its place instead of running later for nobody.
-  constexpr auto kPoll = std::chrono::milliseconds(20);
-  std::unique_lock<std::mutex> lock(mu_);
-  for (;;) {
-    if (absl::Status s = CheckCall(control); !s.ok()) return s;
-    if (free_ > 0) {
-      --free_;
-      return absl::OkStatus();
-    }
-    cv_.wait_until(lock, std::min(control.deadline, Clock::now() + kPoll));
-  }
-}
-
-void ComputeSlots::Release() {
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    ++free_;
-  }
-  cv_.notify_one();
-}
-
-std::string MethodTraits<v1::ComputeStrategyRequest>::Algorithm(
+std::string_view MethodTraits<v1::ComputeStrategyRequest>::Algorithm(
     const v1::ComputeStrategyRequest& r, const absl::StatusOr<Response>& response) {
   v1::Algorithm a = response.ok() ? response->algorithm_used() : r.algorithm();
   if (a == v1::ALGORITHM_UNSPECIFIED) a = v1::ALGORITHM_EXACT;
-  std::string name = v1::Algorithm_Name(a);
+  // Algorithm_Name returns a reference to a string the descriptor pool keeps for the
+  // life of the process, so the view stays valid (it labels a cached metric series).
+  std::string_view name = v1::Algorithm_Name(a);
   constexpr std::string_view kPrefix = "ALGORITHM_";
-  if (name.rfind(kPrefix, 0) == 0) name.erase(0, kPrefix.size());
+  if (name.substr(0, kPrefix.size()) == kPrefix) name.remove_prefix(kPrefix.size());
   return name.empty() ? "UNKNOWN" : name;
 }
 
 void Dispatcher::RecordRejected(std::string_view method, Transport transport,
                                 const absl::Status& status,
                                 Clock::time_point started) const {
-  Finish(method, transport, 0, "NONE", status, started);
+  Finish(metrics_->ForMethod(method), method, transport, 0, "NONE", status, started);
 }
 
-void Dispatcher::Finish(std::string_view method, Transport transport, std::size_t n,
-                        std::string_view algorithm, const absl::Status& status,
-                        Clock::time_point started) const {
+void Dispatcher::Finish(Metrics::Method* m, std::string_view method, Transport transport,
+                        std::size_t n, std::string_view algorithm,
+                        const absl::Status& status, Clock::time_point started) const {
   const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  m->RecordRequest(static_cast<int>(transport), status.code(), algorithm, seconds);
+  const spdlog::level::level_enum level =
+      status.ok() ? spdlog::level::info
+      : (status.code() == absl::StatusCode::kInternal ||
+         status.code() == absl::StatusCode::kUnknown ||
+         status.code() == absl::StatusCode::kDataLoss)
+          ? spdlog::level::err
+          : spdlog::level::warn;
+  // Nothing is formatted for a line below the log level.
+  if (!spdlog::default_logger_raw()->should_log(level)) return;
   const std::string_view code = CodeName(status.code());
-  metrics_->RecordRequest(method, TransportName(transport), code, algorithm, seconds);
   if (status.ok()) {
     LogEvent(spdlog::level::info, "request",
              {{"method", method},
@@ -65,10 +52,7 @@ void Dispatcher::Finish(std::string_view method, Transport transport, std::size_
               {"status", code},
               {"latency_ms", seconds * 1e3}});
   } else {
-    const bool server_fault = status.code() == absl::StatusCode::kInternal ||
-                              status.code() == absl::StatusCode::kUnknown ||
-                              status.code() == absl::StatusCode::kDataLoss;
-    LogEvent(server_fault ? spdlog::level::err : spdlog::level::warn, "request",
+    LogEvent(level, "request",
              {{"method", method},
               {"transport", TransportName(transport)},
               {"n", static_cast<int64_t>(n)},

@@ -1,57 +1,32 @@
-// The per-request pipeline shared by the gRPC and HTTP transports: wait for a compute slot
-// (the worker pool, sized to the cores), run the api handler with the call's Interrupt,
-// then record metrics and write the one log line. Holds no mathematics and no mutable
-// state besides the slot counter and the metrics; thread-safe.
+// The per-request pipeline shared by the gRPC and HTTP transports: queue the call for a
+// compute slot (ComputePool: `workers` threads, at most `max_queued` waiting, the rest shed
+// with UNAVAILABLE), run the api handler with the call's Interrupt, then record metrics,
+// write the one log line and hand the result back to the transport. Holds no mathematics;
+// thread-safe.
 #ifndef EVASION_SERVER_DISPATCH_H_
 #define EVASION_SERVER_DISPATCH_H_
 
 #include <chrono>
 #include <condition_variable>
-#include <cstddef>
 #include <mutex>
+#include <optional>
+#include <cstddef>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "api/handlers.h"
 #include "evasion/v1/evasion.pb.h"
+#include "server/compute_pool.h"
 #include "server/interrupt.h"
 #include "server/metrics.h"
 
 namespace evasion::server {
 
-enum class Transport { kGrpc, kHttp };
+enum class Transport { kGrpc = 0, kHttp = 1 };  // values index Metrics' series
 std::string_view TransportName(Transport t);
-
-// A counting semaphore whose wait can be cut short by a call's deadline or cancellation.
-class ComputeSlots final {
- public:
-  explicit ComputeSlots(int slots) : free_(slots) {}
-  ComputeSlots(const ComputeSlots&) = delete;
-  ComputeSlots& operator=(const ComputeSlots&) = delete;
-
-  // Blocks until a slot is free, or returns the call's status once it is not OK.
-  absl::Status Acquire(const CallControl& control);
-  void Release();
-
-  // Releases an acquired slot on scope exit.
-  class Held final {
-   public:
-    explicit Held(ComputeSlots& slots) : slots_(slots) {}
-    ~Held() { slots_.Release(); }
-    Held(const Held&) = delete;
-    Held& operator=(const Held&) = delete;
-
-   private:
-    ComputeSlots& slots_;
-  };
-
- private:
-  std::mutex mu_;
-  std::condition_variable cv_;
-  int free_;
-};
 
 // Per-method facts: name, HTTP path, the api handler, evader count, algorithm label.
 template <class Request>
@@ -70,8 +45,8 @@ struct MethodTraits<v1::ComputeStrategyRequest> {
     return static_cast<std::size_t>(r.evaders_size());
   }
   // The algorithm used when known, else the one asked for (UNSPECIFIED means EXACT).
-  static std::string Algorithm(const v1::ComputeStrategyRequest& r,
-                               const absl::StatusOr<Response>& response);
+  static std::string_view Algorithm(const v1::ComputeStrategyRequest& r,
+                                    const absl::StatusOr<Response>& response);
 };
 
 template <>
@@ -86,8 +61,8 @@ struct MethodTraits<v1::InterceptTimeRequest> {
   static std::size_t Evaders(const v1::InterceptTimeRequest& r) {
     return static_cast<std::size_t>(r.evaders_size());
   }
-  static std::string Algorithm(const v1::InterceptTimeRequest&,
-                               const absl::StatusOr<Response>&) {
+  static std::string_view Algorithm(const v1::InterceptTimeRequest&,
+                                    const absl::StatusOr<Response>&) {
     return "NONE";
   }
 };
@@ -102,8 +77,8 @@ struct MethodTraits<v1::UpperBoundRequest> {
     return api::UpperBound(r, l, i);
   }
   static std::size_t Evaders(const v1::UpperBoundRequest& r) { return r.n(); }
-  static std::string Algorithm(const v1::UpperBoundRequest&,
-                               const absl::StatusOr<Response>&) {
+  static std::string_view Algorithm(const v1::UpperBoundRequest&,
+                                    const absl::StatusOr<Response>&) {
     return "NONE";
   }
 };
@@ -120,59 +95,97 @@ struct MethodTraits<v1::CaptureTourRequest> {
   static std::size_t Evaders(const v1::CaptureTourRequest& r) {
     return static_cast<std::size_t>(r.evaders_size());
   }
-  static std::string Algorithm(const v1::CaptureTourRequest&,
-                               const absl::StatusOr<Response>&) {
+  static std::string_view Algorithm(const v1::CaptureTourRequest&,
+                                    const absl::StatusOr<Response>&) {
     return "NONE";
   }
 };
 
 class Dispatcher final {
  public:
-  // `metrics` must outlive the dispatcher.
-  Dispatcher(const api::Limits& limits, int workers, Metrics* metrics)
-      : limits_(limits), slots_(workers), metrics_(metrics) {}
+  // `metrics` must outlive the dispatcher. REQUIRES: workers >= 1, max_queued >= 0.
+  Dispatcher(const api::Limits& limits, int workers, int max_queued, Metrics* metrics)
+      : limits_(limits), pool_(workers, max_queued), metrics_(metrics) {}
   Dispatcher(const Dispatcher&) = delete;
   Dispatcher& operator=(const Dispatcher&) = delete;
 
+  // Queues `request` for a compute slot and returns at once. `done(StatusOr<Response>)` is
+  // called exactly once: on a worker thread with the handler's result, on the queue's
+  // watcher when the call ends while it waits, or before Submit returns when the call is
+  // shed (UNAVAILABLE). `request` must stay valid until `done` has been called.
+  template <class Request, class Done>
+  void Submit(Transport transport, const Request* request, CallControl control, Done done);
+
+  // Blocking form of Submit (for callers that have a thread to spare).
   template <class Request>
   absl::StatusOr<typename MethodTraits<Request>::Response> Run(
       Transport transport, const Request& request, const CallControl& control);
 
   // Counts and logs a request on `method` that never reached its handler (unparsable
-  // body, body over the size limit, bad deadline header).
+  // body, body over the size limit, bad deadline header, refused authorization).
   void RecordRejected(std::string_view method, Transport transport,
                       const absl::Status& status, Clock::time_point started) const;
 
   const Metrics& metrics() const { return *metrics_; }
+  int workers() const { return pool_.workers(); }
+  int max_queued() const { return pool_.max_queued(); }
 
  private:
-  void Finish(std::string_view method, Transport transport, std::size_t n,
-              std::string_view algorithm, const absl::Status& status,
+  void Finish(Metrics::Method* m, std::string_view method, Transport transport,
+              std::size_t n, std::string_view algorithm, const absl::Status& status,
               Clock::time_point started) const;
 
   const api::Limits limits_;
-  ComputeSlots slots_;
+  ComputePool pool_;
   Metrics* metrics_;
 };
+
+template <class Request, class Done>
+void Dispatcher::Submit(Transport transport, const Request* request, CallControl control,
+                        Done done) {
+  using Traits = MethodTraits<Request>;
+  using Response = typename Traits::Response;
+  const Clock::time_point started = Clock::now();
+  Metrics::Method* m = metrics_->ForMethod(Traits::kName);
+  prometheus::Gauge* in_flight = metrics_->in_flight(static_cast<int>(transport));
+  in_flight->Increment();
+  const std::size_t n = Traits::Evaders(*request);
+  m->RecordEvaders(n);
+
+  auto job = [this, m, in_flight, transport, request, n, started, done = std::move(done)](
+                 const CallControl& c, const absl::Status& ready) mutable {
+    absl::StatusOr<Response> response =
+        ready.ok() ? Traits::Call(*request, limits_, [&c] { return CheckCall(c); })
+                   : absl::StatusOr<Response>(ready);
+    Finish(m, Traits::kName, transport, n, Traits::Algorithm(*request, response),
+           response.status(), started);
+    in_flight->Decrement();
+    done(std::move(response));
+  };
+  ComputePool::Job pooled(std::move(job));
+  const absl::Status accepted = pool_.Submit(std::move(control), std::move(pooled));
+  if (!accepted.ok()) {
+    // Refused: Submit left `control` and `pooled` untouched; end the call here.
+    m->RecordShed(static_cast<int>(transport), accepted.code());
+    pooled(control, accepted);
+  }
+}
 
 template <class Request>
 absl::StatusOr<typename MethodTraits<Request>::Response> Dispatcher::Run(
     Transport transport, const Request& request, const CallControl& control) {
-  using Traits = MethodTraits<Request>;
-  const Clock::time_point started = Clock::now();
-  Metrics::InFlight in_flight(*metrics_, TransportName(transport));
-  const std::size_t n = Traits::Evaders(request);
-  metrics_->RecordEvaders(Traits::kName, n);
-
-  absl::StatusOr<typename Traits::Response> response = [&]() {
-    absl::Status acquired = slots_.Acquire(control);
-    if (!acquired.ok()) return absl::StatusOr<typename Traits::Response>(acquired);
-    ComputeSlots::Held held(slots_);
-    return Traits::Call(request, limits_, MakeInterrupt(control));
-  }();
-  Finish(Traits::kName, transport, n, Traits::Algorithm(request, response),
-         response.status(), started);
-  return response;
+  using Response = typename MethodTraits<Request>::Response;
+  std::mutex mu;
+  std::condition_variable cv;
+  std::optional<absl::StatusOr<Response>> result;
+  Submit(transport, &request, control, [&](absl::StatusOr<Response> r) {
+    std::lock_guard<std::mutex> lock(mu);
+    result.emplace(std::move(r));
+    cv.notify_one();
+  });
+  std::unique_lock<std::mutex> lock(mu);
+  cv.wait(lock, [&] { return result.has_value(); });
+  return *std::move(result);
 }
 
 }  // namespace evasion::server

@@ -6,7 +6,7 @@
 
 namespace evasion::server {
 
-CallControl EvasionGrpcService::ControlFor(grpc::ServerContext* context) const {
+CallControl EvasionGrpcService::ControlFor(grpc::CallbackServerContext* context) const {
   CallControl control;
   control.abort = abort_;
   const auto system_deadline = context->deadline();
@@ -26,37 +26,45 @@ CallControl EvasionGrpcService::ControlFor(grpc::ServerContext* context) const {
 }
 
 template <class Request, class Response>
-grpc::Status EvasionGrpcService::Serve(grpc::ServerContext* context, const Request& request,
-                                       Response* response) {
-  CallControl control = ControlFor(context);
-  auto result = dispatcher_->Run(Transport::kGrpc, request, control);
-  if (!result.ok()) return ToGrpcStatus(result.status(), &request);
-  *response = *std::move(result);
-  return grpc::Status::OK;
+grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext* context,
+                                                    const Request* request,
+                                                    Response* response) {
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  // `request` and `response` live until Finish; Finish may be called from any thread.
+  dispatcher_->Submit(Transport::kGrpc, request, ControlFor(context),
+                      [reactor, request, response](absl::StatusOr<Response> result) {
+                        if (!result.ok()) {
+                          reactor->Finish(ToGrpcStatus(result.status(), request));
+                          return;
+                        }
+                        response->Swap(&*result);
+                        reactor->Finish(grpc::Status::OK);
+                      });
+  return reactor;
 }
 
-grpc::Status EvasionGrpcService::ComputeStrategy(grpc::ServerContext* context,
-                                                 const v1::ComputeStrategyRequest* request,
-                                                 v1::ComputeStrategyResponse* response) {
-  return Serve(context, *request, response);
+grpc::ServerUnaryReactor* EvasionGrpcService::ComputeStrategy(
+    grpc::CallbackServerContext* context, const v1::ComputeStrategyRequest* request,
+    v1::ComputeStrategyResponse* response) {
+  return Serve(context, request, response);
 }
 
-grpc::Status EvasionGrpcService::InterceptTime(grpc::ServerContext* context,
-                                               const v1::InterceptTimeRequest* request,
-                                               v1::InterceptTimeResponse* response) {
-  return Serve(context, *request, response);
+grpc::ServerUnaryReactor* EvasionGrpcService::InterceptTime(
+    grpc::CallbackServerContext* context, const v1::InterceptTimeRequest* request,
+    v1::InterceptTimeResponse* response) {
+  return Serve(context, request, response);
 }
 
-grpc::Status EvasionGrpcService::UpperBound(grpc::ServerContext* context,
-                                            const v1::UpperBoundRequest* request,
-                                            v1::UpperBoundResponse* response) {
-  return Serve(context, *request, response);
+grpc::ServerUnaryReactor* EvasionGrpcService::UpperBound(grpc::CallbackServerContext* context,
+                                                         const v1::UpperBoundRequest* request,
+                                                         v1::UpperBoundResponse* response) {
+  return Serve(context, request, response);
 }
 
-grpc::Status EvasionGrpcService::CaptureTour(grpc::ServerContext* context,
-                                             const v1::CaptureTourRequest* request,
-                                             v1::CaptureTourResponse* response) {
-  return Serve(context, *request, response);
+grpc::ServerUnaryReactor* EvasionGrpcService::CaptureTour(
+    grpc::CallbackServerContext* context, const v1::CaptureTourRequest* request,
+    v1::CaptureTourResponse* response) {
+  return Serve(context, request, response);
 }
 
 }  // namespace evasion::server

@@ -1,6 +1,7 @@
-// evasion.v1.EvasionService over gRPC (synchronous API): each RPC builds a CallControl
-// from its ServerContext (deadline, IsCancelled) and hands the request to the Dispatcher.
-// Thread-safe; holds only pointers to the shared dispatcher and shutdown flag.
+// evasion.v1.EvasionService over gRPC (callback API): each RPC builds a CallControl from
+// its CallbackServerContext (deadline, IsCancelled), submits the request to the
+// Dispatcher's compute queue and returns; the worker that computes it finishes the call.
+// No gRPC thread waits for a computation. Thread-safe; holds only pointers.
 #ifndef EVASION_SERVER_GRPC_SERVICE_H_
 #define EVASION_SERVER_GRPC_SERVICE_H_
 
@@ -12,7 +13,7 @@
 
 namespace evasion::server {
 
-class EvasionGrpcService final : public v1::EvasionService::Service {
+class EvasionGrpcService final : public v1::EvasionService::CallbackService {
  public:
   // `dispatcher` and `abort` must outlive the service. Deadlines beyond
   // `max_deadline_ms` are shortened to it.
@@ -20,23 +21,24 @@ class EvasionGrpcService final : public v1::EvasionService::Service {
                      int64_t max_deadline_ms)
       : dispatcher_(dispatcher), abort_(abort), max_deadline_ms_(max_deadline_ms) {}
 
-  grpc::Status ComputeStrategy(grpc::ServerContext* context,
-                               const v1::ComputeStrategyRequest* request,
-                               v1::ComputeStrategyResponse* response) override;
-  grpc::Status InterceptTime(grpc::ServerContext* context,
-                             const v1::InterceptTimeRequest* request,
-                             v1::InterceptTimeResponse* response) override;
-  grpc::Status UpperBound(grpc::ServerContext* context, const v1::UpperBoundRequest* request,
-                          v1::UpperBoundResponse* response) override;
-  grpc::Status CaptureTour(grpc::ServerContext* context,
-                           const v1::CaptureTourRequest* request,
-                           v1::CaptureTourResponse* response) override;
+  grpc::ServerUnaryReactor* ComputeStrategy(grpc::CallbackServerContext* context,
+                                            const v1::ComputeStrategyRequest* request,
+                                            v1::ComputeStrategyResponse* response) override;
+  grpc::ServerUnaryReactor* InterceptTime(grpc::CallbackServerContext* context,
+                                          const v1::InterceptTimeRequest* request,
+                                          v1::InterceptTimeResponse* response) override;
+  grpc::ServerUnaryReactor* UpperBound(grpc::CallbackServerContext* context,
+                                       const v1::UpperBoundRequest* request,
+                                       v1::UpperBoundResponse* response) override;
+  grpc::ServerUnaryReactor* CaptureTour(grpc::CallbackServerContext* context,
+                                        const v1::CaptureTourRequest* request,
+                                        v1::CaptureTourResponse* response) override;
 
  private:
   template <class Request, class Response>
-  grpc::Status Serve(grpc::ServerContext* context, const Request& request,
-                     Response* response);
-  CallControl ControlFor(grpc::ServerContext* context) const;
+  grpc::ServerUnaryReactor* Serve(grpc::CallbackServerContext* context,
+                                  const Request* request, Response* response);
+  CallControl ControlFor(grpc::CallbackServerContext* context) const;
 
   Dispatcher* dispatcher_;
   const std::atomic<bool>* abort_;

@@ -1,28 +1,58 @@
-// HTTP/JSON transport (cpp-httplib): POST /v1/strategy, /v1/intercept-time,
+// HTTP/JSON transport on Boost.Beast/Asio (event-driven: a few I/O threads serve every
+// connection; computations run on the Dispatcher's compute slots). Routes come from one
+// table (Routes() in http_service.cc): POST /v1/strategy, /v1/intercept-time,
 // /v1/upper-bound, /v1/capture-tour with proto3 JSON bodies, GET /healthz and /readyz.
-// Errors are {"code": ..., "message": ...} with the status from status_mapping.h. The
-// deadline comes from X-Request-Timeout-Ms or --http-deadline-ms; a client that closes
-// its connection cancels the computation. Thread-safe; connection threads are httplib's.
+// Errors are {"code": ..., "message": ...} from status_mapping.h. Keep-alive with
+// TCP_NODELAY; header, body and idle timeouts; a connection limit; a client that closes
+// its connection cancels its computation (seen by the server's own event loop).
+// Optional TLS / mutual TLS and an authorization hook (http_security.h). Thread-safe.
 #ifndef EVASION_SERVER_HTTP_SERVICE_H_
 #define EVASION_SERVER_HTTP_SERVICE_H_
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
-#include <thread>
+#include <string_view>
+#include <utility>
+#include <vector>
 
+#include "absl/functional/any_invocable.h"
 #include "absl/status/statusor.h"
 #include "server/dispatch.h"
 #include "server/options.h"
 
-namespace httplib {
-class ContentReader;
-class Server;
-struct Request;
-struct Response;
-}  // namespace httplib
-
 namespace evasion::server {
+
+// A request as a route handler sees it: the body has been read in full (at most
+// --max-message-bytes). Valid until the handler's reply has been called.
+struct HttpRequest {
+  std::string_view method;  // "GET", "POST", ...
+  std::string_view path;    // without the query string
+  std::string_view body;
+  // Value of header `name` (case-insensitive), or "" when absent.
+  std::function<std::string_view(std::string_view name)> header;
+  // Becomes true once the client has closed its connection while the request runs.
+  const std::atomic<bool>* client_gone = nullptr;
+};
+
+struct HttpResponse {
+  int status = 200;
+  std::string body;
+  std::string content_type = "application/json";
+  std::vector<std::pair<std::string, std::string>> headers;  // extra headers
+};
+
+// Sends the response; call exactly once, from any thread.
+using HttpReply = absl::AnyInvocable<void(HttpResponse)>;
+
+struct HttpRoute {
+  std::string_view method;  // "GET" or "POST"
+  std::string_view path;
+  // The API method name for metrics and logs ("ComputeStrategy"), or "" for other routes.
+  std::string_view api_method;
+  std::function<void(const HttpRequest&, HttpReply)> handler;
+};
 
 class HttpService final {
  public:
@@ -34,25 +64,35 @@ class HttpService final {
   HttpService& operator=(const HttpService&) = delete;
 
   // Binds to `address:port` (0 picks a free port) and starts serving; returns the port.
+  // Bad TLS material in options.http_security is INVALID_ARGUMENT.
   absl::StatusOr<int> Start(const std::string& address, int port);
-  // Stops accepting; in-flight requests continue. Non-blocking.
+  // Stops accepting and closes connections that wait for or are sending a request;
+  // requests being computed or answered continue. Non-blocking.
   void StopAccepting();
-  // Blocks until every connection thread has finished. Call after StopAccepting().
+  // Blocks until every connection has closed and the I/O threads have stopped. Call
+  // after StopAccepting().
   void Join();
+
+  // The route table (method, path, handler); the server has no route outside it.
+  std::vector<HttpRoute> Routes();
+
+  // A handler that always answers 200 with `body` (a page, a schema document).
+  static std::function<void(const HttpRequest&, HttpReply)> Fixed(std::string content_type,
+                                                                 std::string body);
+
+  struct Impl;
 
  private:
   template <class Request>
-  void HandleApi(const httplib::Request& req, httplib::Response& res,
-                 const httplib::ContentReader& reader);
-  void HandleError(const httplib::Request& req, httplib::Response& res);
+  HttpRoute ApiRoute();
+  template <class Request>
+  void HandleApi(const HttpRequest& req, HttpReply reply);
 
   const ServerOptions options_;
   Dispatcher* dispatcher_;
   const std::atomic<bool>* abort_;
   const std::atomic<bool>* ready_;
-  std::unique_ptr<httplib::Server> server_;
-  std::thread listener_;
-  std::atomic<bool> listen_done_{false};
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace evasion::server

@@ -2,6 +2,7 @@
 // a sigwait loop in main (never handled inside a signal handler) and start the graceful
 // shutdown; the process then exits 0.
 #include <pthread.h>
+#include <sys/resource.h>
 #include <signal.h>
 
 #include <cstdio>
@@ -42,6 +43,23 @@ int main(int argc, char** argv) {
   sigaddset(&signals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   signal(SIGPIPE, SIG_IGN);
+
+  // Every HTTP connection and gRPC connection is a descriptor: raise the soft limit to the
+  // hard one, as servers do (docs/deploy.md says what to set the hard limit to).
+  rlimit fds{};
+  if (getrlimit(RLIMIT_NOFILE, &fds) == 0 && fds.rlim_cur < fds.rlim_max) {
+    fds.rlim_cur = fds.rlim_max;
+    setrlimit(RLIMIT_NOFILE, &fds);
+  }
+  if (getrlimit(RLIMIT_NOFILE, &fds) == 0 &&
+      fds.rlim_cur < static_cast<rlim_t>(options.http_max_connections) + 64) {
+    evasion::server::LogEvent(
+        spdlog::level::warn, "fd_limit_low",
+        {{"fd_limit", static_cast<int64_t>(fds.rlim_cur)},
+         {"http_max_connections", static_cast<int64_t>(options.http_max_connections)},
+         {"message", "raise the hard RLIMIT_NOFILE (ulimit -Hn) or lower "
+                     "--http-max-connections; see docs/deploy.md"}});
+  }
 
   evasion::server::EvasionServer server(options);
   if (absl::Status s = server.Start(); !s.ok()) {

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "server/status_mapping.h"
+
 namespace evasion::server {
 namespace {
 
@@ -17,6 +19,8 @@ prometheus::Histogram::BucketBoundaries EvaderBuckets() {
   for (double v = 1; v <= 1e7; v *= 4) b.push_back(v);
   return b;
 }
+
+std::string_view CodeLabel(absl::StatusCode code) { return CodeName(code); }
 
 }  // namespace
 
@@ -44,37 +48,83 @@ Metrics::Metrics(std::string_view version, std::string_view revision)
                      .Register(*registry_);
   build_info_->Add({{"version", std::string(version)}, {"revision", std::string(revision)}})
       .Set(1);
+  shed_ = &prometheus::BuildCounter()
+               .Name("evasion_requests_shed_total")
+               .Help("API calls refused at once because every compute slot was busy and "
+                     "--max-queued calls already waited, by method, transport and code")
+               .Register(*registry_);
   // Create the in-flight series up front so a scrape shows 0 before the first call.
-  in_flight_->Add({{"transport", "grpc"}});
-  in_flight_->Add({{"transport", "http"}});
+  for (int t = 0; t < kTransports; ++t) {
+    in_flight_gauges_[t] = &in_flight_->Add({{"transport", std::string(TransportLabel(t))}});
+  }
 }
 
-void Metrics::RecordRequest(std::string_view method, std::string_view transport,
-                            std::string_view code, std::string_view algorithm,
-                            double seconds) {
-  requests_
-      ->Add({{"method", std::string(method)},
-             {"code", std::string(code)},
-             {"transport", std::string(transport)}})
-      .Increment();
-  static const auto kLatencyBuckets = LatencyBuckets();
-  latency_
-      ->Add({{"method", std::string(method)}, {"algorithm", std::string(algorithm)}},
-            kLatencyBuckets)
-      .Observe(seconds);
+Metrics::Method* Metrics::ForMethod(std::string_view name) {
+  std::lock_guard<std::mutex> lock(methods_mu_);
+  for (const auto& m : methods_) {
+    if (m->name() == name) return m.get();
+  }
+  methods_.push_back(std::make_unique<Method>(this, name));
+  return methods_.back().get();
 }
 
-void Metrics::RecordEvaders(std::string_view method, std::size_t evaders) {
+Metrics::Method::Method(Metrics* metrics, std::string_view name)
+    : metrics_(metrics), name_(name) {
   static const auto kEvaderBuckets = EvaderBuckets();
-  evaders_->Add({{"method", std::string(method)}}, kEvaderBuckets)
-      .Observe(static_cast<double>(evaders));
+  evaders_ = &metrics_->evaders_->Add({{"method", name_}}, kEvaderBuckets);
 }
 
-Metrics::InFlight::InFlight(const Metrics& metrics, std::string_view transport)
-    : gauge_(&metrics.in_flight_->Add({{"transport", std::string(transport)}})) {
-  gauge_->Increment();
+void Metrics::Method::RecordRequest(int transport, absl::StatusCode code,
+                                    std::string_view algorithm, double seconds) {
+  const int c = static_cast<int>(code);
+  prometheus::Counter* counter = nullptr;
+  if (c >= 0 && c < kCodes) {
+    counter = requests_[transport][c].load(std::memory_order_acquire);
+  }
+  if (counter == nullptr) {
+    // Family::Add returns the same series for the same labels, so a race here only
+    // stores the same pointer twice.
+    counter = &metrics_->requests_->Add({{"method", name_},
+                                         {"code", std::string(CodeLabel(code))},
+                                         {"transport", std::string(TransportLabel(transport))}});
+    if (c >= 0 && c < kCodes) requests_[transport][c].store(counter, std::memory_order_release);
+  }
+  counter->Increment();
+
+  prometheus::Histogram* histogram = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(latency_mu_);
+    for (const auto& [a, h] : latency_) {
+      if (a == algorithm) {
+        histogram = h;
+        break;
+      }
+    }
+    if (histogram == nullptr) {
+      static const auto kLatencyBuckets = LatencyBuckets();
+      histogram = &metrics_->latency_->Add(
+          {{"method", name_}, {"algorithm", std::string(algorithm)}}, kLatencyBuckets);
+      latency_.emplace_back(algorithm, histogram);
+    }
+  }
+  histogram->Observe(seconds);
 }
 
-Metrics::InFlight::~InFlight() { gauge_->Decrement(); }
+void Metrics::Method::RecordEvaders(std::size_t evaders) {
+  evaders_->Observe(static_cast<double>(evaders));
+}
+
+void Metrics::Method::RecordShed(int transport, absl::StatusCode code) {
+  const int c = static_cast<int>(code);
+  prometheus::Counter* counter =
+      c >= 0 && c < kCodes ? shed_[transport][c].load(std::memory_order_acquire) : nullptr;
+  if (counter == nullptr) {
+    counter = &metrics_->shed_->Add({{"method", name_},
+                                     {"code", std::string(CodeLabel(code))},
+                                     {"transport", std::string(TransportLabel(transport))}});
+    if (c >= 0 && c < kCodes) shed_[transport][c].store(counter, std::memory_order_release);
+  }
+  counter->Increment();
+}
 
 }  // namespace evasion::server

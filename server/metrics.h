@@ -1,13 +1,22 @@
 // Prometheus metrics of the server (prometheus-cpp): request counts by method, code and
 // transport, latency by method and algorithm, in-flight calls, evaders per request and a
-// build-info gauge. Thread-safe (prometheus-cpp families lock internally); the only shared
-// mutable state of the server.
+// build-info gauge, and calls shed by the compute queue. Thread-safe. Per-call recording
+// takes cached series pointers (prometheus-cpp's Family::Add hashes and locks on every
+// call): a counter per (method, transport, code) and a histogram per (method, algorithm).
 #ifndef EVASION_SERVER_METRICS_H_
 #define EVASION_SERVER_METRICS_H_
 
+#include <array>
+#include <atomic>
 #include <cstddef>
 #include <memory>
+#include <mutex>
+#include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
+
+#include "absl/status/status.h"
 
 #include "prometheus/counter.h"
 #include "prometheus/family.h"
@@ -25,23 +34,45 @@ class Metrics final {
 
   std::shared_ptr<prometheus::Registry> registry() const { return registry_; }
 
-  // One finished request (any outcome) on an API method.
-  void RecordRequest(std::string_view method, std::string_view transport,
-                     std::string_view code, std::string_view algorithm, double seconds);
-  // Evaders in a request that parsed (UpperBound: its n).
-  void RecordEvaders(std::string_view method, std::size_t evaders);
+  // Transport index used below: 0 = grpc, 1 = http.
+  static constexpr int kTransports = 2;
+  static std::string_view TransportLabel(int transport) {
+    return transport == 0 ? "grpc" : "http";
+  }
 
-  // RAII: counts the call as in flight for its lifetime.
-  class InFlight final {
+  // The series of one API method; get it once (ForMethod) and keep the pointer. Recording
+  // is lock-free after the first call with each label set.
+  class Method final {
    public:
-    InFlight(const Metrics& metrics, std::string_view transport);
-    ~InFlight();
-    InFlight(const InFlight&) = delete;
-    InFlight& operator=(const InFlight&) = delete;
+    Method(Metrics* metrics, std::string_view name);
+    Method(const Method&) = delete;
+    Method& operator=(const Method&) = delete;
+
+    // One finished request (any outcome). `algorithm` must outlive the Metrics (a literal).
+    void RecordRequest(int transport, absl::StatusCode code, std::string_view algorithm,
+                       double seconds);
+    // Evaders in a request that parsed (UpperBound: its n).
+    void RecordEvaders(std::size_t evaders);
+    // A call refused because the compute queue was full (also counted by RecordRequest).
+    void RecordShed(int transport, absl::StatusCode code);
+    const std::string& name() const { return name_; }
 
    private:
-    prometheus::Gauge* gauge_;
+    static constexpr int kCodes = 17;  // absl::StatusCode 0..16
+    Metrics* const metrics_;
+    const std::string name_;
+    prometheus::Histogram* evaders_;
+    std::array<std::array<std::atomic<prometheus::Counter*>, kCodes>, kTransports> requests_{};
+    std::array<std::array<std::atomic<prometheus::Counter*>, kCodes>, kTransports> shed_{};
+    std::mutex latency_mu_;
+    std::vector<std::pair<std::string_view, prometheus::Histogram*>> latency_;
   };
+
+  // The series of API method `name` (created on first use, then the same pointer).
+  Method* ForMethod(std::string_view name);
+
+  // Calls being served (running or queued for a compute slot) on `transport`.
+  prometheus::Gauge* in_flight(int transport) const { return in_flight_gauges_[transport]; }
 
  private:
   std::shared_ptr<prometheus::Registry> registry_;
@@ -50,6 +81,10 @@ class Metrics final {
   prometheus::Family<prometheus::Gauge>* in_flight_;
   prometheus::Family<prometheus::Histogram>* evaders_;
   prometheus::Family<prometheus::Gauge>* build_info_;
+  prometheus::Family<prometheus::Counter>* shed_;
+  std::array<prometheus::Gauge*, kTransports> in_flight_gauges_{};
+  std::mutex methods_mu_;
+  std::vector<std::unique_ptr<Method>> methods_;
 };
 
 }  // namespace evasion::server

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <thread>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 
@@ -33,6 +34,23 @@ absl::Status ServerOptions::Validate() const {
   if (workers < 0 || workers > 1024) {
     return absl::InvalidArgumentError(
         absl::StrCat("--workers must be in [0, 1024] (got ", workers, ")"));
+  }
+  if (max_queued < 0 || max_queued > 100'000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--max-queued must be in [0, 100000] (got ", max_queued, ")"));
+  }
+  if (http_max_connections < 1 || http_max_connections > 1'000'000) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--http-max-connections must be in [1, 1000000] (got ", http_max_connections, ")"));
+  }
+  for (const auto& [flag, ms] : {std::pair<const char*, int64_t>{"--http-header-timeout-ms",
+                                                                  http_header_timeout_ms},
+                                 {"--http-body-timeout-ms", http_body_timeout_ms},
+                                 {"--http-idle-timeout-ms", http_idle_timeout_ms}}) {
+    if (ms < 1 || ms > 3'600'000) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(flag, " must be in [1, 3600000] (got ", ms, ")"));
+    }
   }
   if (max_message_bytes < 1024 || max_message_bytes > (int64_t{1} << 30)) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -78,6 +96,22 @@ void AddFlags(CLI::App& app, ServerOptions* o) {
       ->capture_default_str();
   app.add_option("--workers", o->workers,
                  "Computations run at once (0 = number of cores, at least 2)")
+      ->capture_default_str();
+  app.add_option("--max-queued", o->max_queued,
+                 "Calls that may wait for a compute slot; past it calls are refused at once "
+                 "with UNAVAILABLE (HTTP 503)")
+      ->capture_default_str();
+  app.add_option("--http-max-connections", o->http_max_connections,
+                 "HTTP connections held open at once (more are answered 503 and closed)")
+      ->capture_default_str();
+  app.add_option("--http-header-timeout-ms", o->http_header_timeout_ms,
+                 "Time a client has to send a request's header (and TLS handshake)")
+      ->capture_default_str();
+  app.add_option("--http-body-timeout-ms", o->http_body_timeout_ms,
+                 "Time a client has to send a request's body after its header")
+      ->capture_default_str();
+  app.add_option("--http-idle-timeout-ms", o->http_idle_timeout_ms,
+                 "A kept-alive HTTP connection with no request for this long is closed")
       ->capture_default_str();
   app.add_option("--max-message-bytes", o->max_message_bytes,
                  "Largest gRPC message or HTTP body in bytes")

@@ -10,6 +10,7 @@
 #include "CLI/CLI.hpp"
 #include "absl/status/status.h"
 #include "api/handlers.h"
+#include "server/http_security.h"
 
 namespace evasion::server {
 
@@ -25,6 +26,22 @@ struct ServerOptions {
   // Computations run at once (both transports share these slots); I/O threads are
   // sized from it. 0 means the number of cores (at least 2). Default: 0.
   int workers = 0;
+
+  // Calls that may wait for a compute slot (both transports); past it a call is refused
+  // at once with UNAVAILABLE (HTTP 503 + Retry-After). gRPC advertises
+  // MAX_CONCURRENT_STREAMS = workers + max_queued per connection. Default: 128.
+  // REQUIRES: 0 <= max_queued <= 100000.
+  int max_queued = 128;
+
+  // HTTP connections held open at once; a connection past it is answered 503 and closed.
+  // Default: 10000. REQUIRES: 1 <= http_max_connections <= 1000000.
+  int http_max_connections = 10'000;
+  // A request's header (and TLS handshake) must arrive within this. Default: 10 s.
+  int64_t http_header_timeout_ms = 10'000;
+  // A request's body must arrive within this after its header. Default: 30 s.
+  int64_t http_body_timeout_ms = 30'000;
+  // A kept-alive connection with no request for this long is closed. Default: 60 s.
+  int64_t http_idle_timeout_ms = 60'000;
 
   // Largest request message (gRPC) or body (HTTP). Default: 4 MiB.
   int64_t max_message_bytes = 4 * 1024 * 1024;
@@ -43,6 +60,10 @@ struct ServerOptions {
 
   // Policy limits handed to every api handler.
   api::Limits limits;
+
+  // TLS and authorization of the HTTP port; set by code (the flags that fill it live
+  // with the security options). Default: plaintext, no authorization.
+  HttpSecurity http_security;
 
   // Resolved worker count (workers, or the number of cores, at least 2).
   int ResolvedWorkers() const;

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "absl/strings/str_cat.h"
+#include "grpc/support/log.h"
 #include "server/status_mapping.h"
 #include "spdlog/sinks/stdout_sinks.h"
 
@@ -33,6 +34,19 @@ void AppendValue(std::string& out, const LogField& f, bool json) {
   }
 }
 
+// gRPC's own log lines (gpr_log) become events of ours, at our level and in our format.
+void GrpcLogToSpdlog(gpr_log_func_args* args) {
+  const spdlog::level::level_enum level = args->severity == GPR_LOG_SEVERITY_ERROR
+                                              ? spdlog::level::err
+                                          : args->severity == GPR_LOG_SEVERITY_INFO
+                                              ? spdlog::level::info
+                                              : spdlog::level::debug;
+  LogEvent(level, "grpc",
+           {{"message", args->message == nullptr ? "" : args->message},
+            {"file", args->file == nullptr ? "" : args->file},
+            {"line", static_cast<int64_t>(args->line)}});
+}
+
 }  // namespace
 
 absl::Status ConfigureLogging(std::string_view format, std::string_view level) {
@@ -55,6 +69,11 @@ absl::Status ConfigureLogging(std::string_view format, std::string_view level) {
   logger->set_level(lvl);
   logger->flush_on(spdlog::level::trace);
   spdlog::set_default_logger(std::move(logger));
+  // gRPC formats only what passes its verbosity, so set it from ours too.
+  gpr_set_log_verbosity(lvl <= spdlog::level::debug  ? GPR_LOG_SEVERITY_DEBUG
+                        : lvl <= spdlog::level::info ? GPR_LOG_SEVERITY_INFO
+                                                     : GPR_LOG_SEVERITY_ERROR);
+  gpr_set_log_function(GrpcLogToSpdlog);
   return absl::OkStatus();
 }
 

@@ -10,7 +10,6 @@
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/health_check_service_interface.h"
-#include "grpcpp/resource_quota.h"
 #include "prometheus/exposer.h"
 #include "server/dispatch.h"
 #include "server/grpc_service.h"
@@ -37,7 +36,8 @@ absl::Status EvasionServer::Start() {
   started_ = true;
   const int workers = options_.ResolvedWorkers();
   metrics_ = std::make_unique<Metrics>(EVASION_VERSION, EVASION_GIT_REVISION);
-  dispatcher_ = std::make_unique<Dispatcher>(options_.limits, workers, metrics_.get());
+  dispatcher_ = std::make_unique<Dispatcher>(options_.limits, workers, options_.max_queued,
+                                             metrics_.get());
 
   if (options_.metrics_port >= 0) {
     try {
@@ -61,12 +61,18 @@ absl::Status EvasionServer::Start() {
   builder.AddListeningPort(absl::StrCat(options_.bind_address, ":", options_.grpc_port),
                            grpc::InsecureServerCredentials(), &grpc_port_);
   builder.SetMaxReceiveMessageSize(static_cast<int>(options_.max_message_bytes));
-  // Threads do I/O and wait for a compute slot; the computing itself is bounded by the
-  // dispatcher's `workers` slots. When the quota runs out gRPC answers
-  // RESOURCE_EXHAUSTED at once instead of queueing without bound.
-  grpc::ResourceQuota quota("evasion-server");
-  quota.SetMaxThreads(4 * workers + 4);
-  builder.SetResourceQuota(quota);
+  // The service uses the callback API: no gRPC thread waits for a computation, the
+  // dispatcher queues up to --max-queued calls and sheds the rest with UNAVAILABLE.
+  // Advertising workers + max_queued streams per connection lets a client on one
+  // connection hold itself back before the server would shed its calls.
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, workers + options_.max_queued);
+  // Keepalive: clients may ping every 10 s (Kubernetes' common advice), with or without
+  // calls in flight; 5 s leaves room for timer jitter. A client pinging faster still gets
+  // GOAWAY after GRPC_ARG_HTTP2_MAX_PING_STRIKES bad pings.
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS, 5000);
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PING_STRIKES, 2);
+  // The reflection service is synchronous; it alone uses gRPC's sync thread pool.
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::NUM_CQS, 1);
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MIN_POLLERS, 1);
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, 2);
@@ -96,6 +102,7 @@ absl::Status EvasionServer::Start() {
             {"http_port", static_cast<int64_t>(http_port_)},
             {"metrics_port", static_cast<int64_t>(metrics_port_)},
             {"workers", static_cast<int64_t>(workers)},
+            {"max_queued", static_cast<int64_t>(options_.max_queued)},
             {"bind_address", options_.bind_address}});
   return absl::OkStatus();
 }

@@ -7,7 +7,7 @@
 #include "gmock/gmock.h"
 #include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
-#include "httplib.h"
+#include "http_test_client.h"
 #include "server_test_util.h"
 
 namespace evasion::server {
@@ -21,13 +21,13 @@ class HttpServerTest : public ::testing::Test {
   void StartWith(const ServerOptions& o) {
     options_ = o;
     server_ = StartServer(o);
-    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->http_port());
+    client_ = std::make_unique<HttpClient>("127.0.0.1", server_->http_port());
     client_->set_read_timeout(60, 0);
   }
   void SetUp() override { StartWith(TestOptions()); }
 
-  httplib::Result Post(const std::string& path, const std::string& body,
-                       const httplib::Headers& headers = {}) {
+  HttpResult Post(const std::string& path, const std::string& body,
+                       const HttpHeaders& headers = {}) {
     return client_->Post(path.c_str(), headers, body, "application/json");
   }
 
@@ -37,7 +37,7 @@ class HttpServerTest : public ::testing::Test {
 
   ServerOptions options_;
   std::unique_ptr<EvasionServer> server_;
-  std::unique_ptr<httplib::Client> client_;
+  std::unique_ptr<HttpClient> client_;
 };
 
 TEST_F(HttpServerTest, StrategyAnswersLikeTheHandler) {
@@ -225,12 +225,12 @@ TEST_F(HttpServerTest, CallStillRunningAfterTheDrainGets503) {
   o.limits.max_exhaustive_n = 32;
   server_.reset();
   StartWith(o);
-  std::future<httplib::Result> call = std::async(std::launch::async, [&] {
+  std::future<HttpResult> call = std::async(std::launch::async, [&] {
     return Post("/v1/strategy", api::ToJson(StrategyRequest(32, v1::ALGORITHM_EXHAUSTIVE)));
   });
   ASSERT_TRUE(WaitFor([&] { return InFlight() == 1.0; }));
   server_->Shutdown();
-  httplib::Result res = call.get();
+  HttpResult res = call.get();
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 503);
   EXPECT_THAT(res->body, HasSubstr("UNAVAILABLE"));
@@ -247,7 +247,7 @@ TEST_F(HttpServerTest, MetricsEndpointServesTheCounters) {
     ASSERT_TRUE(res);
     ASSERT_EQ(res->status, 200);
   }
-  httplib::Client metrics("127.0.0.1", server_->metrics_port());
+  HttpClient metrics("127.0.0.1", server_->metrics_port());
   auto scrape = metrics.Get("/metrics");
   ASSERT_TRUE(scrape);
   ASSERT_EQ(scrape->status, 200);

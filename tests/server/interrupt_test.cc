@@ -1,11 +1,14 @@
-// CallControl -> Interrupt, and the compute slots a queued call waits for.
+// CallControl -> Interrupt, and the compute pool a queued call waits in.
 #include "server/interrupt.h"
 
+#include <condition_variable>
+#include <mutex>
 #include <thread>
+#include <vector>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "server/dispatch.h"
+#include "server/compute_pool.h"
 
 namespace evasion::server {
 namespace {
@@ -72,42 +75,107 @@ TEST(DeadlineAfter, IsCappedAtTheMaximum) {
   EXPECT_GE(d, before + std::chrono::milliseconds(100));
 }
 
-TEST(ComputeSlots, QueuedCallGivesUpAtItsDeadline) {
-  ComputeSlots slots(1);
-  ASSERT_TRUE(slots.Acquire(CallControl{}).ok());
+// A job that blocks its worker until Release(); records the status it was called with.
+class Probe {
+ public:
+  ComputePool::Job Blocking() {
+    return [this](const CallControl&, const absl::Status& s) {
+      std::unique_lock<std::mutex> lock(mu_);
+      statuses_.push_back(s);
+      cv_.notify_all();
+      cv_.wait(lock, [this] { return released_; });
+    };
+  }
+  ComputePool::Job Recording() {
+    return [this](const CallControl&, const absl::Status& s) {
+      std::lock_guard<std::mutex> lock(mu_);
+      statuses_.push_back(s);
+      cv_.notify_all();
+    };
+  }
+  void Release() {
+    std::lock_guard<std::mutex> lock(mu_);
+    released_ = true;
+    cv_.notify_all();
+  }
+  // Waits (at most 10 s) until `n` jobs have been called; returns their statuses.
+  std::vector<absl::Status> WaitFor(std::size_t n) {
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_.wait_for(lock, std::chrono::seconds(10), [&] { return statuses_.size() >= n; });
+    return statuses_;
+  }
+
+ private:
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::vector<absl::Status> statuses_;
+  bool released_ = false;
+};
+
+TEST(ComputePool, QueuedCallGivesUpAtItsDeadline) {
+  Probe p;
+  ComputePool pool(1, 4);
+  ASSERT_TRUE(pool.Submit(CallControl{}, p.Blocking()).ok());
+  ASSERT_EQ(p.WaitFor(1).size(), 1u);
   CallControl c;
   c.deadline = DeadlineAfter(30, 1000);
   c.deadline_ms = 30;
-  EXPECT_EQ(slots.Acquire(c).code(), absl::StatusCode::kDeadlineExceeded);
-  slots.Release();
-  EXPECT_TRUE(slots.Acquire(CallControl{}).ok());
-  slots.Release();
+  ASSERT_TRUE(pool.Submit(std::move(c), p.Recording()).ok());
+  // Ends while the only worker is still busy: the watcher, not a worker, ends it.
+  const auto statuses = p.WaitFor(2);
+  ASSERT_EQ(statuses.size(), 2u);
+  EXPECT_EQ(statuses[1].code(), absl::StatusCode::kDeadlineExceeded);
+  EXPECT_THAT(statuses[1].message(), HasSubstr("30 ms"));
+  p.Release();
 }
 
-TEST(ComputeSlots, ReleaseWakesAWaiter) {
-  ComputeSlots slots(1);
-  ASSERT_TRUE(slots.Acquire(CallControl{}).ok());
-  absl::Status waited = absl::UnknownError("not run");
-  std::thread waiter([&] { waited = slots.Acquire(CallControl{}); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));
-  slots.Release();
-  waiter.join();
-  EXPECT_TRUE(waited.ok()) << waited;
-  slots.Release();
-}
-
-TEST(ComputeSlots, QueuedCallLeavesWhenClientGoes) {
-  ComputeSlots slots(1);
-  ASSERT_TRUE(slots.Acquire(CallControl{}).ok());
+TEST(ComputePool, QueuedCallLeavesWhenClientGoes) {
+  Probe p;
+  ComputePool pool(1, 4);
+  ASSERT_TRUE(pool.Submit(CallControl{}, p.Blocking()).ok());
+  ASSERT_EQ(p.WaitFor(1).size(), 1u);
   auto gone = std::make_shared<std::atomic<bool>>(false);
   CallControl c;
   c.client_gone = [gone] { return gone->load(); };
-  absl::Status waited = absl::UnknownError("not run");
-  std::thread waiter([&] { waited = slots.Acquire(c); });
+  ASSERT_TRUE(pool.Submit(std::move(c), p.Recording()).ok());
   gone->store(true);
-  waiter.join();
-  EXPECT_EQ(waited.code(), absl::StatusCode::kCancelled);
-  slots.Release();
+  const auto statuses = p.WaitFor(2);
+  ASSERT_EQ(statuses.size(), 2u);
+  EXPECT_EQ(statuses[1].code(), absl::StatusCode::kCancelled);
+  p.Release();
+}
+
+TEST(ComputePool, FreedWorkerRunsTheQueuedCall) {
+  Probe p;
+  ComputePool pool(1, 4);
+  ASSERT_TRUE(pool.Submit(CallControl{}, p.Blocking()).ok());
+  ASSERT_TRUE(pool.Submit(CallControl{}, p.Recording()).ok());
+  EXPECT_EQ(p.WaitFor(1).size(), 1u);
+  p.Release();
+  const auto statuses = p.WaitFor(2);
+  ASSERT_EQ(statuses.size(), 2u);
+  EXPECT_TRUE(statuses[1].ok()) << statuses[1];
+}
+
+TEST(ComputePool, PastMaxQueuedIsRefusedAtOnceWithUnavailable) {
+  Probe p;
+  ComputePool pool(1, 2);
+  ASSERT_TRUE(pool.Submit(CallControl{}, p.Blocking()).ok());
+  ASSERT_EQ(p.WaitFor(1).size(), 1u);  // the worker is busy, nobody waits yet
+  ASSERT_TRUE(pool.Submit(CallControl{}, p.Recording()).ok());
+  ASSERT_TRUE(pool.Submit(CallControl{}, p.Recording()).ok());
+  CallControl c;
+  ComputePool::Job third = p.Recording();
+  const absl::Status refused = pool.Submit(std::move(c), std::move(third));
+  EXPECT_EQ(refused.code(), absl::StatusCode::kUnavailable);
+  EXPECT_THAT(refused.message(), HasSubstr("--max-queued = 2"));
+  EXPECT_THAT(refused.message(), HasSubstr("--workers = 1"));
+  // A refused job is handed back to the caller, never run by the pool.
+  ASSERT_TRUE(static_cast<bool>(third));
+  p.Release();
+  const auto statuses = p.WaitFor(3);
+  EXPECT_EQ(statuses.size(), 3u);
+  for (const auto& s : statuses) EXPECT_TRUE(s.ok()) << s;
 }
 
 }  // namespace

@@ -1,0 +1,90 @@
+#include "server/compute_pool.h"
+
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+
+namespace evasion::server {
+
+ComputePool::ComputePool(int workers, int max_queued) : max_queued_(max_queued) {
+  threads_.reserve(static_cast<std::size_t>(workers));
+  for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { WorkerLoop(); });
+  watcher_ = std::thread([this] { WatcherLoop(); });
+}
+
+ComputePool::~ComputePool() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  work_cv_.notify_all();
+  watch_cv_.notify_all();
+  for (std::thread& t : threads_) t.join();
+  watcher_.join();
+}
+
+absl::Status ComputePool::Submit(CallControl&& control, Job&& job) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    // Idle workers take entries at once, so only the excess over them waits.
+    if (stop_ || static_cast<int>(queue_.size()) >= max_queued_ + idle_) {
+      return absl::UnavailableError(absl::StrCat(
+          "server overloaded: all --workers = ", threads_.size(),
+          " compute slots are busy and --max-queued = ", max_queued_,
+          " calls already wait; retry later or on another replica"));
+    }
+    queue_.push_back(Entry{std::move(control), std::move(job)});
+  }
+  work_cv_.notify_one();
+  watch_cv_.notify_one();
+  return absl::OkStatus();
+}
+
+void ComputePool::WorkerLoop() {
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    ++idle_;
+    work_cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+    --idle_;
+    if (queue_.empty()) return;  // stop_ and nothing left
+    Entry e = std::move(queue_.front());
+    queue_.pop_front();
+    lock.unlock();
+    // A call that expired or lost its client while queued ends here without computing.
+    const absl::Status s = CheckCall(e.control);
+    e.job(e.control, s);
+    e = Entry{};  // destroy the job (and what it holds) outside the lock
+    lock.lock();
+  }
+}
+
+void ComputePool::WatcherLoop() {
+  // Queued calls are re-checked every kTick: a deadline or a client that leaves ends the
+  // call while it waits instead of when a worker reaches it (possibly seconds later).
+  constexpr auto kTick = std::chrono::milliseconds(5);
+  std::unique_lock<std::mutex> lock(mu_);
+  std::vector<std::pair<Entry, absl::Status>> ended;
+  while (!stop_) {
+    if (queue_.empty()) {
+      watch_cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+      continue;
+    }
+    watch_cv_.wait_for(lock, kTick);
+    for (auto it = queue_.begin(); it != queue_.end();) {
+      absl::Status s = CheckCall(it->control);
+      if (s.ok()) {
+        ++it;
+      } else {
+        ended.emplace_back(std::move(*it), std::move(s));
+        it = queue_.erase(it);
+      }
+    }
+    if (ended.empty()) continue;
+    lock.unlock();
+    for (auto& [entry, status] : ended) entry.job(entry.control, status);
+    ended.clear();
+    lock.lock();
+  }
+}
+
+}  // namespace evasion::server

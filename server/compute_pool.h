@@ -1,0 +1,64 @@
+// ComputePool: the compute slots of the server as `workers` threads and a bounded queue.
+// Transports submit a call and return at once; a worker runs it, or the queue's watcher
+// ends it with its deadline, cancellation or shutdown status while it waits, or Submit
+// refuses it with UNAVAILABLE when `max_queued` calls already wait. Thread-safe.
+#ifndef EVASION_SERVER_COMPUTE_POOL_H_
+#define EVASION_SERVER_COMPUTE_POOL_H_
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "absl/functional/any_invocable.h"
+#include "absl/status/status.h"
+#include "server/interrupt.h"
+
+namespace evasion::server {
+
+class ComputePool final {
+ public:
+  // Called exactly once per accepted call: with OK on a worker thread (compute now; the
+  // CallControl lives until the job returns), or with the call's error (deadline passed,
+  // client gone, drain over) when it ended while queued, on the watcher or a worker.
+  using Job = absl::AnyInvocable<void(const CallControl&, const absl::Status&)>;
+
+  // REQUIRES: workers >= 1, max_queued >= 0.
+  ComputePool(int workers, int max_queued);
+  // Runs what is still queued (their checks fail fast once the server aborts), then joins.
+  ~ComputePool();
+  ComputePool(const ComputePool&) = delete;
+  ComputePool& operator=(const ComputePool&) = delete;
+
+  // Accepts the call (OK; `control` and `job` are moved from) or refuses it at once with
+  // UNAVAILABLE naming both limits, leaving `control` and `job` untouched for the caller,
+  // when every worker is busy and `max_queued` calls already wait.
+  absl::Status Submit(CallControl&& control, Job&& job);
+
+  int workers() const { return static_cast<int>(threads_.size()); }
+  int max_queued() const { return max_queued_; }
+
+ private:
+  struct Entry {
+    CallControl control;
+    Job job;
+  };
+  void WorkerLoop();
+  void WatcherLoop();
+
+  const int max_queued_;
+  std::mutex mu_;
+  std::condition_variable work_cv_;     // workers: an entry arrived, or stop
+  std::condition_variable watch_cv_;    // watcher: the queue became non-empty, or stop
+  std::deque<Entry> queue_;
+  int idle_ = 0;
+  bool stop_ = false;
+  std::vector<std::thread> threads_;
+  std::thread watcher_;
+};
+
+}  // namespace evasion::server
+
+#endif  // EVASION_SERVER_COMPUTE_POOL_H_

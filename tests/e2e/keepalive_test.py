@@ -1,0 +1,56 @@
+#!/usr/bin/python3
+"""gRPC keepalive policy against the real evasion-server binary: a client that pings every
+10 s (Kubernetes' common advice), idle for 60 s, is never sent GOAWAY "too_many_pings"; its
+connection stays READY and serves the next call. Takes about 65 s (bounded)."""
+
+import threading
+import time
+import unittest
+
+import grpc
+
+import harness
+
+STUBS = harness.load_stubs()
+pb = STUBS["evasion_pb2"]
+
+IDLE_SECONDS = 60
+
+
+class KeepaliveTest(unittest.TestCase):
+    def test_client_pinging_every_10s_keeps_its_connection_for_60s_idle(self):
+        with harness.Server() as server:
+            options = [("grpc.keepalive_time_ms", 10_000),
+                       ("grpc.keepalive_timeout_ms", 5_000),
+                       ("grpc.keepalive_permit_without_calls", 1),
+                       ("grpc.http2.max_pings_without_data", 0),
+                       ("grpc.use_local_subchannel_pool", 1)]
+            channel = grpc.insecure_channel(server.grpc_target(), options=options)
+            states = []
+            lock = threading.Lock()
+
+            def seen(state):
+                with lock:
+                    states.append((time.monotonic(), state))
+
+            channel.subscribe(seen, try_to_connect=True)
+            stub = STUBS["evasion_pb2_grpc"].EvasionServiceStub(channel)
+            request = pb.InterceptTimeRequest(pursuer=pb.Point(), evaders=[pb.Point(x=3, y=4)],
+                                              speeds=[0.5])
+            self.assertAlmostEqual(stub.InterceptTime(request, timeout=10).total_time, 14.0)
+            ready_at = time.monotonic()
+            time.sleep(IDLE_SECONDS)
+            with lock:
+                after = [s for t, s in states if t > ready_at]
+            # A GOAWAY (too_many_pings) would take the channel out of READY (to IDLE).
+            self.assertEqual(after, [], f"connectivity changed while idle: {after}")
+            self.assertAlmostEqual(stub.InterceptTime(request, timeout=10).total_time, 14.0)
+            with lock:
+                after = [s for t, s in states if t > ready_at]
+            self.assertEqual(after, [])
+            channel.unsubscribe(seen)
+            channel.close()
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
