@@ -247,7 +247,9 @@
       state.errors.get(key).set(source, prefix + err.message);
     } else {
       const where = err.field ? ` (field ${err.field})` : '';
-      state.general.set(source, `${SOURCE_LABEL[source] || source}: ${err.message}${where}`);
+      const hint = err.status === 401 ? ' (the server wants a token: fill in "Bearer token")' : '';
+      state.general.set(source,
+        `${SOURCE_LABEL[source] || source}: ${err.message}${where}${hint}`);
     }
   }
 

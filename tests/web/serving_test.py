@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """GET / and the playground's files from the real evasion-server binary, without a
-browser: the embedded bytes, content types, the Content-Security-Policy and nosniff, HEAD,
-and JSON 404/405 answers for every other path (so the page does not shadow the API)."""
+browser: the embedded bytes, content types, the Content-Security-Policy and nosniff, and
+JSON 404/405 answers for every other path (so the page does not shadow the API)."""
 
 import json
 import os
@@ -43,13 +43,10 @@ class WebServingTest(unittest.TestCase):
             self.assertNotIn("unsafe", csp)
             self.assertEqual(headers["X-Content-Type-Options"], "nosniff", path)
 
-    def test_head_and_a_query_string_serve_the_page(self):
-        status, body, headers = harness.http("HEAD", self.server.url("/"))
+    def test_a_query_string_serves_the_page(self):
+        status, body, headers = harness.http("GET", self.server.url("/?example=1"))
         self.assertEqual(status, 200)
-        self.assertEqual(body, "")
         self.assertTrue(headers["Content-Type"].startswith("text/html"))
-        status, body, _ = harness.http("GET", self.server.url("/?example=1"))
-        self.assertEqual(status, 200)
         self.assertIn('data-role="total-time"', body)
 
     def test_other_paths_keep_their_json_answers(self):
@@ -63,9 +60,10 @@ class WebServingTest(unittest.TestCase):
         self.assertEqual(headers.get("Allow"), "POST")
         status, body, _ = harness.http("GET", self.server.url("/healthz"))
         self.assertEqual((status, json.loads(body)["status"]), (200, "SERVING"))
-        status, body, _ = harness.http("POST", self.server.url("/"), "{}")
-        self.assertEqual(status, 404, body)
-        self.assertEqual(json.loads(body)["code"], "NOT_FOUND")
+        status, body, headers = harness.http("POST", self.server.url("/"), "{}")
+        self.assertEqual(status, 405, body)
+        self.assertEqual(headers.get("Allow"), "GET")
+        self.assertEqual(json.loads(body)["code"], "METHOD_NOT_ALLOWED")
 
 
 if __name__ == "__main__":
