@@ -9,6 +9,8 @@ target_include_directories(evasion_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 if(EVASION_BUILD_TESTS)
   evasion_test(emhp_test ${CMAKE_CURRENT_SOURCE_DIR}/emhp_test.cc evasion_core)
+  evasion_test(emhp_fixed_end_test ${CMAKE_CURRENT_SOURCE_DIR}/emhp_fixed_end_test.cc
+    evasion_core)
   evasion_test(tmhp_test ${CMAKE_CURRENT_SOURCE_DIR}/tmhp_test.cc evasion_core)
   evasion_test(upper_bound_test ${CMAKE_CURRENT_SOURCE_DIR}/upper_bound_test.cc evasion_core)
   evasion_test(experiments_test ${CMAKE_CURRENT_SOURCE_DIR}/experiments_test.cc evasion_core)

@@ -280,8 +280,11 @@ absl::StatusOr<std::vector<std::size_t>> GreedyPath(const std::vector<Point>& pt
       remaining.clear();
       double best_d = kInf;
       for (std::size_t node : ep) {
-        if (!usable(node)) continue;
+        // Keep every endpoint of an unused fragment, including the end's fragment that is
+        // held back until last: dropping it here left nothing to pick at the final step.
+        if (used_fragment[uf.Find(node)]) continue;
         remaining.push_back(node);
+        if (!usable(node)) continue;
         const double d = Dist(tail, pts[node]);
         if (d < best_d) {
           best_d = d;
