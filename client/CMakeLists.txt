@@ -24,6 +24,7 @@ target_link_libraries(evasion_health_proto PUBLIC protobuf::libprotobuf gRPC::gr
 add_library(evasion_cli_lib STATIC
   backend.cc
   generate.cc
+  path_cmd.cc
   render.cc
   table.cc
   util.cc)

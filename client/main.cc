@@ -15,6 +15,7 @@
 #include "api/json.h"
 #include "client/backend.h"
 #include "client/generate.h"
+#include "client/path_cmd.h"
 #include "client/render.h"
 #include "client/table.h"
 #include "client/util.h"
@@ -209,6 +210,8 @@ int Main(int argc, char** argv) {
   health->add_option("--service", health_service,
                      "service name to check (empty: the whole server)");
   health->callback([&] { action = [&] { return RunHealth(flags, health_service); }; });
+
+  RegisterPathCommand(app, &flags.format, &flags.pretty);
 
 #if EVASION_HAVE_EXPERIMENTS
   RegisterExperimentCommands(app);

@@ -13,3 +13,8 @@ add_dependencies(cli_e2e_test evasion)
 if(TARGET evasion-server)
   add_dependencies(cli_e2e_test evasion-server)
 endif()
+
+# `evasion path` against the real binary.
+evasion_test(path_e2e_test path_e2e_test.cc protobuf::libprotobuf)
+target_compile_definitions(path_e2e_test PRIVATE EVASION_CLI_BIN="$<TARGET_FILE:evasion>")
+add_dependencies(path_e2e_test evasion)

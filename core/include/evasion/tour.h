@@ -1,13 +1,15 @@
 // Euclidean and translational minimum Hamiltonian paths (paper Sec. IV, Lemma "Length of
 // TMHP tour", after Hammar & Nilsson) and the capture tour of the upper-bound proof.
-// EMHP: exact Held-Karp DP for small m, otherwise greedy-edge construction + Or-opt local
-// search (2-opt and segment insertion, k-d tree neighbour lists, don't-look bits) + local
-// double-bridge kicks. Pure functions on value types; thread-safe; no global state.
+// EMHP: exact Held-Karp DP for small m, otherwise greedy-edge construction, then
+// Lin-Kernighan-style local search (variable-depth 2-opt chains and Or-opt, k-d tree
+// neighbour lists, don't-look bits) with chained local double-bridge kicks, under a kick
+// count or a wall-time budget. Pure functions on value types; thread-safe; no global state.
 #ifndef EVASION_TOUR_H_
 #define EVASION_TOUR_H_
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -21,6 +23,8 @@ namespace evasion {
 
 // Held-Karp refuses more points than this (2^(m-1) (m-1) doubles of memory).
 inline constexpr std::size_t kHeldKarpMaxPoints = 16;
+// Upper limit of TourOptions::time_limit_seconds (one day).
+inline constexpr double kMaxTourTimeLimitSeconds = 86400.0;
 
 // Search effort of the EMHP solver, shared by the TMHP and capture-tour solvers.
 struct TourOptions {
@@ -29,17 +33,24 @@ struct TourOptions {
   std::size_t exact_max_points = 12;
   // Neighbour-list size for the local search. REQUIRES: 2 <= neighbours <= 64. Default: 10.
   int neighbours = 10;
-  // Local double-bridge (segment swap) kicks after the first local optimum, each followed
-  // by local search and undone unless the objective improves (iterated local search), as
-  // a multiple of max(m, 100), capped by max_kicks. 0 disables them. REQUIRES: finite,
-  // 0 <= kicks_per_point <= 100. Default: 1.
+  // Chained Lin-Kernighan kicks after the first local optimum (a local double bridge,
+  // then local search from its endpoints, undone unless the objective improves), as a
+  // multiple of max(m, 100). 0 disables them. Not used when time_limit_seconds > 0.
+  // REQUIRES: finite, 0 <= kicks_per_point <= 100. Default: 1.
   double kicks_per_point = 1.0;
-  // Cap on the number of kicks. Default: 200000.
-  std::size_t max_kicks = 200'000;
+  // A kick count kicks_per_point * max(m, 100) above this is refused (ResourceExhausted
+  // naming kicks_per_point), never silently capped. Default: no limit.
+  std::size_t max_kicks = std::numeric_limits<std::size_t>::max();
   // Seed of the kick positions; the same seed gives the same path. Default: 1.
   uint64_t seed = 1;
   // Optional; polled during construction and local search.
   Interrupt interrupt;
+  // Wall-time budget of each EMHP solve in seconds, from the start of the call; 0 means
+  // none. When > 0 the kicks go on until the time is up (kicks_per_point is not used) and
+  // the search returns its best path at the limit. Held-Karp (m <= exact_max_points)
+  // ignores it. REQUIRES: finite, 0 <= time_limit_seconds <= kMaxTourTimeLimitSeconds.
+  // Default: 0.
+  double time_limit_seconds = 0.0;
 
   absl::Status Validate() const;
 };

@@ -2,6 +2,9 @@
 # the capture tour, the upper-bound theorem and the Monte Carlo experiments.
 target_sources(evasion_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/emhp.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/emhp_construct.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/emhp_held_karp.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/emhp_search.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tmhp.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/upper_bound.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/experiments.cc)
@@ -11,6 +14,8 @@ if(EVASION_BUILD_TESTS)
   evasion_test(emhp_test ${CMAKE_CURRENT_SOURCE_DIR}/emhp_test.cc evasion_core)
   evasion_test(emhp_fixed_end_test ${CMAKE_CURRENT_SOURCE_DIR}/emhp_fixed_end_test.cc
     evasion_core)
+  evasion_test(emhp_search_test ${CMAKE_CURRENT_SOURCE_DIR}/emhp_search_test.cc evasion_core)
+  target_include_directories(emhp_search_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   evasion_test(tmhp_test ${CMAKE_CURRENT_SOURCE_DIR}/tmhp_test.cc evasion_core)
   evasion_test(upper_bound_test ${CMAKE_CURRENT_SOURCE_DIR}/upper_bound_test.cc evasion_core)
   evasion_test(experiments_test ${CMAKE_CURRENT_SOURCE_DIR}/experiments_test.cc evasion_core)

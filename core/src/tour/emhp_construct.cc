@@ -1,0 +1,208 @@
+// EMHP construction (emhp_internal.h): k-d tree neighbour lists and the greedy-edge path.
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <numeric>
+#include <utility>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "nanoflann.hpp"
+#include "tour/emhp_internal.h"
+
+namespace evasion::tour_internal {
+namespace {
+
+// ---- k-d tree neighbour lists ------------------------------------------------------
+
+struct Cloud {
+  const Point* pts;
+  std::size_t n;
+  std::size_t kdtree_get_point_count() const { return n; }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return dim == 0 ? pts[i].x : pts[i].y;
+  }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+};
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>,
+                                                   Cloud, 2, uint32_t>;
+
+// ---- greedy-edge construction ------------------------------------------------------
+
+struct UnionFind {
+  std::vector<std::size_t> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  std::size_t Find(std::size_t a) {
+    while (parent[a] != a) {
+      parent[a] = parent[parent[a]];
+      a = parent[a];
+    }
+    return a;
+  }
+};
+
+}  // namespace
+
+std::vector<uint32_t> NeighbourLists(const std::vector<Point>& pts, std::size_t k) {
+  const std::size_t m = pts.size();
+  std::vector<uint32_t> out(m * k);
+  Cloud cloud{pts.data(), m};
+  KdTree tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  std::vector<uint32_t> idx(k + 1);
+  std::vector<double> d2(k + 1);
+  for (std::size_t i = 0; i < m; ++i) {
+    const double q[2] = {pts[i].x, pts[i].y};
+    const std::size_t got = tree.knnSearch(q, k + 1, idx.data(), d2.data());
+    std::vector<std::pair<double, uint32_t>> cand;
+    for (std::size_t j = 0; j < got; ++j) {
+      if (idx[j] != i) cand.emplace_back(d2[j], idx[j]);
+    }
+    std::sort(cand.begin(), cand.end());
+    for (std::size_t j = 0; j < k; ++j) {
+      out[i * k + j] = j < cand.size() ? cand[j].second : cand.back().second;
+    }
+  }
+  return out;
+}
+
+absl::StatusOr<std::vector<std::size_t>> GreedyPath(const std::vector<Point>& pts,
+                                                    const std::vector<uint32_t>& nbr,
+                                                    std::size_t k, std::size_t start,
+                                                    std::size_t end,
+                                                    internal::InterruptPoller& poller) {
+  const std::size_t m = pts.size();
+  struct Edge {
+    double len;
+    uint32_t a, b;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(m * k);
+  for (std::size_t i = 0; i < m; ++i) {
+    for (std::size_t j = 0; j < k; ++j) {
+      const uint32_t b = nbr[i * k + j];
+      if (b == i) continue;
+      const uint32_t lo = std::min<uint32_t>(i, b), hi = std::max<uint32_t>(i, b);
+      edges.push_back({Dist(pts[lo], pts[hi]), lo, hi});
+    }
+  }
+  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
+    if (x.len != y.len) return x.len < y.len;
+    if (x.a != y.a) return x.a < y.a;
+    return x.b < y.b;
+  });
+  edges.erase(std::unique(edges.begin(), edges.end(),
+                          [](const Edge& x, const Edge& y) { return x.a == y.a && x.b == y.b; }),
+              edges.end());
+  if (absl::Status s = poller.Tick(edges.size()); !s.ok()) return s;
+
+  std::vector<std::array<std::size_t, 2>> adj(m, {kNone, kNone});
+  std::vector<uint8_t> deg(m, 0);
+  auto max_deg = [&](std::size_t i) { return (i == start || i == end) ? 1 : 2; };
+  UnionFind uf(m);
+  for (const Edge& e : edges) {
+    if (deg[e.a] >= max_deg(e.a) || deg[e.b] >= max_deg(e.b)) continue;
+    const std::size_t ra = uf.Find(e.a), rb = uf.Find(e.b);
+    if (ra == rb) continue;
+    if (end != kNone) {
+      const std::size_t fs = uf.Find(start), fe = uf.Find(end);
+      if ((ra == fs && rb == fe) || (ra == fe && rb == fs)) continue;
+    }
+    adj[e.a][deg[e.a]++] = e.b;
+    adj[e.b][deg[e.b]++] = e.a;
+    uf.parent[ra] = rb;
+  }
+
+  std::vector<std::size_t> path;
+  path.reserve(m);
+  std::vector<uint8_t> used_fragment(m, 0);  // by union-find root
+  auto append_from = [&](std::size_t q) {
+    std::size_t prev = kNone, cur = q;
+    while (cur != kNone) {
+      path.push_back(cur);
+      const std::size_t next = adj[cur][0] != prev ? adj[cur][0] : adj[cur][1];
+      prev = cur;
+      cur = next;
+    }
+    used_fragment[uf.Find(q)] = 1;
+  };
+  append_from(start);
+
+  // Entry endpoints of the other fragments (the end's fragment only through its non-end
+  // endpoint, or the end itself when it is alone).
+  const std::size_t end_root = end != kNone ? uf.Find(end) : kNone;
+  std::vector<Point> ep_pts;
+  std::vector<std::size_t> ep;
+  std::vector<uint8_t> seen(m, 0);
+  std::size_t fragments_left = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    if (deg[i] >= 2 || used_fragment[uf.Find(i)]) continue;
+    if (i == end && deg[i] == 1) continue;
+    ep.push_back(i);
+    ep_pts.push_back(pts[i]);
+    const std::size_t r = uf.Find(i);
+    if (!seen[r]) {
+      seen[r] = 1;
+      ++fragments_left;
+    }
+  }
+  if (fragments_left == 0) return path;
+
+  Cloud cloud{ep_pts.data(), ep_pts.size()};
+  KdTree tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  std::vector<uint32_t> idx;
+  std::vector<double> d2;
+  std::vector<std::size_t> remaining;  // compacted lazily for the brute-force fallback
+  auto usable = [&](std::size_t node) {
+    const std::size_t r = uf.Find(node);
+    if (used_fragment[r]) return false;
+    return r != end_root || fragments_left == 1;
+  };
+  while (fragments_left > 0) {
+    if (absl::Status s = poller.Tick(64); !s.ok()) return s;
+    const Point tail = pts[path.back()];
+    const double q[2] = {tail.x, tail.y};
+    std::size_t best = kNone;
+    for (std::size_t want = 8; want <= 256 && best == kNone; want *= 4) {
+      const std::size_t kk = std::min(want, ep.size());
+      idx.resize(kk);
+      d2.resize(kk);
+      const std::size_t got = tree.knnSearch(q, kk, idx.data(), d2.data());
+      for (std::size_t j = 0; j < got; ++j) {
+        if (usable(ep[idx[j]])) {
+          best = ep[idx[j]];
+          break;
+        }
+      }
+      if (kk == ep.size()) break;
+    }
+    if (best == kNone) {
+      remaining.clear();
+      double best_d = kInf;
+      for (std::size_t node : ep) {
+        // Keep every endpoint of an unused fragment, including the end's fragment that is
+        // held back until last: dropping it here left nothing to pick at the final step.
+        if (used_fragment[uf.Find(node)]) continue;
+        remaining.push_back(node);
+        if (!usable(node)) continue;
+        const double d = Dist(tail, pts[node]);
+        if (d < best_d) {
+          best_d = d;
+          best = node;
+        }
+      }
+      ep = remaining;  // later scans only see unused endpoints
+      ep_pts.clear();
+      for (std::size_t node : ep) ep_pts.push_back(pts[node]);
+      cloud = Cloud{ep_pts.data(), ep_pts.size()};
+      tree.buildIndex();
+    }
+    append_from(best);
+    --fragments_left;
+  }
+  return path;
+}
+
+}  // namespace evasion::tour_internal

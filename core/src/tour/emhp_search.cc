@@ -1,0 +1,396 @@
+#include "tour/emhp_search.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tour/emhp_internal.h"
+
+namespace evasion::tour_internal {
+namespace {
+
+// Lin-Kernighan chain: depth limit and the alternatives tried at each of the first levels
+// (deeper levels take only the best candidate), as in Johnson and McGeoch's LK.
+// (3, 2) gave shorter paths than JM's (5, 3) at equal time here: with the array
+// representation every alternative costs a reversal and its undo.
+constexpr int kMaxDepth = 50;
+constexpr int kBreadth[] = {3, 2};
+int Breadth(int level) { return level < 2 ? kBreadth[level] : 1; }
+// A tentative (not yet improving) step that would move more nodes than this is skipped:
+// on the array representation such steps dominate the time at large m, and the kicks
+// find most of the improvements they lead to.
+constexpr std::size_t kMaxTentativeReversal = 250;
+// Kick segments: two adjacent tour segments of 1..kKickSegment nodes each.
+constexpr std::size_t kKickSegment = 15;
+
+}  // namespace
+
+PathSearch::PathSearch(const std::vector<Point>& pts, const std::vector<uint32_t>& nbr,
+                       std::size_t k, std::size_t start, std::size_t end, double end_weight_y)
+    : pts_(pts), nbr_(nbr), k_(k), m_(pts.size()), n_(pts.size() + 1), d_(pts.size()),
+      start_(start), end_(end) {
+  double ymin = kInf, ymax = -kInf, xmin = kInf, xmax = -kInf;
+  for (const Point& p : pts) {
+    ymin = std::min(ymin, p.y);
+    ymax = std::max(ymax, p.y);
+    xmin = std::min(xmin, p.x);
+    xmax = std::max(xmax, p.x);
+  }
+  if (end_ == kNone) {
+    end_cost_.resize(m_);
+    const double shift = std::min(end_weight_y * ymin, end_weight_y * ymax);
+    for (std::size_t i = 0; i < m_; ++i) end_cost_[i] = end_weight_y * pts[i].y - shift;
+  }
+  const double extent = std::max({xmax - xmin, ymax - ymin, 1e-300});
+  eps_ = 1e-12 * extent;
+  queued_.assign(n_, 0);
+  nbr_cost_.resize(m_ * k_);
+  for (std::size_t i = 0; i < m_; ++i) {
+    for (std::size_t j = 0; j < k_; ++j) nbr_cost_[i * k_ + j] = Dist(pts_[i], pts_[nbr_[i * k_ + j]]);
+  }
+}
+
+void PathSearch::Load(const std::vector<std::size_t>& path) {
+  tour_.assign(path.begin(), path.end());
+  tour_.push_back(d_);
+  pos_.assign(n_, 0);
+  for (std::size_t i = 0; i < n_; ++i) pos_[tour_[i]] = i;
+  log_.clear();
+  objective_delta_ = 0.0;
+}
+
+std::vector<std::size_t> PathSearch::Path() const {
+  // The dummy's neighbours are the start and the end; walk away from the dummy.
+  std::vector<std::size_t> out;
+  out.reserve(m_);
+  const std::size_t p = pos_[d_];
+  const bool forward = tour_[(p + 1) % n_] == start_;
+  for (std::size_t i = 1; i <= m_; ++i) {
+    out.push_back(tour_[forward ? (p + i) % n_ : (p + n_ - i) % n_]);
+  }
+  return out;
+}
+
+double PathSearch::Cost(std::size_t a, std::size_t b) const {
+  if (a == d_ || b == d_) {
+    const std::size_t o = a == d_ ? b : a;
+    if (o == start_ || o == end_) return 0.0;
+    return end_ == kNone ? end_cost_[o] : kInf;
+  }
+  return Dist(pts_[a], pts_[b]);
+}
+
+bool PathSearch::Fixed(std::size_t a, std::size_t b) const {
+  if (a != d_ && b != d_) return false;
+  const std::size_t o = a == d_ ? b : a;
+  return o == start_ || o == end_;
+}
+
+double PathSearch::TourCost() const {
+  double total = 0.0;
+  for (std::size_t i = 0; i < n_; ++i) total += Cost(tour_[i], tour_[(i + 1) % n_]);
+  return total;
+}
+
+void PathSearch::Push(std::size_t a) {
+  if (!queued_[a]) {
+    queued_[a] = 1;
+    queue_.push_back(a);
+  }
+}
+
+void PathSearch::QueueAll() {
+  for (std::size_t i = 0; i < n_; ++i) Push(tour_[i]);
+}
+
+void PathSearch::Reverse(std::size_t from, std::size_t to) {
+  std::size_t i = pos_[from], j = pos_[to];
+  std::size_t len = (j + n_ - i) % n_ + 1;
+  if (2 * len > n_) {
+    const std::size_t ni = (j + 1) % n_, nj = (i + n_ - 1) % n_;
+    i = ni;
+    j = nj;
+    len = n_ - len;
+  }
+  for (std::size_t s = 0; s < len / 2; ++s) {
+    std::swap(tour_[i], tour_[j]);
+    pos_[tour_[i]] = i;
+    pos_[tour_[j]] = j;
+    i = i + 1 == n_ ? 0 : i + 1;
+    j = j == 0 ? n_ - 1 : j - 1;
+  }
+}
+
+std::size_t PathSearch::ReversalLength(std::size_t a, std::size_t b, std::size_t c,
+                                       std::size_t d) const {
+  const bool forward = Succ(a) == b;
+  const std::size_t from = forward ? b : a, to = forward ? c : d;
+  const std::size_t len = (pos_[to] + n_ - pos_[from]) % n_ + 1;
+  return std::min(len, n_ - len);
+}
+
+void PathSearch::Make2Opt(std::size_t a, std::size_t b, std::size_t c, std::size_t d) {
+  if (Succ(a) == b) {
+    Reverse(b, c);
+  } else {
+    Reverse(a, d);
+  }
+  log_.push_back({a, b, c, d});
+}
+
+void PathSearch::UndoTo(std::size_t mark) {
+  while (log_.size() > mark) {
+    const std::array<std::size_t, 4> e = log_.back();
+    log_.pop_back();
+    // (a,c),(b,d) -> (a,b),(c,d): c = succ(a) and d = succ(b), or both pred.
+    if (Succ(e[0]) == e[2]) {
+      Reverse(e[2], e[1]);
+    } else {
+      Reverse(e[0], e[3]);
+    }
+  }
+}
+
+void PathSearch::MoveSegment(std::size_t pa, std::size_t a, std::size_t b, std::size_t nb,
+                             std::size_t c, std::size_t d, std::size_t e) {
+  const bool same = (Succ(pa) == a) == (Succ(c) == d);
+  std::size_t x, y;  // segment ends next to c and d afterwards
+  if (same) {
+    Make2Opt(pa, a, c, d);
+    Make2Opt(pa, c, nb, b);
+    x = b;
+    y = a;
+  } else {
+    Make2Opt(nb, b, c, d);
+    Make2Opt(nb, c, pa, a);
+    x = a;
+    y = b;
+  }
+  if (x != e) Make2Opt(c, x, y, d);
+}
+
+bool PathSearch::TwoOpt(std::size_t t1) {
+  for (int dir = 0; dir < 2; ++dir) {
+    const std::size_t t2 = dir == 0 ? Succ(t1) : Pred(t1);
+    if (t2 == d_ || Fixed(t1, t2)) continue;
+    const double d12 = Cost(t1, t2);
+    for (std::size_t j = 0; j < k_; ++j) {
+      const std::size_t t3 = nbr_[t2 * k_ + j];
+      const double g1 = d12 - Cost(t2, t3);
+      if (g1 <= eps_) break;
+      const std::size_t t4 = dir == 0 ? Pred(t3) : Succ(t3);
+      if (t3 == t1 || t4 == t2 || Fixed(t3, t4)) continue;
+      const double gain = g1 + Cost(t3, t4) - Cost(t4, t1);
+      if (gain > eps_) {
+        Make2Opt(t2, t1, t3, t4);
+        objective_delta_ -= gain;
+        ++counters_.improving_moves;
+        for (std::size_t node : {t1, t2, t3, t4}) Push(node);
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+bool PathSearch::OrOpt(std::size_t t1) {
+  if (t1 == d_ || n_ < 8) return false;
+  for (std::size_t len = 1; len <= 3; ++len) {
+    for (int dir = 0; dir < 2; ++dir) {
+      std::array<std::size_t, 3> seg{};
+      seg[0] = t1;
+      bool ok = true;
+      for (std::size_t s = 1; s < len; ++s) {
+        seg[s] = dir == 0 ? Succ(seg[s - 1]) : Pred(seg[s - 1]);
+        if (seg[s] == d_) ok = false;
+      }
+      if (!ok) continue;
+      const std::size_t a = seg[0], b = seg[len - 1];
+      const std::size_t pa = dir == 0 ? Pred(a) : Succ(a);
+      const std::size_t nb = dir == 0 ? Succ(b) : Pred(b);
+      if (Fixed(pa, a) || Fixed(b, nb)) continue;
+      const double removed = Cost(pa, a) + Cost(b, nb) - Cost(pa, nb);
+      if (!(removed > eps_)) continue;
+      auto in_seg = [&](std::size_t v) {
+        for (std::size_t s = 0; s < len; ++s) {
+          if (seg[s] == v) return true;
+        }
+        return false;
+      };
+      for (int which = 0; which < 2; ++which) {
+        const std::size_t e = which == 0 ? a : b;
+        const std::size_t other = which == 0 ? b : a;
+        for (std::size_t j = 0; j < k_; ++j) {
+          const std::size_t c = nbr_[e * k_ + j];
+          const double g = removed - Cost(e, c);
+          if (g <= eps_) break;
+          if (in_seg(c)) continue;
+          for (const std::size_t d : {Succ(c), Pred(c)}) {
+            if (in_seg(d) || Fixed(c, d)) continue;
+            if ((c == pa && d == nb) || (c == nb && d == pa)) continue;
+            const double gain = g + Cost(c, d) - Cost(other, d);
+            if (gain > eps_) {
+              MoveSegment(pa, a, b, nb, c, d, e);
+              objective_delta_ -= gain;
+              ++counters_.improving_moves;
+              for (std::size_t node : {pa, a, b, nb, c, d}) Push(node);
+              return true;
+            }
+          }
+        }
+      }
+    }
+  }
+  return false;
+}
+
+void PathSearch::LkStep(int level, std::size_t t1, std::size_t t2, double gain) {
+  if (t2 == d_) return;  // the dummy has no neighbour list
+  struct Candidate {
+    double value;
+    std::size_t t3, t4;
+  };
+  std::array<Candidate, 64> cand;
+  std::size_t count = 0;
+  const bool forward = Succ(t1) == t2;
+  const std::size_t s2 = Succ(t2), p2 = Pred(t2);
+  for (std::size_t j = 0; j < k_; ++j) {
+    const std::size_t t3 = nbr_[t2 * k_ + j];
+    const double g1 = gain - nbr_cost_[t2 * k_ + j];
+    // Gain criterion: the partial sum must stay above the best closed gain (every later
+    // closing edge costs >= 0); the list is sorted by distance, so stop at the first miss.
+    if (g1 <= best_gain_) break;
+    if (t3 == t1 || t3 == s2 || t3 == p2) continue;
+    // The 2-opt step that removes (t3, t4) and adds (t2, t3), closing with (t4, t1).
+    const std::size_t t4 = forward ? Pred(t3) : Succ(t3);
+    if (Fixed(t3, t4)) continue;
+    bool added = false;
+    for (const auto& e : added_) {
+      if ((e[0] == t3 && e[1] == t4) || (e[0] == t4 && e[1] == t3)) added = true;
+    }
+    if (added) continue;
+    const double value = Cost(t3, t4) - nbr_cost_[t2 * k_ + j];
+    // Lookahead: keep the step only if it closes with a better gain, or if the next level
+    // can pass the gain criterion at all (its best candidate is t4's nearest neighbour).
+    // Skipping the others saves a reversal and its undo each, and loses no chain.
+    const double g2 = gain + value;
+    const bool closes = g2 - Cost(t4, t1) > best_gain_;
+    const bool extends = t4 != d_ && g2 - nbr_cost_[t4 * k_] > best_gain_;
+    if (!closes && !extends) continue;
+    cand[count++] = {value, t3, t4};
+  }
+  const std::size_t breadth = std::min<std::size_t>(count, Breadth(level));
+  std::partial_sort(cand.begin(), cand.begin() + breadth, cand.begin() + count,
+                    [](const Candidate& x, const Candidate& y) { return x.value > y.value; });
+  for (std::size_t c = 0; c < breadth; ++c) {
+    const std::size_t t3 = cand[c].t3, t4 = cand[c].t4;
+    const double g2 = gain + cand[c].value;
+    const double closed = g2 - Cost(t4, t1);
+    if (closed <= best_gain_ && ReversalLength(t2, t1, t3, t4) > kMaxTentativeReversal) {
+      continue;
+    }
+    const std::size_t mark = log_.size();
+    Make2Opt(t2, t1, t3, t4);
+    if (closed > best_gain_) {
+      best_gain_ = closed;
+      best_mark_ = log_.size();
+    }
+    if (level + 1 < kMaxDepth) {
+      added_.push_back({t2, t3});
+      LkStep(level + 1, t1, t4, g2);
+      added_.pop_back();
+    }
+    if (best_mark_ > mark) return;  // this branch improved: keep it (the caller trims)
+    UndoTo(mark);
+  }
+}
+
+bool PathSearch::LinKernighan(std::size_t t1) {
+  for (int dir = 0; dir < 2; ++dir) {
+    const std::size_t t2 = dir == 0 ? Succ(t1) : Pred(t1);
+    if (Fixed(t1, t2)) continue;
+    const std::size_t mark = log_.size();
+    best_gain_ = eps_;
+    best_mark_ = mark;
+    added_.clear();
+    LkStep(0, t1, t2, Cost(t1, t2));
+    if (best_mark_ > mark) {
+      UndoTo(best_mark_);  // drop the tentative steps past the best closing
+      objective_delta_ -= best_gain_;
+      ++counters_.improving_moves;
+      for (std::size_t i = mark; i < log_.size(); ++i) {
+        for (std::size_t node : log_[i]) Push(node);
+      }
+      return true;
+    }
+    UndoTo(mark);
+  }
+  return false;
+}
+
+absl::Status PathSearch::Optimize(bool lk, internal::InterruptPoller& poller,
+                                  Deadline& deadline) {
+  while (head_ < queue_.size()) {
+    if (absl::Status s = poller.Tick(); !s.ok()) return s;
+    if (deadline.Expired()) return absl::OkStatus();
+    const std::size_t t1 = queue_[head_++];
+    queued_[t1] = 0;
+    if (head_ > 4096 && head_ * 2 > queue_.size()) {
+      queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(head_));
+      head_ = 0;
+    }
+    if (lk) {
+      while (LinKernighan(t1) || OrOpt(t1)) {
+      }
+    } else {
+      while (TwoOpt(t1) || OrOpt(t1)) Push(t1);
+    }
+    if (!in_kick_) log_.clear();  // outside a kick nothing is undone
+  }
+  queue_.clear();
+  head_ = 0;
+  return absl::OkStatus();
+}
+
+absl::Status PathSearch::Kick(std::mt19937_64& rng, internal::InterruptPoller& poller,
+                              Deadline& deadline) {
+  if (n_ < 6) return absl::OkStatus();  // x, A, B, y need distinct nodes
+  ++counters_.kicks;
+  // A local double bridge: two adjacent tour segments A and B of 1..kKickSegment nodes
+  // each are swapped, x A B y -> x B A y (three edges change, and LK's sequential moves
+  // cannot undo it in one chain). Segments near in the tour are near in the plane, so
+  // the new edges are short. Random-walk kicks on the neighbour graph (linkern's) were
+  // tried and gave longer paths at equal time here: their segments are long on the array.
+  const std::size_t span = std::min<std::size_t>(2 * kKickSegment, n_ - 2);
+  const std::size_t p0 = rng() % n_;
+  const std::size_t c1 = 1 + rng() % (span / 2);
+  const std::size_t c2 = c1 + 1 + rng() % (span / 2);
+  const std::array<std::size_t, 3> u{tour_[p0], tour_[(p0 + c1) % n_], tour_[(p0 + c2) % n_]};
+  const std::size_t x = u[0], a1 = Succ(x), a2 = u[1], b1 = Succ(a2), b2 = u[2], y = Succ(b2);
+  if (y == x) return absl::OkStatus();
+  // No fixed edge may be cut; the dummy may sit inside A or B (its edges move with it).
+  if (Fixed(x, a1) || Fixed(a2, b1) || Fixed(b2, y)) return absl::OkStatus();
+  const double delta = Cost(x, b1) + Cost(b2, a1) + Cost(a2, y) - Cost(x, a1) -
+                       Cost(a2, b1) - Cost(b2, y);
+  if (!std::isfinite(delta)) return absl::OkStatus();
+  log_.clear();
+  in_kick_ = true;
+  const double before = objective_delta_;
+  objective_delta_ += delta;
+  MoveSegment(x, a1, a2, b1, b2, y, a1);
+  for (std::size_t node : {x, a1, a2, b1, b2, y}) Push(node);
+  absl::Status status = Optimize(true, poller, deadline);
+  in_kick_ = false;
+  if (!status.ok()) return status;
+  if (objective_delta_ < before - eps_) {
+    ++counters_.kicks_accepted;
+  } else {
+    UndoTo(0);
+    objective_delta_ = before;
+    // Nodes still queued after an expired deadline are not part of a local optimum any
+    // more; they stay queued (harmless: the next Optimize revisits them).
+  }
+  log_.clear();
+  return absl::OkStatus();
+}
+
+}  // namespace evasion::tour_internal

@@ -1,0 +1,136 @@
+// Local search for the EMHP heuristic (evasion/tour.h): Lin-Kernighan-style variable-depth
+// moves (chains of sequential 2-opt steps, with breadth at the first two levels), Or-opt
+// segment insertion, k-nearest neighbour lists and don't-look bits (a work queue), and
+// chained-LK kicks: local double bridges (a swap of two short adjacent segments), each
+// kept only if the local search after it shortens the path (Applegate, Cook and Rohe;
+// Johnson and McGeoch). One object per solve; not thread-safe.
+//
+// The path is a cyclic tour of m + 1 nodes: the m points and a dummy node D whose edges to
+// the start and to a fixed end are "fixed" (never removed) and cost 0; for a free end the
+// edge D-i costs end_weight_y * y_i (shifted to be >= 0), so the tour cost is the path
+// objective plus a constant, and every 2-opt move keeps a Hamiltonian path with its ends.
+// The tour is an array with its inverse; a reversal flips the shorter side, so a move costs
+// O(min(len, n - len)). Every move is logged as 2-opt steps and can be undone exactly.
+#ifndef EVASION_TOUR_EMHP_SEARCH_H_
+#define EVASION_TOUR_EMHP_SEARCH_H_
+
+#include <array>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "evasion/model.h"
+#include "internal/search.h"
+
+namespace evasion::tour_internal {
+
+// Stops the search at a wall-clock deadline (checked every few calls: steady_clock).
+class Deadline {
+ public:
+  Deadline() = default;  // never expires
+  explicit Deadline(std::chrono::steady_clock::time_point at) : at_(at), set_(true) {}
+  bool Expired() {
+    if (!set_ || expired_) return expired_;
+    if (++calls_ % 16 != 0) return false;
+    expired_ = std::chrono::steady_clock::now() >= at_;
+    return expired_;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point at_{};
+  bool set_ = false;
+  bool expired_ = false;
+  uint32_t calls_ = 0;
+};
+
+struct SearchCounters {
+  std::size_t improving_moves = 0;  // committed LK chains and Or-opt moves
+  std::size_t kicks = 0;            // kicks tried
+  std::size_t kicks_accepted = 0;   // kicks that ended with a shorter path
+};
+
+class PathSearch {
+ public:
+  // `nbr` is the flat m*k neighbour list of NeighbourLists. `end` is kNone for a free end.
+  PathSearch(const std::vector<Point>& pts, const std::vector<uint32_t>& nbr, std::size_t k,
+             std::size_t start, std::size_t end, double end_weight_y);
+  PathSearch(const PathSearch&) = delete;
+  PathSearch& operator=(const PathSearch&) = delete;
+
+  // REQUIRES: `path` is a Hamiltonian path from start (to end, when fixed).
+  void Load(const std::vector<std::size_t>& path);
+  // The current path, start first.
+  std::vector<std::size_t> Path() const;
+
+  // Marks every node for the next Optimize (clears all don't-look bits).
+  void QueueAll();
+  // Improves from the queued nodes until none is left (a local optimum), the deadline
+  // expires (returns OK; the path is valid), or the interrupt fires (its status).
+  // `lk` = false uses 2-opt + Or-opt only (the fast first descent).
+  absl::Status Optimize(bool lk, internal::InterruptPoller& poller, Deadline& deadline);
+  // One chained-LK step: a local double bridge, local search from its endpoints, undone
+  // unless the objective got shorter (also when the deadline expires inside it).
+  absl::Status Kick(std::mt19937_64& rng, internal::InterruptPoller& poller,
+                    Deadline& deadline);
+
+  const SearchCounters& counters() const { return counters_; }
+  // Current tour cost minus the cost at Load (exact up to rounding).
+  double objective_delta() const { return objective_delta_; }
+  // Tour cost recomputed from the array (tests and debugging).
+  double TourCost() const;
+
+ private:
+  std::size_t Succ(std::size_t a) const { return tour_[pos_[a] + 1 == n_ ? 0 : pos_[a] + 1]; }
+  std::size_t Pred(std::size_t a) const { return tour_[pos_[a] == 0 ? n_ - 1 : pos_[a] - 1]; }
+  double Cost(std::size_t a, std::size_t b) const;
+  bool Fixed(std::size_t a, std::size_t b) const;
+  void Push(std::size_t a);
+
+  // Reverses the forward path from..to, or its complement when that is shorter.
+  void Reverse(std::size_t from, std::size_t to);
+  // Nodes Make2Opt(a, b, c, d) would move.
+  std::size_t ReversalLength(std::size_t a, std::size_t b, std::size_t c, std::size_t d) const;
+  // Removes (a,b),(c,d), adds (a,c),(b,d) and logs the step. REQUIRES: b = succ(a) and
+  // d = succ(c), or b = pred(a) and d = pred(c).
+  void Make2Opt(std::size_t a, std::size_t b, std::size_t c, std::size_t d);
+  // Undoes logged steps back to log_.size() == mark.
+  void UndoTo(std::size_t mark);
+  // Moves the segment with ends a (outside neighbour pa) and b (outside neighbour nb)
+  // between the adjacent nodes c and d, with end e next to c.
+  void MoveSegment(std::size_t pa, std::size_t a, std::size_t b, std::size_t nb,
+                   std::size_t c, std::size_t d, std::size_t e);
+
+  bool TwoOpt(std::size_t t1);
+  bool OrOpt(std::size_t t1);
+  // Variable-depth chain from t1 (both tour directions); commits the best prefix.
+  bool LinKernighan(std::size_t t1);
+  // One level of the chain: the edge (t1, t2) is to be removed, `gain` is the sum of the
+  // removed minus the added edges so far (without the closing edge t2-t1).
+  void LkStep(int level, std::size_t t1, std::size_t t2, double gain);
+
+  const std::vector<Point>& pts_;
+  const std::vector<uint32_t>& nbr_;
+  const std::size_t k_, m_, n_, d_, start_, end_;
+  std::vector<double> end_cost_;
+  std::vector<double> nbr_cost_;  // Dist(i, nbr_[i * k + j])
+  double eps_ = 0.0;
+  std::vector<std::size_t> tour_, pos_;
+  std::vector<std::size_t> queue_;
+  std::size_t head_ = 0;
+  std::vector<uint8_t> queued_;
+  std::vector<std::array<std::size_t, 4>> log_;
+  // LK chain state.
+  std::vector<std::array<std::size_t, 2>> added_;
+  double best_gain_ = 0.0;
+  std::size_t best_mark_ = 0;
+  double objective_delta_ = 0.0;
+  bool in_kick_ = false;
+  SearchCounters counters_;
+};
+
+}  // namespace evasion::tour_internal
+
+#endif  // EVASION_TOUR_EMHP_SEARCH_H_

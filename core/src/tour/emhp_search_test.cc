@@ -1,0 +1,125 @@
+// The Lin-Kernighan path search (emhp_search.h) directly: after every phase and during
+// the kicks the tour cost recomputed from the array equals the start cost plus the
+// search's own bookkeeping, the path keeps its fixed ends, and it never gets longer than
+// the greedy start. Seeded random sets, fixed and free ends, signed end weights.
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "evasion/tour.h"
+#include "gtest/gtest.h"
+#include "internal/search.h"
+#include "internal/test_util.h"
+#include "tour/emhp_internal.h"
+#include "tour/emhp_search.h"
+
+namespace evasion::tour_internal {
+namespace {
+
+using ::evasion::testing::Uniform;
+
+double Objective(const std::vector<Point>& pts, const std::vector<std::size_t>& order,
+                 bool free_end, double w) {
+  double l = PathLength(pts, order);
+  return free_end ? l + w * pts[order.back()].y : l;
+}
+
+void ExpectPath(const std::vector<std::size_t>& order, std::size_t m, std::size_t start,
+                std::size_t end) {
+  ASSERT_EQ(order.size(), m);
+  std::vector<uint8_t> seen(m, 0);
+  for (std::size_t i : order) {
+    ASSERT_LT(i, m);
+    ASSERT_FALSE(seen[i]);
+    seen[i] = 1;
+  }
+  ASSERT_EQ(order.front(), start);
+  if (end != kNone) {
+    ASSERT_EQ(order.back(), end);
+  }
+}
+
+TEST(PathSearch, BookkeepingMatchesRecomputationAndEndsStayFixed) {
+  std::mt19937_64 rng(424242);
+  Interrupt none;
+  for (int trial = 0; trial < 16; ++trial) {
+    const std::size_t m = 10 + rng() % 1200;
+    std::vector<Point> pts(m);
+    // Some trials on a coarse grid: many equal distances and collinear points.
+    const bool grid = trial % 4 == 1;
+    for (Point& p : pts) {
+      p = grid ? Point{std::floor(Uniform(rng, 0, 12)), std::floor(Uniform(rng, 0, 12))}
+               : Point{Uniform(rng, 0, 1), Uniform(rng, 0, 1)};
+    }
+    const std::size_t start = rng() % m;
+    std::size_t end = kNone;
+    double w = 0.0;
+    if (trial % 3 != 2) {
+      end = rng() % m;
+      if (end == start) end = (end + 1) % m;
+    } else {
+      w = Uniform(rng, -0.9, 0.9);
+    }
+    const std::size_t k = 8;
+    const std::vector<uint32_t> nbr = NeighbourLists(pts, k);
+    internal::InterruptPoller poller(none);
+    absl::StatusOr<std::vector<std::size_t>> greedy = GreedyPath(pts, nbr, k, start, end, poller);
+    ASSERT_TRUE(greedy.ok()) << greedy.status();
+    const double start_objective = Objective(pts, *greedy, end == kNone, w);
+
+    PathSearch search(pts, nbr, k, start, end, w);
+    search.Load(*greedy);
+    const double c0 = search.TourCost();
+    auto check = [&](const char* phase) {
+      SCOPED_TRACE(::testing::Message() << "trial " << trial << " m=" << m << " " << phase);
+      EXPECT_NEAR(search.TourCost(), c0 + search.objective_delta(), 1e-9 * (1 + c0));
+      const std::vector<std::size_t> order = search.Path();
+      ExpectPath(order, m, start, end);
+      EXPECT_LE(Objective(pts, order, end == kNone, w), start_objective + 1e-9 * (1 + c0));
+    };
+    Deadline never;
+    search.QueueAll();
+    ASSERT_TRUE(search.Optimize(false, poller, never).ok());
+    check("2-opt + Or-opt");
+    const double after_descent = search.objective_delta();
+    search.QueueAll();
+    ASSERT_TRUE(search.Optimize(true, poller, never).ok());
+    check("Lin-Kernighan");
+    EXPECT_LE(search.objective_delta(), after_descent + 1e-12);
+    std::mt19937_64 kick_rng(trial);
+    double last = search.objective_delta();
+    for (std::size_t i = 0; i < m; ++i) {
+      ASSERT_TRUE(search.Kick(kick_rng, poller, never).ok());
+      // A kick is kept only when it shortens the tour.
+      ASSERT_LE(search.objective_delta(), last + 1e-12);
+      last = search.objective_delta();
+      if (i % 500 == 0) check("kicks");
+    }
+    check("after kicks");
+    EXPECT_EQ(search.counters().kicks, m);
+  }
+}
+
+// An expired deadline stops the search with a valid path (no error).
+TEST(PathSearch, AnExpiredDeadlineLeavesAValidPath) {
+  std::mt19937_64 rng(5);
+  const std::size_t m = 4000;
+  std::vector<Point> pts(m);
+  for (Point& p : pts) p = {Uniform(rng, 0, 1), Uniform(rng, 0, 1)};
+  const std::vector<uint32_t> nbr = NeighbourLists(pts, 8);
+  Interrupt none;
+  internal::InterruptPoller poller(none);
+  absl::StatusOr<std::vector<std::size_t>> greedy = GreedyPath(pts, nbr, 8, 7, 9, poller);
+  ASSERT_TRUE(greedy.ok());
+  PathSearch search(pts, nbr, 8, 7, 9, 0.0);
+  search.Load(*greedy);
+  Deadline past(std::chrono::steady_clock::now() - std::chrono::seconds(1));
+  search.QueueAll();
+  ASSERT_TRUE(search.Optimize(true, poller, past).ok());
+  ExpectPath(search.Path(), m, 7, 9);
+  EXPECT_NEAR(search.TourCost(), PathLength(pts, *greedy) + search.objective_delta(), 1e-9);
+}
+
+}  // namespace
+}  // namespace evasion::tour_internal
