@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "benchmark/benchmark.h"
 #include "evasion/model.h"
 #include "evasion/strategy.h"
+#include "evasion/tour.h"
 #include "ratio_reporter.h"
 #include "scenarios.h"
 
@@ -119,6 +121,44 @@ BENCHMARK(BM_Small_SeqGrec)->DenseRange(4, 20, 4);
 BENCHMARK(BM_Small_Exhaustive)->DenseRange(4, 20, 4)->Complexity([](benchmark::IterationCount n) {
   return static_cast<double>(n) * std::pow(2.0, static_cast<double>(n));
 });
+
+// The evaders of `evasion generate --n m --seed 1 --side 1` (the CLI's generator: the
+// first two draws are the pursuer, coordinates rounded to 1e-6), so BM_Path/<m> and
+// `evasion path` see the same instances.
+std::vector<Point> GeneratedPoints(std::size_t m) {
+  std::mt19937_64 rng(1);
+  auto u = [&rng] {
+    return std::round(static_cast<double>(rng() >> 11) * 0x1.0p-53 * 1e6) / 1e6;
+  };
+  u();
+  u();
+  std::vector<Point> pts(m);
+  for (Point& p : pts) {
+    p.x = u();
+    p.y = u();
+  }
+  return pts;
+}
+
+// The EMHP solver at its default settings (free end from point 0, 1 kick per point).
+// Counter: length / sqrt(m A) with A = 1.
+void BM_Path(benchmark::State& state) {
+  const std::size_t m = static_cast<std::size_t>(state.range(0));
+  const std::vector<Point> pts = GeneratedPoints(m);
+  double ratio = 0.0;
+  for (auto _ : state) {
+    absl::StatusOr<EmhpPath> path = SolveEmhp(pts, EmhpOptions{});
+    if (!path.ok()) {
+      state.SkipWithError(std::string(path.status().message()).c_str());
+      return;
+    }
+    ratio = path->length / std::sqrt(static_cast<double>(m));
+  }
+  state.counters["length_over_sqrt_mA"] = ratio;
+}
+
+BENCHMARK(BM_Path)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace evasion::bench

@@ -227,7 +227,7 @@ absl::Status RunPath(const PathFlags& f, const std::string& format, bool pretty)
     for (std::size_t i = 0; i < m; ++i) absl::StrAppend(&out, i ? "," : "", path->order[i]);
     absl::StrAppend(&out, "],", nl, "\"length\"", colon, Exact(length), ",", nl,
                     "\"length_over_sqrt_mA\"", colon, ratio_text, ",", nl, "\"seconds\"", colon,
-                    Exact(seconds), ",", nl, "\"m\"", colon, m, ",", nl, "\"kicks\"", colon,
+                    Num(seconds), ",", nl, "\"m\"", colon, m, ",", nl, "\"kicks\"", colon,
                     path->kicks, ",", nl, "\"optimal\"", colon,
                     path->optimal ? "true" : "false", pretty ? "\n" : "", "}\n");
   }

@@ -36,8 +36,9 @@ struct TourOptions {
   // Chained Lin-Kernighan kicks after the first local optimum (a local double bridge,
   // then local search from its endpoints, undone unless the objective improves), as a
   // multiple of max(m, 100). 0 disables them. Not used when time_limit_seconds > 0.
-  // REQUIRES: finite, 0 <= kicks_per_point <= 100. Default: 1.
-  double kicks_per_point = 1.0;
+  // REQUIRES: finite, 0 <= kicks_per_point <= 100. Default: 0.1 (about 0.15 s of CPU at
+  // m = 10^4, shorter than 1 kick per point of the former 2-opt + Or-opt kicks).
+  double kicks_per_point = 0.1;
   // A kick count kicks_per_point * max(m, 100) above this is refused (ResourceExhausted
   // naming kicks_per_point), never silently capped. Default: no limit.
   std::size_t max_kicks = std::numeric_limits<std::size_t>::max();

@@ -34,7 +34,7 @@ class Deadline {
   explicit Deadline(std::chrono::steady_clock::time_point at) : at_(at), set_(true) {}
   bool Expired() {
     if (!set_ || expired_) return expired_;
-    if (++calls_ % 16 != 0) return false;
+    if (++calls_ % 4 != 0) return false;
     expired_ = std::chrono::steady_clock::now() >= at_;
     return expired_;
   }

@@ -206,6 +206,41 @@ TEST(SolveEmhp, RejectsBadInputNamingTheField) {
   EXPECT_THAT(s.message(), HasSubstr("m <= 16 points (got 17)"));
 }
 
+TEST(HeuristicEmhp, HonoursAnExplicitKickCountAndRefusesOneAboveMaxKicks) {
+  std::mt19937_64 rng(21);
+  const std::vector<Point> pts = UniformPoints(rng, 700, 1.0);
+  EmhpOptions o;
+  o.kicks_per_point = 3.0;
+  absl::StatusOr<EmhpPath> path = HeuristicEmhp(pts, o);
+  ASSERT_TRUE(path.ok()) << path.status();
+  EXPECT_EQ(path->kicks, 2100u);  // 3 * max(700, 100), not capped
+  o.max_kicks = 2000;
+  const absl::Status s = HeuristicEmhp(pts, o).status();
+  EXPECT_EQ(s.code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(s.message(), HasSubstr("kicks_per_point"));
+  EXPECT_THAT(s.message(), HasSubstr("exceeds max_kicks (2000)"));
+}
+
+TEST(HeuristicEmhp, RunsKicksUntilTheTimeLimit) {
+  std::mt19937_64 rng(22);
+  const std::vector<Point> pts = UniformPoints(rng, 400, 1.0);
+  EmhpOptions o;
+  o.time_limit_seconds = 1.0;
+  o.start = 3;
+  o.end = 7;
+  absl::StatusOr<EmhpPath> path = HeuristicEmhp(pts, o);
+  ASSERT_TRUE(path.ok()) << path.status();
+  ExpectValidPath(*path, pts, o);
+  // kicks_per_point (default 0.1, 40 kicks) is not used with a time limit.
+  EXPECT_GT(path->kicks, 40u);
+  for (double bad : {-1.0, std::nan(""), 1e6}) {
+    o.time_limit_seconds = bad;
+    const absl::Status s = SolveEmhp(pts, o).status();
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_THAT(s.message(), HasSubstr("time_limit_seconds must be in [0, 86400]"));
+  }
+}
+
 TEST(HeuristicEmhp, StopsWhenInterrupted) {
   std::mt19937_64 rng(1);
   const std::vector<Point> pts = UniformPoints(rng, 20000, 1.0);
