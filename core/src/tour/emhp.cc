@@ -14,7 +14,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "evasion/tour.h"
-#include "internal/search.h"
+#include "internal/solvers.h"
 #include "tour/emhp_internal.h"
 #include "tour/emhp_search.h"
 

@@ -14,7 +14,7 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "evasion/tour.h"
-#include "internal/search.h"
+#include "internal/solvers.h"
 
 namespace evasion::tour_internal {
 

@@ -23,7 +23,7 @@
 
 #include "absl/status/status.h"
 #include "evasion/model.h"
-#include "internal/search.h"
+#include "internal/solvers.h"
 
 namespace evasion::tour_internal {
 

@@ -9,7 +9,7 @@
 
 #include "evasion/tour.h"
 #include "gtest/gtest.h"
-#include "internal/search.h"
+#include "internal/solvers.h"
 #include "internal/test_util.h"
 #include "tour/emhp_internal.h"
 #include "tour/emhp_search.h"
