@@ -12,6 +12,7 @@
 
 #include "benchmark/benchmark.h"
 #include "evasion/model.h"
+#include "evasion/plan.h"
 #include "evasion/strategy.h"
 #include "ratio_reporter.h"
 #include "scenarios.h"
@@ -109,6 +110,77 @@ void BM_Small_Exhaustive(benchmark::State& state) {
   RunSmall(state, Algorithm::kExhaustive);
 }
 
+// PlanCapture (docs/plan.md), one pursuer at the origin, u in [0.2, 0.3]. Counters: the
+// mean makespan over the instances, the EXACT nodes explored, and (heuristic) the mean of
+// makespan / EXACT's makespan where EXACT fits (n <= 12), else the mean of makespan / the
+// given order's time and / the nearest-neighbour order's time.
+PlanProblem PlanInstance(std::size_t n, int i, std::size_t pursuers) {
+  const Scenario s = RandomScenario(n, 7000 * n + static_cast<uint64_t>(i));
+  PlanProblem p;
+  p.pursuers.push_back(s.pursuer);
+  if (pursuers > 1) p.pursuers.push_back(Point{50.0, -50.0});
+  p.evaders = s.evaders;
+  p.u_min = s.u_min;
+  p.u_max = s.u_max;
+  return p;
+}
+
+void RunPlan(benchmark::State& state, PlanMethod method) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const auto k = static_cast<std::size_t>(state.range(1));
+  constexpr int kPlanInstances = 4;
+  PlanOptions options;
+  options.method = method;
+  options.max_exact_evaders = 24;
+  options.max_exact_evaders_multi = 20;
+  std::vector<PlanProblem> problems;
+  for (int i = 0; i < kPlanInstances; ++i) problems.push_back(PlanInstance(n, i, k));
+  int i = 0;
+  double makespan = 0.0, nodes = 0.0;
+  int runs = 0;
+  for (auto _ : state) {
+    auto result = PlanCapture(problems[i], options);
+    if (!result.ok()) {
+      state.SkipWithError(std::string(result.status().message()).c_str());
+      return;
+    }
+    makespan += result->makespan;
+    nodes += static_cast<double>(result->nodes_explored);
+    ++runs;
+    i = (i + 1) % kPlanInstances;
+  }
+  state.counters["makespan"] = makespan / runs;
+  state.counters["nodes"] = nodes / runs;
+  if (method != PlanMethod::kHeuristic) return;
+  double vs_exact = 0.0, vs_given = 0.0, vs_nn = 0.0;
+  for (const PlanProblem& p : problems) {
+    auto mine = PlanCapture(p, options);
+    if (!mine.ok()) return;
+    if (n <= 12) {
+      PlanOptions ex = options;
+      ex.method = PlanMethod::kExact;
+      auto best = PlanCapture(p, ex);
+      if (best.ok()) vs_exact += mine->makespan / best->makespan;
+    }
+    if (k == 1) {
+      std::vector<std::size_t> given(n);
+      for (std::size_t q = 0; q < n; ++q) given[q] = q;
+      auto g = RouteTime(p, 0, given);
+      auto nn = RouteTime(p, 0, NearestNeighbourOrder(p.pursuers[0], p.evaders));
+      if (g.ok()) vs_given += mine->makespan / *g;
+      if (nn.ok()) vs_nn += mine->makespan / *nn;
+    }
+  }
+  if (n <= 12) state.counters["of_exact"] = vs_exact / kPlanInstances;
+  if (k == 1) {
+    state.counters["of_given"] = vs_given / kPlanInstances;
+    state.counters["of_nn"] = vs_nn / kPlanInstances;
+  }
+}
+
+void BM_PlanExact(benchmark::State& state) { RunPlan(state, PlanMethod::kExact); }
+void BM_PlanHeuristic(benchmark::State& state) { RunPlan(state, PlanMethod::kHeuristic); }
+
 BENCHMARK(BM_Evaluate)->RangeMultiplier(4)->Range(16, 4096)->Complexity(benchmark::oN);
 BENCHMARK(BM_Exact)->RangeMultiplier(2)->Range(16, 2048)->Complexity(benchmark::oN);
 BENCHMARK(BM_Greedy)->RangeMultiplier(4)->Range(16, 1024)->Complexity();
@@ -119,6 +191,15 @@ BENCHMARK(BM_Small_SeqGrec)->DenseRange(4, 20, 4);
 BENCHMARK(BM_Small_Exhaustive)->DenseRange(4, 20, 4)->Complexity([](benchmark::IterationCount n) {
   return static_cast<double>(n) * std::pow(2.0, static_cast<double>(n));
 });
+
+BENCHMARK(BM_PlanExact)
+    ->ArgsProduct({{8, 10, 12, 14, 15, 17}, {1}})
+    ->ArgsProduct({{8, 10, 12}, {2}})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlanHeuristic)
+    ->ArgsProduct({{9, 10, 11, 12, 100, 1000}, {1}})
+    ->ArgsProduct({{9, 10, 11, 12}, {2}})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace evasion::bench

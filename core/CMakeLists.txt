@@ -14,6 +14,7 @@ target_link_libraries(evasion_core
 add_subdirectory(src/tour)
 add_subdirectory(src/bound)
 add_subdirectory(src/experiments)
+add_subdirectory(src/plan)
 
 if(EVASION_BUILD_TESTS)
   evasion_test(model_test src/model_test.cc evasion_core)
