@@ -5,6 +5,7 @@ add_library(evasion_api
   convert.cc
   handlers.cc
   handlers_bound.cc
+  handlers_plan.cc
   json.cc)
 target_include_directories(evasion_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evasion_api PUBLIC evasion_proto evasion_core PRIVATE evasion_warnings)
@@ -12,6 +13,7 @@ target_link_libraries(evasion_api PUBLIC evasion_proto evasion_core PRIVATE evas
 if(EVASION_BUILD_TESTS)
   evasion_test(api_handlers_test handlers_test.cc evasion_api)
   evasion_test(api_bound_test handlers_bound_test.cc evasion_api)
+  evasion_test(api_plan_test handlers_plan_test.cc evasion_api)
   evasion_test(api_json_test json_test.cc evasion_api)
   evasion_test(api_robustness_test robustness_test.cc evasion_api)
 endif()

@@ -73,6 +73,23 @@ absl::Status Limits::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("max_seq_grec_passes must be >= 1 (got ", max_seq_grec_passes, ")"));
   }
+  if (max_plan_exact_evaders < 1 || max_plan_exact_evaders > 24) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_plan_exact_evaders must be in [1, 24] (got ", max_plan_exact_evaders, ")"));
+  }
+  if (max_plan_exact_evaders_multi < 1 || max_plan_exact_evaders_multi > 20) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_plan_exact_evaders_multi must be in [1, 20] (got ",
+                     max_plan_exact_evaders_multi, ")"));
+  }
+  if (max_plan_evaders < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_plan_evaders must be >= 1 (got ", max_plan_evaders, ")"));
+  }
+  if (max_plan_pursuers < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_plan_pursuers must be >= 1 (got ", max_plan_pursuers, ")"));
+  }
   return absl::OkStatus();
 }
 

@@ -29,6 +29,13 @@ struct Limits {
   uint32_t max_tour_points = 200'000;
   // ComputeStrategy refuses seq_grec_max_passes above this. Default: 1000.
   uint32_t max_seq_grec_passes = 1000;
+  // PlanCapture: EXACT refuses more evaders than these with one / several pursuers
+  // (docs/plan.md measures the cost). Default: 16 and 12. REQUIRES: 1..24 and 1..20.
+  uint32_t max_plan_exact_evaders = 16;
+  uint32_t max_plan_exact_evaders_multi = 12;
+  // PlanCapture refuses more evaders / pursuers than these. Default: 20000 and 64.
+  uint32_t max_plan_evaders = 20'000;
+  uint32_t max_plan_pursuers = 64;
 
   absl::Status Validate() const;
 };
@@ -47,6 +54,10 @@ absl::StatusOr<v1::UpperBoundResponse> UpperBound(
 
 absl::StatusOr<v1::CaptureTourResponse> CaptureTour(
     const v1::CaptureTourRequest& request, const Limits& limits,
+    const Interrupt& interrupt = nullptr);
+
+absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(
+    const v1::PlanCaptureRequest& request, const Limits& limits,
     const Interrupt& interrupt = nullptr);
 
 }  // namespace evasion::api

@@ -1,0 +1,122 @@
+// PlanCapture handler (api/handlers.h): the pursuers' side, evasion/plan.h.
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "api/convert.h"
+#include "api/handlers.h"
+#include "api/json.h"
+#include "evasion/plan.h"
+
+namespace evasion::api {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+absl::StatusOr<PlanMethod> PlanMethodFromProto(int value) {
+  switch (value) {
+    case v1::PLAN_METHOD_UNSPECIFIED:
+      return PlanMethod::kAuto;
+    case v1::PLAN_METHOD_EXACT:
+      return PlanMethod::kExact;
+    case v1::PLAN_METHOD_HEURISTIC:
+      return PlanMethod::kHeuristic;
+    default:
+      return absl::InvalidArgumentError(absl::StrCat("method: unknown PlanMethod ", value));
+  }
+}
+
+v1::PlanMethod PlanMethodToProto(PlanMethod m) {
+  switch (m) {
+    case PlanMethod::kExact:
+      return v1::PLAN_METHOD_EXACT;
+    case PlanMethod::kHeuristic:
+      return v1::PLAN_METHOD_HEURISTIC;
+    case PlanMethod::kAuto:
+      break;
+  }
+  return v1::PLAN_METHOD_UNSPECIFIED;
+}
+
+}  // namespace
+
+absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(const v1::PlanCaptureRequest& request,
+                                                    const Limits& limits,
+                                                    const Interrupt& interrupt) {
+  const auto start = std::chrono::steady_clock::now();
+  if (request.pursuers_size() == 0) {
+    return absl::InvalidArgumentError("pursuers must contain at least 1 pursuer (got 0)");
+  }
+  const int n = request.evaders_size();
+  if (n == 0) return absl::InvalidArgumentError("evaders must contain at least 1 evader (got 0)");
+  if (static_cast<uint64_t>(n) > limits.max_plan_evaders) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "evaders: ", n, " exceeds the limit of ", limits.max_plan_evaders, " for PlanCapture"));
+  }
+  if (static_cast<uint64_t>(request.pursuers_size()) > limits.max_plan_pursuers) {
+    return absl::ResourceExhaustedError(absl::StrCat("pursuers: ", request.pursuers_size(),
+                                                     " exceeds the limit of ",
+                                                     limits.max_plan_pursuers,
+                                                     " for PlanCapture"));
+  }
+  if (request.speeds_size() != 0 && request.speeds_size() != n) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "speeds must be empty (worst case) or have one entry per evader (got ",
+        request.speeds_size(), " for ", n, " evaders)"));
+  }
+  absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
+  if (!pursuit.ok()) return pursuit.status();
+  absl::StatusOr<PlanMethod> method = PlanMethodFromProto(request.method());
+  if (!method.ok()) return method.status();
+
+  PlanProblem problem;
+  problem.pursuers = FromProto(request.pursuers());
+  problem.evaders = FromProto(request.evaders());
+  problem.u_min = request.u_min();
+  problem.u_max = request.u_max();
+  problem.pursuit = *pursuit;
+  problem.speeds.assign(request.speeds().begin(), request.speeds().end());
+  PlanOptions options;
+  options.method = *method;
+  options.seed = request.seed();
+  options.max_exact_evaders = limits.max_plan_exact_evaders;
+  options.max_exact_evaders_multi = limits.max_plan_exact_evaders_multi;
+  options.max_heuristic_evaders = limits.max_plan_evaders;
+  options.max_pursuers = limits.max_plan_pursuers;
+  options.interrupt = interrupt;
+  absl::StatusOr<PlanResult> result = evasion::PlanCapture(problem, options);
+  if (!result.ok()) return result.status();
+
+  v1::PlanCaptureResponse response;
+  for (const PursuerRoute& route : result->routes) {
+    v1::PursuerPlan* plan = response.add_plans();
+    plan->set_pursuer_index(static_cast<uint32_t>(route.pursuer));
+    for (std::size_t e : route.order) plan->add_order(static_cast<uint32_t>(e));
+    for (double v : route.speeds) plan->add_speeds(v);
+    plan->set_total_time(route.total_time);
+    ToProto(route.schedule.intercepts, plan->mutable_intercepts());
+    plan->set_worst_case_time(route.worst_case_time);
+  }
+  response.set_makespan(result->makespan);
+  response.set_proven_optimal(result->proven_optimal);
+  response.set_lower_bound(result->lower_bound);
+  response.set_method_used(PlanMethodToProto(result->method_used));
+  response.set_worst_case_makespan(result->worst_case_makespan);
+  response.set_worst_case_ratio(result->worst_case_ratio);
+  response.set_optimality_note(result->optimality_note);
+  response.set_nodes_explored(result->nodes_explored);
+  response.set_frontiers_kept(result->frontiers_kept);
+  response.set_construction_makespan(result->construction_makespan);
+  response.set_heuristic_makespan(result->heuristic_makespan);
+  response.set_construction_seconds(result->construction_seconds);
+  response.set_search_seconds(result->search_seconds);
+  response.set_exact_seconds(result->exact_seconds);
+  if (absl::Status s = CheckAllFinite(response); !s.ok()) return s;
+  response.set_compute_seconds(SecondsSince(start));
+  return response;
+}
+
+}  // namespace evasion::api

@@ -1,0 +1,163 @@
+// PlanCapture handler: validation, limits, conversion, interrupts and agreement with the
+// core.
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "api/handlers.h"
+#include "api/json.h"
+#include "evasion/plan.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace evasion::api {
+namespace {
+
+using ::testing::HasSubstr;
+
+#define EXPECT_STATUS(expr, expected_code, substr)                   \
+  do {                                                               \
+    const absl::Status status_ = (expr).status();                    \
+    EXPECT_EQ(status_.code(), expected_code) << status_;             \
+    EXPECT_THAT(std::string(status_.message()), HasSubstr(substr));  \
+  } while (0)
+
+v1::PlanCaptureRequest PlanRequest(int n, int k, uint64_t seed = 3) {
+  std::mt19937_64 rng(seed);
+  auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53 * 20.0 - 10.0; };
+  v1::PlanCaptureRequest r;
+  for (int j = 0; j < k; ++j) {
+    v1::Point* p = r.add_pursuers();
+    p->set_x(u());
+    p->set_y(u());
+  }
+  for (int i = 0; i < n; ++i) {
+    v1::Point* p = r.add_evaders();
+    p->set_x(u());
+    p->set_y(u());
+  }
+  r.set_u_min(0.2);
+  r.set_u_max(0.5);
+  return r;
+}
+
+TEST(PlanCaptureHandler, AgreesWithTheCore) {
+  const v1::PlanCaptureRequest r = PlanRequest(7, 2);
+  absl::StatusOr<v1::PlanCaptureResponse> got = PlanCapture(r, Limits{});
+  ASSERT_TRUE(got.ok()) << got.status();
+  PlanProblem p;
+  for (const v1::Point& q : r.pursuers()) p.pursuers.push_back({q.x(), q.y()});
+  for (const v1::Point& q : r.evaders()) p.evaders.push_back({q.x(), q.y()});
+  p.u_min = 0.2;
+  p.u_max = 0.5;
+  absl::StatusOr<PlanResult> want = evasion::PlanCapture(p, PlanOptions{});
+  ASSERT_TRUE(want.ok());
+  EXPECT_DOUBLE_EQ(got->makespan(), want->makespan);
+  EXPECT_EQ(got->method_used(), v1::PLAN_METHOD_EXACT);
+  EXPECT_TRUE(got->proven_optimal());
+  EXPECT_DOUBLE_EQ(got->lower_bound(), got->makespan());
+  ASSERT_EQ(got->plans_size(), 2);
+  int captured = 0;
+  for (int j = 0; j < 2; ++j) {
+    const v1::PursuerPlan& plan = got->plans(j);
+    EXPECT_EQ(plan.pursuer_index(), static_cast<uint32_t>(j));
+    ASSERT_EQ(plan.order_size(), plan.intercepts_size());
+    ASSERT_EQ(plan.order_size(), plan.speeds_size());
+    for (int q = 0; q < plan.order_size(); ++q) {
+      EXPECT_EQ(plan.intercepts(q).evader_index(), plan.order(q));
+      EXPECT_EQ(plan.intercepts(q).speed(), plan.speeds(q));
+    }
+    if (plan.order_size() > 0) {
+      EXPECT_DOUBLE_EQ(plan.intercepts(plan.order_size() - 1).time(), plan.total_time());
+    }
+    captured += plan.order_size();
+  }
+  EXPECT_EQ(captured, 7);
+  EXPECT_GE(got->compute_seconds(), 0.0);
+}
+
+TEST(PlanCaptureHandler, KnownSpeedsReportTheWorstCaseGap) {
+  v1::PlanCaptureRequest r = PlanRequest(6, 1);
+  for (int i = 0; i < 6; ++i) r.add_speeds(i % 2 ? 0.5 : 0.2);
+  absl::StatusOr<v1::PlanCaptureResponse> got = PlanCapture(r, Limits{});
+  ASSERT_TRUE(got.ok()) << got.status();
+  EXPECT_GE(got->worst_case_makespan(), got->makespan());
+  EXPECT_NEAR(got->worst_case_ratio(), got->worst_case_makespan() / got->makespan(), 1e-12);
+  for (int q = 0; q < 6; ++q) {
+    EXPECT_EQ(got->plans(0).speeds(q), got->plans(0).order(q) % 2 ? 0.5 : 0.2);
+  }
+}
+
+TEST(PlanCaptureHandler, JsonRoundTrip) {
+  v1::PlanCaptureRequest r;
+  ASSERT_TRUE(ParseJson(R"({"pursuers": [{"x": 0, "y": 0}], "evaders": [{"x": 1, "y": 2},
+      {"x": -3, "y": 1}, {"x": 2, "y": -2}], "u_min": 0.1, "u_max": 0.4,
+      "method": "PLAN_METHOD_HEURISTIC", "seed": "5"})",
+                        &r)
+                  .ok());
+  absl::StatusOr<v1::PlanCaptureResponse> got = PlanCapture(r, Limits{});
+  ASSERT_TRUE(got.ok()) << got.status();
+  EXPECT_EQ(got->method_used(), v1::PLAN_METHOD_HEURISTIC);
+  EXPECT_FALSE(got->proven_optimal());
+  EXPECT_LE(got->lower_bound(), got->makespan());
+  EXPECT_THAT(ToJson(*got), HasSubstr("\"makespan\""));
+}
+
+TEST(PlanCaptureHandler, BadInputNamesTheField) {
+  v1::PlanCaptureRequest r = PlanRequest(4, 1);
+  v1::PlanCaptureRequest none = r;
+  none.clear_pursuers();
+  EXPECT_STATUS(PlanCapture(none, Limits{}), absl::StatusCode::kInvalidArgument, "pursuers");
+  v1::PlanCaptureRequest no_evaders = r;
+  no_evaders.clear_evaders();
+  EXPECT_STATUS(PlanCapture(no_evaders, Limits{}), absl::StatusCode::kInvalidArgument, "evaders");
+  v1::PlanCaptureRequest speeds = r;
+  speeds.add_speeds(0.3);
+  EXPECT_STATUS(PlanCapture(speeds, Limits{}), absl::StatusCode::kInvalidArgument,
+                "speeds must be empty (worst case) or have one entry per evader (got 1 for 4");
+  v1::PlanCaptureRequest slow = r;
+  for (int i = 0; i < 4; ++i) slow.add_speeds(0.05);
+  EXPECT_STATUS(PlanCapture(slow, Limits{}), absl::StatusCode::kInvalidArgument, "speeds[0]");
+  v1::PlanCaptureRequest umax = r;
+  umax.set_u_max(1.5);
+  EXPECT_STATUS(PlanCapture(umax, Limits{}), absl::StatusCode::kInvalidArgument, "u_max");
+  v1::PlanCaptureRequest method = r;
+  method.set_method(static_cast<v1::PlanMethod>(9));
+  EXPECT_STATUS(PlanCapture(method, Limits{}), absl::StatusCode::kInvalidArgument, "method");
+  v1::PlanCaptureRequest nan = r;
+  nan.mutable_evaders(2)->set_x(std::nan(""));
+  EXPECT_STATUS(PlanCapture(nan, Limits{}), absl::StatusCode::kInvalidArgument, "evaders[2].x");
+}
+
+TEST(PlanCaptureHandler, LimitsGiveResourceExhausted) {
+  Limits limits;
+  limits.max_plan_exact_evaders = 5;
+  limits.max_plan_evaders = 8;
+  limits.max_plan_pursuers = 2;
+  v1::PlanCaptureRequest exact = PlanRequest(6, 1);
+  exact.set_method(v1::PLAN_METHOD_EXACT);
+  EXPECT_STATUS(PlanCapture(exact, limits), absl::StatusCode::kResourceExhausted,
+                "EXACT planning allows at most 5 evaders");
+  v1::PlanCaptureRequest automatic = PlanRequest(6, 1);
+  absl::StatusOr<v1::PlanCaptureResponse> got = PlanCapture(automatic, limits);
+  ASSERT_TRUE(got.ok());
+  EXPECT_EQ(got->method_used(), v1::PLAN_METHOD_HEURISTIC);
+  EXPECT_STATUS(PlanCapture(PlanRequest(9, 1), limits), absl::StatusCode::kResourceExhausted,
+                "evaders: 9 exceeds the limit of 8");
+  EXPECT_STATUS(PlanCapture(PlanRequest(4, 3), limits), absl::StatusCode::kResourceExhausted,
+                "pursuers: 3 exceeds the limit of 2");
+  Limits bad;
+  bad.max_plan_exact_evaders = 30;
+  EXPECT_THAT(std::string(bad.Validate().message()), HasSubstr("max_plan_exact_evaders"));
+}
+
+TEST(PlanCaptureHandler, InterruptIsHonoured) {
+  const v1::PlanCaptureRequest r = PlanRequest(200, 2);
+  EXPECT_STATUS(PlanCapture(r, Limits{}, [] { return absl::CancelledError("cancelled by test"); }),
+                absl::StatusCode::kCancelled, "cancelled by test");
+}
+
+}  // namespace
+}  // namespace evasion::api
