@@ -46,6 +46,10 @@ class LocalBackend final : public Backend {
       const v1::CaptureTourRequest& request) override {
     return api::CaptureTour(request, limits_, MakeInterrupt());
   }
+  absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(
+      const v1::PlanCaptureRequest& request) override {
+    return api::PlanCapture(request, limits_, MakeInterrupt());
+  }
 
  private:
   Interrupt MakeInterrupt() const {
@@ -109,6 +113,10 @@ class RemoteBackend final : public Backend {
   absl::StatusOr<v1::CaptureTourResponse> CaptureTour(
       const v1::CaptureTourRequest& request) override {
     return Call<v1::CaptureTourResponse>(&v1::EvasionService::Stub::CaptureTour, request);
+  }
+  absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(
+      const v1::PlanCaptureRequest& request) override {
+    return Call<v1::PlanCaptureResponse>(&v1::EvasionService::Stub::PlanCapture, request);
   }
 
  private:

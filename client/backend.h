@@ -27,6 +27,8 @@ class Backend {
       const v1::UpperBoundRequest& request) = 0;
   virtual absl::StatusOr<v1::CaptureTourResponse> CaptureTour(
       const v1::CaptureTourRequest& request) = 0;
+  virtual absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(
+      const v1::PlanCaptureRequest& request) = 0;
 };
 
 // REQUIRES: timeout_seconds > 0 and finite (see ValidateTimeout).

@@ -169,6 +169,9 @@ int Main(int argc, char** argv) {
           &Backend::UpperBound);
   add_rpc("capture-tour", "CaptureTour: the bound's capture tour (TMHP of each speed group)",
           &Backend::CaptureTour);
+  add_rpc("plan",
+          "PlanCapture: which pursuer takes which evader, in which order (the pursuers' side)",
+          &Backend::PlanCapture);
 
   GenerateFlags gen;
   CLI::App* generate =

@@ -153,4 +153,27 @@ std::string TableFor(const v1::CaptureTourResponse& r) {
   return out;
 }
 
+std::string TableFor(const v1::PlanCaptureResponse& r) {
+  std::string out;
+  for (const v1::PursuerPlan& p : r.plans()) {
+    std::vector<std::string> order;
+    for (uint32_t i : p.order()) order.push_back(absl::StrCat(i));
+    absl::StrAppend(&out, "pursuer ", p.pursuer_index(), ": ", p.order_size(),
+                    " evaders, total_time ", Num(p.total_time()), ", order ",
+                    order.empty() ? "-" : absl::StrJoin(order, " "), "\n");
+    if (p.intercepts_size() > 0) absl::StrAppend(&out, InterceptsTable(p.intercepts()), "\n");
+  }
+  const std::string method = v1::PlanMethod_Name(r.method_used());
+  absl::StrAppend(&out, "makespan              ", Num(r.makespan()), "\n");
+  absl::StrAppend(&out, "worst_case_makespan   ", Num(r.worst_case_makespan()), "\n");
+  absl::StrAppend(&out, "worst_case_ratio      ", Num(r.worst_case_ratio()), "\n");
+  absl::StrAppend(&out, "lower_bound           ", Num(r.lower_bound()), "\n");
+  absl::StrAppend(&out, "proven_optimal        ", r.proven_optimal() ? "true" : "false", "\n");
+  absl::StrAppend(&out, "method_used           ", method, "\n");
+  absl::StrAppend(&out, "construction_makespan ", Num(r.construction_makespan()), "\n");
+  absl::StrAppend(&out, "nodes_explored        ", r.nodes_explored(), "\n");
+  absl::StrAppend(&out, "compute_seconds       ", Num(r.compute_seconds()), "\n");
+  return out;
+}
+
 }  // namespace evasion::cli

@@ -22,6 +22,9 @@ std::string TableFor(const v1::ComputeStrategyResponse& response);
 std::string TableFor(const v1::InterceptTimeResponse& response);
 std::string TableFor(const v1::UpperBoundResponse& response);
 std::string TableFor(const v1::CaptureTourResponse& response);
+// One block per pursuer (its order and intercepts), then makespan, the bounds and, with
+// known speeds, the worst-case makespan of the same plan and its ratio.
+std::string TableFor(const v1::PlanCaptureResponse& response);
 
 // %.10g, the precision used in every table.
 std::string Num(double value);

@@ -126,6 +126,25 @@ struct MethodTraits<v1::CaptureTourRequest> {
   }
 };
 
+template <>
+struct MethodTraits<v1::PlanCaptureRequest> {
+  using Response = v1::PlanCaptureResponse;
+  static constexpr std::string_view kName = "PlanCapture";
+  static constexpr std::string_view kHttpPath = "/v1/plan";
+  static absl::StatusOr<Response> Call(const v1::PlanCaptureRequest& r,
+                                       const api::Limits& l, const Interrupt& i) {
+    return api::PlanCapture(r, l, i);
+  }
+  static std::size_t Evaders(const v1::PlanCaptureRequest& r) {
+    return static_cast<std::size_t>(r.evaders_size());
+  }
+  // The plan method used when known, else the one asked for.
+  static std::string Algorithm(const v1::PlanCaptureRequest& r,
+                               const absl::StatusOr<Response>& response) {
+    return v1::PlanMethod_Name(response.ok() ? response->method_used() : r.method());
+  }
+};
+
 class Dispatcher final {
  public:
   // `metrics` must outlive the dispatcher.

@@ -59,4 +59,10 @@ grpc::Status EvasionGrpcService::CaptureTour(grpc::ServerContext* context,
   return Serve(context, *request, response);
 }
 
+grpc::Status EvasionGrpcService::PlanCapture(grpc::ServerContext* context,
+                                             const v1::PlanCaptureRequest* request,
+                                             v1::PlanCaptureResponse* response) {
+  return Serve(context, *request, response);
+}
+
 }  // namespace evasion::server

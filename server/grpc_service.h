@@ -31,6 +31,9 @@ class EvasionGrpcService final : public v1::EvasionService::Service {
   grpc::Status CaptureTour(grpc::ServerContext* context,
                            const v1::CaptureTourRequest* request,
                            v1::CaptureTourResponse* response) override;
+  grpc::Status PlanCapture(grpc::ServerContext* context,
+                           const v1::PlanCaptureRequest* request,
+                           v1::PlanCaptureResponse* response) override;
 
  private:
   template <class Request, class Response>

@@ -117,6 +117,9 @@ std::string_view MethodAt(std::string_view path) {
   if (path == MethodTraits<v1::CaptureTourRequest>::kHttpPath) {
     return MethodTraits<v1::CaptureTourRequest>::kName;
   }
+  if (path == MethodTraits<v1::PlanCaptureRequest>::kHttpPath) {
+    return MethodTraits<v1::PlanCaptureRequest>::kName;
+  }
   return {};
 }
 
@@ -225,7 +228,7 @@ void HttpService::HandleError(const httplib::Request& req, httplib::Response& re
     res.set_content(
         ErrorBody("NOT_FOUND", absl::StrCat("no endpoint at ", req.path,
                                             "; see /v1/strategy, /v1/intercept-time, "
-                                            "/v1/upper-bound, /v1/capture-tour, /healthz, "
+                                            "/v1/upper-bound, /v1/capture-tour, /v1/plan, /healthz, "
                                             "/readyz")),
         std::string(kJson));
     return;
@@ -276,6 +279,8 @@ absl::StatusOr<int> HttpService::Start(const std::string& address, int port) {
         std::type_identity<v1::UpperBoundRequest>{});
   route(MethodTraits<v1::CaptureTourRequest>::kHttpPath,
         std::type_identity<v1::CaptureTourRequest>{});
+  route(MethodTraits<v1::PlanCaptureRequest>::kHttpPath,
+        std::type_identity<v1::PlanCaptureRequest>{});
   s.Get("/healthz", [](const httplib::Request&, httplib::Response& r) {
     r.set_content(R"({"status": "SERVING"})", std::string(kJson));
   });

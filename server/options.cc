@@ -111,6 +111,18 @@ void AddFlags(CLI::App& app, ServerOptions* o) {
   app.add_option("--max-seq-grec-passes", o->limits.max_seq_grec_passes,
                  "Largest seq_grec_max_passes for SEQ_GREC")
       ->capture_default_str();
+  app.add_option("--max-plan-exact-evaders", o->limits.max_plan_exact_evaders,
+                 "Most evaders for EXACT PlanCapture with one pursuer")
+      ->capture_default_str();
+  app.add_option("--max-plan-exact-evaders-multi", o->limits.max_plan_exact_evaders_multi,
+                 "Most evaders for EXACT PlanCapture with several pursuers")
+      ->capture_default_str();
+  app.add_option("--max-plan-evaders", o->limits.max_plan_evaders,
+                 "Most evaders for PlanCapture (any method)")
+      ->capture_default_str();
+  app.add_option("--max-plan-pursuers", o->limits.max_plan_pursuers,
+                 "Most pursuers for PlanCapture")
+      ->capture_default_str();
 }
 
 }  // namespace evasion::server

@@ -8,7 +8,7 @@ if(NOT EVASION_SYSTEM_PYTHON3)
   return()
 endif()
 
-foreach(test grpc_interop http shutdown)
+foreach(test grpc_interop http shutdown plan)
   add_test(NAME e2e_${test}
     COMMAND ${EVASION_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/${test}_test.py)
   set_tests_properties(e2e_${test} PROPERTIES
