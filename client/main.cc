@@ -115,13 +115,23 @@ absl::Status RunRender(const GlobalFlags& flags, const std::string& input,
   if (absl::Status s = CheckFlags(flags); !s.ok()) return s;
   absl::StatusOr<std::string> text = ReadInput(input);
   if (!text.ok()) return text.status();
-  v1::ComputeStrategyRequest request;
-  if (absl::Status s = api::ParseJson(*text, &request); !s.ok()) return s;
-  std::unique_ptr<Backend> backend = MakeBackend(flags);
-  absl::StatusOr<v1::ComputeStrategyResponse> response = backend->ComputeStrategy(request);
-  if (!response.ok()) return response.status();
   RenderOptions options;
   options.symlog_y = y_scale == "symlog";
+  std::unique_ptr<Backend> backend = MakeBackend(flags);
+  // A PlanCaptureRequest (it has "pursuers") draws the plan; else a strategy.
+  if (text->find("\"pursuers\"") != std::string::npos) {
+    v1::PlanCaptureRequest plan;
+    if (absl::Status s = api::ParseJson(*text, &plan); !s.ok()) return s;
+    absl::StatusOr<v1::PlanCaptureResponse> response = backend->PlanCapture(plan);
+    if (!response.ok()) return response.status();
+    absl::StatusOr<std::string> svg = RenderPlanSvg(plan, *response, options);
+    if (!svg.ok()) return svg.status();
+    return WriteOutput(out, *svg);
+  }
+  v1::ComputeStrategyRequest request;
+  if (absl::Status s = api::ParseJson(*text, &request); !s.ok()) return s;
+  absl::StatusOr<v1::ComputeStrategyResponse> response = backend->ComputeStrategy(request);
+  if (!response.ok()) return response.status();
   absl::StatusOr<std::string> svg = RenderSvg(request, *response, options);
   if (!svg.ok()) return svg.status();
   return WriteOutput(out, *svg);
@@ -197,7 +207,9 @@ int Main(int argc, char** argv) {
 
   std::string render_input, render_out, render_y_scale = "linear";
   CLI::App* render = app.add_subcommand(
-      "render", "compute a strategy and draw it as SVG (paths, tracks, intercepts)");
+      "render",
+      "compute a strategy (or, for a PlanCaptureRequest, a plan) and draw it as SVG (paths, "
+      "tracks, intercepts; each pursuer of a plan in its own colour)");
   render->add_option("--input,-i", render_input, "ComputeStrategyRequest JSON, or -")->required();
   render->add_option("--out,-o", render_out, "SVG file to write, or - for stdout")->required();
   render->add_option("--y-scale", render_y_scale,

@@ -310,4 +310,164 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
   return svg;
 }
 
+absl::StatusOr<std::string> RenderPlanSvg(const v1::PlanCaptureRequest& request,
+                                          const v1::PlanCaptureResponse& response,
+                                          const RenderOptions& options) {
+  static constexpr const char* kColours[] = {"#c0392b", "#1f77b4", "#2ca02c", "#9467bd",
+                                             "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+  const int n = request.evaders_size();
+  if (response.plans_size() != request.pursuers_size()) {
+    return absl::InvalidArgumentError(absl::StrCat("render: response has ",
+                                                   response.plans_size(), " plans for ",
+                                                   request.pursuers_size(), " pursuers"));
+  }
+  double c = 1.0;
+  if (options.symlog_y) {
+    for (const v1::Point& p : request.pursuers()) c = std::max(c, std::abs(p.y()));
+    for (const v1::Point& e : request.evaders()) c = std::max(c, std::abs(e.y()));
+  }
+  auto T = [&](double y) {
+    return options.symlog_y ? std::copysign(std::log10(1.0 + std::abs(y) / c), y) : y;
+  };
+  Range xr, yr;
+  auto add = [&](const v1::Point& p, const std::string& what) -> absl::Status {
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) {
+      return absl::OutOfRangeError(absl::StrCat("render: ", what, " is not finite"));
+    }
+    xr.Add(p.x());
+    yr.Add(T(p.y()));
+    return absl::OkStatus();
+  };
+  for (int j = 0; j < request.pursuers_size(); ++j) {
+    if (absl::Status s = add(request.pursuers(j), absl::StrCat("pursuers[", j, "]")); !s.ok()) return s;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (absl::Status s = add(request.evaders(i), absl::StrCat("evaders[", i, "]")); !s.ok()) return s;
+  }
+  int captured = 0;
+  for (const v1::PursuerPlan& plan : response.plans()) {
+    if (plan.pursuer_index() >= static_cast<uint32_t>(request.pursuers_size())) {
+      return absl::InvalidArgumentError("render: a plan's pursuer_index is out of range");
+    }
+    for (const v1::Intercept& ic : plan.intercepts()) {
+      if (ic.evader_index() >= static_cast<uint32_t>(n)) {
+        return absl::InvalidArgumentError(absl::StrCat("render: evader_index ", ic.evader_index(),
+                                                       " is not below ", n));
+      }
+      if (absl::Status s = add(ic.point(), "an intercept point"); !s.ok()) return s;
+      ++captured;
+    }
+  }
+  if (captured != n) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("render: response has ", captured, " intercepts for ", n, " evaders"));
+  }
+  xr = Padded(xr);
+  yr = Padded(yr);
+  const double pw = kWidth - kLeft - kRight;
+  const double ph = kHeight - kTop - kBottom;
+  double sx = pw / xr.Span();
+  double sy = ph / yr.Span();
+  const double s = std::min(sx, sy);
+  if (!options.symlog_y && xr.Span() * s >= 0.25 * pw && yr.Span() * s >= 0.25 * ph) sx = sy = s;
+  const double ox = kLeft + (pw - xr.Span() * sx) / 2.0;
+  const double oy = kTop + (ph - yr.Span() * sy) / 2.0;
+  auto X = [&](double x) { return ox + (x - xr.lo) * sx; };
+  auto Y = [&](double y) { return oy + (yr.hi - T(y)) * sy; };
+
+  std::string svg = absl::StrCat(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 ", F(kWidth), " ", F(kHeight),
+      "\" width=\"", F(kWidth), "\" height=\"", F(kHeight),
+      "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"13\">\n",
+      "<title>Capture plan: ", request.pursuers_size(), " pursuers, ", n, " evaders, makespan ",
+      G(response.makespan(), 10), "</title>\n<rect x=\"0\" y=\"0\" width=\"", F(kWidth),
+      "\" height=\"", F(kHeight), "\" fill=\"white\"/>\n");
+  const double fx0 = X(xr.lo), fx1 = X(xr.hi), fy1 = oy + yr.Span() * sy;
+  svg += absl::StrCat("<rect class=\"axes\" x=\"", F(fx0), "\" y=\"", F(oy), "\" width=\"",
+                      F(fx1 - fx0), "\" height=\"", F(fy1 - oy),
+                      "\" stroke=\"#999\" fill=\"none\"/>\n<g class=\"ticks\" fill=\"#555\" font-size=\"11\">\n");
+  for (double x : NiceTicks(xr)) {
+    svg += absl::StrCat("<text x=\"", F(X(x)), "\" y=\"", F(fy1 + 18), "\" text-anchor=\"middle\">",
+                        Escape(G(x, 4)), "</text>\n");
+  }
+  if (!options.symlog_y) {
+    for (double y : NiceTicks(yr)) {
+      svg += absl::StrCat("<text x=\"", F(fx0 - 8), "\" y=\"", F(Y(y) + 4), "\" text-anchor=\"end\">",
+                          Escape(G(y, 4)), "</text>\n");
+    }
+  }
+  svg += "</g>\n<g class=\"tracks\" stroke=\"#4a7ab5\" stroke-width=\"1.2\" stroke-dasharray=\"4 3\">\n";
+  for (const v1::PursuerPlan& plan : response.plans()) {
+    for (const v1::Intercept& ic : plan.intercepts()) {
+      const v1::Point& e = request.evaders(static_cast<int>(ic.evader_index()));
+      svg += absl::StrCat("<line class=\"track\" x1=\"", F(X(e.x())), "\" y1=\"", F(Y(e.y())),
+                          "\" x2=\"", F(X(ic.point().x())), "\" y2=\"", F(Y(ic.point().y())), "\"/>\n");
+    }
+  }
+  svg += "</g>\n<g class=\"evader-starts\" fill=\"#4a7ab5\">\n";
+  for (int i = 0; i < n; ++i) {
+    svg += absl::StrCat("<circle class=\"evader-start\" cx=\"", F(X(request.evaders(i).x())),
+                        "\" cy=\"", F(Y(request.evaders(i).y())), "\" r=\"3\"><title>E", i + 1,
+                        "</title></circle>\n");
+  }
+  svg += "</g>\n";
+  const bool euclidean = request.pursuit() == v1::PURSUIT_EUCLIDEAN;
+  for (const v1::PursuerPlan& plan : response.plans()) {
+    const char* colour = kColours[plan.pursuer_index() % 8];
+    const v1::Point& start = request.pursuers(static_cast<int>(plan.pursuer_index()));
+    double px = start.x(), py = start.y();
+    std::string points = absl::StrCat(F(X(px)), ",", F(Y(py)));
+    for (const v1::Intercept& ic : plan.intercepts()) {
+      if (!euclidean) points += absl::StrCat(" ", F(X(ic.point().x())), ",", F(Y(py)));
+      px = ic.point().x();
+      py = ic.point().y();
+      points += absl::StrCat(" ", F(X(px)), ",", F(Y(py)));
+    }
+    if (plan.intercepts_size() > 0) {
+      svg += absl::StrCat("<polyline class=\"pursuer-path\" data-pursuer=\"", plan.pursuer_index(),
+                          "\" points=\"", points, "\" fill=\"none\" stroke=\"", colour,
+                          "\" stroke-width=\"2\" stroke-linejoin=\"round\"/>\n");
+    }
+    svg += absl::StrCat("<rect class=\"pursuer-start\" x=\"", F(X(start.x()) - 5), "\" y=\"",
+                        F(Y(start.y()) - 5), "\" width=\"10\" height=\"10\" fill=\"", colour,
+                        "\"><title>pursuer ", plan.pursuer_index(), "</title></rect>\n");
+    int k = 0;
+    for (const v1::Intercept& ic : plan.intercepts()) {
+      ++k;
+      svg += absl::StrCat("<circle class=\"intercept\" cx=\"", F(X(ic.point().x())), "\" cy=\"",
+                          F(Y(ic.point().y())), "\" r=\"5\" fill=\"", colour,
+                          "\" stroke=\"#333\"><title>pursuer ", plan.pursuer_index(), " capture ", k,
+                          ": E", ic.evader_index() + 1, " at t=", G(ic.time(), 10),
+                          "</title></circle>\n");
+      if (n <= kMaxLabels) {
+        svg += absl::StrCat("<text class=\"intercept-label\" x=\"", F(X(ic.point().x()) + 7),
+                            "\" y=\"", F(Y(ic.point().y()) - 7), "\" font-size=\"12\" fill=\"",
+                            colour, "\">", k, "</text>\n");
+      }
+    }
+  }
+  const double lx = kWidth - kRight + 20;
+  double ly = kTop + 10;
+  auto line = [&](const std::string& text, const std::string& extra) {
+    svg += absl::StrCat("<text x=\"", F(lx), "\" y=\"", F(ly), "\"", extra, ">", Escape(text),
+                        "</text>\n");
+    ly += 20;
+  };
+  svg += "<g class=\"legend\" fill=\"#222\">\n";
+  line("Capture plan", " font-weight=\"bold\" font-size=\"15\"");
+  line(absl::StrCat("makespan: ", G(response.makespan(), 10)), "");
+  line(absl::StrCat("method: ", v1::PlanMethod_Name(response.method_used()).substr(12),
+                    response.proven_optimal() ? " (optimal)" : ""), "");
+  line(absl::StrCat(request.speeds_size() > 0 ? "known speeds" : "worst case", ", u in [",
+                    G(request.u_min()), ", ", G(request.u_max()), "]"), "");
+  for (const v1::PursuerPlan& plan : response.plans()) {
+    line(absl::StrCat("pursuer ", plan.pursuer_index(), ": ", plan.order_size(), " evaders, T = ",
+                      G(plan.total_time(), 8)),
+         absl::StrCat(" fill=\"", kColours[plan.pursuer_index() % 8], "\""));
+  }
+  svg += "</g>\n</svg>\n";
+  return svg;
+}
+
 }  // namespace evasion::cli

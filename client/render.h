@@ -28,6 +28,13 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
                                       const v1::ComputeStrategyResponse& response,
                                       const RenderOptions& options = {});
 
+// A PlanCapture plan: every pursuer's path in its own colour (class "pursuer-path", one
+// per pursuer with evaders), evader tracks and starts, numbered intercepts, and a legend
+// with the makespan and each pursuer's time. Same errors as above.
+absl::StatusOr<std::string> RenderPlanSvg(const v1::PlanCaptureRequest& request,
+                                          const v1::PlanCaptureResponse& response,
+                                          const RenderOptions& options = {});
+
 }  // namespace evasion::cli
 
 #endif  // EVASION_CLIENT_RENDER_H_

@@ -18,6 +18,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include <algorithm>
 
 #include "api/json.h"
 #include "evasion/v1/evasion.pb.h"
@@ -323,6 +324,36 @@ TEST(Cli, RenderWritesAWellFormedSvgWithOneMarkerPerEvader) {
   EXPECT_FALSE(fs::exists(dir / "x.svg"));
 }
 
+TEST(Cli, RenderDrawsEachPursuersPathInItsOwnColour) {
+  TempDir dir;
+  const std::string req = dir.Write(
+      "plan.json", R"({"pursuers":[{"x":0,"y":0},{"x":20,"y":0},{"x":10,"y":-30}],)"
+                   R"("evaders":[{"x":1,"y":2},{"x":-2,"y":1},{"x":19,"y":3},{"x":22,"y":-1},)"
+                   R"({"x":2,"y":-3},{"x":18,"y":1}],"u_min":0.2,"u_max":0.4})");
+  const Result r = RunCli(dir, "render --input " + req + " --out " + (dir / "p.svg").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(CountInterceptMarkers(dir, dir / "p.svg"), 6);
+  const std::string svg = Slurp(dir / "p.svg");
+  EXPECT_THAT(svg, HasSubstr("makespan: "));
+  // One path per pursuer that has evaders, each with its own stroke colour.
+  std::vector<std::string> colours;
+  for (std::size_t at = svg.find("class=\"pursuer-path\""); at != std::string::npos;
+       at = svg.find("class=\"pursuer-path\"", at + 1)) {
+    const std::size_t c = svg.find("stroke=\"", at);
+    colours.push_back(svg.substr(c, 16));
+  }
+  const Result plan = RunCli(dir, "plan --input " + req);
+  ASSERT_EQ(plan.code, 0) << plan.err;
+  evasion::v1::PlanCaptureResponse response;
+  ASSERT_TRUE(evasion::api::ParseJson(plan.out, &response).ok());
+  std::size_t busy = 0;
+  for (const auto& p : response.plans()) busy += p.order_size() > 0 ? 1 : 0;
+  EXPECT_EQ(colours.size(), busy);
+  EXPECT_GE(busy, 2u);
+  std::sort(colours.begin(), colours.end());
+  EXPECT_EQ(std::unique(colours.begin(), colours.end()), colours.end());
+}
+
 // ---- Against the real server ----
 
 int FreePort() {
@@ -519,6 +550,51 @@ TEST_F(ServerTest, UpperBoundAndCaptureTourAreTheSameInProcessAndRemote) {
   ExpectOneLineError(local, 2, "n");
   EXPECT_EQ(local.err, remote.err);
   EXPECT_EQ(local.code, remote.code);
+}
+
+TEST_F(ServerTest, PlanIsTheSameInProcessAndRemote) {
+  const std::string req = dir_.Write(
+      "plan.json", R"({"pursuers":[{"x":0,"y":0},{"x":6,"y":-2}],"evaders":[{"x":3,"y":4},)"
+                   R"({"x":-2,"y":1},{"x":5,"y":-3},{"x":1,"y":1},{"x":7,"y":2},{"x":-4,"y":-1}],)"
+                   R"("u_min":0.2,"u_max":0.6,"speeds":[0.2,0.3,0.4,0.5,0.6,0.25]})");
+  auto strip = [](const std::string& json) {
+    evasion::v1::PlanCaptureResponse r;
+    EXPECT_TRUE(evasion::api::ParseJson(json, &r).ok()) << json;
+    r.clear_compute_seconds();
+    r.clear_construction_seconds();
+    r.clear_search_seconds();
+    r.clear_exact_seconds();
+    return evasion::api::ToJson(r);
+  };
+  Result local = RunCli(dir_, "plan --input " + req);
+  Result remote = RunCli(dir_, "plan --server " + target_ + " --input " + req);
+  ASSERT_EQ(local.code, 0) << local.err;
+  ASSERT_EQ(remote.code, 0) << remote.err;
+  EXPECT_EQ(strip(local.out), strip(remote.out));
+  evasion::v1::PlanCaptureResponse r;
+  ASSERT_TRUE(evasion::api::ParseJson(local.out, &r).ok());
+  EXPECT_EQ(r.plans_size(), 2);
+  EXPECT_TRUE(r.proven_optimal());
+  EXPECT_GE(r.worst_case_ratio(), 1.0);
+
+  const Result table = RunCli(dir_, "plan --format table --server " + target_ + " --input " + req);
+  ASSERT_EQ(table.code, 0) << table.err;
+  EXPECT_THAT(table.out, HasSubstr("makespan"));
+  EXPECT_THAT(table.out, HasSubstr("worst_case_ratio"));
+  EXPECT_THAT(table.out, HasSubstr("pursuer 1:"));
+
+  const std::string bad = dir_.Write(
+      "plan_bad.json", R"({"pursuers":[],"evaders":[{"x":1,"y":1}],"u_min":0.2,"u_max":0.6})");
+  local = RunCli(dir_, "plan --input " + bad);
+  remote = RunCli(dir_, "plan --server " + target_ + " --input " + bad);
+  ExpectOneLineError(local, 2, "pursuers");
+  EXPECT_EQ(local.err, remote.err);
+  EXPECT_EQ(local.code, remote.code);
+  const std::string speeds = dir_.Write(
+      "plan_speeds.json",
+      R"({"pursuers":[{"x":0,"y":0}],"evaders":[{"x":1,"y":1},{"x":2,"y":2}],"u_min":0.2,)"
+      R"("u_max":0.6,"speeds":[0.3]})");
+  ExpectOneLineError(RunCli(dir_, "plan --server " + target_ + " --input " + speeds), 2, "speeds");
 }
 
 TEST_F(ServerTest, RenderThroughTheServerMatchesInProcess) {
