@@ -346,7 +346,7 @@ class Search {
       return true;
     };
     for (std::size_t i = 0; i < L && work_ < opt_.heuristic_work; ++i) {
-      if (!active_[r.order()[i]]) continue;
+      if (!Active(r.order()[i])) continue;
       if (absl::Status s = poller_.Tick(L); !s.ok()) return s;
       improved_i = false;
       const std::size_t elem = r.order()[i];
@@ -411,7 +411,7 @@ class Search {
     const std::size_t n = inst_.evaders.size();
     std::vector<std::size_t> ca, cb;
     for (std::size_t e = 0; e < n && work_ < opt_.heuristic_work; ++e) {
-      if (!active_[e]) continue;
+      if (!Active(e)) continue;
       if (absl::Status s = poller_.Tick(n); !s.ok()) return s;
       Index();
       Route& a = *route_of_[e];
@@ -534,6 +534,10 @@ class Search {
       routes_[j].Set(o[j]);
     }
   }
+
+  // Don't-look bits only on large instances: on small ones every move is rescanned (a
+  // change in one route changes every evader's moves between routes).
+  bool Active(std::size_t e) const { return inst_.evaders.size() <= kSmall || active_[e]; }
 
   // Marks the evaders at positions [from, to) of r (clipped) for another look.
   void Activate(const Route& r, std::size_t from, std::size_t to) {
