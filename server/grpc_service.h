@@ -33,6 +33,9 @@ class EvasionGrpcService final : public v1::EvasionService::CallbackService {
   grpc::ServerUnaryReactor* CaptureTour(grpc::CallbackServerContext* context,
                                         const v1::CaptureTourRequest* request,
                                         v1::CaptureTourResponse* response) override;
+  grpc::ServerUnaryReactor* PlanCapture(grpc::CallbackServerContext* context,
+                                        const v1::PlanCaptureRequest* request,
+                                        v1::PlanCaptureResponse* response) override;
 
  private:
   template <class Request, class Response>

@@ -532,6 +532,7 @@ std::vector<HttpRoute> HttpService::Routes() {
       ApiRoute<v1::InterceptTimeRequest>(),
       ApiRoute<v1::UpperBoundRequest>(),
       ApiRoute<v1::CaptureTourRequest>(),
+      ApiRoute<v1::PlanCaptureRequest>(),
       {"GET", "/healthz", "", Fixed("application/json", R"({"status": "SERVING"})")},
       {"GET", "/readyz", "",
        [this](const HttpRequest&, HttpReply r) {
