@@ -67,4 +67,10 @@ grpc::ServerUnaryReactor* EvasionGrpcService::CaptureTour(
   return Serve(context, request, response);
 }
 
+grpc::ServerUnaryReactor* EvasionGrpcService::PlanCapture(
+    grpc::CallbackServerContext* context, const v1::PlanCaptureRequest* request,
+    v1::PlanCaptureResponse* response) {
+  return Serve(context, request, response);
+}
+
 }  // namespace evasion::server
