@@ -1,12 +1,16 @@
-// evasion-loadgen: closed-loop load generator for evasion-server's gRPC ComputeStrategy.
-// N concurrent channels (one thread and one TCP connection each) send seeded random
-// requests until --requests are done or --duration passes, then it prints throughput and
-// p50/p90/p99 latency. Targets loopback only. Threads share only atomics and their own
-// latency vectors, merged after join.
+// evasion-loadgen: closed-loop load generator for evasion-server, one tool for the three
+// things the service edge is measured by: gRPC calls (--mode grpc: ComputeStrategy or
+// InterceptTime), the same calls as HTTP/1.1 keep-alive POSTs (--mode http), and the
+// server's own grpc.health.v1 Check (--mode health, the yardstick). N concurrent
+// connections (one thread each) send seeded random requests until --requests are done or
+// --duration passes, then it prints throughput and p50/p90/p99 latency. Targets loopback
+// only. Threads share only atomics and their own latency vectors, merged after join.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <cstdint>
 #include <cstdio>
 #include <map>
@@ -17,6 +21,16 @@
 #include <thread>
 #include <vector>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <future>
+
+#include <google/protobuf/util/json_util.h>
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 
 #include "CLI/CLI.hpp"
@@ -38,7 +52,115 @@ struct Options {
   uint64_t seed = 1;
   int distinct = 64;
   bool json = false;
+  std::string mode = "grpc";      // grpc, http, health
+  std::string call = "strategy";  // strategy (ComputeStrategy) or intercept (InterceptTime)
 };
+
+// One HTTP/1.1 connection kept alive across calls (blocking socket, TCP_NODELAY).
+class HttpConnection {
+ public:
+  HttpConnection(int port, double timeout_s) : port_(port), timeout_s_(timeout_s) {}
+  ~HttpConnection() { Close(); }
+
+  // POSTs `body` to `path`; returns the HTTP status (0 on a transport error) and the body.
+  int Post(const std::string& path, const std::string& body, std::string* reply) {
+    if (fd_ < 0 && !Connect()) return 0;
+    const std::string req = "POST " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                            "Content-Type: application/json\r\nContent-Length: " +
+                            std::to_string(body.size()) + "\r\n\r\n" + body;
+    if (::send(fd_, req.data(), req.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(req.size())) {
+      Close();
+      return 0;
+    }
+    // Read the header, then Content-Length bytes of body.
+    std::size_t header_end;
+    while ((header_end = in_.find("\r\n\r\n")) == std::string::npos) {
+      if (!Fill()) return 0;
+    }
+    const int status = std::atoi(in_.c_str() + 9);
+    const std::size_t cl = in_.find("Content-Length: ");
+    if (cl == std::string::npos || cl > header_end) {
+      Close();
+      return 0;
+    }
+    const std::size_t length = std::strtoul(in_.c_str() + cl + 16, nullptr, 10);
+    while (in_.size() < header_end + 4 + length) {
+      if (!Fill()) return 0;
+    }
+    reply->assign(in_, header_end + 4, length);
+    const bool close = in_.substr(0, header_end).find("Connection: close") != std::string::npos;
+    in_.erase(0, header_end + 4 + length);
+    if (close) Close();
+    return status;
+  }
+
+ private:
+  bool Connect() {
+    fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (fd_ < 0) return false;
+    const int one = 1;
+    setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
+    timeval tv{static_cast<time_t>(timeout_s_),
+               static_cast<suseconds_t>((timeout_s_ - static_cast<time_t>(timeout_s_)) * 1e6)};
+    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv));
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(port_));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0) {
+      Close();
+      return false;
+    }
+    ++connects_;
+    return true;
+  }
+  bool Fill() {
+    char buf[65536];
+    const ssize_t n = ::recv(fd_, buf, sizeof(buf), 0);
+    if (n <= 0) {
+      Close();
+      return false;
+    }
+    in_.append(buf, static_cast<std::size_t>(n));
+    return true;
+  }
+  void Close() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+    in_.clear();
+  }
+
+  const int port_;
+  const double timeout_s_;
+  int fd_ = -1;
+  std::string in_;
+
+ public:
+  int connects_ = 0;
+};
+
+// grpc.health.v1.Health/Check for the whole server ("") through a generic stub (Debian
+// ships no C++ health stubs): request and response are one-field messages.
+grpc::Status HealthCheck(grpc::GenericStub* stub, double deadline_s, bool* serving) {
+  static const std::string kRequest;  // HealthCheckRequest{service: ""} encodes as no bytes
+  grpc::Slice slice(kRequest);
+  grpc::ByteBuffer in(&slice, 1), out;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() +
+                   std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                       std::chrono::duration<double>(deadline_s)));
+  std::promise<grpc::Status> done;
+  stub->UnaryCall(&ctx, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &in, &out,
+                  [&done](grpc::Status s) { done.set_value(s); });
+  const grpc::Status s = done.get_future().get();
+  std::vector<grpc::Slice> slices;
+  std::string bytes;
+  if (s.ok() && out.Dump(&slices).ok()) {
+    for (const auto& sl : slices) bytes.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
+  }
+  *serving = bytes == std::string("\x08\x01", 2);
+  return s;
+}
 
 // Returns an empty string when `server` names a loopback host, else the reason.
 std::string CheckLoopback(const std::string& server) {
@@ -106,6 +228,14 @@ int main(int argc, char** argv) {
   app.add_option("--distinct", o.distinct, "distinct scenarios, cycled")
       ->check(CLI::Range(1, 100000))->capture_default_str();
   app.add_flag("--json", o.json, "print one JSON object instead of text");
+  app.add_option("--mode", o.mode,
+                 "grpc (the call over gRPC), http (the call as HTTP/1.1 keep-alive POSTs; "
+                 "--server is then the HTTP port) or health (grpc.health.v1 Check)")
+      ->check(CLI::IsMember({"grpc", "http", "health"}))->capture_default_str();
+  app.add_option("--call", o.call,
+                 "strategy (ComputeStrategy, --algorithm) or intercept (InterceptTime at "
+                 "speed u_min for every evader)")
+      ->check(CLI::IsMember({"strategy", "intercept"}))->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   if (const std::string why = CheckLoopback(o.server); !why.empty()) {
@@ -122,10 +252,36 @@ int main(int argc, char** argv) {
 
   std::vector<evasion::v1::ComputeStrategyRequest> pool;
   for (int i = 0; i < o.distinct; ++i) pool.push_back(MakeRequest(o.n, algorithm, o.seed + i));
+  std::vector<evasion::v1::InterceptTimeRequest> intercepts;
+  std::vector<std::string> bodies;  // HTTP mode: the same requests as proto3 JSON
+  for (const auto& r : pool) {
+    evasion::v1::InterceptTimeRequest it;
+    *it.mutable_pursuer() = r.pursuer();
+    *it.mutable_evaders() = r.evaders();
+    for (int i = 0; i < r.evaders_size(); ++i) it.add_speeds(r.u_min());
+    intercepts.push_back(it);
+    std::string json;
+    google::protobuf::util::JsonPrintOptions print;
+    print.preserve_proto_field_names = true;
+    if (o.call == "intercept") {
+      (void)google::protobuf::util::MessageToJsonString(it, &json, print);
+    } else {
+      (void)google::protobuf::util::MessageToJsonString(r, &json, print);
+    }
+    bodies.push_back(std::move(json));
+  }
+  const bool intercept = o.call == "intercept";
+  const int port = std::stoi(o.server.substr(o.server.rfind(':') + 1));
+  const std::string path = intercept ? "/v1/intercept-time" : "/v1/strategy";
 
   // One connection per channel: a local subchannel pool stops gRPC from sharing one.
   std::vector<std::unique_ptr<evasion::v1::EvasionService::Stub>> stubs;
-  for (int c = 0; c < o.channels; ++c) {
+  std::vector<std::unique_ptr<grpc::GenericStub>> generic;
+  std::vector<std::unique_ptr<HttpConnection>> http;
+  for (int c = 0; c < o.channels && o.mode == "http"; ++c) {
+    http.push_back(std::make_unique<HttpConnection>(port, o.deadline_s));
+  }
+  for (int c = 0; c < o.channels && o.mode != "http"; ++c) {
     grpc::ChannelArguments args;
     args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
     args.SetMaxReceiveMessageSize(64 << 20);
@@ -137,6 +293,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     stubs.push_back(evasion::v1::EvasionService::NewStub(channel));
+    generic.push_back(std::make_unique<grpc::GenericStub>(channel));
   }
 
   std::atomic<uint64_t> issued{0};
@@ -154,20 +311,55 @@ int main(int argc, char** argv) {
       while (Clock::now() < stop_at) {
         const uint64_t k = issued.fetch_add(1);
         if (k >= o.requests) break;
-        const auto& req = pool[k % pool.size()];
-        grpc::ClientContext ctx;
-        // gRPC deadlines take system_clock time points.
-        ctx.set_deadline(std::chrono::system_clock::now() +
-                         std::chrono::duration_cast<std::chrono::system_clock::duration>(
-                             std::chrono::duration<double>(o.deadline_s)));
-        evasion::v1::ComputeStrategyResponse resp;
+        const std::size_t which = k % pool.size();
+        const auto& req = pool[which];
         const auto t0 = Clock::now();
-        const grpc::Status st = stubs[c]->ComputeStrategy(&ctx, req, &resp);
+        std::string failure;  // empty: a good answer
+        if (o.mode == "http") {
+          std::string reply;
+          const int status = http[c]->Post(path, bodies[which], &reply);
+          if (status != 200) {
+            failure = "http_status_" + std::to_string(status);
+          } else if (reply.find("\"total_time\"") == std::string::npos) {
+            failure = "bad_response";
+          }
+        } else if (o.mode == "health") {
+          bool serving = false;
+          const grpc::Status st = HealthCheck(generic[c].get(), o.deadline_s, &serving);
+          if (!st.ok()) {
+            failure = "grpc_code_" + std::to_string(static_cast<int>(st.error_code()));
+          } else if (!serving) {
+            failure = "not_serving";
+          }
+        } else {
+          grpc::ClientContext ctx;
+          // gRPC deadlines take system_clock time points.
+          ctx.set_deadline(std::chrono::system_clock::now() +
+                           std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                               std::chrono::duration<double>(o.deadline_s)));
+          grpc::Status st;
+          int speeds = 0;
+          double total = 0.0;
+          if (intercept) {
+            evasion::v1::InterceptTimeResponse resp;
+            st = stubs[c]->InterceptTime(&ctx, intercepts[which], &resp);
+            speeds = req.evaders_size();
+            total = resp.total_time();
+          } else {
+            evasion::v1::ComputeStrategyResponse resp;
+            st = stubs[c]->ComputeStrategy(&ctx, req, &resp);
+            speeds = resp.speeds_size();
+            total = resp.total_time();
+          }
+          if (!st.ok()) {
+            failure = "grpc_code_" + std::to_string(static_cast<int>(st.error_code()));
+          } else if (speeds != req.evaders_size() || !(total > 0.0)) {
+            failure = "bad_response";
+          }
+        }
         const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-        if (!st.ok()) {
-          ++my_errors["grpc_code_" + std::to_string(static_cast<int>(st.error_code()))];
-        } else if (resp.speeds_size() != req.evaders_size() || !(resp.total_time() > 0.0)) {
-          ++my_errors["bad_response"];
+        if (!failure.empty()) {
+          ++my_errors[failure];
         } else {
           mine.push_back(ms);
         }
@@ -189,14 +381,16 @@ int main(int argc, char** argv) {
   const double pmax = all.empty() ? 0.0 : all.back();
 
   if (o.json) {
-    std::printf("{\"server\":\"%s\",\"channels\":%d,\"n\":%d,\"algorithm\":\"%s\","
-                "\"ok\":%zu,\"failed\":%llu,\"elapsed_s\":%.3f,\"rps\":%.1f,"
+    std::printf("{\"server\":\"%s\",\"mode\":\"%s\",\"call\":\"%s\","
+                "\"channels\":%d,\"n\":%d,\"algorithm\":\"%s\",\"ok\":%zu,\"failed\":%llu,\"elapsed_s\":%.3f,\"rps\":%.1f,"
                 "\"p50_ms\":%.3f,\"p90_ms\":%.3f,\"p99_ms\":%.3f,\"max_ms\":%.3f}\n",
-                o.server.c_str(), o.channels, o.n, o.algorithm.c_str(), all.size(),
+                o.server.c_str(), o.mode.c_str(), o.call.c_str(), o.channels, o.n,
+                o.algorithm.c_str(), all.size(),
                 static_cast<unsigned long long>(failed), elapsed, rps, p50, p90, p99, pmax);
   } else {
-    std::printf("server %s  channels %d  n %d  algorithm %s\n", o.server.c_str(),
-                o.channels, o.n, o.algorithm.c_str());
+    std::printf("server %s  mode %s  call %s  channels %d  n %d  algorithm %s\n",
+                o.server.c_str(), o.mode.c_str(), o.call.c_str(), o.channels, o.n,
+                o.algorithm.c_str());
     std::printf("ok %zu  failed %llu  elapsed %.3f s  throughput %.1f req/s\n", all.size(),
                 static_cast<unsigned long long>(failed), elapsed, rps);
     std::printf("latency ms  p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", p50, p90, p99, pmax);

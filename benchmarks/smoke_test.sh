@@ -63,6 +63,30 @@ loadgen)
   out="$("$bin/evasion-loadgen" --server "127.0.0.1:$grpc_port" --channels 2 \
            --requests 10 --n 3 --algorithm SEQ_GREC --json)"
   jq -e '.ok == 10 and .failed == 0' <<<"$out" >/dev/null || fail "SEQ_GREC run: $out"
+  # The other two modes: HTTP keep-alive POSTs and the gRPC health Check.
+  out="$("$bin/evasion-loadgen" --server "127.0.0.1:$http_port" --mode http --call intercept \
+           --channels 2 --requests 40 --n 10 --json)"
+  echo "$out"
+  jq -e '.ok == 40 and .failed == 0 and .mode == "http"' <<<"$out" >/dev/null \
+    || fail "http mode: $out"
+  out="$("$bin/evasion-loadgen" --server "127.0.0.1:$http_port" --mode http --call strategy \
+           --channels 1 --requests 5 --n 6 --json)"
+  jq -e '.ok == 5 and .failed == 0' <<<"$out" >/dev/null || fail "http strategy: $out"
+  out="$("$bin/evasion-loadgen" --server "127.0.0.1:$grpc_port" --mode health --channels 2 \
+           --requests 40 --json)"
+  echo "$out"
+  jq -e '.ok == 40 and .failed == 0 and .mode == "health"' <<<"$out" >/dev/null \
+    || fail "health mode: $out"
+  out="$("$bin/evasion-loadgen" --server "127.0.0.1:$grpc_port" --call intercept \
+           --channels 2 --requests 40 --n 100 --json)"
+  jq -e '.ok == 40 and .failed == 0 and .call == "intercept"' <<<"$out" >/dev/null \
+    || fail "grpc intercept: $out"
+  # Every call above reached the server's OK counter (HTTP: 45, gRPC InterceptTime: 40).
+  metrics="$(curl -fsS "http://127.0.0.1:$metrics_port/metrics")"
+  grep -q 'evasion_requests_total{code="OK",method="InterceptTime",transport="http"} 40' \
+    <<<"$metrics" || fail "server did not count 40 OK HTTP InterceptTime calls"
+  grep -q 'evasion_requests_total{code="OK",method="InterceptTime",transport="grpc"} 40' \
+    <<<"$metrics" || fail "server did not count 40 OK gRPC InterceptTime calls"
   ;;
 *)
   fail "mode must be core or loadgen (got '$mode')"

@@ -6,7 +6,8 @@
 
 namespace evasion::server {
 
-ComputePool::ComputePool(int workers, int max_queued) : max_queued_(max_queued) {
+ComputePool::ComputePool(int workers, int max_queued)
+    : max_queued_(max_queued), free_slots_(workers) {
   threads_.reserve(static_cast<std::size_t>(workers));
   for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { WorkerLoop(); });
   watcher_ = std::thread([this] { WatcherLoop(); });
@@ -26,8 +27,8 @@ ComputePool::~ComputePool() {
 absl::Status ComputePool::Submit(CallControl&& control, Job&& job) {
   {
     std::lock_guard<std::mutex> lock(mu_);
-    // Idle workers take entries at once, so only the excess over them waits.
-    if (stop_ || static_cast<int>(queue_.size()) >= max_queued_ + idle_) {
+    // Free slots take entries at once, so only the excess over them waits.
+    if (stop_ || static_cast<int>(queue_.size()) >= max_queued_ + free_slots_) {
       return absl::UnavailableError(absl::StrCat(
           "server overloaded: all --workers = ", threads_.size(),
           " compute slots are busy and --max-queued = ", max_queued_,
@@ -40,13 +41,31 @@ absl::Status ComputePool::Submit(CallControl&& control, Job&& job) {
   return absl::OkStatus();
 }
 
+bool ComputePool::TryTakeSlot() {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (stop_ || free_slots_ == 0 || !queue_.empty()) return false;
+  --free_slots_;
+  return true;
+}
+
+void ComputePool::ReleaseSlot() {
+  bool waiting;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++free_slots_;
+    waiting = !queue_.empty();
+  }
+  if (waiting) work_cv_.notify_one();
+}
+
 void ComputePool::WorkerLoop() {
   std::unique_lock<std::mutex> lock(mu_);
   for (;;) {
-    ++idle_;
-    work_cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
-    --idle_;
+    work_cv_.wait(lock, [this] {
+      return (!queue_.empty() && free_slots_ > 0) || (stop_ && queue_.empty());
+    });
     if (queue_.empty()) return;  // stop_ and nothing left
+    --free_slots_;
     Entry e = std::move(queue_.front());
     queue_.pop_front();
     lock.unlock();
@@ -55,6 +74,7 @@ void ComputePool::WorkerLoop() {
     e.job(e.control, s);
     e = Entry{};  // destroy the job (and what it holds) outside the lock
     lock.lock();
+    ++free_slots_;
   }
 }
 

@@ -37,6 +37,13 @@ class ComputePool final {
   // when every worker is busy and `max_queued` calls already wait.
   absl::Status Submit(CallControl&& control, Job&& job);
 
+  // Takes a compute slot for the calling thread when one is free and nobody waits (true):
+  // the caller then computes at once, without a hand-off, and must call ReleaseSlot().
+  // For calls whose cost is bounded small (see MethodTraits::kInline), so a transport
+  // thread is held for microseconds only.
+  bool TryTakeSlot();
+  void ReleaseSlot();
+
   int workers() const { return static_cast<int>(threads_.size()); }
   int max_queued() const { return max_queued_; }
 
@@ -53,7 +60,7 @@ class ComputePool final {
   std::condition_variable work_cv_;     // workers: an entry arrived, or stop
   std::condition_variable watch_cv_;    // watcher: the queue became non-empty, or stop
   std::deque<Entry> queue_;
-  int idle_ = 0;
+  int free_slots_;  // compute slots not held by a worker or an inline caller
   bool stop_ = false;
   std::vector<std::thread> threads_;
   std::thread watcher_;

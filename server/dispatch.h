@@ -28,7 +28,9 @@ namespace evasion::server {
 enum class Transport { kGrpc = 0, kHttp = 1 };  // values index Metrics' series
 std::string_view TransportName(Transport t);
 
-// Per-method facts: name, HTTP path, the api handler, evader count, algorithm label.
+// Per-method facts: name, HTTP path, the api handler, evader count, algorithm label, and
+// Inline(): whether the call's cost is bounded small enough (~10 us) to compute on the
+// transport's own thread when a compute slot is free (no hand-off to a worker).
 template <class Request>
 struct MethodTraits;
 
@@ -43,6 +45,12 @@ struct MethodTraits<v1::ComputeStrategyRequest> {
   }
   static std::size_t Evaders(const v1::ComputeStrategyRequest& r) {
     return static_cast<std::size_t>(r.evaders_size());
+  }
+  // EXACT and GREEDY are linear (~140 and ~80 ns per evader): at most ~10 us up to 64.
+  static bool Inline(const v1::ComputeStrategyRequest& r) {
+    const v1::Algorithm a = r.algorithm();
+    return r.evaders_size() <= 64 && (a == v1::ALGORITHM_UNSPECIFIED ||
+                                        a == v1::ALGORITHM_EXACT || a == v1::ALGORITHM_GREEDY);
   }
   // The algorithm used when known, else the one asked for (UNSPECIFIED means EXACT).
   static std::string_view Algorithm(const v1::ComputeStrategyRequest& r,
@@ -61,6 +69,9 @@ struct MethodTraits<v1::InterceptTimeRequest> {
   static std::size_t Evaders(const v1::InterceptTimeRequest& r) {
     return static_cast<std::size_t>(r.evaders_size());
   }
+  // One closed-form pass, ~20 ns per evader: a few microseconds up to 64 evaders, less
+  // than handing the call to a worker costs.
+  static bool Inline(const v1::InterceptTimeRequest& r) { return r.evaders_size() <= 64; }
   static std::string_view Algorithm(const v1::InterceptTimeRequest&,
                                     const absl::StatusOr<Response>&) {
     return "NONE";
@@ -77,6 +88,7 @@ struct MethodTraits<v1::UpperBoundRequest> {
     return api::UpperBound(r, l, i);
   }
   static std::size_t Evaders(const v1::UpperBoundRequest& r) { return r.n(); }
+  static bool Inline(const v1::UpperBoundRequest&) { return false; }
   static std::string_view Algorithm(const v1::UpperBoundRequest&,
                                     const absl::StatusOr<Response>&) {
     return "NONE";
@@ -95,6 +107,7 @@ struct MethodTraits<v1::CaptureTourRequest> {
   static std::size_t Evaders(const v1::CaptureTourRequest& r) {
     return static_cast<std::size_t>(r.evaders_size());
   }
+  static bool Inline(const v1::CaptureTourRequest&) { return false; }
   static std::string_view Algorithm(const v1::CaptureTourRequest&,
                                     const absl::StatusOr<Response>&) {
     return "NONE";
@@ -112,7 +125,8 @@ class Dispatcher final {
   // Queues `request` for a compute slot and returns at once. `done(StatusOr<Response>)` is
   // called exactly once: on a worker thread with the handler's result, on the queue's
   // watcher when the call ends while it waits, or before Submit returns when the call is
-  // shed (UNAVAILABLE). `request` must stay valid until `done` has been called.
+  // shed (UNAVAILABLE) or was cheap (Inline) and a slot was free, so it ran on the
+  // caller's thread. `request` must stay valid until `done` has been called.
   template <class Request, class Done>
   void Submit(Transport transport, const Request* request, CallControl control, Done done);
 
@@ -162,6 +176,11 @@ void Dispatcher::Submit(Transport transport, const Request* request, CallControl
     in_flight->Decrement();
     done(std::move(response));
   };
+  if (Traits::Inline(*request) && pool_.TryTakeSlot()) {
+    job(control, CheckCall(control));
+    pool_.ReleaseSlot();
+    return;
+  }
   ComputePool::Job pooled(std::move(job));
   const absl::Status accepted = pool_.Submit(std::move(control), std::move(pooled));
   if (!accepted.ok()) {

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <condition_variable>
 #include <cstdint>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -172,7 +173,9 @@ class Connection final : public HttpService::Impl::ConnectionBase,
     parser_->header_limit(64 * 1024);
     // No body limit while the header is read: OnHeader refuses a declared length over
     // --max-message-bytes itself (naming it), then sets the limit for chunked bodies.
-    parser_->body_limit(boost::none);
+    // (Not boost::none: Beast 1.74 compares the length against the empty optional and
+    // then always fails with body_limit.)
+    parser_->body_limit(std::numeric_limits<std::uint64_t>::max());
     header_deadline_set_ = false;
     ReadHeaderSome();
   }

@@ -89,12 +89,15 @@ class HttpClient {
   }
 
  private:
-  HttpResult Fail(const std::string& why, int fd, SSL* ssl, SSL_CTX* ctx) {
+  void Release(int fd, SSL* ssl, SSL_CTX* ctx) {
     if (ssl != nullptr) SSL_free(ssl);
     if (ctx != nullptr) SSL_CTX_free(ctx);
     int expected = fd;
     fd_.compare_exchange_strong(expected, -1);
     if (fd >= 0) ::close(fd);
+  }
+  HttpResult Fail(const std::string& why, int fd, SSL* ssl, SSL_CTX* ctx) {
+    Release(fd, ssl, ctx);
     HttpResult r;
     r.error = why;
     return r;
@@ -185,7 +188,7 @@ class HttpClient {
     if (!length.empty() && d.body.size() != std::stoul(length)) {
       return Fail("short body", fd, ssl, ctx);
     }
-    Fail("", fd, ssl, ctx);  // releases the connection
+    Release(fd, ssl, ctx);
     return HttpResult(std::move(d));
   }
 

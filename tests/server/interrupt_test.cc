@@ -112,6 +112,18 @@ class Probe {
   bool released_ = false;
 };
 
+// Polls (at most 10 s) until the pool's slot can be taken inline; releases it again.
+bool SlotBecomesFree(ComputePool& pool) {
+  for (int i = 0; i < 1000; ++i) {
+    if (pool.TryTakeSlot()) {
+      pool.ReleaseSlot();
+      return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
 TEST(ComputePool, QueuedCallGivesUpAtItsDeadline) {
   Probe p;
   ComputePool pool(1, 4);
@@ -155,6 +167,26 @@ TEST(ComputePool, FreedWorkerRunsTheQueuedCall) {
   const auto statuses = p.WaitFor(2);
   ASSERT_EQ(statuses.size(), 2u);
   EXPECT_TRUE(statuses[1].ok()) << statuses[1];
+}
+
+TEST(ComputePool, SlotTakenInlineCountsAgainstTheWorkers) {
+  Probe p;
+  ComputePool pool(1, 1);
+  ASSERT_TRUE(pool.TryTakeSlot());   // the caller computes on its own thread
+  EXPECT_FALSE(pool.TryTakeSlot());  // the only slot is held
+  ASSERT_TRUE(pool.Submit(CallControl{}, p.Recording()).ok());  // waits for the slot
+  CallControl c;
+  ComputePool::Job refused = p.Recording();
+  EXPECT_EQ(pool.Submit(std::move(c), std::move(refused)).code(),
+            absl::StatusCode::kUnavailable);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(p.WaitFor(0).size(), 0u);  // not run while the inline caller holds the slot
+  pool.ReleaseSlot();
+  const auto statuses = p.WaitFor(1);
+  ASSERT_EQ(statuses.size(), 1u);
+  EXPECT_TRUE(statuses[0].ok());
+  // Nobody waits now: the slot can be taken inline again.
+  EXPECT_TRUE(SlotBecomesFree(pool));
 }
 
 TEST(ComputePool, PastMaxQueuedIsRefusedAtOnceWithUnavailable) {
