@@ -126,9 +126,11 @@ struct MethodTraits<v1::PlanCaptureRequest> {
   static std::size_t Evaders(const v1::PlanCaptureRequest& r) {
     return static_cast<std::size_t>(r.evaders_size());
   }
-  // The plan method used when known, else the one asked for.
-  static std::string Algorithm(const v1::PlanCaptureRequest& r,
-                               const absl::StatusOr<Response>& response) {
+  static bool Inline(const v1::PlanCaptureRequest&) { return false; }
+  // The plan method used when known, else the one asked for. PlanMethod_Name returns a
+  // string the descriptor pool keeps for the life of the process.
+  static std::string_view Algorithm(const v1::PlanCaptureRequest& r,
+                                    const absl::StatusOr<Response>& response) {
     return v1::PlanMethod_Name(response.ok() ? response->method_used() : r.method());
   }
 };
