@@ -26,6 +26,10 @@ inline api::Limits SmallLimits() {
   l.max_seq_grec_passes = 8;
   l.max_response_bytes = 64 * 1024;
   l.max_call_memory_bytes = 16 * 1024 * 1024;
+  l.max_plan_exact_evaders = 8;
+  l.max_plan_exact_evaders_multi = 6;
+  l.max_plan_evaders = 256;
+  l.max_plan_pursuers = 8;
   return l;
 }
 
@@ -54,11 +58,12 @@ void CheckAnswer(const absl::StatusOr<Response>& answer) {
   if (!api::ParseJson(json, &back).ok()) std::abort();
 }
 
-// Runs request type `selector % 4` on `request_bytes` parsed by `parse`.
+// Runs request type `(selector - '0') % 5` ('0' ComputeStrategy, '1' InterceptTime,
+// '2' UpperBound, '3' CaptureTour, '4' PlanCapture) on the bytes `parse` reads.
 template <class Parse>
 void RunOne(uint8_t selector, Parse parse) {
   const api::Limits limits = SmallLimits();
-  switch (selector % 4) {
+  switch (static_cast<uint8_t>(selector - '0') % 5) {
     case 0: {
       v1::ComputeStrategyRequest r;
       if (parse(&r)) CheckAnswer(api::ComputeStrategy(r, limits, Budget()));
@@ -74,9 +79,14 @@ void RunOne(uint8_t selector, Parse parse) {
       if (parse(&r)) CheckAnswer(api::UpperBound(r, limits, Budget()));
       break;
     }
-    default: {
+    case 3: {
       v1::CaptureTourRequest r;
       if (parse(&r)) CheckAnswer(api::CaptureTour(r, limits, Budget()));
+      break;
+    }
+    default: {
+      v1::PlanCaptureRequest r;
+      if (parse(&r)) CheckAnswer(api::PlanCapture(r, limits, Budget()));
       break;
     }
   }

@@ -1,6 +1,6 @@
 // libFuzzer target: proto3 JSON request text -> strict parsing -> validation -> the core,
 // for every request type. The first byte picks the type ('0' ComputeStrategy,
-// '1' InterceptTime, '2' UpperBound, '3' CaptureTour); the rest is the JSON body.
+// '1' InterceptTime, '2' UpperBound, '3' CaptureTour, '4' PlanCapture); the rest is the JSON body.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>

@@ -1,8 +1,8 @@
 # evasion-server (owned by the server engineer): transport and policy only. Every answer
 # comes from the evasion_api handlers.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-# TLS key/certificate checks and the token digests (server/tls.cc, server/auth.cc).
+# HTTP/JSON on Boost.Beast/Asio (header-only, Debian's libboost-dev) with OpenSSL for TLS;
+# OpenSSL also checks the TLS files and digests the tokens (server/tls.cc, server/auth.cc).
+find_package(Boost 1.74 REQUIRED)
 find_package(OpenSSL REQUIRED)
 
 # google.rpc.Status and BadRequest (error details on gRPC errors naming the bad field).
@@ -27,8 +27,15 @@ add_library(evasion_server_rpc_proto STATIC ${EVASION_RPC_PROTO_SRCS})
 target_include_directories(evasion_server_rpc_proto PUBLIC ${EVASION_RPC_PROTO_OUT})
 target_link_libraries(evasion_server_rpc_proto PUBLIC protobuf::libprotobuf)
 
+# The web playground: web/ embedded as bytes (explicit list in web/assets.cmake).
+include(${PROJECT_SOURCE_DIR}/web/assets.cmake)
+add_library(evasion_web_assets STATIC web_assets.cc ${EVASION_WEB_ASSETS_CC})
+target_include_directories(evasion_web_assets PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(evasion_web_assets PRIVATE evasion_warnings)
+
 # Library for the in-process tests in tests/server; the binary only adds main.cc.
 add_library(evasion_server_lib
+  compute_pool.cc
   dispatch.cc
   grpc_service.cc
   http_service.cc
@@ -46,13 +53,14 @@ target_link_libraries(evasion_server_lib
     evasion_api
     evasion_proto
     evasion_server_rpc_proto
+    evasion_web_assets
     gRPC::grpc++
     gRPC::grpc++_reflection
     prometheus-cpp::core
     prometheus-cpp::pull
     spdlog::spdlog
     CLI11::CLI11
-    PkgConfig::HTTPLIB
+    Boost::boost
     OpenSSL::SSL
     OpenSSL::Crypto
     Threads::Threads
