@@ -7,6 +7,7 @@
 #include <charconv>
 #include <condition_variable>
 #include <cstdint>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -172,7 +173,10 @@ class Connection final : public HttpService::Impl::ConnectionBase,
     parser_->header_limit(64 * 1024);
     // No body limit while the header is read: OnHeader refuses a declared length over
     // --max-message-bytes itself (naming it), then sets the limit for chunked bodies.
-    parser_->body_limit(boost::none);
+    // (Not boost::none: Boost 1.74, Debian 12's, compares the Content-Length with the
+    // optional limit as `len_ > body_limit_`, which is true against none, so every body
+    // with a Content-Length was refused as "body limit exceeded".)
+    parser_->body_limit((std::numeric_limits<std::uint64_t>::max)());
     header_deadline_set_ = false;
     ReadHeaderSome();
   }
