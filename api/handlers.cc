@@ -8,11 +8,16 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
+#include "api/budget.h"
 #include "api/convert.h"
 #include "evasion/field_error.h"
 
 namespace evasion::api {
 namespace {
+
+constexpr char kNoInterceptsRemedy[] =
+    "set include_intercepts: false, send fewer evaders or raise the limit";
+constexpr char kFewerRemedy[] = "send fewer evaders or raise the limit";
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -57,6 +62,31 @@ absl::Status Limits::Validate() const {
         "max_seq_grec_passes",
         absl::StrCat("max_seq_grec_passes must be >= 1 (got ", max_seq_grec_passes, ")"));
   }
+  if (max_response_bytes < 1024) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_response_bytes must be >= 1024 (got ", max_response_bytes, ")"));
+  }
+  if (max_call_memory_bytes < (uint64_t{1} << 20)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_call_memory_bytes must be >= 1 MiB (got ", max_call_memory_bytes, ")"));
+  }
+  if (max_plan_exact_evaders < 1 || max_plan_exact_evaders > 24) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_plan_exact_evaders must be in [1, 24] (got ", max_plan_exact_evaders, ")"));
+  }
+  if (max_plan_exact_evaders_multi < 1 || max_plan_exact_evaders_multi > 20) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_plan_exact_evaders_multi must be in [1, 20] (got ",
+                     max_plan_exact_evaders_multi, ")"));
+  }
+  if (max_plan_evaders < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_plan_evaders must be >= 1 (got ", max_plan_evaders, ")"));
+  }
+  if (max_plan_pursuers < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_plan_pursuers must be >= 1 (got ", max_plan_pursuers, ")"));
+  }
   return absl::OkStatus();
 }
 
@@ -70,6 +100,13 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
   if (absl::Status s = CheckEvaderLimit(request.evaders_size(), limits); !s.ok()) return s;
+  const bool with_intercepts = WantsIntercepts(request);
+  if (absl::Status s = CheckBudget(BudgetOf(request), limits,
+                                   absl::StrCat("evaders (", request.evaders_size(), ")"),
+                                   with_intercepts ? kNoInterceptsRemedy : kFewerRemedy);
+      !s.ok()) {
+    return s;
+  }
   if (request.seq_grec_max_passes() != 0) {
     if (absl::Status s = CheckLimit("seq_grec_max_passes", request.seq_grec_max_passes(),
                                     limits.max_seq_grec_passes);
@@ -94,7 +131,7 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
   v1::ComputeStrategyResponse response;
   response.mutable_speeds()->Assign(result->speeds.begin(), result->speeds.end());
   response.set_total_time(result->schedule.total_time);
-  ToProto(result->schedule.intercepts, response.mutable_intercepts());
+  if (with_intercepts) ToProto(result->schedule.intercepts, response.mutable_intercepts());
   response.set_proven_optimal(result->proven_optimal);
   response.set_algorithm_used(AlgorithmToProto(result->algorithm_used));
   response.set_pursuit(PursuitToProto(*pursuit));
@@ -112,7 +149,14 @@ absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeR
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
-  if (absl::Status s = CheckEvaderLimit(request.evaders_size(), limits); !s.ok()) return s;
+  const int n = request.evaders_size();
+  if (absl::Status s = CheckEvaderLimit(n, limits); !s.ok()) return s;
+  const bool with_intercepts = WantsIntercepts(request);
+  if (absl::Status s = CheckBudget(BudgetOf(request), limits, absl::StrCat("evaders (", n, ")"),
+                                   with_intercepts ? kNoInterceptsRemedy : kFewerRemedy);
+      !s.ok()) {
+    return s;
+  }
   absl::StatusOr<std::optional<SpeedRange>> range = SpeedRangeFromProto(request);
   if (!range.ok()) return range.status();
 
@@ -128,7 +172,7 @@ absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeR
 
   v1::InterceptTimeResponse response;
   response.set_total_time(schedule->total_time);
-  ToProto(schedule->intercepts, response.mutable_intercepts());
+  if (with_intercepts) ToProto(schedule->intercepts, response.mutable_intercepts());
   response.set_pursuit(PursuitToProto(*pursuit));
   response.set_compute_seconds(SecondsSince(start));
   return response;

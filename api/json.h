@@ -55,6 +55,10 @@ class JsonObject {
 // `s` as a JSON string literal, quotes included.
 std::string JsonQuote(std::string_view s);
 
+// The same text as ToJson(message) (not pretty), always from protobuf's own printer:
+// slow and memory-hungry for large messages; the reference for tests.
+std::string ToJsonWithProtobuf(const google::protobuf::Message& message);
+
 }  // namespace evasion::api
 
 #endif  // EVASION_API_JSON_H_

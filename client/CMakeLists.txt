@@ -3,6 +3,7 @@
 add_library(evasion_cli_lib STATIC
   backend.cc
   generate.cc
+  path_cmd.cc
   render.cc
   table.cc
   util.cc)

@@ -54,6 +54,12 @@ Plot SimsPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& options
 // Each heuristic's mean total divided by EXACT's mean total.
 Plot SimsRatioPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& options);
 Plot UpperBoundPlot(const std::vector<UpperBoundRow>& rows, const ExperimentOptions& options);
+// A PlanCapture plan: every pursuer's path in its own colour (class "pursuer-path", one
+// per pursuer with evaders), evader tracks and starts, numbered intercepts, and a legend
+// with the makespan and each pursuer's time. Same errors as above.
+absl::StatusOr<std::string> RenderPlanSvg(const v1::PlanCaptureRequest& request,
+                                          const v1::PlanCaptureResponse& response,
+                                          const RenderOptions& options = {});
 
 }  // namespace evasion::cli
 

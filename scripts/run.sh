@@ -1,12 +1,18 @@
 #!/usr/bin/env bash
 # The README's main command: install missing packages, build, start evasion-server on free
 # loopback ports, wait until GET /readyz answers, ask it for the strategy of a random
-# 8-evader scenario through the CLI, then keep the server in the foreground (its
-# addresses printed, its log followed) until Ctrl-C or SIGTERM, which stop it cleanly.
+# 8-evader scenario through the CLI, check that GET / serves the web playground, then keep
+# the server in the foreground (its addresses printed, its log followed) until Ctrl-C or
+# SIGTERM, which stop it cleanly.
 # Environment: EVASION_BUILD_DIR (default build), EVASION_JOBS (default 2),
 # EVASION_DEFAULT_PORTS=1 to use 50051/8080/9464 instead of free ports,
 # EVASION_RUN_ONCE=1 to stop the server right after the demo query (CI and tests).
 set -euo pipefail
+
+if [[ $# -gt 0 ]]; then
+  echo "run.sh: takes no arguments (got $1); EVASION_RUN_ONCE=1 stops after the query" >&2
+  exit 2
+fi
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -62,6 +68,13 @@ echo "\$ evasion generate --n 8 --seed 1 | evasion strategy --server 127.0.0.1:$
 
 "$bin/evasion" generate --n 8 --seed 1 |
   "$bin/evasion" strategy --server "127.0.0.1:$grpc_port" --input - --format table
+
+# The web playground is the server's GET / (web/, compiled in).
+if ! curl -fsS --max-time 5 "http://127.0.0.1:$http_port/" | grep -q 'data-role="total-time"'; then
+  echo "run.sh: GET / on 127.0.0.1:$http_port did not serve the web playground" >&2
+  exit 1
+fi
+echo "web playground: http://127.0.0.1:$http_port/"
 
 # Stops the server with SIGTERM and checks that it drained and exited 0.
 finish() {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <thread>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 
@@ -11,6 +12,12 @@ int ServerOptions::ResolvedWorkers() const {
   if (workers > 0) return workers;
   const int cores = static_cast<int>(std::thread::hardware_concurrency());
   return std::max(2, cores);
+}
+
+api::Limits ServerOptions::HandlerLimits() const {
+  api::Limits l = limits;
+  l.max_response_bytes = static_cast<uint64_t>(max_message_bytes);
+  return l;
 }
 
 namespace {
@@ -33,6 +40,23 @@ absl::Status ServerOptions::Validate() const {
   if (workers < 0 || workers > 1024) {
     return absl::InvalidArgumentError(
         absl::StrCat("--workers must be in [0, 1024] (got ", workers, ")"));
+  }
+  if (max_queued < 0 || max_queued > 100'000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--max-queued must be in [0, 100000] (got ", max_queued, ")"));
+  }
+  if (http_max_connections < 1 || http_max_connections > 1'000'000) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--http-max-connections must be in [1, 1000000] (got ", http_max_connections, ")"));
+  }
+  for (const auto& [flag, ms] : {std::pair<const char*, int64_t>{"--http-header-timeout-ms",
+                                                                  http_header_timeout_ms},
+                                 {"--http-body-timeout-ms", http_body_timeout_ms},
+                                 {"--http-idle-timeout-ms", http_idle_timeout_ms}}) {
+    if (ms < 1 || ms > 3'600'000) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(flag, " must be in [1, 3600000] (got ", ms, ")"));
+    }
   }
   if (max_message_bytes < 1024 || max_message_bytes > (int64_t{1} << 30)) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -62,12 +86,32 @@ absl::Status ServerOptions::Validate() const {
         "--log-level must be one of trace, debug, info, warn, error, critical, off (got ",
         log_level, ")"));
   }
-  return limits.Validate();
+  if (tls_cert.empty() != tls_key.empty()) {
+    return absl::InvalidArgumentError(
+        tls_cert.empty() ? "--tls-cert must be set when --tls-key is set"
+                         : "--tls-key must be set when --tls-cert is set");
+  }
+  if (!tls_client_ca.empty() && tls_cert.empty()) {
+    return absl::InvalidArgumentError(
+        "--tls-client-ca needs --tls-cert and --tls-key (mutual TLS runs over TLS)");
+  }
+  return HandlerLimits().Validate();
 }
 
 void AddFlags(CLI::App& app, ServerOptions* o) {
   app.add_option("--bind-address", o->bind_address, "Address all listeners bind to")
       ->capture_default_str();
+  app.add_option("--metrics-bind-address", o->metrics_bind_address,
+                 "Address the metrics listener binds to (empty = --bind-address)")
+      ->capture_default_str();
+  app.add_option("--tls-cert", o->tls_cert,
+                 "PEM server certificate (chain): TLS on the gRPC and HTTP ports");
+  app.add_option("--tls-key", o->tls_key, "PEM private key of --tls-cert");
+  app.add_option("--tls-client-ca", o->tls_client_ca,
+                 "PEM CA: require and verify client certificates (mutual TLS) on both ports");
+  app.add_option("--auth-token-file", o->auth_token_file,
+                 "Bearer tokens, one per line (SIGHUP reloads); calls need "
+                 "'authorization: Bearer <token>'");
   app.add_option("--grpc-port", o->grpc_port, "gRPC port (0 = pick a free port)")
       ->capture_default_str();
   app.add_option("--http-port", o->http_port,
@@ -78,6 +122,22 @@ void AddFlags(CLI::App& app, ServerOptions* o) {
       ->capture_default_str();
   app.add_option("--workers", o->workers,
                  "Computations run at once (0 = number of cores, at least 2)")
+      ->capture_default_str();
+  app.add_option("--max-queued", o->max_queued,
+                 "Calls that may wait for a compute slot; past it calls are refused at once "
+                 "with UNAVAILABLE (HTTP 503)")
+      ->capture_default_str();
+  app.add_option("--http-max-connections", o->http_max_connections,
+                 "HTTP connections held open at once (more are answered 503 and closed)")
+      ->capture_default_str();
+  app.add_option("--http-header-timeout-ms", o->http_header_timeout_ms,
+                 "Time a client has to send a request's header (and TLS handshake)")
+      ->capture_default_str();
+  app.add_option("--http-body-timeout-ms", o->http_body_timeout_ms,
+                 "Time a client has to send a request's body after its header")
+      ->capture_default_str();
+  app.add_option("--http-idle-timeout-ms", o->http_idle_timeout_ms,
+                 "A kept-alive HTTP connection with no request for this long is closed")
       ->capture_default_str();
   app.add_option("--max-message-bytes", o->max_message_bytes,
                  "Largest gRPC message or HTTP body in bytes")
@@ -108,8 +168,23 @@ void AddFlags(CLI::App& app, ServerOptions* o) {
   app.add_option("--max-tour-points", o->limits.max_tour_points,
                  "Most evaders for CaptureTour")
       ->capture_default_str();
+  app.add_option("--max-call-memory-bytes", o->limits.max_call_memory_bytes,
+                 "Largest estimated working memory of one call (refused before work)")
+      ->capture_default_str();
   app.add_option("--max-seq-grec-passes", o->limits.max_seq_grec_passes,
                  "Largest seq_grec_max_passes for SEQ_GREC")
+      ->capture_default_str();
+  app.add_option("--max-plan-exact-evaders", o->limits.max_plan_exact_evaders,
+                 "Most evaders for EXACT PlanCapture with one pursuer")
+      ->capture_default_str();
+  app.add_option("--max-plan-exact-evaders-multi", o->limits.max_plan_exact_evaders_multi,
+                 "Most evaders for EXACT PlanCapture with several pursuers")
+      ->capture_default_str();
+  app.add_option("--max-plan-evaders", o->limits.max_plan_evaders,
+                 "Most evaders for PlanCapture (any method)")
+      ->capture_default_str();
+  app.add_option("--max-plan-pursuers", o->limits.max_plan_pursuers,
+                 "Most pursuers for PlanCapture")
       ->capture_default_str();
 }
 
