@@ -7,13 +7,20 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/string_view.h"
+#include "absl/strings/strip.h"
 #include "client/util.h"
 #include "evasion/experiments.h"
 #include "evasion/tour.h"
@@ -26,7 +33,124 @@ struct Flags {
   double area = 0.0;  // overrides side when > 0
   std::string out_dir = ".";
   std::vector<std::size_t> tsp_m{1000, 10000, 100000};
+  std::string shard;  // "I/N"; empty: the whole sweep
 };
+
+// ---- Shards (`--shard I/N` and `experiment merge`) -------------------------------------
+// A shard file is "<kind>.shard-I-of-N.csv": one header line
+//   # evasion-shard kind=sims index=I count=N trials=... seed=... (every option, exact)
+// then the shard's raw trials (sims, upperbound) or finished rows (tsp), with numbers in
+// %.17g so they read back bit for bit. `merge` checks that the files are shards 0..N-1 of
+// one sweep and writes what the unsharded run writes.
+
+absl::Status Write(const Flags& f, const std::string& name, const std::string& contents);
+
+std::string Exact(double v) { return absl::StrFormat("%.17g", v); }
+
+absl::StatusOr<Shard> ParseShard(const std::string& text) {
+  std::vector<std::string> parts = absl::StrSplit(text, '/');
+  Shard shard;
+  if (parts.size() != 2 || !absl::SimpleAtoi(parts[0], &shard.index) ||
+      !absl::SimpleAtoi(parts[1], &shard.count)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--shard must look like I/N, e.g. 0/4 (got \"", text, "\")"));
+  }
+  if (absl::Status s = shard.Validate(); !s.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("--shard: ", s.message()));
+  }
+  return shard;
+}
+
+using Header = std::map<std::string, std::string>;
+
+std::string HeaderLine(const std::string& kind, const Shard& shard, const Flags& f) {
+  const ExperimentOptions& o = f.options;
+  std::vector<std::string> fields = {
+      "kind=" + kind, absl::StrCat("index=", shard.index), absl::StrCat("count=", shard.count),
+      absl::StrCat("seed=", o.seed)};
+  if (kind == "tsp") {
+    fields.push_back("kicks=" + Exact(o.kicks_per_point));
+    fields.push_back("m=" + absl::StrJoin(f.tsp_m, ";"));
+  } else {
+    for (auto [name, value] : {std::pair<const char*, uint32_t>{"trials", o.trials},
+                               {"n_min", o.n_min}, {"n_max", o.n_max}, {"n_step", o.n_step}}) {
+      fields.push_back(absl::StrCat(name, "=", value));
+    }
+    for (auto [name, value] :
+         {std::pair<const char*, double>{"u_min", o.u_min}, {"u_max", o.u_max},
+          {"side", o.side}, {"delta", o.delta}, {"delta_x", o.delta_x},
+          {"delta_y", o.delta_y}, {"kicks", o.kicks_per_point}}) {
+      fields.push_back(absl::StrCat(name, "=", Exact(value)));
+    }
+  }
+  return absl::StrCat("# evasion-shard ", absl::StrJoin(fields, " "), "\n");
+}
+
+absl::Status WriteShard(const Flags& f, const std::string& kind, const Shard& shard,
+                        const std::string& body) {
+  return Write(f, absl::StrCat(kind, ".shard-", shard.index, "-of-", shard.count, ".csv"),
+               HeaderLine(kind, shard, f) + body);
+}
+
+template <typename T>
+absl::Status ParseField(const Header& h, const std::string& key, const std::string& file,
+                        T* out) {
+  auto it = h.find(key);
+  bool ok = it != h.end();
+  if (ok) {
+    if constexpr (std::is_same_v<T, double>) {
+      ok = absl::SimpleAtod(it->second, out);
+    } else {
+      ok = absl::SimpleAtoi(it->second, out);
+    }
+  }
+  if (!ok) return absl::InvalidArgumentError(absl::StrCat(file, ": header field ", key, " is missing or bad"));
+  return absl::OkStatus();
+}
+
+// Reads the header back into the options the shard was run with.
+absl::Status OptionsFromHeader(const Header& h, const std::string& file, Flags& f) {
+  ExperimentOptions& o = f.options;
+  absl::Status s = ParseField(h, "seed", file, &o.seed);
+  if (h.at("kind") == "tsp") {
+    if (s.ok()) s = ParseField(h, "kicks", file, &o.kicks_per_point);
+    f.tsp_m.clear();
+    auto it = h.find("m");
+    if (s.ok() && it != h.end()) {
+      for (absl::string_view m : absl::StrSplit(it->second, ';')) {
+        std::size_t v = 0;
+        if (!absl::SimpleAtoi(m, &v)) {
+          return absl::InvalidArgumentError(absl::StrCat(file, ": header field m is bad"));
+        }
+        f.tsp_m.push_back(v);
+      }
+    }
+    return s;
+  }
+  for (auto [key, out] : {std::pair<const char*, uint32_t*>{"trials", &o.trials},
+                          {"n_min", &o.n_min}, {"n_max", &o.n_max}, {"n_step", &o.n_step}}) {
+    if (s.ok()) s = ParseField(h, key, file, out);
+  }
+  for (auto [key, out] :
+       {std::pair<const char*, double*>{"u_min", &o.u_min}, {"u_max", &o.u_max},
+        {"side", &o.side}, {"delta", &o.delta}, {"delta_x", &o.delta_x},
+        {"delta_y", &o.delta_y}, {"kicks", &o.kicks_per_point}}) {
+    if (s.ok()) s = ParseField(h, key, file, out);
+  }
+  return s;
+}
+
+// Splits "a,b,c" into exactly `want` fields, or says which line of which file is bad.
+absl::StatusOr<std::vector<absl::string_view>> CsvFields(absl::string_view line,
+                                                        std::size_t want,
+                                                        const std::string& where) {
+  std::vector<absl::string_view> v = absl::StrSplit(line, ',');
+  if (v.size() != want) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(where, ": want ", want, " comma-separated fields, got ", v.size()));
+  }
+  return v;
+}
 
 // "\r[#####.....]  45% (450/1000)" on a terminal; nothing otherwise.
 Progress MakeProgress(const char* label) {
@@ -83,36 +207,87 @@ void AddCommon(CLI::App* cmd, Flags& f) {
       ->capture_default_str();
 }
 
+void WriteSims(const Flags& f, const std::vector<SimsRow>& rows) {
+  ThrowIfError(Write(f, "sims.csv", SimsCsv(rows)));
+  ThrowIfError(Write(f, "sims.svg", RenderSvg(SimsPlot(rows, f.options))));
+  ThrowIfError(Write(f, "sims_ratio.svg", RenderSvg(SimsRatioPlot(rows, f.options))));
+}
+
+void WriteUpperBound(const Flags& f, const std::vector<UpperBoundRow>& rows) {
+  ThrowIfError(Write(f, "upperbound.csv", UpperBoundCsv(rows)));
+  ThrowIfError(Write(f, "upperbound.svg", RenderSvg(UpperBoundPlot(rows, f.options))));
+}
+
+absl::StatusOr<Shard> ShardOf(const Flags& f) {
+  if (f.shard.empty()) return Shard{};
+  return ParseShard(f.shard);
+}
+
 void RunSims(Flags& f) {
   ThrowIfError(Prepare(f));
   f.options.progress = MakeProgress("sims");
-  absl::StatusOr<std::vector<SimsRow>> rows = RunSimsExperiment(f.options);
+  const absl::StatusOr<Shard> shard = ShardOf(f);
+  ThrowIfError(shard.status());
+  absl::StatusOr<std::vector<SimsTrial>> trials = RunSimsTrials(f.options, *shard);
+  ThrowIfError(trials.status());
+  if (!f.shard.empty()) {
+    std::string body = "n,trial,seq_grec,random_sampling,greedy,exact,samples\n";
+    for (const SimsTrial& t : *trials) {
+      absl::StrAppend(&body, t.n, ",", t.trial, ",", Exact(t.seq_grec), ",",
+                      Exact(t.random_sampling), ",", Exact(t.greedy), ",", Exact(t.exact), ",",
+                      t.samples, "\n");
+    }
+    ThrowIfError(WriteShard(f, "sims", *shard, body));
+    return;
+  }
+  absl::StatusOr<std::vector<SimsRow>> rows = SummariseSims(f.options, *std::move(trials));
   ThrowIfError(rows.status());
-  ThrowIfError(Write(f, "sims.csv", SimsCsv(*rows)));
-  ThrowIfError(Write(f, "sims.svg", RenderSvg(SimsPlot(*rows, f.options))));
-  ThrowIfError(Write(f, "sims_ratio.svg", RenderSvg(SimsRatioPlot(*rows, f.options))));
+  WriteSims(f, *rows);
 }
 
 void RunUpperBound(Flags& f) {
   ThrowIfError(Prepare(f));
   f.options.progress = MakeProgress("upperbound");
-  absl::StatusOr<std::vector<UpperBoundRow>> rows = RunUpperBoundExperiment(f.options);
+  const absl::StatusOr<Shard> shard = ShardOf(f);
+  ThrowIfError(shard.status());
+  absl::StatusOr<std::vector<UpperBoundTrial>> trials = RunUpperBoundTrials(f.options, *shard);
+  ThrowIfError(trials.status());
+  if (!f.shard.empty()) {
+    std::string body = "n,trial,n_max_random,random_nmax,at_star,at_argmax,max_rel_sim_gap\n";
+    for (const UpperBoundTrial& t : *trials) {
+      absl::StrAppend(&body, t.n, ",", t.trial, ",", t.n_max_random, ",", Exact(t.random_nmax),
+                      ",", Exact(t.at_star), ",", Exact(t.at_argmax), ",",
+                      Exact(t.max_rel_sim_gap), "\n");
+    }
+    ThrowIfError(WriteShard(f, "upperbound", *shard, body));
+    return;
+  }
+  absl::StatusOr<std::vector<UpperBoundRow>> rows =
+      SummariseUpperBound(f.options, *std::move(trials));
   ThrowIfError(rows.status());
-  ThrowIfError(Write(f, "upperbound.csv", UpperBoundCsv(*rows)));
-  ThrowIfError(Write(f, "upperbound.svg", RenderSvg(UpperBoundPlot(*rows, f.options))));
+  WriteUpperBound(f, *rows);
 }
 
-// EMHP quality and time on uniform points in the unit square (A = 1), free end.
+constexpr char kTspHeader[] =
+    "m,kicks_per_point,greedy_per_sqrt_mA,final_per_sqrt_mA,seconds,improving_moves,kicks\n";
+
+// EMHP quality and time on uniform points in the unit square (A = 1), free end. A shard
+// owns the entries of --m whose position i has shard.Owns(i); its file holds "i,<row>".
 void RunTsp(Flags& f) {
   ThrowIfError(Prepare(f));
-  std::string csv = "m,kicks_per_point,greedy_per_sqrt_mA,final_per_sqrt_mA,seconds,improving_moves,kicks\n";
+  const absl::StatusOr<Shard> shard = ShardOf(f);
+  ThrowIfError(shard.status());
+  std::string csv = f.shard.empty() ? kTspHeader : absl::StrCat("index,", kTspHeader);
   const Progress progress = MakeProgress("tsp");
-  std::size_t done = 0;
-  for (std::size_t m : f.tsp_m) {
+  std::size_t done = 0, owned = 0;
+  for (std::size_t i = 0; i < f.tsp_m.size(); ++i) owned += shard->Owns(i);
+  for (std::size_t i = 0; i < f.tsp_m.size(); ++i) {
+    const std::size_t m = f.tsp_m[i];
     if (m < 2 || m > 1'000'000) {
       ThrowIfError(absl::InvalidArgumentError(
           absl::StrCat("--m values must be in [2, 1000000] (got ", m, ")")));
     }
+    if (!shard->Owns(i)) continue;
     std::mt19937_64 rng(f.options.seed + m);
     std::vector<Point> pts(m);
     for (Point& p : pts) {
@@ -130,14 +305,174 @@ void RunTsp(Flags& f) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ThrowIfError(path.status());
     const double norm = std::sqrt(static_cast<double>(m));
+    if (!f.shard.empty()) absl::StrAppend(&csv, i, ",");
     absl::StrAppend(&csv, m, ",", f.options.kicks_per_point, ",",
                     absl::StrFormat("%.5f", path->construction_length / norm), ",",
                     absl::StrFormat("%.5f", path->length / norm), ",",
                     absl::StrFormat("%.3f", seconds), ",", path->improving_moves, ",",
                     path->kicks, "\n");
-    if (progress) progress(++done, f.tsp_m.size());
+    if (progress) progress(++done, owned);
+  }
+  if (!f.shard.empty()) {
+    ThrowIfError(WriteShard(f, "tsp", *shard, csv));
+    return;
   }
   ThrowIfError(Write(f, "tsp.csv", csv));
+}
+
+struct ShardFile {
+  std::string path;
+  Header header;
+  std::vector<absl::string_view> lines;  // after the header line and the column names
+  std::string text;
+};
+
+absl::StatusOr<ShardFile> ReadShardFile(const std::string& path) {
+  absl::StatusOr<std::string> text = ReadInput(path, "merge");
+  if (!text.ok()) return text.status();
+  ShardFile file;
+  file.path = path;
+  file.text = *std::move(text);
+  std::vector<absl::string_view> lines =
+      absl::StrSplit(file.text, '\n', absl::SkipEmpty());
+  absl::string_view first = lines.empty() ? absl::string_view() : lines[0];
+  if (!absl::ConsumePrefix(&first, "# evasion-shard ") || lines.size() < 2) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": not a shard file (want a first line \"# evasion-shard ...\" "
+                           "from `evasion experiment ... --shard I/N`)"));
+  }
+  for (absl::string_view field : absl::StrSplit(first, ' ', absl::SkipEmpty())) {
+    std::pair<std::string, std::string> kv = absl::StrSplit(field, absl::MaxSplits('=', 1));
+    file.header[kv.first] = kv.second;
+  }
+  const std::string kind = file.header["kind"];
+  if (kind != "sims" && kind != "upperbound" && kind != "tsp") {
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": kind must be sims, upperbound or tsp (got \"", kind, "\")"));
+  }
+  file.lines.assign(lines.begin() + 2, lines.end());
+  return file;
+}
+
+void RunMerge(Flags& f, const std::vector<std::string>& paths) {
+  ThrowIfError(Prepare(f));
+  std::vector<ShardFile> files;
+  for (const std::string& p : paths) {
+    absl::StatusOr<ShardFile> file = ReadShardFile(p);
+    ThrowIfError(file.status());
+    files.push_back(*std::move(file));
+  }
+  // The same sweep: every header field but the index agrees with the first file's.
+  Header common = files[0].header;
+  common.erase("index");
+  Shard shard;
+  if (!absl::SimpleAtoi(common["count"], &shard.count) || shard.Validate().ok() == false) {
+    ThrowIfError(absl::InvalidArgumentError(
+        absl::StrCat(files[0].path, ": header field count is missing or bad")));
+  }
+  std::vector<const ShardFile*> by_index(shard.count, nullptr);
+  for (const ShardFile& file : files) {
+    Header h = file.header;
+    if (!absl::SimpleAtoi(h["index"], &shard.index) || !shard.Validate().ok()) {
+      ThrowIfError(absl::InvalidArgumentError(
+          absl::StrCat(file.path, ": header field index is missing or not < count ",
+                       shard.count)));
+    }
+    h.erase("index");
+    if (h != common) {
+      ThrowIfError(absl::InvalidArgumentError(absl::StrCat(
+          file.path, ": not from the same sweep as ", files[0].path,
+          " (the header fields other than index differ)")));
+    }
+    if (by_index[shard.index] != nullptr) {
+      ThrowIfError(absl::InvalidArgumentError(absl::StrCat(
+          file.path, ": shard ", shard.index, " is also in ", by_index[shard.index]->path)));
+    }
+    by_index[shard.index] = &file;
+  }
+  for (uint32_t i = 0; i < shard.count; ++i) {
+    if (by_index[i] == nullptr) {
+      ThrowIfError(absl::InvalidArgumentError(
+          absl::StrCat("merge: shard ", i, " of ", shard.count, " is missing")));
+    }
+  }
+  ThrowIfError(OptionsFromHeader(common, files[0].path, f));
+  const std::string& kind = common["kind"];
+  auto where = [](const ShardFile& file, std::size_t line) {
+    return absl::StrCat(file.path, " line ", line + 3);
+  };
+  auto bad_number = [&](const ShardFile& file, std::size_t line) {
+    return absl::InvalidArgumentError(absl::StrCat(where(file, line), ": a field is not a number"));
+  };
+  if (kind == "sims") {
+    std::vector<SimsTrial> trials;
+    for (const ShardFile& file : files) {
+      for (std::size_t l = 0; l < file.lines.size(); ++l) {
+        absl::StatusOr<std::vector<absl::string_view>> v = CsvFields(file.lines[l], 7, where(file, l));
+        ThrowIfError(v.status());
+        SimsTrial t;
+        if (!absl::SimpleAtoi((*v)[0], &t.n) || !absl::SimpleAtoi((*v)[1], &t.trial) ||
+            !absl::SimpleAtod((*v)[2], &t.seq_grec) ||
+            !absl::SimpleAtod((*v)[3], &t.random_sampling) ||
+            !absl::SimpleAtod((*v)[4], &t.greedy) || !absl::SimpleAtod((*v)[5], &t.exact) ||
+            !absl::SimpleAtoi((*v)[6], &t.samples)) {
+          ThrowIfError(bad_number(file, l));
+        }
+        trials.push_back(t);
+      }
+    }
+    absl::StatusOr<std::vector<SimsRow>> rows = SummariseSims(f.options, std::move(trials));
+    ThrowIfError(rows.status());
+    WriteSims(f, *rows);
+  } else if (kind == "upperbound") {
+    std::vector<UpperBoundTrial> trials;
+    for (const ShardFile& file : files) {
+      for (std::size_t l = 0; l < file.lines.size(); ++l) {
+        absl::StatusOr<std::vector<absl::string_view>> v = CsvFields(file.lines[l], 7, where(file, l));
+        ThrowIfError(v.status());
+        UpperBoundTrial t;
+        if (!absl::SimpleAtoi((*v)[0], &t.n) || !absl::SimpleAtoi((*v)[1], &t.trial) ||
+            !absl::SimpleAtoi((*v)[2], &t.n_max_random) ||
+            !absl::SimpleAtod((*v)[3], &t.random_nmax) ||
+            !absl::SimpleAtod((*v)[4], &t.at_star) || !absl::SimpleAtod((*v)[5], &t.at_argmax) ||
+            !absl::SimpleAtod((*v)[6], &t.max_rel_sim_gap)) {
+          ThrowIfError(bad_number(file, l));
+        }
+        trials.push_back(t);
+      }
+    }
+    absl::StatusOr<std::vector<UpperBoundRow>> rows =
+        SummariseUpperBound(f.options, std::move(trials));
+    ThrowIfError(rows.status());
+    WriteUpperBound(f, *rows);
+  } else {
+    // tsp: one row per position of --m, from the shard that owns it.
+    std::vector<absl::string_view> rows(f.tsp_m.size());
+    std::vector<bool> seen(f.tsp_m.size(), false);
+    for (const ShardFile& file : files) {
+      for (std::size_t l = 0; l < file.lines.size(); ++l) {
+        std::pair<absl::string_view, absl::string_view> kv =
+            absl::StrSplit(file.lines[l], absl::MaxSplits(',', 1));
+        std::size_t i = 0;
+        if (!absl::SimpleAtoi(kv.first, &i) || i >= rows.size() || seen[i]) {
+          ThrowIfError(absl::InvalidArgumentError(absl::StrCat(
+              where(file, l), ": the index must be a position of m, once (got \"", kv.first,
+              "\")")));
+        }
+        seen[i] = true;
+        rows[i] = kv.second;
+      }
+    }
+    std::string csv = kTspHeader;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (!seen[i]) {
+        ThrowIfError(absl::InvalidArgumentError(absl::StrCat("merge: tsp row ", i, " (m=",
+                                                             f.tsp_m[i], ") is missing")));
+      }
+      absl::StrAppend(&csv, rows[i], "\n");
+    }
+    ThrowIfError(Write(f, "tsp.csv", csv));
+  }
 }
 
 }  // namespace
@@ -153,6 +488,9 @@ void RegisterExperimentCommands(CLI::App& app) {
   AddCommon(s, sims);
   s->add_option("--delta", sims.options.delta, "RANDOM_SAMPLING confidence parameter")
       ->capture_default_str();
+  s->add_option("--shard", sims.shard,
+                 "compute only shard I of N (I/N, 0-based) into sims.shard-I-of-N.csv; "
+                 "join the shards with `experiment merge`");
   s->callback([] { RunSims(sims); });
 
   bound.options.n_min = 10;
@@ -167,6 +505,8 @@ void RegisterExperimentCommands(CLI::App& app) {
       ->capture_default_str();
   u->add_option("--kicks", bound.options.kicks_per_point, "EMHP kicks per point")
       ->capture_default_str();
+  u->add_option("--shard", bound.shard,
+                 "compute only shard I of N (I/N) into upperbound.shard-I-of-N.csv");
   u->callback([] { RunUpperBound(bound); });
 
   CLI::App* t = exp->add_subcommand(
@@ -176,7 +516,19 @@ void RegisterExperimentCommands(CLI::App& app) {
       ->capture_default_str();
   t->add_option("--seed", tsp.options.seed, "random seed")->capture_default_str();
   t->add_option("--out-dir", tsp.out_dir, "directory for tsp.csv")->capture_default_str();
+  t->add_option("--shard", tsp.shard,
+                 "compute only shard I of N (I/N) into tsp.shard-I-of-N.csv");
   t->callback([] { RunTsp(tsp); });
+
+  static Flags merge;
+  static std::vector<std::string> merge_files;
+  CLI::App* mg = exp->add_subcommand(
+      "merge", "join the shard files of one sweep into the files the unsharded run writes");
+  mg->add_option("files", merge_files, "every shard file of the sweep (any order)")
+      ->required();
+  mg->add_option("--out-dir", merge.out_dir, "directory for the merged CSV and SVG files")
+      ->capture_default_str();
+  mg->callback([] { RunMerge(merge, merge_files); });
 }
 
 }  // namespace evasion::cli

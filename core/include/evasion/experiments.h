@@ -3,6 +3,9 @@
 // time with n_max uniform at random vs the theorem's bound, Fig. "upperbound").
 // Deterministic for a seed: every (n, trial) draws from its own generator seeded from
 // (seed, n, trial), so rows do not depend on the range or on other rows. Thread-safe.
+// A sweep can be split into shards (Shard: for Kubernetes Indexed Jobs and the like): each
+// shard returns its trials' raw totals, and Summarise* turns all of them into the same rows,
+// bit for bit, as the unsharded run (which is itself Run*Trials + Summarise*).
 #ifndef EVASION_EXPERIMENTS_H_
 #define EVASION_EXPERIMENTS_H_
 
@@ -78,6 +81,46 @@ struct UpperBoundRow {
 
 absl::StatusOr<std::vector<UpperBoundRow>> RunUpperBoundExperiment(
     const ExperimentOptions& options);
+
+// Shard `index` of `count` owns the trials k = n_index * trials + trial with
+// k % count == index (strided, so every shard gets every n and about the same work).
+struct Shard {
+  uint32_t index = 0;
+  uint32_t count = 1;  // REQUIRES: 1 <= count <= 1000000, index < count.
+
+  absl::Status Validate() const;
+  bool Owns(std::size_t k) const { return k % count == index; }
+};
+
+// The raw result of one sims trial: each algorithm's total time.
+struct SimsTrial {
+  uint32_t n = 0;
+  uint32_t trial = 0;
+  double seq_grec = 0.0, random_sampling = 0.0, greedy = 0.0, exact = 0.0;
+  uint64_t samples = 0;  // RANDOM_SAMPLING samples
+};
+
+// The trials of `shard`, ordered by (n, trial).
+absl::StatusOr<std::vector<SimsTrial>> RunSimsTrials(const ExperimentOptions& options,
+                                                     const Shard& shard);
+// The rows from every trial of the sweep (in any order). INVALID_ARGUMENT naming the
+// (n, trial) when one is missing, repeated, or outside the options' range.
+absl::StatusOr<std::vector<SimsRow>> SummariseSims(const ExperimentOptions& options,
+                                                   std::vector<SimsTrial> trials);
+
+// The raw result of one upperbound trial: the three capture-tour times.
+struct UpperBoundTrial {
+  uint32_t n = 0;
+  uint32_t trial = 0;
+  uint32_t n_max_random = 0;  // the trial's uniform n_max in {0..n}
+  double random_nmax = 0.0, at_star = 0.0, at_argmax = 0.0;
+  double max_rel_sim_gap = 0.0;  // over the trial's three tours
+};
+
+absl::StatusOr<std::vector<UpperBoundTrial>> RunUpperBoundTrials(
+    const ExperimentOptions& options, const Shard& shard);
+absl::StatusOr<std::vector<UpperBoundRow>> SummariseUpperBound(
+    const ExperimentOptions& options, std::vector<UpperBoundTrial> trials);
 
 std::string SimsCsv(const std::vector<SimsRow>& rows);
 std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows);

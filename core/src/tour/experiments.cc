@@ -114,52 +114,133 @@ absl::Status ExperimentOptions::Validate() const {
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::vector<SimsRow>> RunSimsExperiment(const ExperimentOptions& o) {
+absl::Status Shard::Validate() const {
+  if (count < 1 || count > 1'000'000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("shard count must be in [1, 1000000] (got ", count, ")"));
+  }
+  if (index >= count) {
+    return absl::InvalidArgumentError(absl::StrCat("shard index must be < the shard count ",
+                                                   count, " (got ", index, ")"));
+  }
+  return absl::OkStatus();
+}
+
+namespace {
+
+// Calls fn(n, trial) for the shard's trials in (n, trial) order; stops at the first error.
+template <typename Fn>
+absl::Status ForEachOwnedTrial(const ExperimentOptions& o, const Shard& shard,
+                               const std::vector<uint32_t>& ns, Fn fn) {
+  const std::size_t total = ns.size() * o.trials;
+  std::size_t owned = 0;
+  for (std::size_t k = 0; k < total; ++k) owned += shard.Owns(k);
+  std::size_t done = 0;
+  for (std::size_t i = 0; i < ns.size(); ++i) {
+    for (uint32_t t = 0; t < o.trials; ++t) {
+      if (!shard.Owns(i * o.trials + t)) continue;
+      if (absl::Status s = fn(i, ns[i], t); !s.ok()) return s;
+      if (o.progress) o.progress(++done, owned);
+    }
+  }
+  return absl::OkStatus();
+}
+
+// Puts trials in (n, trial) order and checks that they are exactly the sweep's.
+template <typename Trial>
+absl::Status SortAndCheck(const ExperimentOptions& o, const std::vector<uint32_t>& ns,
+                          std::vector<Trial>& trials) {
+  std::sort(trials.begin(), trials.end(), [](const Trial& a, const Trial& b) {
+    return a.n != b.n ? a.n < b.n : a.trial < b.trial;
+  });
+  std::size_t next = 0;
+  for (uint32_t n : ns) {
+    for (uint32_t t = 0; t < o.trials; ++t, ++next) {
+      if (next >= trials.size() || trials[next].n != n || trials[next].trial != t) {
+        const bool extra = next < trials.size() &&
+                           (trials[next].n < n || (trials[next].n == n && trials[next].trial < t));
+        const Trial& at = extra ? trials[next] : Trial{};
+        return absl::InvalidArgumentError(
+            extra ? absl::StrCat("trial (n=", at.n, ", trial ", at.trial,
+                                 ") is repeated or outside the sweep")
+                  : absl::StrCat("trial (n=", n, ", trial ", t, ") is missing"));
+      }
+    }
+  }
+  if (next != trials.size()) {
+    return absl::InvalidArgumentError(absl::StrCat("trial (n=", trials[next].n, ", trial ",
+                                                   trials[next].trial,
+                                                   ") is outside the sweep"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<SimsTrial>> RunSimsTrials(const ExperimentOptions& o,
+                                                     const Shard& shard) {
+  if (absl::Status s = o.Validate(); !s.ok()) return s;
+  if (absl::Status s = shard.Validate(); !s.ok()) return s;
+  std::vector<SimsTrial> out;
+  const absl::Status status =
+      ForEachOwnedTrial(o, shard, Ns(o), [&](std::size_t, uint32_t n, uint32_t t) {
+        std::mt19937_64 rng = TrialRng(o.seed, n, t, 0x53494D53);  // "SIMS"
+        const Instance in = RandomInstance(rng, n, o.side);
+        Scenario sc;
+        sc.pursuer = in.pursuer;
+        sc.evaders = in.evaders;
+        sc.u_min = o.u_min;
+        sc.u_max = o.u_max;
+        StrategyOptions so;
+        so.delta = o.delta;
+        so.seed = rng();
+        so.interrupt = o.interrupt;
+        so.max_sampling_work = ~uint64_t{0} >> 1;
+        SimsTrial trial;
+        trial.n = n;
+        trial.trial = t;
+        double* totals[4] = {&trial.seq_grec, &trial.random_sampling, &trial.greedy,
+                             &trial.exact};
+        const Algorithm algs[4] = {Algorithm::kSeqGreC, Algorithm::kRandomSampling,
+                                   Algorithm::kGreedy, Algorithm::kExact};
+        for (int a = 0; a < 4; ++a) {
+          so.algorithm = algs[a];
+          absl::StatusOr<StrategyResult> r = ComputeStrategy(sc, so);
+          if (!r.ok()) {
+            return absl::Status(r.status().code(),
+                                absl::StrCat("n=", n, " trial ", t, " ", AlgorithmName(algs[a]),
+                                             ": ", r.status().message()));
+          }
+          *totals[a] = r->schedule.total_time;
+          if (a == 1) trial.samples = r->samples;
+        }
+        out.push_back(trial);
+        return absl::OkStatus();
+      });
+  if (!status.ok()) return status;
+  return out;
+}
+
+absl::StatusOr<std::vector<SimsRow>> SummariseSims(const ExperimentOptions& o,
+                                                   std::vector<SimsTrial> trials) {
   if (absl::Status s = o.Validate(); !s.ok()) return s;
   const std::vector<uint32_t> ns = Ns(o);
-  const std::size_t total = ns.size() * o.trials;
-  std::size_t done = 0;
+  if (absl::Status s = SortAndCheck(o, ns, trials); !s.ok()) return s;
   std::vector<SimsRow> rows;
+  auto it = trials.begin();
   for (uint32_t n : ns) {
     SimsRow row;
     row.n = n;
-    row.samples = RandomSampleCount(n, o.delta);
     std::vector<double> seq, rs, greedy, exact;
-    for (uint32_t t = 0; t < o.trials; ++t) {
-      std::mt19937_64 rng = TrialRng(o.seed, n, t, 0x53494D53);  // "SIMS"
-      const Instance in = RandomInstance(rng, n, o.side);
-      Scenario sc;
-      sc.pursuer = in.pursuer;
-      sc.evaders = in.evaders;
-      sc.u_min = o.u_min;
-      sc.u_max = o.u_max;
-      StrategyOptions so;
-      so.delta = o.delta;
-      so.seed = rng();
-      so.interrupt = o.interrupt;
-      so.max_sampling_work = ~uint64_t{0} >> 1;
-      double totals[4];
-      const Algorithm algs[4] = {Algorithm::kSeqGreC, Algorithm::kRandomSampling,
-                                 Algorithm::kGreedy, Algorithm::kExact};
-      for (int a = 0; a < 4; ++a) {
-        so.algorithm = algs[a];
-        absl::StatusOr<StrategyResult> r = ComputeStrategy(sc, so);
-        if (!r.ok()) {
-          return absl::Status(r.status().code(),
-                              absl::StrCat("n=", n, " trial ", t, " ", AlgorithmName(algs[a]),
-                                           ": ", r.status().message()));
-        }
-        totals[a] = r->schedule.total_time;
-        if (a == 1) row.samples = r->samples;
-      }
-      seq.push_back(totals[0]);
-      rs.push_back(totals[1]);
-      greedy.push_back(totals[2]);
-      exact.push_back(totals[3]);
-      row.seq_grec_optimal += SameTotal(totals[0], totals[3]);
-      row.random_sampling_optimal += SameTotal(totals[1], totals[3]);
-      row.greedy_optimal += SameTotal(totals[2], totals[3]);
-      if (o.progress) o.progress(++done, total);
+    for (uint32_t t = 0; t < o.trials; ++t, ++it) {
+      seq.push_back(it->seq_grec);
+      rs.push_back(it->random_sampling);
+      greedy.push_back(it->greedy);
+      exact.push_back(it->exact);
+      row.seq_grec_optimal += SameTotal(it->seq_grec, it->exact);
+      row.random_sampling_optimal += SameTotal(it->random_sampling, it->exact);
+      row.greedy_optimal += SameTotal(it->greedy, it->exact);
+      row.samples = it->samples;
     }
     row.seq_grec = Summarise(seq);
     row.random_sampling = Summarise(rs);
@@ -170,28 +251,89 @@ absl::StatusOr<std::vector<SimsRow>> RunSimsExperiment(const ExperimentOptions& 
   return rows;
 }
 
-absl::StatusOr<std::vector<UpperBoundRow>> RunUpperBoundExperiment(const ExperimentOptions& o) {
+absl::StatusOr<std::vector<SimsRow>> RunSimsExperiment(const ExperimentOptions& o) {
+  absl::StatusOr<std::vector<SimsTrial>> trials = RunSimsTrials(o, Shard{});
+  if (!trials.ok()) return trials.status();
+  return SummariseSims(o, *std::move(trials));
+}
+
+namespace {
+
+absl::Status ValidateUpperBound(const ExperimentOptions& o) {
   if (absl::Status s = o.Validate(); !s.ok()) return s;
   if (o.n_min < 2) {
     return absl::InvalidArgumentError(
         absl::StrCat("n_min must be >= 2 for the upper bound (got ", o.n_min, ")"));
   }
-  const std::vector<uint32_t> ns = Ns(o);
-  const std::size_t total = ns.size() * o.trials;
-  std::size_t done = 0;
+  return absl::OkStatus();
+}
+
+absl::StatusOr<UpperBoundResult> BoundFor(const ExperimentOptions& o, uint32_t n) {
+  UpperBoundParams p;
+  p.n = n;
+  p.u_min = o.u_min;
+  p.u_max = o.u_max;
+  p.area_max = p.area_min = o.side * o.side;
+  p.delta_x = o.delta_x;
+  p.delta_y = o.delta_y;
+  return ComputeUpperBound(p, std::nullopt, false, o.interrupt);
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<UpperBoundTrial>> RunUpperBoundTrials(const ExperimentOptions& o,
+                                                                 const Shard& shard) {
+  if (absl::Status s = ValidateUpperBound(o); !s.ok()) return s;
+  if (absl::Status s = shard.Validate(); !s.ok()) return s;
   TourOptions tour;
   tour.kicks_per_point = o.kicks_per_point;
   tour.interrupt = o.interrupt;
+  std::vector<UpperBoundTrial> out;
+  uint32_t bound_n = 0;  // the n whose bound is in `bound`
+  UpperBoundResult bound;
+  const absl::Status status =
+      ForEachOwnedTrial(o, shard, Ns(o), [&](std::size_t, uint32_t n, uint32_t t) {
+        if (bound_n != n) {
+          absl::StatusOr<UpperBoundResult> b = BoundFor(o, n);
+          if (!b.ok()) return b.status();
+          bound = *std::move(b);
+          bound_n = n;
+        }
+        std::mt19937_64 rng = TrialRng(o.seed, n, t, 0x55424E44);  // "UBND"
+        const Instance in = RandomInstance(rng, n, o.side);
+        UpperBoundTrial trial;
+        trial.n = n;
+        trial.trial = t;
+        trial.n_max_random = static_cast<uint32_t>(Below(rng, uint64_t{n} + 1));
+        const uint32_t ks[3] = {trial.n_max_random, bound.at_star.n_max, bound.at_argmax.n_max};
+        double* out_time[3] = {&trial.random_nmax, &trial.at_star, &trial.at_argmax};
+        for (int c = 0; c < 3; ++c) {
+          const std::vector<bool> fast = RandomSubset(rng, n, ks[c]);
+          tour.seed = rng();
+          absl::StatusOr<CaptureTourResult> r =
+              ComputeCaptureTour(in.pursuer, in.evaders, fast, o.u_min, o.u_max, tour);
+          if (!r.ok()) return r.status();
+          *out_time[c] = r->simulated.total_time;
+          trial.max_rel_sim_gap = std::max(
+              trial.max_rel_sim_gap,
+              std::abs(r->total_time - r->simulated.total_time) / r->simulated.total_time);
+        }
+        out.push_back(trial);
+        return absl::OkStatus();
+      });
+  if (!status.ok()) return status;
+  return out;
+}
+
+absl::StatusOr<std::vector<UpperBoundRow>> SummariseUpperBound(
+    const ExperimentOptions& o, std::vector<UpperBoundTrial> trials) {
+  if (absl::Status s = ValidateUpperBound(o); !s.ok()) return s;
+  const std::vector<uint32_t> ns = Ns(o);
+  if (absl::Status s = SortAndCheck(o, ns, trials); !s.ok()) return s;
   std::vector<UpperBoundRow> rows;
+  auto it = trials.begin();
   for (uint32_t n : ns) {
-    UpperBoundParams p;
-    p.n = n;
-    p.u_min = o.u_min;
-    p.u_max = o.u_max;
-    p.area_max = p.area_min = o.side * o.side;
-    p.delta_x = o.delta_x;
-    p.delta_y = o.delta_y;
-    absl::StatusOr<UpperBoundResult> bound = ComputeUpperBound(p, std::nullopt, false, o.interrupt);
+    absl::StatusOr<UpperBoundResult> bound = BoundFor(o, n);
     if (!bound.ok()) return bound.status();
     UpperBoundRow row;
     row.n = n;
@@ -201,25 +343,12 @@ absl::StatusOr<std::vector<UpperBoundRow>> RunUpperBoundExperiment(const Experim
     row.bound_argmax = bound->at_argmax.total;
     std::vector<double> rnd, star, argmax;
     double sum_nmax = 0.0;
-    for (uint32_t t = 0; t < o.trials; ++t) {
-      std::mt19937_64 rng = TrialRng(o.seed, n, t, 0x55424E44);  // "UBND"
-      const Instance in = RandomInstance(rng, n, o.side);
-      const uint32_t k = static_cast<uint32_t>(Below(rng, uint64_t{n} + 1));
-      sum_nmax += k;
-      const uint32_t ks[3] = {k, row.n_max_star, row.n_max_argmax};
-      std::vector<double>* out[3] = {&rnd, &star, &argmax};
-      for (int c = 0; c < 3; ++c) {
-        const std::vector<bool> fast = RandomSubset(rng, n, ks[c]);
-        tour.seed = rng();
-        absl::StatusOr<CaptureTourResult> r =
-            ComputeCaptureTour(in.pursuer, in.evaders, fast, o.u_min, o.u_max, tour);
-        if (!r.ok()) return r.status();
-        out[c]->push_back(r->simulated.total_time);
-        row.max_rel_sim_gap = std::max(
-            row.max_rel_sim_gap,
-            std::abs(r->total_time - r->simulated.total_time) / r->simulated.total_time);
-      }
-      if (o.progress) o.progress(++done, total);
+    for (uint32_t t = 0; t < o.trials; ++t, ++it) {
+      sum_nmax += it->n_max_random;
+      rnd.push_back(it->random_nmax);
+      star.push_back(it->at_star);
+      argmax.push_back(it->at_argmax);
+      row.max_rel_sim_gap = std::max(row.max_rel_sim_gap, it->max_rel_sim_gap);
     }
     row.random_nmax = Summarise(rnd);
     row.mean_nmax = sum_nmax / o.trials;
@@ -228,6 +357,12 @@ absl::StatusOr<std::vector<UpperBoundRow>> RunUpperBoundExperiment(const Experim
     rows.push_back(row);
   }
   return rows;
+}
+
+absl::StatusOr<std::vector<UpperBoundRow>> RunUpperBoundExperiment(const ExperimentOptions& o) {
+  absl::StatusOr<std::vector<UpperBoundTrial>> trials = RunUpperBoundTrials(o, Shard{});
+  if (!trials.ok()) return trials.status();
+  return SummariseUpperBound(o, *std::move(trials));
 }
 
 std::string SimsCsv(const std::vector<SimsRow>& rows) {
