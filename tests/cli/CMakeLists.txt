@@ -13,3 +13,8 @@ add_dependencies(cli_e2e_test evasion)
 if(TARGET evasion-server)
   add_dependencies(cli_e2e_test evasion-server)
 endif()
+
+# Sharded experiments (`--shard I/N` + `experiment merge`) equal the unsharded run.
+add_test(NAME cli_experiment_shard
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/experiment_shard_test.sh $<TARGET_FILE:evasion>)
+set_tests_properties(cli_experiment_shard PROPERTIES TIMEOUT 300)

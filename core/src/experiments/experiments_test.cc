@@ -45,6 +45,59 @@ TEST(SimsExperiment, RowsDoNotDependOnTheRange) {
   EXPECT_EQ(SimsCsv({(*a)[1]}), SimsCsv(*b));
 }
 
+// Shards, summarised together in any order, give the unsharded rows bit for bit; every
+// trial is in exactly one shard; a missing or repeated trial is named.
+TEST(ShardedExperiments, ShardsInAnyOrderGiveTheUnshardedRows) {
+  const ExperimentOptions o = Small();
+  absl::StatusOr<std::vector<SimsRow>> whole = RunSimsExperiment(o);
+  ASSERT_TRUE(whole.ok());
+  for (uint32_t count : {1u, 2u, 4u, 7u, 40u}) {
+    std::vector<SimsTrial> all;
+    for (uint32_t i = count; i-- > 0;) {  // last shard first
+      absl::StatusOr<std::vector<SimsTrial>> part = RunSimsTrials(o, Shard{i, count});
+      ASSERT_TRUE(part.ok()) << part.status();
+      for (const SimsTrial& t : *part) {
+        EXPECT_EQ(((t.n - o.n_min) / o.n_step * o.trials + t.trial) % count, i);
+      }
+      all.insert(all.end(), part->begin(), part->end());
+    }
+    ASSERT_EQ(all.size(), 3u * o.trials) << count;
+    absl::StatusOr<std::vector<SimsRow>> merged = SummariseSims(o, all);
+    ASSERT_TRUE(merged.ok()) << merged.status();
+    EXPECT_EQ(SimsCsv(*merged), SimsCsv(*whole)) << count;
+  }
+  std::vector<SimsTrial> all = *RunSimsTrials(o, Shard{});
+  std::vector<SimsTrial> missing(all.begin() + 1, all.end());
+  EXPECT_THAT(SummariseSims(o, missing).status().message(),
+              HasSubstr("trial (n=2, trial 0) is missing"));
+  std::vector<SimsTrial> twice = all;
+  twice.push_back(all[7]);
+  EXPECT_THAT(SummariseSims(o, twice).status().message(),
+              HasSubstr("trial (n=5, trial 1) is repeated or outside the sweep"));
+  EXPECT_THAT(RunSimsTrials(o, Shard{3, 3}).status().message(),
+              HasSubstr("shard index must be < the shard count 3 (got 3)"));
+  EXPECT_THAT(RunSimsTrials(o, Shard{0, 0}).status().message(),
+              HasSubstr("shard count must be in [1, 1000000] (got 0)"));
+}
+
+TEST(ShardedExperiments, UpperBoundShardsGiveTheUnshardedRows) {
+  ExperimentOptions o = Small();
+  o.n_min = 4;
+  o.n_max = 10;
+  o.trials = 3;
+  absl::StatusOr<std::vector<UpperBoundRow>> whole = RunUpperBoundExperiment(o);
+  ASSERT_TRUE(whole.ok()) << whole.status();
+  std::vector<UpperBoundTrial> all;
+  for (uint32_t i = 0; i < 3; ++i) {
+    absl::StatusOr<std::vector<UpperBoundTrial>> part = RunUpperBoundTrials(o, Shard{i, 3});
+    ASSERT_TRUE(part.ok()) << part.status();
+    all.insert(all.begin(), part->begin(), part->end());
+  }
+  absl::StatusOr<std::vector<UpperBoundRow>> merged = SummariseUpperBound(o, all);
+  ASSERT_TRUE(merged.ok()) << merged.status();
+  EXPECT_EQ(UpperBoundCsv(*merged), UpperBoundCsv(*whole));
+}
+
 TEST(SimsExperiment, ExactIsNeverBeaten) {
   absl::StatusOr<std::vector<SimsRow>> rows = RunSimsExperiment(Small());
   ASSERT_TRUE(rows.ok());
