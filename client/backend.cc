@@ -74,10 +74,35 @@ absl::Status FromGrpc(const grpc::Status& status, double timeout_seconds) {
                       status.error_message());
 }
 
-std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target) {
+// --lb round_robin: spread calls over every address the target resolves to (e.g.
+// dns:///evasion:50051 with one A record per replica) and retry a call that failed with
+// UNAVAILABLE (a replica stopping or gone) on another one. All the RPCs are idempotent.
+constexpr char kRoundRobinServiceConfig[] = R"json({
+  "loadBalancingConfig": [{"round_robin": {}}],
+  "methodConfig": [{
+    "name": [{"service": "evasion.v1.EvasionService"}, {"service": "grpc.health.v1.Health"}],
+    "retryPolicy": {
+      "maxAttempts": 5,
+      "initialBackoff": "0.1s",
+      "maxBackoff": "1s",
+      "backoffMultiplier": 2,
+      "retryableStatusCodes": ["UNAVAILABLE"]
+    }
+  }]
+})json";
+
+std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
+                                           const std::string& lb_policy) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(kMaxReceiveBytes);
   args.SetMaxSendMessageSize(-1);
+  if (lb_policy == "round_robin") {
+    args.SetServiceConfigJSON(kRoundRobinServiceConfig);
+    args.SetInt(GRPC_ARG_ENABLE_RETRIES, 1);
+    // Notice a replica that is back (or has a new address) within seconds, not minutes.
+    args.SetInt(GRPC_ARG_DNS_MIN_TIME_BETWEEN_RESOLUTIONS_MS, 1000);
+    args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 2000);
+  }
   return grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
 }
 
@@ -89,8 +114,9 @@ void SetDeadline(grpc::ClientContext* context, double timeout_seconds) {
 
 class RemoteBackend final : public Backend {
  public:
-  RemoteBackend(const std::string& target, double timeout_seconds)
-      : stub_(v1::EvasionService::NewStub(MakeChannel(target))),
+  RemoteBackend(const std::string& target, double timeout_seconds,
+                const std::string& lb_policy)
+      : stub_(v1::EvasionService::NewStub(MakeChannel(target, lb_policy))),
         timeout_seconds_(timeout_seconds) {}
 
   absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
@@ -132,13 +158,14 @@ std::unique_ptr<Backend> MakeLocalBackend(const api::Limits& limits, double time
   return std::make_unique<LocalBackend>(limits, timeout_seconds);
 }
 
-std::unique_ptr<Backend> MakeRemoteBackend(const std::string& target, double timeout_seconds) {
-  return std::make_unique<RemoteBackend>(target, timeout_seconds);
+std::unique_ptr<Backend> MakeRemoteBackend(const std::string& target, double timeout_seconds,
+                                           const std::string& lb_policy) {
+  return std::make_unique<RemoteBackend>(target, timeout_seconds, lb_policy);
 }
 
 absl::StatusOr<std::string> CheckHealth(const std::string& target, const std::string& service,
-                                        double timeout_seconds) {
-  auto stub = grpc::health::v1::Health::NewStub(MakeChannel(target));
+                                        double timeout_seconds, const std::string& lb_policy) {
+  auto stub = grpc::health::v1::Health::NewStub(MakeChannel(target, lb_policy));
   grpc::ClientContext context;
   SetDeadline(&context, timeout_seconds);
   grpc::health::v1::HealthCheckRequest request;

@@ -31,13 +31,17 @@ class Backend {
 
 // REQUIRES: timeout_seconds > 0 and finite (see ValidateTimeout).
 std::unique_ptr<Backend> MakeLocalBackend(const api::Limits& limits, double timeout_seconds);
-// `target` is HOST:PORT; the channel is insecure (loopback / trusted network).
-std::unique_ptr<Backend> MakeRemoteBackend(const std::string& target, double timeout_seconds);
+// `target` is HOST:PORT (or a gRPC name such as dns:///HOST:PORT); the channel is insecure
+// (loopback / trusted network). lb_policy "round_robin" balances over every address of the
+// target and retries UNAVAILABLE (--lb); "pick_first" (gRPC's default) uses one address.
+std::unique_ptr<Backend> MakeRemoteBackend(const std::string& target, double timeout_seconds,
+                                           const std::string& lb_policy = "pick_first");
 
 // grpc.health.v1.Health/Check against `target`. Returns the serving status name
 // ("SERVING", "NOT_SERVING", ...) or the RPC error.
 absl::StatusOr<std::string> CheckHealth(const std::string& target, const std::string& service,
-                                        double timeout_seconds);
+                                        double timeout_seconds,
+                                        const std::string& lb_policy = "pick_first");
 
 // --timeout must be finite and > 0 (and at most a day, so the deadline is representable).
 absl::Status ValidateTimeout(double timeout_seconds);

@@ -30,6 +30,7 @@ struct GlobalFlags {
   double timeout = 30.0;
   std::string format = "json";
   bool pretty = false;
+  std::string lb = "pick_first";  // --lb: gRPC load-balancing policy for --server
 };
 
 absl::Status CheckFlags(const GlobalFlags& flags) {
@@ -40,7 +41,7 @@ absl::Status CheckFlags(const GlobalFlags& flags) {
 
 std::unique_ptr<Backend> MakeBackend(const GlobalFlags& flags) {
   if (flags.server.empty()) return MakeLocalBackend(api::Limits{}, flags.timeout);
-  return MakeRemoteBackend(flags.server, flags.timeout);
+  return MakeRemoteBackend(flags.server, flags.timeout, flags.lb);
 }
 
 std::string Json(const google::protobuf::Message& message, bool pretty) {
@@ -72,7 +73,7 @@ absl::Status RunHealth(const GlobalFlags& flags, const std::string& service) {
     return absl::InvalidArgumentError("health needs --server HOST:PORT");
   }
   if (absl::Status s = CheckFlags(flags); !s.ok()) return s;
-  absl::StatusOr<std::string> status = CheckHealth(flags.server, service, flags.timeout);
+  absl::StatusOr<std::string> status = CheckHealth(flags.server, service, flags.timeout, flags.lb);
   if (!status.ok()) return status.status();
   if (*status != "SERVING") {
     return absl::UnavailableError(absl::StrCat("server ", flags.server, " reports ", *status,
@@ -151,6 +152,12 @@ int Main(int argc, char** argv) {
       ->check(CLI::IsMember({"json", "table"}))
       ->capture_default_str();
   app.add_flag("--pretty", flags.pretty, "indent JSON output");
+  app.add_option("--lb", flags.lb,
+                 "with --server: round_robin spreads calls over every address of the name "
+                 "(e.g. --server dns:///evasion:50051, one address per replica) and retries "
+                 "UNAVAILABLE on another; pick_first uses one address")
+      ->check(CLI::IsMember({"pick_first", "round_robin"}))
+      ->capture_default_str();
 
   std::function<absl::Status()> action;
   auto add_rpc = [&](const std::string& name, const std::string& help, auto method) {

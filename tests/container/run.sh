@@ -18,6 +18,9 @@ fail() { echo "container test FAILED: $*" >&2; exit 1; }
 
 id="$$"
 tag="localhost/evasion:test-$id"
+lb_tag="localhost/evasion-lb:test-$id"
+prom_tag="localhost/evasion-prometheus:test-$id"
+tests_tag="localhost/evasion-tests:test-$id"
 name="evasion-test-$id"
 project="evasiontest$id"
 revision="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
@@ -33,12 +36,20 @@ cleanup() {
   fi
   podman rm -f -t 2 "$name" >/dev/null 2>&1
   if [[ "$compose_up" == 1 ]]; then
-    EVASION_IMAGE="$tag" "${compose[@]}" down -t 5 >/dev/null 2>&1
+    if [[ "$status" != 0 ]]; then
+      for c in $(podman ps -a --format '{{.Names}}' --filter "name=^${project}_"); do
+        echo "--- last logs of $c:" >&2
+        podman logs --tail 30 "$c" >&2
+      done
+    fi
+    "${compose[@]}" down -t 5 >/dev/null 2>&1
   fi
   podman network rm -f "${project}_default" >/dev/null 2>&1
-  podman rmi -f "$tag" >/dev/null 2>&1
+  rm -rf "$tmp"
+  podman rmi -f "$tests_tag" "$lb_tag" "$prom_tag" "$tag" >/dev/null 2>&1
   exit "$status"
 }
+tmp="$(mktemp -d -t evasion-container-test.XXXXXX)"
 trap cleanup EXIT
 
 step "base image"
@@ -112,27 +123,57 @@ exit_code="$(podman inspect --format '{{.State.ExitCode}}' "$name")"
 [[ "$exit_code" == 0 ]] || fail "server exited with $exit_code after SIGTERM"
 podman rm "$name" >/dev/null
 
-step "compose: server + one-shot client by service name"
-read -r c_grpc c_http c_metrics < <(scripts/free_ports.sh 3)
-export EVASION_IMAGE="$tag" EVASION_GRPC_PORT="$c_grpc" EVASION_HTTP_PORT="$c_http" \
-  EVASION_METRICS_PORT="$c_metrics" GIT_REVISION="$revision"
+step "compose: images of the balancer, Prometheus and the test runner"
+podman build --isolation=chroot --format docker --layers="$layers" -t "$lb_tag" deploy/lb
+podman build --isolation=chroot --format docker --layers="$layers" -t "$prom_tag" \
+  -f deploy/prometheus/Dockerfile deploy
+podman build --isolation=chroot --format docker --layers="$layers" -t "$tests_tag" \
+  --build-arg EVASION_IMAGE="$tag" deploy/tests
+
+step "compose: up (3 replicas, balancer, Prometheus)"
+read -r c_grpc c_http c_prom < <(scripts/free_ports.sh 3)
+export EVASION_IMAGE="$tag" EVASION_LB_IMAGE="$lb_tag" EVASION_PROMETHEUS_IMAGE="$prom_tag" \
+  EVASION_TESTS_IMAGE="$tests_tag" EVASION_GRPC_PORT="$c_grpc" EVASION_HTTP_PORT="$c_http" \
+  EVASION_PROMETHEUS_PORT="$c_prom" GIT_REVISION="$revision"
 compose_up=1
-"${compose[@]}" up -d server
-# --no-deps: the server is up already (otherwise podman-compose rebuilds it); -T: no tty.
-client_out="$("${compose[@]}" run --rm --no-deps -T client 2>&1)" ||
-  fail "compose client failed: $client_out"
-echo "$client_out"
-# The table has one row per evader (rows start with 1..8) and the summary lines.
-rows="$(grep -cE '^[1-8] +[0-7] +0\.[0-9]' <<<"$client_out" || true)"
-[[ "$rows" == 8 ]] || fail "compose client printed $rows table rows, want 8"
-grep -qE '^proven_optimal +yes' <<<"$client_out" || fail "compose client: not proven optimal"
-for _ in $(seq 1 40); do
-  curl -fsS --max-time 1 "http://127.0.0.1:$c_http/readyz" >/dev/null 2>&1 && break
-  sleep 0.5
-done
+"${compose[@]}" up --no-build -d server lb prometheus >/dev/null
+replicas=($(podman ps --format '{{.Names}}' --filter "name=^${project}_server_" | sort))
+[[ "${#replicas[@]}" == 3 ]] || fail "want 3 server replicas, got: ${replicas[*]}"
+
+# Runs stack_test.py MODE in the compose `tests` service; podman-compose 1.0.3 does not pass
+# the exit status of `run` on, so the mode's last line "stack_test MODE: PASSED" decides.
+stack_test() {
+  local mode="$1" out
+  out="$("${compose[@]}" run --rm --no-deps -T tests python3 /src/tests/compose/stack_test.py "$@" 2>&1)" || true
+  echo "$out" | grep -vE '^(podman|exit code|\*\*|\[|using|[0-9a-f]{64}$)' || true
+  grep -qx "stack_test $mode: PASSED" <<<"$out" || fail "stack_test $mode did not pass"
+}
+
+step "compose suite: answers, every replica, Prometheus, bad input"
+stack_test checks
+# The balancer from the host too (published on loopback).
 curl -fsS --max-time 5 "http://127.0.0.1:$c_http/readyz" >/dev/null ||
-  fail "compose server not reachable on 127.0.0.1:$c_http"
-"${compose[@]}" down -t 15
+  fail "balancer not reachable on 127.0.0.1:$c_http"
+
+step "compose suite: ${replicas[1]} stopped and started during a bounded run of calls"
+stack_test load 25 4000 > "$tmp/load.log" 2>&1 &
+load_pid=$!
+sleep 6
+podman stop -t 10 "${replicas[1]}" >/dev/null
+echo "stopped ${replicas[1]} at $(( $(date +%s) - t0 )) s"
+sleep 4
+podman start "${replicas[1]}" >/dev/null
+echo "started ${replicas[1]} at $(( $(date +%s) - t0 )) s"
+load_status=0
+wait "$load_pid" || load_status=$?
+cat "$tmp/load.log"
+[[ "$load_status" == 0 ]] || fail "the bounded run of calls had failures"
+
+step "compose suite: ${replicas[1]} is counted again"
+stack_test back
+
+step "compose: down"
+"${compose[@]}" down -t 10 >/dev/null 2>&1
 compose_up=0
 
 step "passed"
