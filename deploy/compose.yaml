@@ -28,8 +28,11 @@ services:
               "--drain-seconds", "5", "--log-format", "json"]
     stop_signal: SIGTERM
     stop_grace_period: 10s
+    # One descriptor per client connection and a few dozen more (docs/deploy.md). Giving
+    # ulimits replaces containers.conf's defaults, so nproc is set here too.
     ulimits:
       nofile: {soft: 4096, hard: 4096}
+      nproc: {soft: 4096, hard: 4096}
 
   lb:
     image: ${EVASION_LB_IMAGE:-localhost/evasion-lb:latest}
@@ -40,6 +43,10 @@ services:
       EVASION_LB_SLOTS: "8"
     depends_on:
       - server
+    # HAProxy needs 2 descriptors per connection: maxconn 2000 in haproxy.cfg.
+    ulimits:
+      nofile: {soft: 8192, hard: 8192}
+      nproc: {soft: 1024, hard: 1024}
     ports:
       - "127.0.0.1:${EVASION_GRPC_PORT:-50051}:50051"
       - "127.0.0.1:${EVASION_HTTP_PORT:-8080}:8080"

@@ -7,6 +7,7 @@ USER root
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       python3 python3-grpcio python3-protobuf protobuf-compiler protobuf-compiler-grpc \
+      libprotobuf-dev \
  && rm -rf /var/lib/apt/lists/*
 USER evasion
 ENTRYPOINT []
