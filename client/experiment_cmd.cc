@@ -86,10 +86,21 @@ std::string HeaderLine(const std::string& kind, const Shard& shard, const Flags&
   return absl::StrCat("# evasion-shard ", absl::StrJoin(fields, " "), "\n");
 }
 
+// Written under a temporary name and renamed, so a reader that waits for all N files (the
+// merge Job of deploy/k8s/experiment-job.yaml) never sees a half-written one.
 absl::Status WriteShard(const Flags& f, const std::string& kind, const Shard& shard,
                         const std::string& body) {
-  return Write(f, absl::StrCat(kind, ".shard-", shard.index, "-of-", shard.count, ".csv"),
-               HeaderLine(kind, shard, f) + body);
+  const std::string name = absl::StrCat(kind, ".shard-", shard.index, "-of-", shard.count, ".csv");
+  const std::filesystem::path path = std::filesystem::path(f.out_dir) / name;
+  const std::filesystem::path partial = path.string() + ".partial";
+  if (absl::Status s = WriteOutput(partial.string(), HeaderLine(kind, shard, f) + body); !s.ok()) {
+    return s;
+  }
+  std::error_code ec;
+  std::filesystem::rename(partial, path, ec);
+  if (ec) return absl::InternalError(absl::StrCat("cannot rename ", partial.string(), ": ", ec.message()));
+  std::printf("wrote %s\n", path.string().c_str());
+  return absl::OkStatus();
 }
 
 template <typename T>
