@@ -2,3 +2,7 @@
 add_subdirectory(cli)
 add_subdirectory(server)
 add_subdirectory(e2e)
+
+# The repository names no package-archive host (deploy/make-base-image.sh reads apt's).
+add_test(NAME repo_names_no_archive_host
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_no_archive_hosts.sh ${PROJECT_SOURCE_DIR})
