@@ -28,10 +28,12 @@ services:
               "--drain-seconds", "5", "--log-format", "json"]
     stop_signal: SIGTERM
     stop_grace_period: 10s
-    # One descriptor per client connection and a few dozen more (docs/deploy.md). Giving
-    # ulimits replaces containers.conf's defaults, so nproc is set here too.
+    # One descriptor per client connection and ~64 more: the server wants
+    # --http-max-connections (10,000) + 64 and raises its soft limit to the hard one
+    # (docs/deploy.md, "File descriptors"). Giving ulimits replaces containers.conf's
+    # defaults, so nproc is set here too.
     ulimits:
-      nofile: {soft: 4096, hard: 4096}
+      nofile: {soft: 16384, hard: 16384}
       nproc: {soft: 4096, hard: 4096}
 
   lb:

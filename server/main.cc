@@ -1,7 +1,8 @@
 // evasion-server: the gRPC + HTTP/JSON strategy service. SIGTERM/SIGINT are received by
 // a sigwait loop in main (never handled inside a signal handler) and start the graceful
-// shutdown; the process then exits 0.
+// shutdown; the process then exits 0. SIGHUP reloads --auth-token-file.
 #include <pthread.h>
+#include <sys/resource.h>
 #include <signal.h>
 
 #include <cstdio>
@@ -40,17 +41,40 @@ int main(int argc, char** argv) {
   sigemptyset(&signals);
   sigaddset(&signals, SIGTERM);
   sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   signal(SIGPIPE, SIG_IGN);
+
+  // Every HTTP connection and gRPC connection is a descriptor: raise the soft limit to the
+  // hard one, as servers do (docs/deploy.md says what to set the hard limit to).
+  rlimit fds{};
+  if (getrlimit(RLIMIT_NOFILE, &fds) == 0 && fds.rlim_cur < fds.rlim_max) {
+    fds.rlim_cur = fds.rlim_max;
+    setrlimit(RLIMIT_NOFILE, &fds);
+  }
+  if (getrlimit(RLIMIT_NOFILE, &fds) == 0 &&
+      fds.rlim_cur < static_cast<rlim_t>(options.http_max_connections) + 64) {
+    evasion::server::LogEvent(
+        spdlog::level::warn, "fd_limit_low",
+        {{"fd_limit", static_cast<int64_t>(fds.rlim_cur)},
+         {"http_max_connections", static_cast<int64_t>(options.http_max_connections)},
+         {"message", "raise the hard RLIMIT_NOFILE (ulimit -Hn) or lower "
+                     "--http-max-connections; see docs/deploy.md"}});
+  }
 
   evasion::server::EvasionServer server(options);
   if (absl::Status s = server.Start(); !s.ok()) {
     evasion::server::LogEvent(spdlog::level::critical, "start_failed",
                               {{"message", s.message()}});
-    return 1;
+    // A flag's file that cannot be read or is not valid is bad input, like a bad flag.
+    return s.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
   }
   int received = 0;
-  sigwait(&signals, &received);
+  // SIGHUP reloads the token file (certificates need a restart); the others stop.
+  while (sigwait(&signals, &received) == 0 && received == SIGHUP) {
+    evasion::server::LogEvent(spdlog::level::info, "signal", {{"signal", "SIGHUP"}});
+    (void)server.ReloadTokens();
+  }
   evasion::server::LogEvent(spdlog::level::info, "signal",
                             {{"signal", received == SIGTERM ? "SIGTERM" : "SIGINT"}});
   server.Shutdown();

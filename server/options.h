@@ -10,12 +10,15 @@
 #include "CLI/CLI.hpp"
 #include "absl/status/status.h"
 #include "api/handlers.h"
+#include "server/http_security.h"
 
 namespace evasion::server {
 
 struct ServerOptions {
   // Address every listener binds to. Default: 0.0.0.0.
   std::string bind_address = "0.0.0.0";
+  // Address of the metrics listener; empty means --bind-address. Default: empty.
+  std::string metrics_bind_address;
   // 0 picks a free port (the bound port is logged and returned by EvasionServer).
   // Default: 50051 / 8080 / 9464. REQUIRES: 0 <= port <= 65535; -1 disables HTTP/metrics.
   int grpc_port = 50051;
@@ -25,6 +28,22 @@ struct ServerOptions {
   // Computations run at once (both transports share these slots); I/O threads are
   // sized from it. 0 means the number of cores (at least 2). Default: 0.
   int workers = 0;
+
+  // Calls that may wait for a compute slot (both transports); past it a call is refused
+  // at once with UNAVAILABLE (HTTP 503 + Retry-After). gRPC advertises
+  // MAX_CONCURRENT_STREAMS = workers + max_queued per connection. Default: 128.
+  // REQUIRES: 0 <= max_queued <= 100000.
+  int max_queued = 128;
+
+  // HTTP connections held open at once; a connection past it is answered 503 and closed.
+  // Default: 10000. REQUIRES: 1 <= http_max_connections <= 1000000.
+  int http_max_connections = 10'000;
+  // A request's header (and TLS handshake) must arrive within this. Default: 10 s.
+  int64_t http_header_timeout_ms = 10'000;
+  // A request's body must arrive within this after its header. Default: 30 s.
+  int64_t http_body_timeout_ms = 30'000;
+  // A kept-alive connection with no request for this long is closed. Default: 60 s.
+  int64_t http_idle_timeout_ms = 60'000;
 
   // Largest request message (gRPC) or body (HTTP). Default: 4 MiB.
   int64_t max_message_bytes = 4 * 1024 * 1024;
@@ -41,8 +60,24 @@ struct ServerOptions {
   // trace, debug, info, warn, error, critical, off. Default: info.
   std::string log_level = "info";
 
-  // Policy limits handed to every api handler.
+  // Policy limits handed to every api handler. The server sets
+  // limits.max_response_bytes to max_message_bytes (see HandlerLimits()).
   api::Limits limits;
+
+  // TLS and authentication (docs/security.md). PEM files; empty means off.
+  // tls_cert and tls_key go together; tls_client_ca REQUIRES them.
+  std::string tls_cert;
+  std::string tls_key;
+  std::string tls_client_ca;
+  // Bearer tokens, one per line; empty means no authentication. SIGHUP reloads it.
+  std::string auth_token_file;
+
+  // `limits` with the response bound tied to --max-message-bytes.
+  api::Limits HandlerLimits() const;
+
+  // TLS and authorization of the HTTP port; set by code (the flags that fill it live
+  // with the security options). Default: plaintext, no authorization.
+  HttpSecurity http_security;
 
   // Resolved worker count (workers, or the number of cores, at least 2).
   int ResolvedWorkers() const;

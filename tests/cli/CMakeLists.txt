@@ -18,3 +18,7 @@ endif()
 add_test(NAME cli_experiment_shard
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/experiment_shard_test.sh $<TARGET_FILE:evasion>)
 set_tests_properties(cli_experiment_shard PROPERTIES TIMEOUT 300)
+# `evasion path` against the real binary.
+evasion_test(path_e2e_test path_e2e_test.cc protobuf::libprotobuf)
+target_compile_definitions(path_e2e_test PRIVATE EVASION_CLI_BIN="$<TARGET_FILE:evasion>")
+add_dependencies(path_e2e_test evasion)
