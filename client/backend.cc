@@ -80,10 +80,34 @@ absl::Status FromGrpc(const grpc::Status& status, double timeout_seconds) {
                       status.error_message());
 }
 
+// --lb round_robin: spread calls over every address the target resolves to (e.g.
+// dns:///evasion:50051 with one A record per replica) and retry a call that failed with
+// UNAVAILABLE (a replica stopping or gone) on another one. All the RPCs are idempotent.
+constexpr char kRoundRobinServiceConfig[] = R"json({
+  "loadBalancingConfig": [{"round_robin": {}}],
+  "methodConfig": [{
+    "name": [{"service": "evasion.v1.EvasionService"}, {"service": "grpc.health.v1.Health"}],
+    "retryPolicy": {
+      "maxAttempts": 5,
+      "initialBackoff": "0.1s",
+      "maxBackoff": "1s",
+      "backoffMultiplier": 2,
+      "retryableStatusCodes": ["UNAVAILABLE"]
+    }
+  }]
+})json";
+
 std::shared_ptr<grpc::Channel> MakeChannel(const RemoteTarget& target) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(kMaxReceiveBytes);
   args.SetMaxSendMessageSize(-1);
+  if (target.lb_policy == "round_robin") {
+    args.SetServiceConfigJSON(kRoundRobinServiceConfig);
+    args.SetInt(GRPC_ARG_ENABLE_RETRIES, 1);
+    // Notice a replica that is back (or has a new address) within seconds, not minutes.
+    args.SetInt(GRPC_ARG_DNS_MIN_TIME_BETWEEN_RESOLUTIONS_MS, 1000);
+    args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 2000);
+  }
   std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
   if (target.tls) {
     grpc::SslCredentialsOptions ssl;

@@ -40,6 +40,10 @@ struct RemoteTarget {
   std::string ca_pem;                 // --tls-ca
   std::string cert_pem, key_pem;      // --tls-cert, --tls-key (client certificate)
   std::string token;                  // --token-file or EVASION_TOKEN
+  // --lb: "round_robin" balances over every address of `server` (e.g. dns:///HOST:PORT,
+  // one A record per replica) and retries UNAVAILABLE; "pick_first" (gRPC's default) uses
+  // one address.
+  std::string lb_policy = "pick_first";
 };
 
 // Reads the files named by the CLI's flags into a RemoteTarget. The token comes from
@@ -63,7 +67,8 @@ std::unique_ptr<Backend> MakeRemoteBackend(const std::string& target, double tim
 absl::StatusOr<std::string> CheckHealth(const RemoteTarget& target, const std::string& service,
                                         double timeout_seconds);
 absl::StatusOr<std::string> CheckHealth(const std::string& target, const std::string& service,
-                                        double timeout_seconds);
+                                        double timeout_seconds,
+                                        const std::string& lb_policy = "pick_first");
 
 // --timeout must be finite and > 0 (and at most a day, so the deadline is representable).
 absl::Status ValidateTimeout(double timeout_seconds);

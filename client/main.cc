@@ -33,6 +33,7 @@ struct GlobalFlags {
   double timeout = 30.0;
   std::string format = "json";
   bool pretty = false;
+  std::string lb = "pick_first";  // --lb: gRPC load-balancing policy for --server
 };
 
 absl::Status CheckFlags(const GlobalFlags& flags) {
@@ -47,8 +48,11 @@ absl::Status CheckFlags(const GlobalFlags& flags) {
 }
 
 absl::StatusOr<RemoteTarget> Remote(const GlobalFlags& flags) {
-  return LoadRemoteTarget(flags.server, flags.tls_ca, flags.tls_cert, flags.tls_key,
-                          flags.token_file, std::getenv("EVASION_TOKEN"));
+  absl::StatusOr<RemoteTarget> target =
+      LoadRemoteTarget(flags.server, flags.tls_ca, flags.tls_cert, flags.tls_key,
+                       flags.token_file, std::getenv("EVASION_TOKEN"));
+  if (target.ok()) target->lb_policy = flags.lb;
+  return target;
 }
 
 absl::StatusOr<std::unique_ptr<Backend>> MakeBackend(const GlobalFlags& flags) {
@@ -188,6 +192,12 @@ int Main(int argc, char** argv) {
       ->check(CLI::IsMember({"json", "table"}))
       ->capture_default_str();
   app.add_flag("--pretty", flags.pretty, "indent JSON output");
+  app.add_option("--lb", flags.lb,
+                 "with --server: round_robin spreads calls over every address of the name "
+                 "(e.g. --server dns:///evasion:50051, one address per replica) and retries "
+                 "UNAVAILABLE on another; pick_first uses one address")
+      ->check(CLI::IsMember({"pick_first", "round_robin"}))
+      ->capture_default_str();
 
   std::function<absl::Status()> action;
   auto add_rpc = [&](const std::string& name, const std::string& help, auto method) {
