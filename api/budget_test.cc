@@ -13,6 +13,7 @@
 #include "absl/status/status.h"
 #include "api/budget.h"
 #include "api/handlers.h"
+#include "evasion/testing/status_matchers.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -20,13 +21,7 @@ namespace evasion::api {
 namespace {
 
 using ::testing::HasSubstr;
-
-#define EXPECT_STATUS(expr, expected_code, substr)                   \
-  do {                                                               \
-    const absl::Status status_ = (expr).status();                    \
-    EXPECT_EQ(status_.code(), expected_code) << status_;             \
-    EXPECT_THAT(std::string(status_.message()), HasSubstr(substr));  \
-  } while (0)
+using ::evasion::testing::StatusIs;
 
 template <class Request>
 void FillEvaders(Request* r, int n, std::mt19937_64& rng, double side = 20.0) {
@@ -134,9 +129,9 @@ TEST(Budget, StrategyAtTheResponseLimitIsAnsweredAndOneMoreIsRefused) {
   extra->set_x(1.0);
   extra->set_y(2.0);
   auto refused = ComputeStrategy(r, limits);
-  EXPECT_STATUS(refused, absl::StatusCode::kResourceExhausted, "evaders (");
-  EXPECT_STATUS(refused, absl::StatusCode::kResourceExhausted, "--max-message-bytes");
-  EXPECT_STATUS(refused, absl::StatusCode::kResourceExhausted, "include_intercepts: false");
+  EXPECT_THAT(refused, StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("evaders (")));
+  EXPECT_THAT(refused, StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("--max-message-bytes")));
+  EXPECT_THAT(refused, StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("include_intercepts: false")));
   // Without intercepts the same request fits, and gives the same speeds and time.
   r.set_include_intercepts(false);
   auto lean = ComputeStrategy(r, limits);
@@ -151,8 +146,7 @@ TEST(Budget, MaxEvadersWithoutInterceptsFitsTheDefaultReceiveLimit) {
   v1::InterceptTimeRequest r;
   FillEvaders(&r, static_cast<int>(limits.max_evaders), rng);
   for (uint32_t i = 0; i < limits.max_evaders; ++i) r.add_speeds(0.4);
-  EXPECT_STATUS(InterceptTime(r, limits), absl::StatusCode::kResourceExhausted,
-                "include_intercepts: false");
+  EXPECT_THAT(InterceptTime(r, limits), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("include_intercepts: false")));
   r.set_include_intercepts(false);
   auto got = InterceptTime(r, limits);
   ASSERT_TRUE(got.ok()) << got.status();
@@ -189,8 +183,8 @@ TEST(Budget, TheReportedDefectIsRefusedBeforeAnyWork) {
   v1::UpperBoundRequest r = Bound(10'000'000);
   r.set_include_curve(true);
   auto refused = UpperBound(r, Limits{});
-  EXPECT_STATUS(refused, absl::StatusCode::kResourceExhausted, "include_curve (n + 1 = 10000001 rows)");
-  EXPECT_STATUS(refused, absl::StatusCode::kResourceExhausted, "curve_points");
+  EXPECT_THAT(refused, StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("include_curve (n + 1 = 10000001 rows)")));
+  EXPECT_THAT(refused, StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("curve_points")));
   // Sampled, the same n is answered: 1000 rows from 0 to n.
   r.set_curve_points(1000);
   auto got = UpperBound(r, Limits{});
@@ -202,8 +196,7 @@ TEST(Budget, TheReportedDefectIsRefusedBeforeAnyWork) {
   Limits big;
   big.max_response_bytes = uint64_t{1} << 30;
   r.set_curve_points(0);
-  EXPECT_STATUS(UpperBound(r, big), absl::StatusCode::kResourceExhausted,
-                "--max-call-memory-bytes");
+  EXPECT_THAT(UpperBound(r, big), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("--max-call-memory-bytes")));
 }
 
 TEST(Budget, SampledCurveRowsAreTheFullCurvesRows) {
@@ -240,12 +233,10 @@ TEST(Budget, SampledCurveRowsAreTheFullCurvesRows) {
 TEST(Budget, CurvePointsNeedsIncludeCurveAndAtLeastTwo) {
   v1::UpperBoundRequest r = Bound(100);
   r.set_curve_points(10);
-  EXPECT_STATUS(UpperBound(r, Limits{}), absl::StatusCode::kInvalidArgument,
-                "curve_points needs include_curve");
+  EXPECT_THAT(UpperBound(r, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("curve_points needs include_curve")));
   r.set_include_curve(true);
   r.set_curve_points(1);
-  EXPECT_STATUS(UpperBound(r, Limits{}), absl::StatusCode::kInvalidArgument,
-                "curve_points must be 0");
+  EXPECT_THAT(UpperBound(r, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("curve_points must be 0")));
 }
 
 TEST(Budget, TourAtMaxPointsIsRefusedWithInterceptsByTheResponseLimit) {
@@ -255,8 +246,7 @@ TEST(Budget, TourAtMaxPointsIsRefusedWithInterceptsByTheResponseLimit) {
     r.add_evaders();
     r.add_fast(i % 2 == 0);
   }
-  EXPECT_STATUS(CaptureTour(r, limits), absl::StatusCode::kResourceExhausted,
-                "evaders (200000): the response would be up to");
+  EXPECT_THAT(CaptureTour(r, limits), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("evaders (200000): the response would be up to")));
   r.set_include_intercepts(false);
   EXPECT_LE(BudgetOf(r).response_bytes, limits.max_response_bytes);
   EXPECT_LE(BudgetOf(r).memory_bytes, limits.max_call_memory_bytes);
@@ -270,8 +260,7 @@ TEST(Budget, ASubnormalDeltaIsRefusedByTheSamplingLimit) {
   r.set_algorithm(v1::ALGORITHM_RANDOM_SAMPLING);
   for (double delta : {3.2e-312, std::numeric_limits<double>::denorm_min()}) {
     r.set_delta(delta);
-    EXPECT_STATUS(ComputeStrategy(r, Limits{}), absl::StatusCode::kResourceExhausted,
-                  "for RANDOM_SAMPLING");
+    EXPECT_THAT(ComputeStrategy(r, Limits{}), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("for RANDOM_SAMPLING")));
   }
 }
 

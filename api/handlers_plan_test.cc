@@ -9,6 +9,7 @@
 #include "api/handlers.h"
 #include "api/json.h"
 #include "evasion/plan.h"
+#include "evasion/testing/status_matchers.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -16,13 +17,7 @@ namespace evasion::api {
 namespace {
 
 using ::testing::HasSubstr;
-
-#define EXPECT_STATUS(expr, expected_code, substr)                   \
-  do {                                                               \
-    const absl::Status status_ = (expr).status();                    \
-    EXPECT_EQ(status_.code(), expected_code) << status_;             \
-    EXPECT_THAT(std::string(status_.message()), HasSubstr(substr));  \
-  } while (0)
+using ::evasion::testing::StatusIs;
 
 v1::PlanCaptureRequest PlanRequest(int n, int k, uint64_t seed = 3) {
   std::mt19937_64 rng(seed);
@@ -109,26 +104,25 @@ TEST(PlanCaptureHandler, BadInputNamesTheField) {
   v1::PlanCaptureRequest r = PlanRequest(4, 1);
   v1::PlanCaptureRequest none = r;
   none.clear_pursuers();
-  EXPECT_STATUS(PlanCapture(none, Limits{}), absl::StatusCode::kInvalidArgument, "pursuers");
+  EXPECT_THAT(PlanCapture(none, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("pursuers")));
   v1::PlanCaptureRequest no_evaders = r;
   no_evaders.clear_evaders();
-  EXPECT_STATUS(PlanCapture(no_evaders, Limits{}), absl::StatusCode::kInvalidArgument, "evaders");
+  EXPECT_THAT(PlanCapture(no_evaders, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("evaders")));
   v1::PlanCaptureRequest speeds = r;
   speeds.add_speeds(0.3);
-  EXPECT_STATUS(PlanCapture(speeds, Limits{}), absl::StatusCode::kInvalidArgument,
-                "speeds must be empty (worst case) or have one entry per evader (got 1 for 4");
+  EXPECT_THAT(PlanCapture(speeds, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speeds must be empty (worst case) or have one entry per evader (got 1 for 4")));
   v1::PlanCaptureRequest slow = r;
   for (int i = 0; i < 4; ++i) slow.add_speeds(0.05);
-  EXPECT_STATUS(PlanCapture(slow, Limits{}), absl::StatusCode::kInvalidArgument, "speeds[0]");
+  EXPECT_THAT(PlanCapture(slow, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speeds[0]")));
   v1::PlanCaptureRequest umax = r;
   umax.set_u_max(1.5);
-  EXPECT_STATUS(PlanCapture(umax, Limits{}), absl::StatusCode::kInvalidArgument, "u_max");
+  EXPECT_THAT(PlanCapture(umax, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("u_max")));
   v1::PlanCaptureRequest method = r;
   method.set_method(static_cast<v1::PlanMethod>(9));
-  EXPECT_STATUS(PlanCapture(method, Limits{}), absl::StatusCode::kInvalidArgument, "method");
+  EXPECT_THAT(PlanCapture(method, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("method")));
   v1::PlanCaptureRequest nan = r;
   nan.mutable_evaders(2)->set_x(std::nan(""));
-  EXPECT_STATUS(PlanCapture(nan, Limits{}), absl::StatusCode::kInvalidArgument, "evaders[2].x");
+  EXPECT_THAT(PlanCapture(nan, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("evaders[2].x")));
 }
 
 TEST(PlanCaptureHandler, LimitsGiveResourceExhausted) {
@@ -138,16 +132,13 @@ TEST(PlanCaptureHandler, LimitsGiveResourceExhausted) {
   limits.max_plan_pursuers = 2;
   v1::PlanCaptureRequest exact = PlanRequest(6, 1);
   exact.set_method(v1::PLAN_METHOD_EXACT);
-  EXPECT_STATUS(PlanCapture(exact, limits), absl::StatusCode::kResourceExhausted,
-                "EXACT planning allows at most 5 evaders");
+  EXPECT_THAT(PlanCapture(exact, limits), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("EXACT planning allows at most 5 evaders")));
   v1::PlanCaptureRequest automatic = PlanRequest(6, 1);
   absl::StatusOr<v1::PlanCaptureResponse> got = PlanCapture(automatic, limits);
   ASSERT_TRUE(got.ok());
   EXPECT_EQ(got->method_used(), v1::PLAN_METHOD_HEURISTIC);
-  EXPECT_STATUS(PlanCapture(PlanRequest(9, 1), limits), absl::StatusCode::kResourceExhausted,
-                "evaders: 9 exceeds the limit of 8");
-  EXPECT_STATUS(PlanCapture(PlanRequest(4, 3), limits), absl::StatusCode::kResourceExhausted,
-                "pursuers: 3 exceeds the limit of 2");
+  EXPECT_THAT(PlanCapture(PlanRequest(9, 1), limits), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("evaders: 9 exceeds the limit of 8")));
+  EXPECT_THAT(PlanCapture(PlanRequest(4, 3), limits), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("pursuers: 3 exceeds the limit of 2")));
   Limits bad;
   bad.max_plan_exact_evaders = 30;
   EXPECT_THAT(std::string(bad.Validate().message()), HasSubstr("max_plan_exact_evaders"));
@@ -155,8 +146,7 @@ TEST(PlanCaptureHandler, LimitsGiveResourceExhausted) {
 
 TEST(PlanCaptureHandler, InterruptIsHonoured) {
   const v1::PlanCaptureRequest r = PlanRequest(200, 2);
-  EXPECT_STATUS(PlanCapture(r, Limits{}, [] { return absl::CancelledError("cancelled by test"); }),
-                absl::StatusCode::kCancelled, "cancelled by test");
+  EXPECT_THAT(PlanCapture(r, Limits{}, [] { return absl::CancelledError("cancelled by test"); }), StatusIs(absl::StatusCode::kCancelled, HasSubstr("cancelled by test")));
 }
 
 }  // namespace

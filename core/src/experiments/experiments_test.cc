@@ -48,6 +48,37 @@ ExperimentOptions Small() {
   return o;
 }
 
+// Bitwise equality of summary rows: the sharded merge must give the unsharded numbers.
+bool SameStat(const Stat& a, const Stat& b) { return a.mean == b.mean && a.sd == b.sd; }
+bool SameRows(const std::vector<SimsRow>& a, const std::vector<SimsRow>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const SimsRow &x = a[i], &y = b[i];
+    if (x.n != y.n || !SameStat(x.seq_grec, y.seq_grec) ||
+        !SameStat(x.random_sampling, y.random_sampling) || !SameStat(x.greedy, y.greedy) ||
+        !SameStat(x.exact, y.exact) || x.seq_grec_optimal != y.seq_grec_optimal ||
+        x.random_sampling_optimal != y.random_sampling_optimal ||
+        x.greedy_optimal != y.greedy_optimal || x.samples != y.samples) {
+      return false;
+    }
+  }
+  return true;
+}
+bool SameRows(const std::vector<UpperBoundRow>& a, const std::vector<UpperBoundRow>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const UpperBoundRow &x = a[i], &y = b[i];
+    if (x.n != y.n || !SameStat(x.random_nmax, y.random_nmax) || x.mean_nmax != y.mean_nmax ||
+        !SameStat(x.at_star, y.at_star) || !SameStat(x.at_argmax, y.at_argmax) ||
+        x.n_max_star != y.n_max_star || x.bound_star != y.bound_star ||
+        x.n_max_argmax != y.n_max_argmax || x.bound_argmax != y.bound_argmax ||
+        x.max_rel_sim_gap != y.max_rel_sim_gap) {
+      return false;
+    }
+  }
+  return true;
+}
+
 TEST(SimsExperiment, RowsAreReproducibleForASeedAndChangeWithIt) {
   absl::StatusOr<std::vector<SimsRow>> a = RunSimsExperiment(Small());
   absl::StatusOr<std::vector<SimsRow>> b = RunSimsExperiment(Small());
@@ -91,7 +122,7 @@ TEST(ShardedExperiments, ShardsInAnyOrderGiveTheUnshardedRows) {
     ASSERT_EQ(all.size(), 3u * o.trials) << count;
     absl::StatusOr<std::vector<SimsRow>> merged = SummariseSims(o, all);
     ASSERT_TRUE(merged.ok()) << merged.status();
-    EXPECT_EQ(SimsCsv(*merged), SimsCsv(*whole)) << count;
+    EXPECT_TRUE(SameRows(*merged, *whole)) << count;
   }
   std::vector<SimsTrial> all = *RunSimsTrials(o, Shard{});
   std::vector<SimsTrial> missing(all.begin() + 1, all.end());
@@ -122,7 +153,7 @@ TEST(ShardedExperiments, UpperBoundShardsGiveTheUnshardedRows) {
   }
   absl::StatusOr<std::vector<UpperBoundRow>> merged = SummariseUpperBound(o, all);
   ASSERT_TRUE(merged.ok()) << merged.status();
-  EXPECT_EQ(UpperBoundCsv(*merged), UpperBoundCsv(*whole));
+  EXPECT_TRUE(SameRows(*merged, *whole));
 }
 
 TEST(SimsExperiment, ExactIsNeverBeaten) {
