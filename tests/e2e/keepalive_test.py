@@ -40,14 +40,16 @@ class KeepaliveTest(unittest.TestCase):
             self.assertAlmostEqual(stub.InterceptTime(request, timeout=10).total_time, 14.0)
             ready_at = time.monotonic()
             time.sleep(IDLE_SECONDS)
-            with lock:
-                after = [s for t, s in states if t > ready_at]
-            # A GOAWAY (too_many_pings) would take the channel out of READY (to IDLE).
+            # A GOAWAY (too_many_pings) takes the channel out of READY (to IDLE, then
+            # CONNECTING); a late delivery of the first READY notification is no change.
+            def left_ready():
+                with lock:
+                    return [s for t, s in states
+                            if t > ready_at and s != grpc.ChannelConnectivity.READY]
+            after = left_ready()
             self.assertEqual(after, [], f"connectivity changed while idle: {after}")
             self.assertAlmostEqual(stub.InterceptTime(request, timeout=10).total_time, 14.0)
-            with lock:
-                after = [s for t, s in states if t > ready_at]
-            self.assertEqual(after, [])
+            self.assertEqual(left_ready(), [])
             channel.unsubscribe(seen)
             channel.close()
 
