@@ -216,16 +216,17 @@ class LimitsTest(unittest.TestCase):
             with self.subTest(case=name, transport=transport):
                 if transport == "http":
                     self.assertLessEqual(len(body), MAX_MESSAGE, name)
-                else:
-                    self.assertLessEqual(json_format.Parse(body, REQUESTS[method]()).ByteSize(),
-                                         MAX_MESSAGE, name)
+                elif json_format.Parse(body, REQUESTS[method]()).ByteSize() > MAX_MESSAGE:
+                    # 200,000 tour points do not fit one 4 MiB gRPC message: there the
+                    # message limit binds first, and gRPC refuses the call itself.
+                    expected = REFUSED
                 code, elapsed, size, message = call(method, body)
                 self.report.append(f"limits: {transport:4} {name:34} {code:18} "
                                    f"{elapsed:6.2f} s {size:9d} B")
                 self.assertIn(code, expected, f"{name}: {message}")
                 self.assertLess(elapsed, DEADLINE_S + SLACK_S, name)
                 if code == "RESOURCE_EXHAUSTED":
-                    self.assertRegex(message, r"limit|--max", name)
+                    self.assertRegex(message, r"limit|--max|larger than max", name)
                 if code == "OK" and transport == "grpc":
                     self.assertLessEqual(size, MAX_MESSAGE, name)
                 self.still_serving()
@@ -269,8 +270,8 @@ class LimitsTest(unittest.TestCase):
         err = json.loads(answer.split(b"\r\n\r\n", 1)[1])
         self.assertEqual(err["code"], "RESOURCE_EXHAUSTED")
         self.assertIn("--max-message-bytes", err["message"])
-        big = pb.InterceptTimeRequest(evaders=[pb.Point(x=1.5, y=2.5)] * 120000,
-                                      speeds=[0.4] * 120000)
+        big = pb.InterceptTimeRequest(evaders=[pb.Point(x=1.5, y=2.5)] * 160000,
+                                      speeds=[0.4] * 160000)
         self.assertGreater(big.ByteSize(), MAX_MESSAGE)
         with self.assertRaises(grpc.RpcError) as e:
             self.stub.InterceptTime(big, timeout=DEADLINE_S)
