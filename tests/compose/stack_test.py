@@ -215,6 +215,17 @@ def mode_checks():
           f"HTTP via the balancer: {status} {body}, want 400 INVALID_ARGUMENT")
     print("bad input: INVALID_ARGUMENT via the balancer and dns:///, HTTP 400")
 
+    # The web playground (GET / and its assets) through the balancer, with its CSP.
+    status, page, headers = harness.http("GET", f"http://{LB}:8080/")
+    check(status == 200 and 'data-role="total-time"' in page,
+          f"GET / via the balancer: {status}, want the playground page")
+    csp = {k.lower(): v for k, v in headers.items()}.get("content-security-policy", "")
+    check("script-src 'self'" in csp, f"GET / via the balancer: CSP '{csp}'")
+    status, script, _ = harness.http("GET", f"http://{LB}:8080/playground.js")
+    check(status == 200 and "/v1/strategy" in script,
+          f"GET /playground.js via the balancer: {status}")
+    print("web playground: GET / and /playground.js via the balancer")
+
     # 3. Every replica served calls, by its own metrics.
     after = {a: requests_served(a) for a in addresses}
     served = {a: after[a] - before[a] for a in addresses}
