@@ -209,21 +209,14 @@ class PlaygroundTest(unittest.TestCase):
         self.assertEqual(status, 400, err)
         self.set_input("u_max", "1.5")
         self.driver.find_element(By.ID, "solve").click()
-        if err.get("field"):
-            # The error body names the field (issue #8): the message sits at u_max.
-            self.assertEqual(err["field"], "u_max")
-            box = self.wait_for(
-                lambda d: [e for e in self.by('[data-error-for="u_max"]')
-                           if err["message"] in e.text], "the message appears at u_max")
-            self.assertTrue(box[0].is_displayed())
-            self.assertEqual(self.driver.find_element(By.ID, "u_max")
-                             .get_attribute("aria-invalid"), "true")
-        else:
-            # TODO(#8): the server's error body has no "field" yet, so the page shows the
-            # message in its general error area. Once "field" lands this branch is dead:
-            # delete it and keep only the assertion above.
-            self.wait_for(lambda d: err["message"] in self.by("#general-error")[0].text,
-                          "the message appears in the general error area")
+        # The error body names the field (issue #8): the message sits at u_max.
+        self.assertEqual(err.get("field"), "u_max", f"error body {err}")
+        box = self.wait_for(
+            lambda d: [e for e in self.by('[data-error-for="u_max"]')
+                       if err["message"] in e.text], "the message appears at u_max")
+        self.assertTrue(box[0].is_displayed())
+        self.assertEqual(self.driver.find_element(By.ID, "u_max")
+                         .get_attribute("aria-invalid"), "true")
         self.assertEqual(self.markers(), [], "no intercepts drawn for a rejected request")
         self.assertEqual(self.console_errors(allow_resource_errors=True), [])
         self.screenshot("playground-error.png")
