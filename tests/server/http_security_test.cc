@@ -169,7 +169,7 @@ TEST_F(HttpSecurityTest, AuthorizeHookGuardsV1RoutesOnly) {
   EXPECT_EQ(missing->status, 401);
   EXPECT_EQ(missing->get_header_value("WWW-Authenticate"), "Bearer");
   EXPECT_EQ(missing->body,
-            R"({"code": "UNAUTHENTICATED", "message": "missing bearer token"})");
+            R"({"code": "UNAUTHENTICATED", "message": "missing bearer token", "field": ""})");
   auto wrong = Call(nullptr, "/v1/intercept-time", {{"Authorization", "Bearer nope"}});
   ASSERT_TRUE(wrong);
   EXPECT_EQ(wrong->status, 401);
