@@ -207,7 +207,7 @@ class LimitsTest(unittest.TestCase):
         if status == 200:
             return "OK", elapsed, len(text), ""
         err = json.loads(text)
-        self.assertEqual(set(err), {"code", "message"}, text)
+        self.assertEqual(set(err), {"code", "message", "field"}, text)
         return err["code"], elapsed, len(text), err["message"]
 
     def run_cases(self, transport):

@@ -163,7 +163,7 @@ class SecurityTest(unittest.TestCase):
                                                                    "u_max": 0.6, "area": 1},
                                                token)
             self.assertEqual(status, 401, body)
-            self.assertEqual(set(json.loads(body)), {"code", "message"})
+            self.assertEqual(set(json.loads(body)), {"code", "message", "field"})
             self.assertEqual(json.loads(body)["code"], "UNAUTHENTICATED")
             self.assertEqual(headers.get("WWW-Authenticate"), "Bearer")
         samples = harness.scrape(self.server)
