@@ -82,7 +82,11 @@ absl::Status FromGrpc(const grpc::Status& status, double timeout_seconds) {
 
 // --lb round_robin: spread calls over every address the target resolves to (e.g.
 // dns:///evasion:50051 with one A record per replica) and retry a call that failed with
-// UNAVAILABLE (a replica stopping or gone) on another one. All the RPCs are idempotent.
+// UNAVAILABLE (a replica stopping or gone) or CANCELLED on another one. All the RPCs are
+// idempotent computations, so a retry is always safe; CANCELLED is included because a
+// replica that shuts down resets the streams it had accepted but not yet started
+// (HTTP/2 RST_STREAM CANCEL, seen in the compose suite's replica stop). A call the client
+// itself cancels is over and is never retried.
 constexpr char kRoundRobinServiceConfig[] = R"json({
   "loadBalancingConfig": [{"round_robin": {}}],
   "methodConfig": [{
@@ -92,7 +96,7 @@ constexpr char kRoundRobinServiceConfig[] = R"json({
       "initialBackoff": "0.1s",
       "maxBackoff": "1s",
       "backoffMultiplier": 2,
-      "retryableStatusCodes": ["UNAVAILABLE"]
+      "retryableStatusCodes": ["UNAVAILABLE", "CANCELLED"]
     }
   }]
 })json";
