@@ -287,8 +287,21 @@ def mode_load(seconds, calls, workers):
     check(ok >= 50, f"only {ok} calls were made")
 
 
+def healthy_in_a_row(target, times):
+    for _ in range(times):
+        if cli("--server", target, "--lb", "round_robin", "health", "--timeout", "2")[0] != 0:
+            return False
+    return True
+
+
 def mode_back():
     wait_for_stack()
+    # The balancer and the resolver converge on the restarted replica's new address within
+    # a few seconds (HAProxy re-resolves every 1 s; it may answer 503 until then): wait,
+    # bounded, until every route answers 2 * REPLICAS health checks in a row.
+    for target in TARGETS.values():
+        wait_until(lambda t=target: healthy_in_a_row(t, REPLICAS * 2),
+                   f"health via {target} after the restart", timeout=30.0)
     addresses = replica_addresses()
     before = {a: requests_served(a) for a in addresses}
     rounds = 0
