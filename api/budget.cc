@@ -1,5 +1,7 @@
 #include "api/budget.h"
 
+#include <algorithm>
+
 #include "absl/strings/str_cat.h"
 #include "api/handlers.h"
 
@@ -13,6 +15,9 @@ constexpr uint64_t kStrategyCoreBytesPerEvader = 512;
 constexpr uint64_t kInterceptCoreBytesPerEvader = 256;
 // Neighbour lists, k-d tree, orders and the simulated schedule of a capture tour:
 constexpr uint64_t kTourCoreBytesPerPoint = 1024;
+// Assignment, per-pursuer tours (neighbour lists, k-d tree, orders) and schedules of a
+// heuristic plan; twice a capture tour's per point:
+constexpr uint64_t kPlanCoreBytesPerEvader = 2048;
 // One curve row (BoundTerms) before it becomes a message:
 constexpr uint64_t kCurveCoreBytesPerRow = 40;
 
@@ -68,6 +73,21 @@ CallBudget BudgetOf(const v1::CaptureTourRequest& request) {
   const uint64_t bytes =
       kResponseOverheadBytes + order + (WantsIntercepts(request) ? kMaxInterceptBytes * n : 0);
   return MakeBudget(kTourCoreBytesPerPoint * n, bytes);
+}
+
+CallBudget BudgetOf(const v1::PlanCaptureRequest& request) {
+  const uint64_t n = static_cast<uint64_t>(request.evaders_size());
+  const uint64_t m = static_cast<uint64_t>(request.pursuers_size());
+  // Every evader appears in exactly one plan: its order entry, speed and intercept.
+  const uint64_t per_evader = (n == 0 ? 1 : VarintBytes(n - 1)) + 8 + kMaxInterceptBytes;
+  const uint64_t bytes = kResponseOverheadBytes + m * kMaxPursuerPlanBytes + n * per_evader;
+  return MakeBudget(kPlanCoreBytesPerEvader * n, bytes);
+}
+
+uint64_t PlanExactFrontierCap(const v1::PlanCaptureRequest& request, const Limits& limits) {
+  const uint64_t used = BudgetOf(request).memory_bytes;
+  if (used >= limits.max_call_memory_bytes) return 1;
+  return std::max<uint64_t>(1, (limits.max_call_memory_bytes - used) / kPlanExactBytesPerFrontier);
 }
 
 absl::Status CheckBudget(const CallBudget& budget, const Limits& limits,

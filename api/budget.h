@@ -24,6 +24,13 @@ inline constexpr uint64_t kMaxInterceptBytes = 57;
 inline constexpr uint64_t kMaxBoundPartsBytes = 44;
 // Scalar fields and strings of any response (optimality_note included).
 inline constexpr uint64_t kResponseOverheadBytes = 1024;
+// One PursuerPlan inside a repeated field, without its per-evader parts: tag + length +
+// pursuer_index + the packed order and speeds headers + total_time + worst_case_time.
+inline constexpr uint64_t kMaxPursuerPlanBytes = 48;
+// EXACT planning (evasion/plan.h) keeps a back-pointer per frontier plus two layers of
+// Pareto states: measured about 35 bytes of RSS per frontier kept (n = 16, 4.2 M
+// frontiers, 148 MB; docs/plan.md); counted as 48.
+inline constexpr uint64_t kPlanExactBytesPerFrontier = 48;
 
 // The estimate of one call.
 struct CallBudget {
@@ -49,6 +56,14 @@ CallBudget BudgetOf(const v1::ComputeStrategyRequest& request);
 CallBudget BudgetOf(const v1::InterceptTimeRequest& request);
 CallBudget BudgetOf(const v1::UpperBoundRequest& request);
 CallBudget BudgetOf(const v1::CaptureTourRequest& request);
+CallBudget BudgetOf(const v1::PlanCaptureRequest& request);
+
+// The most frontiers EXACT planning may keep so that its memory stays within
+// limits.max_call_memory_bytes, less what BudgetOf(request) already counts; at least 1.
+// The handler passes min(this, PlanOptions' default) as PlanOptions::max_exact_frontiers,
+// so EXACT's memory is bounded before it starts (it refuses with RESOURCE_EXHAUSTED when
+// it would keep more).
+uint64_t PlanExactFrontierCap(const v1::PlanCaptureRequest& request, const Limits& limits);
 
 // Rows of UpperBoundResponse.curve the request asks for: 0 without include_curve, else
 // n + 1, or curve_points when it is in [2, n].

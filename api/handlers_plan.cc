@@ -4,9 +4,11 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "api/budget.h"
 #include "api/convert.h"
 #include "api/handlers.h"
 #include "api/json.h"
+#include "evasion/field_error.h"
 #include "evasion/plan.h"
 
 namespace evasion::api {
@@ -62,6 +64,11 @@ absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(const v1::PlanCaptureRequest
                                                      limits.max_plan_pursuers,
                                                      " for PlanCapture"));
   }
+  if (absl::Status s = CheckBudget(BudgetOf(request), limits, absl::StrCat("evaders (", n, ")"),
+                                   "split the evaders across several calls");
+      !s.ok()) {
+    return s;
+  }
   if (request.speeds_size() != 0 && request.speeds_size() != n) {
     return absl::InvalidArgumentError(absl::StrCat(
         "speeds must be empty (worst case) or have one entry per evader (got ",
@@ -86,9 +93,24 @@ absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(const v1::PlanCaptureRequest
   options.max_exact_evaders_multi = limits.max_plan_exact_evaders_multi;
   options.max_heuristic_evaders = limits.max_plan_evaders;
   options.max_pursuers = limits.max_plan_pursuers;
+  // EXACT's frontiers are its memory: bounded by --max-call-memory-bytes before it starts.
+  const uint64_t frontier_cap = PlanExactFrontierCap(request, limits);
+  if (frontier_cap < options.max_exact_frontiers) {
+    options.max_exact_frontiers = static_cast<std::size_t>(frontier_cap);
+  }
   options.interrupt = interrupt;
   absl::StatusOr<PlanResult> result = evasion::PlanCapture(problem, options);
-  if (!result.ok()) return result.status();
+  if (!result.ok()) {
+    if (frontier_cap == options.max_exact_frontiers &&
+        result.status().code() == absl::StatusCode::kResourceExhausted) {
+      // The core names its own option; the service's caller knows the flag.
+      return FieldError(absl::StatusCode::kResourceExhausted, ErrorField(result.status()),
+                        absl::StrCat(result.status().message(),
+                                     " (the frontier limit follows --max-call-memory-bytes, ",
+                                     limits.max_call_memory_bytes, " bytes)"));
+    }
+    return result.status();
+  }
 
   v1::PlanCaptureResponse response;
   for (const PursuerRoute& route : result->routes) {

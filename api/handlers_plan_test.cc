@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "api/budget.h"
 #include "api/handlers.h"
 #include "api/json.h"
 #include "evasion/plan.h"
@@ -147,6 +149,77 @@ TEST(PlanCaptureHandler, LimitsGiveResourceExhausted) {
 TEST(PlanCaptureHandler, InterruptIsHonoured) {
   const v1::PlanCaptureRequest r = PlanRequest(200, 2);
   EXPECT_THAT(PlanCapture(r, Limits{}, [] { return absl::CancelledError("cancelled by test"); }), StatusIs(absl::StatusCode::kCancelled, HasSubstr("cancelled by test")));
+}
+
+// Bounded work (api/budget.h): every plan encodes within its budget, the response limit
+// refuses before any work, and EXACT's frontier memory follows --max-call-memory-bytes.
+TEST(PlanCaptureHandler, EveryPlanEncodesWithinItsBudget) {
+  std::mt19937_64 rng(20261214);
+  for (int trial = 0; trial < 24; ++trial) {
+    const int n = 1 + static_cast<int>(rng() % 60);
+    const int k = 1 + static_cast<int>(rng() % 6);
+    v1::PlanCaptureRequest r = PlanRequest(n, k, rng());
+    if (trial % 2 == 1) {
+      for (int i = 0; i < n; ++i) r.add_speeds(0.2 + 0.3 * static_cast<double>(i % 7) / 6.0);
+    }
+    if (n > 10) r.set_method(v1::PLAN_METHOD_HEURISTIC);
+    absl::StatusOr<v1::PlanCaptureResponse> got = PlanCapture(r, Limits{});
+    ASSERT_TRUE(got.ok()) << got.status() << " n=" << n << " k=" << k;
+    EXPECT_LE(got->ByteSizeLong(), BudgetOf(r).response_bytes) << "n=" << n << " k=" << k;
+  }
+}
+
+TEST(PlanCaptureHandler, AtTheResponseLimitIsAnsweredAndOneMoreIsRefused) {
+  Limits limits;
+  limits.max_response_bytes = 6 * 1024;
+  int fits = 1;
+  while (true) {
+    const v1::PlanCaptureRequest next = PlanRequest(fits + 1, 2);
+    if (BudgetOf(next).response_bytes > limits.max_response_bytes) break;
+    ++fits;
+  }
+  ASSERT_GT(fits, 50);
+  v1::PlanCaptureRequest r = PlanRequest(fits, 2);
+  r.set_method(v1::PLAN_METHOD_HEURISTIC);
+  absl::StatusOr<v1::PlanCaptureResponse> got = PlanCapture(r, limits);
+  ASSERT_TRUE(got.ok()) << got.status();
+  EXPECT_LE(got->ByteSizeLong(), limits.max_response_bytes);
+  r = PlanRequest(fits + 1, 2);
+  r.set_method(v1::PLAN_METHOD_HEURISTIC);
+  EXPECT_THAT(PlanCapture(r, limits),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       HasSubstr(absl::StrCat("evaders (", fits + 1,
+                                              "): the response would be up to"))));
+  EXPECT_THAT(PlanCapture(r, limits), StatusIs(absl::StatusCode::kResourceExhausted,
+                                               HasSubstr("--max-message-bytes")));
+}
+
+TEST(PlanCaptureHandler, ExactFrontierMemoryFollowsTheCallMemoryLimit) {
+  const v1::PlanCaptureRequest r = [] {
+    v1::PlanCaptureRequest q = PlanRequest(11, 1, 5);
+    q.set_method(v1::PLAN_METHOD_EXACT);
+    return q;
+  }();
+  absl::StatusOr<v1::PlanCaptureResponse> full = PlanCapture(r, Limits{});
+  ASSERT_TRUE(full.ok()) << full.status();
+  ASSERT_GT(full->frontiers_kept(), 100u);
+  // Room for exactly half the frontiers this instance keeps: refused, naming the flag.
+  Limits tight;
+  tight.max_call_memory_bytes =
+      BudgetOf(r).memory_bytes + kPlanExactBytesPerFrontier * (full->frontiers_kept() / 2);
+  EXPECT_EQ(PlanExactFrontierCap(r, tight), full->frontiers_kept() / 2);
+  EXPECT_THAT(PlanCapture(r, tight),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       HasSubstr("follows --max-call-memory-bytes")));
+  // Room for all of them: the same plan as without the tight limit.
+  tight.max_call_memory_bytes =
+      BudgetOf(r).memory_bytes + kPlanExactBytesPerFrontier * full->frontiers_kept();
+  absl::StatusOr<v1::PlanCaptureResponse> fits = PlanCapture(r, tight);
+  ASSERT_TRUE(fits.ok()) << fits.status();
+  EXPECT_DOUBLE_EQ(fits->makespan(), full->makespan());
+  EXPECT_EQ(fits->frontiers_kept(), full->frontiers_kept());
+  // The default limit allows what n = 16 needs (4.2 M frontiers measured; docs/plan.md).
+  EXPECT_GE(PlanExactFrontierCap(PlanRequest(16, 1), Limits{}), uint64_t{5'000'000});
 }
 
 }  // namespace

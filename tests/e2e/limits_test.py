@@ -104,10 +104,22 @@ def bound(n, **extra):
     return "UpperBound", json.dumps(req)
 
 
+def plan(n, pursuers=1, **extra):
+    ps = ",".join('{"x":%d,"y":%d}' % (-1 - j % 13, -1 - (j * 7) % 11) for j in range(pursuers))
+    # As for strategy(): a narrow speed range keeps 20,000 worst-case captures finite.
+    speeds = ("0.3", "0.3000001") if n > 1000 else ("0.2", "0.6")
+    body = '{"pursuers":[%s],"evaders":[%s],"u_min":%s,"u_max":%s%s}' % (
+        ps, evaders_json(n), speeds[0], speeds[1],
+        "".join(',"%s":%s' % (k, json.dumps(v)) for k, v in extra.items()))
+    return "PlanCapture", body
+
+
 PATHS = {"ComputeStrategy": "/v1/strategy", "InterceptTime": "/v1/intercept-time",
-         "UpperBound": "/v1/upper-bound", "CaptureTour": "/v1/capture-tour"}
+         "UpperBound": "/v1/upper-bound", "CaptureTour": "/v1/capture-tour",
+         "PlanCapture": "/v1/plan"}
 REQUESTS = {"ComputeStrategy": pb.ComputeStrategyRequest, "InterceptTime": pb.InterceptTimeRequest,
-            "UpperBound": pb.UpperBoundRequest, "CaptureTour": pb.CaptureTourRequest}
+            "UpperBound": pb.UpperBoundRequest, "CaptureTour": pb.CaptureTourRequest,
+            "PlanCapture": pb.PlanCaptureRequest}
 
 # (name, request, expected codes). "OK*" means OK, or DEADLINE_EXCEEDED within the deadline
 # on a slow machine: the limit allowed the request.
@@ -143,6 +155,14 @@ CASES = [
     ("tour max_tour_points + 1", tour(200001, include_intercepts=False), REFUSED),
     ("tour response bytes", tour(N_TOUR, max_passes=1), ALLOWED),
     ("tour response bytes + 1", tour(N_TOUR + 1), REFUSED),
+    # PlanCapture: at 20,000 evaders the response (about 1.3 MB) fits 4 MiB, so the evader
+    # limit binds before the response limit; EXACT's frontier memory is capped by
+    # --max-call-memory-bytes inside the call (api/handlers_plan_test.cc).
+    ("plan max_plan_evaders", plan(20000, method="PLAN_METHOD_HEURISTIC"), ALLOWED),
+    ("plan max_plan_evaders + 1", plan(20001), REFUSED),
+    ("plan max_plan_pursuers", plan(100, pursuers=64), ALLOWED),
+    ("plan max_plan_pursuers + 1", plan(100, pursuers=65), REFUSED),
+    ("plan max_plan_exact_evaders + 1", plan(17, method="PLAN_METHOD_EXACT"), REFUSED),
 ]
 
 
