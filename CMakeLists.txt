@@ -50,6 +50,12 @@ endif()
 if(EVASION_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 documents that -fsanitize=address makes -Wmaybe-uninitialized report false
+    # positives; under -Werror they stopped CI inside libstdc++'s <regex> (web_assets_test).
+    # The normal build keeps the warning.
+    target_compile_options(evasion_warnings INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 if(EVASION_FUZZ)
