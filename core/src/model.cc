@@ -20,6 +20,8 @@ absl::Status RequireFinite(double value, absl::string_view field) {
 }  // namespace
 
 absl::Status ValidatePoint(Point p, absl::string_view field) {
+  // The field names are built only for an error: this runs once per evader per call.
+  if (std::isfinite(p.x) && std::isfinite(p.y)) return absl::OkStatus();
   if (auto s = RequireFinite(p.x, absl::StrCat(field, ".x")); !s.ok()) return s;
   return RequireFinite(p.y, absl::StrCat(field, ".y"));
 }
@@ -30,9 +32,8 @@ absl::Status ValidatePositions(Point pursuer, absl::Span<const Point> evaders) {
   }
   if (auto s = ValidatePoint(pursuer, "pursuer"); !s.ok()) return s;
   for (std::size_t i = 0; i < evaders.size(); ++i) {
-    if (auto s = ValidatePoint(evaders[i], absl::StrCat("evaders[", i, "]")); !s.ok()) {
-      return s;
-    }
+    if (std::isfinite(evaders[i].x) && std::isfinite(evaders[i].y)) continue;
+    return ValidatePoint(evaders[i], absl::StrCat("evaders[", i, "]"));
   }
   return absl::OkStatus();
 }
@@ -122,6 +123,8 @@ absl::StatusOr<Schedule> Evaluate(Point pursuer, absl::Span<const Point> evaders
   }
   for (std::size_t i = 0; i < speeds.size(); ++i) {
     const double v = speeds[i];
+    const bool in_range = !range || (v >= range->u_min && v <= range->u_max);
+    if (std::isfinite(v) && in_range && v > 0.0 && v < 1.0) continue;  // names only for errors
     const std::string field = absl::StrCat("speeds[", i, "]");
     if (!std::isfinite(v)) {
       return InvalidFieldError(field, absl::StrCat(field, " must be finite (got ", v, ")"));

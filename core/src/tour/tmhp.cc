@@ -56,9 +56,8 @@ absl::StatusOr<TmhpPath> SolveTmhp(Point start, absl::Span<const Point> targets,
   if (absl::Status s = options.Validate(); !s.ok()) return s;
   if (absl::Status s = ValidatePoint(start, "start"); !s.ok()) return s;
   for (std::size_t i = 0; i < targets.size(); ++i) {
-    if (absl::Status s = ValidatePoint(targets[i], absl::StrCat("targets[", i, "]")); !s.ok()) {
-      return s;
-    }
+    if (std::isfinite(targets[i].x) && std::isfinite(targets[i].y)) continue;
+    return ValidatePoint(targets[i], absl::StrCat("targets[", i, "]"));
   }
   TmhpPath out;
   if (targets.empty()) {
