@@ -6,13 +6,48 @@
 #define EVASION_SERVER_GRPC_SERVICE_H_
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 
 #include "evasion/v1/evasion.grpc.pb.h"
+#include "google/protobuf/arena.h"
+#include "grpcpp/support/message_allocator.h"
 #include "server/auth.h"
 #include "server/dispatch.h"
 
 namespace evasion::server {
+
+// Allocates each call's request on a protobuf Arena whose first block lives in the
+// holder itself (one heap allocation per call instead of one per repeated Point), and its
+// response on the heap, so that the handler's heap result is swapped in, not copied.
+// Thread-safe (stateless).
+template <class Request, class Response>
+class ArenaRequestAllocator final : public grpc::MessageAllocator<Request, Response> {
+ public:
+  grpc::MessageHolder<Request, Response>* AllocateMessages() override { return new Holder; }
+
+ private:
+  class Holder final : public grpc::MessageHolder<Request, Response> {
+   public:
+    Holder() : arena_(Options(initial_, sizeof(initial_))) {
+      this->set_request(google::protobuf::Arena::CreateMessage<Request>(&arena_));
+      this->set_response(&response_);
+    }
+    void Release() override { delete this; }
+
+   private:
+    static google::protobuf::ArenaOptions Options(char* block, std::size_t size) {
+      google::protobuf::ArenaOptions options;
+      options.initial_block = block;
+      options.initial_block_size = size;
+      return options;
+    }
+    // 4 KiB hold a request of about 100 evaders; larger ones continue on the heap.
+    alignas(16) char initial_[4096];
+    google::protobuf::Arena arena_;
+    Response response_;
+  };
+};
 
 class EvasionGrpcService final : public v1::EvasionService::CallbackService {
  public:
@@ -25,7 +60,13 @@ class EvasionGrpcService final : public v1::EvasionService::CallbackService {
       : dispatcher_(dispatcher),
         abort_(abort),
         max_deadline_ms_(max_deadline_ms),
-        tokens_(tokens) {}
+        tokens_(tokens) {
+    SetMessageAllocatorFor_ComputeStrategy(&strategy_allocator_);
+    SetMessageAllocatorFor_InterceptTime(&intercept_allocator_);
+    SetMessageAllocatorFor_UpperBound(&bound_allocator_);
+    SetMessageAllocatorFor_CaptureTour(&tour_allocator_);
+    SetMessageAllocatorFor_PlanCapture(&plan_allocator_);
+  }
 
   grpc::ServerUnaryReactor* ComputeStrategy(grpc::CallbackServerContext* context,
                                             const v1::ComputeStrategyRequest* request,
@@ -53,6 +94,13 @@ class EvasionGrpcService final : public v1::EvasionService::CallbackService {
   const std::atomic<bool>* abort_;
   int64_t max_deadline_ms_;
   const TokenSet* tokens_;
+  ArenaRequestAllocator<v1::ComputeStrategyRequest, v1::ComputeStrategyResponse>
+      strategy_allocator_;
+  ArenaRequestAllocator<v1::InterceptTimeRequest, v1::InterceptTimeResponse>
+      intercept_allocator_;
+  ArenaRequestAllocator<v1::UpperBoundRequest, v1::UpperBoundResponse> bound_allocator_;
+  ArenaRequestAllocator<v1::CaptureTourRequest, v1::CaptureTourResponse> tour_allocator_;
+  ArenaRequestAllocator<v1::PlanCaptureRequest, v1::PlanCaptureResponse> plan_allocator_;
 };
 
 }  // namespace evasion::server

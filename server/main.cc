@@ -8,11 +8,18 @@
 #include <cstdio>
 
 #include "CLI/CLI.hpp"
+#include "absl/synchronization/mutex.h"
 #include "server/options.h"
 #include "server/request_log.h"
 #include "server/server.h"
 
 int main(int argc, char** argv) {
+  // Debian builds abseil without NDEBUG, which leaves absl::Mutex's deadlock detection on:
+  // gRPC's mutexes then keep a global lock graph with stack traces (GraphCycles). Off, a
+  // health Check costs 53.1 k instead of 58.6 k instructions in the server (callgrind,
+  // docs/benchmarks.md). A release server does not pay for a debugging aid; turn it off
+  // before any thread exists.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   evasion::server::ServerOptions options;
   CLI::App app{
       "evasion-server: cooperative evasion strategy service (gRPC, HTTP/JSON, "
