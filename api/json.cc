@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -252,59 +253,59 @@ absl::Status ParseJson(std::string_view json, google::protobuf::Message* message
 
 namespace {
 
-// Bounded-cost printing of the bulky repeated fields of responses (intercepts, curve rows,
-// speeds, order). protobuf 3.21 prints with always_print_primitive_fields by first
-// building a tree of the whole message (DefaultValueObjectWriter): about 60 times the
-// encoded size in memory and seconds for a 4 MiB response, which would let serialisation
-// outlive a deadline. Fields whose elements are numbers, bools or messages of those are
-// printed here in protobuf's own format (doubles as SimpleDtoa: %.15g, or %.17g when that
-// does not round-trip; uint32 and bool bare; every field, in declaration order) and
-// spliced into protobuf's output of the rest. json_test checks both give the same text.
-bool IsFlatScalar(const FieldDescriptor* f) {
-  switch (f->cpp_type()) {
-    case FieldDescriptor::CPPTYPE_DOUBLE:
-    case FieldDescriptor::CPPTYPE_UINT32:
-    case FieldDescriptor::CPPTYPE_INT32:
-    case FieldDescriptor::CPPTYPE_BOOL:
-      return true;
-    default:
-      return false;
-  }
-}
-
-// A message type every field of which is a singular flat scalar or such a message.
-bool IsFlatMessage(const google::protobuf::Descriptor* d, int depth = 0) {
-  if (depth > 4) return false;
-  for (int i = 0; i < d->field_count(); ++i) {
-    const FieldDescriptor* f = d->field(i);
-    if (f->is_repeated() || f->has_presence() != (f->message_type() != nullptr)) return false;
-    if (f->message_type() != nullptr) {
-      if (!IsFlatMessage(f->message_type(), depth + 1)) return false;
-    } else if (!IsFlatScalar(f)) {
-      return false;
-    }
-  }
-  return true;
-}
-
-bool IsBulk(const FieldDescriptor* f) {
-  if (!f->is_repeated() || f->is_map()) return false;
-  return f->message_type() != nullptr ? IsFlatMessage(f->message_type()) : IsFlatScalar(f);
-}
-
+// Printing of responses in protobuf's own JSON format without protobuf's printer.
+// protobuf 3.21 prints with always_print_primitive_fields by first building a tree of the
+// whole message (DefaultValueObjectWriter) after a round trip through the binary form:
+// about 60 times the encoded size in memory, seconds for a 4 MiB response (which would
+// let serialisation outlive a deadline), and most of an HTTP call's CPU for small ones.
+// This printer walks the message by reflection and writes the same text: every field in
+// declaration order; scalars without presence always; unset message fields and unset
+// fields with presence left out; doubles as SimpleDtoa (%.15g, or %.17g when that does
+// not round-trip); 32-bit integers and bools bare, 64-bit integers quoted; enums by name
+// (by number when unknown); strings of plain characters as they are. Anything else (a
+// float, a map, a well-known type, a non-finite double, a string needing escapes) makes
+// it return false and protobuf prints the whole message. json_test compares the two on
+// seeded random messages of every response type.
 bool AppendDouble(std::string* out, double v) {
   if (!std::isfinite(v)) return false;
+  // std::to_chars with a precision prints exactly what printf's %.Ng prints (C++17
+  // [charconv.to.chars]) through Ryu, not glibc's multi-precision printf_fp, and
+  // from_chars reads it back without strtod: the same text, and the printing of an
+  // InterceptTime n = 10 answer fell from 418 k to 125 k instructions (callgrind,
+  // docs/benchmarks.md).
   char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.15g", v);
-  if (std::strtod(buf, nullptr) != v) std::snprintf(buf, sizeof(buf), "%.17g", v);
-  out->append(buf);
+  auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::general, 15);
+  double back = 0.0;
+  std::from_chars(buf, end, back);
+  if (ec != std::errc() || back != v) {
+    end = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::general, 17).ptr;
+  }
+  out->append(buf, end);
   return true;
 }
 
-bool AppendFlatMessage(std::string* out, const Message& m);
+// Characters protobuf's JSON escaping leaves as they are (a conservative subset).
+bool IsPlainChar(char c) {
+  if (std::isalnum(static_cast<unsigned char>(c))) return true;
+  static constexpr std::string_view kPlain = " .,:;-_()[]{}/+*!?#%^|~@$";
+  return kPlain.find(c) != std::string_view::npos;
+}
+
+bool AppendPlainString(std::string* out, const std::string& s) {
+  for (char c : s) {
+    if (!IsPlainChar(c)) return false;
+  }
+  out->push_back('"');
+  out->append(s);
+  out->push_back('"');
+  return true;
+}
+
+bool AppendMessage(std::string* out, const Message& m, int depth);
 
 // Element `index` of repeated `f`, or singular `f` when index < 0.
-bool AppendFlatValue(std::string* out, const Message& m, const FieldDescriptor* f, int index) {
+bool AppendValue(std::string* out, const Message& m, const FieldDescriptor* f, int index,
+                 int depth) {
   const Reflection* r = m.GetReflection();
   const bool rep = index >= 0;
   switch (f->cpp_type()) {
@@ -316,66 +317,87 @@ bool AppendFlatValue(std::string* out, const Message& m, const FieldDescriptor* 
     case FieldDescriptor::CPPTYPE_INT32:
       absl::StrAppend(out, rep ? r->GetRepeatedInt32(m, f, index) : r->GetInt32(m, f));
       return true;
+    case FieldDescriptor::CPPTYPE_UINT64:
+      absl::StrAppend(out, "\"", rep ? r->GetRepeatedUInt64(m, f, index) : r->GetUInt64(m, f),
+                      "\"");
+      return true;
+    case FieldDescriptor::CPPTYPE_INT64:
+      absl::StrAppend(out, "\"", rep ? r->GetRepeatedInt64(m, f, index) : r->GetInt64(m, f),
+                      "\"");
+      return true;
     case FieldDescriptor::CPPTYPE_BOOL:
       out->append((rep ? r->GetRepeatedBool(m, f, index) : r->GetBool(m, f)) ? "true" : "false");
       return true;
+    case FieldDescriptor::CPPTYPE_ENUM: {
+      const int v = rep ? r->GetRepeatedEnumValue(m, f, index) : r->GetEnumValue(m, f);
+      const google::protobuf::EnumValueDescriptor* e = f->enum_type()->FindValueByNumber(v);
+      if (e == nullptr) {
+        absl::StrAppend(out, v);
+        return true;
+      }
+      return AppendPlainString(out, e->name());
+    }
+    case FieldDescriptor::CPPTYPE_STRING: {
+      if (f->type() == FieldDescriptor::TYPE_BYTES) return false;
+      std::string scratch;
+      const std::string& v = rep ? r->GetRepeatedStringReference(m, f, index, &scratch)
+                                 : r->GetStringReference(m, f, &scratch);
+      return AppendPlainString(out, v);
+    }
     case FieldDescriptor::CPPTYPE_MESSAGE:
-      return AppendFlatMessage(out, rep ? r->GetRepeatedMessage(m, f, index) : r->GetMessage(m, f));
-    default:
+      return AppendMessage(out, rep ? r->GetRepeatedMessage(m, f, index) : r->GetMessage(m, f),
+                           depth + 1);
+    default:  // float
       return false;
   }
 }
 
-bool AppendFlatMessage(std::string* out, const Message& m) {
-  const google::protobuf::Descriptor* d = m.GetDescriptor();
-  const Reflection* r = m.GetReflection();
-  out->push_back('{');
-  bool first = true;
-  for (int i = 0; i < d->field_count(); ++i) {
-    const FieldDescriptor* f = d->field(i);
-    // protobuf prints every scalar but leaves out a message field that is not set.
-    if (f->message_type() != nullptr && !r->HasField(m, f)) continue;
-    if (!first) out->push_back(',');
-    first = false;
-    absl::StrAppend(out, "\"", f->name(), "\":");
-    if (!AppendFlatValue(out, m, f, -1)) return false;
+bool AppendField(std::string* out, const Message& m, const FieldDescriptor* f, bool* first,
+                 int depth) {
+  if (f->is_map()) return false;
+  if (!*first) out->push_back(',');
+  *first = false;
+  absl::StrAppend(out, "\"", f->name(), "\":");
+  if (!f->is_repeated()) return AppendValue(out, m, f, -1, depth);
+  out->push_back('[');
+  const int n = m.GetReflection()->FieldSize(m, f);
+  for (int k = 0; k < n; ++k) {
+    if (k > 0) out->push_back(',');
+    if (!AppendValue(out, m, f, k, depth)) return false;
   }
-  out->push_back('}');
+  out->push_back(']');
   return true;
 }
 
-// Compact JSON of `message` with its bulky repeated fields printed here; false when an
-// element is outside what this printer handles (then protobuf prints all of it).
-bool ToJsonSpliced(const Message& message, const google::protobuf::util::JsonPrintOptions& options,
-                   std::string* out) {
-  const google::protobuf::Descriptor* d = message.GetDescriptor();
-  const Reflection* r = message.GetReflection();
-  std::vector<const FieldDescriptor*> bulk;
+bool AppendMessage(std::string* out, const Message& m, int depth) {
+  const google::protobuf::Descriptor* d = m.GetDescriptor();
+  if (depth > 16 || d->well_known_type() != google::protobuf::Descriptor::WELLKNOWNTYPE_UNSPECIFIED) {
+    return false;
+  }
+  const Reflection* r = m.GetReflection();
+  out->push_back('{');
+  bool first = true;
+  // protobuf's order: the fields outside any oneof in declaration order (an unset message
+  // field left out), then the members of oneofs (proto3 `optional` included) that are
+  // set, by field number.
   for (int i = 0; i < d->field_count(); ++i) {
-    if (IsBulk(d->field(i)) && r->FieldSize(message, d->field(i)) > 0) bulk.push_back(d->field(i));
+    const FieldDescriptor* f = d->field(i);
+    if (f->containing_oneof() != nullptr) continue;
+    if (f->message_type() != nullptr && !f->is_repeated() && !r->HasField(m, f)) continue;
+    if (!AppendField(out, m, f, &first, depth)) return false;
   }
-  if (bulk.empty()) return false;
-  std::unique_ptr<Message> rest(message.New());
-  rest->CopyFrom(message);
-  for (const FieldDescriptor* f : bulk) rest->GetReflection()->ClearField(rest.get(), f);
-  std::string head;
-  if (!google::protobuf::util::MessageToJsonString(*rest, &head, options).ok()) return false;
-  out->clear();
-  std::size_t from = 0;
-  for (const FieldDescriptor* f : bulk) {
-    const std::string empty = absl::StrCat("\"", f->name(), "\":[]");
-    const std::size_t at = head.find(empty, from);
-    if (at == std::string::npos) return false;
-    out->append(head, from, at + empty.size() - 1 - from);  // up to and with '['
-    const int n = r->FieldSize(message, f);
-    for (int k = 0; k < n; ++k) {
-      if (k > 0) out->push_back(',');
-      if (!AppendFlatValue(out, message, f, k)) return false;
-    }
-    out->push_back(']');
-    from = at + empty.size();
+  std::vector<const FieldDescriptor*> set;
+  for (int i = 0; i < d->field_count(); ++i) {
+    const FieldDescriptor* f = d->field(i);
+    if (f->containing_oneof() != nullptr && r->HasField(m, f)) set.push_back(f);
   }
-  out->append(head, from, std::string::npos);
+  std::sort(set.begin(), set.end(), [](const FieldDescriptor* a, const FieldDescriptor* b) {
+    return a->number() < b->number();
+  });
+  for (const FieldDescriptor* f : set) {
+    if (!AppendField(out, m, f, &first, depth)) return false;
+  }
+  out->push_back('}');
   return true;
 }
 
@@ -390,6 +412,11 @@ std::string ToJsonWithProtobuf(const google::protobuf::Message& message) {
   return out;
 }
 
+bool ToJsonWithoutProtobuf(const google::protobuf::Message& message, std::string* out) {
+  out->clear();
+  return AppendMessage(out, message, 0);
+}
+
 std::string ToJson(const google::protobuf::Message& message, bool pretty) {
   google::protobuf::util::JsonPrintOptions options;
   options.add_whitespace = pretty;
@@ -397,7 +424,7 @@ std::string ToJson(const google::protobuf::Message& message, bool pretty) {
   options.preserve_proto_field_names = true;
   options.always_print_enums_as_ints = false;
   std::string out;
-  if (!pretty && ToJsonSpliced(message, options, &out)) return out;
+  if (!pretty && ToJsonWithoutProtobuf(message, &out)) return out;
   out.clear();
   // Printing a valid in-memory message cannot fail in the proto3 JSON mapping.
   (void)google::protobuf::util::MessageToJsonString(message, &out, options);

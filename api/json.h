@@ -59,6 +59,12 @@ std::string JsonQuote(std::string_view s);
 // slow and memory-hungry for large messages; the reference for tests.
 std::string ToJsonWithProtobuf(const google::protobuf::Message& message);
 
+// The printer ToJson tries first (compact only): the same text as protobuf's, written by
+// a reflection walk. False when `message` holds something it leaves to protobuf (a float,
+// a map, a well-known type, a non-finite double, a string that needs escaping); `out` is
+// then unspecified. Exposed for tests.
+bool ToJsonWithoutProtobuf(const google::protobuf::Message& message, std::string* out);
+
 }  // namespace evasion::api
 
 #endif  // EVASION_API_JSON_H_

@@ -4,11 +4,15 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <random>
+#include <string>
 
 #include "api/handlers.h"
 #include "api/test_util.h"
 #include "evasion/v1/evasion.pb.h"
+#include "google/protobuf/descriptor.h"
+#include "google/protobuf/message.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -253,6 +257,110 @@ TEST(ToJson, AnInterceptWithoutAPointPrintsAsProtobufDoes) {
   EXPECT_EQ(ToJson(r), ToJsonWithProtobuf(r));
   r.mutable_intercepts(0)->mutable_point()->set_x(2.0);
   EXPECT_EQ(ToJson(r), ToJsonWithProtobuf(r));
+}
+
+// Fills every field of `m` (and of its sub-messages, to depth 3) by reflection with
+// awkward values: doubles of every magnitude, 64-bit integers, enum names and unknown
+// enum numbers, plain strings and, with `escapes`, strings protobuf must escape; fields
+// with presence and sub-messages sometimes unset, repeated fields of 0 to 4 elements.
+void FillRandomly(google::protobuf::Message* m, std::mt19937_64& rng, bool escapes,
+                  int depth = 0) {
+  const google::protobuf::Descriptor* d = m->GetDescriptor();
+  const google::protobuf::Reflection* r = m->GetReflection();
+  using F = google::protobuf::FieldDescriptor;
+  auto string_value = [&] {
+    static const char* kPlain[] = {"", "EXACT", "proven optimal (n = 12)", "a-b_c.d/e",
+                                   "x, y: [1, 2]"};
+    static const char* kEscaped[] = {"quote \" inside", "back\\slash", "tag <b>", "a & b",
+                                     "line\nbreak", "caf\xc3\xa9", "it's"};
+    return escapes && rng() % 2 ? std::string(kEscaped[rng() % 7]) : std::string(kPlain[rng() % 5]);
+  };
+  for (int i = 0; i < d->field_count(); ++i) {
+    const F* f = d->field(i);
+    const int count = f->is_repeated() ? static_cast<int>(rng() % 5) : 1;
+    if (!f->is_repeated() && (f->has_presence() || f->message_type()) && rng() % 3 == 0) continue;
+    for (int k = 0; k < count; ++k) {
+      switch (f->cpp_type()) {
+        case F::CPPTYPE_DOUBLE: {
+          const double v = AwkwardDouble(rng);
+          f->is_repeated() ? r->AddDouble(m, f, v) : r->SetDouble(m, f, v);
+          break;
+        }
+        case F::CPPTYPE_UINT32: {
+          const uint32_t v = static_cast<uint32_t>(rng() >> (rng() % 32));
+          f->is_repeated() ? r->AddUInt32(m, f, v) : r->SetUInt32(m, f, v);
+          break;
+        }
+        case F::CPPTYPE_INT32: {
+          const int32_t v = static_cast<int32_t>(rng());
+          f->is_repeated() ? r->AddInt32(m, f, v) : r->SetInt32(m, f, v);
+          break;
+        }
+        case F::CPPTYPE_UINT64: {
+          const uint64_t v = rng() >> (rng() % 64);
+          f->is_repeated() ? r->AddUInt64(m, f, v) : r->SetUInt64(m, f, v);
+          break;
+        }
+        case F::CPPTYPE_INT64: {
+          const int64_t v = static_cast<int64_t>(rng());
+          f->is_repeated() ? r->AddInt64(m, f, v) : r->SetInt64(m, f, v);
+          break;
+        }
+        case F::CPPTYPE_BOOL: {
+          const bool v = rng() % 2 == 0;
+          f->is_repeated() ? r->AddBool(m, f, v) : r->SetBool(m, f, v);
+          break;
+        }
+        case F::CPPTYPE_ENUM: {
+          const google::protobuf::EnumDescriptor* e = f->enum_type();
+          const int v = rng() % 5 == 0 ? 1000 + static_cast<int>(rng() % 7)
+                                       : e->value(static_cast<int>(rng() % e->value_count()))->number();
+          f->is_repeated() ? r->AddEnumValue(m, f, v) : r->SetEnumValue(m, f, v);
+          break;
+        }
+        case F::CPPTYPE_STRING: {
+          const std::string v = string_value();
+          f->is_repeated() ? r->AddString(m, f, v) : r->SetString(m, f, v);
+          break;
+        }
+        case F::CPPTYPE_MESSAGE:
+          if (depth < 3) {
+            FillRandomly(f->is_repeated() ? r->AddMessage(m, f) : r->MutableMessage(m, f), rng,
+                         escapes, depth + 1);
+          }
+          break;
+        default:
+          break;
+      }
+    }
+  }
+}
+
+TEST(ToJson, EveryMessageOfTheSchemaPrintsExactlyAsProtobufDoes) {
+  const google::protobuf::FileDescriptor* file = v1::InterceptTimeResponse::descriptor()->file();
+  std::mt19937_64 rng(20261214);
+  int fast = 0;
+  int total = 0;
+  for (int t = 0; t < file->message_type_count(); ++t) {
+    const google::protobuf::Descriptor* d = file->message_type(t);
+    const google::protobuf::Message* prototype =
+        google::protobuf::MessageFactory::generated_factory()->GetPrototype(d);
+    for (int trial = 0; trial < 60; ++trial) {
+      std::unique_ptr<google::protobuf::Message> m(prototype->New());
+      FillRandomly(m.get(), rng, /*escapes=*/trial % 3 == 2);
+      std::string mine;
+      const bool took = ToJsonWithoutProtobuf(*m, &mine);
+      const std::string theirs = ToJsonWithProtobuf(*m);
+      if (took) {
+        ++fast;
+        EXPECT_EQ(mine, theirs) << d->full_name() << " trial " << trial;
+      }
+      EXPECT_EQ(ToJson(*m), theirs) << d->full_name() << " trial " << trial;
+      ++total;
+    }
+  }
+  // Strings that need escaping are left to protobuf; everything else is printed here.
+  EXPECT_GT(fast, total / 2) << fast << " of " << total;
 }
 
 }  // namespace
