@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# The service-edge throughput table of docs/benchmarks.md, in one run: starts a real
+# evasion-server (default flags, --log-level warn) on free loopback ports and drives it
+# with h2load (Debian's nghttp2-client): the library's own grpc.health.v1 Check (the
+# yardstick), gRPC InterceptTime n = 10 and n = 100 at 64 calls in flight, HTTP/1.1
+# keep-alive POST /v1/intercept-time n = 10, and the same gRPC call at 4 in flight. A call
+# counts only when the server's evasion_requests_total{code="OK"} moved by it (scraped
+# before and after each row), because h2load counts gRPC errors in trailers as HTTP 200.
+# Prints one markdown table with the ratios of that run.
+# Usage: benchmarks/edge_h2load.sh [BIN_DIR] [CALLS]   (default build/bin, 20000)
+# Performance numbers only: nothing is asserted. Traffic goes to 127.0.0.1 only.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="${1:-$root/build/bin}"
+calls="${2:-20000}"
+command -v h2load >/dev/null || { echo "edge_h2load.sh: h2load not found (apt-get install nghttp2-client)" >&2; exit 2; }
+work="$(mktemp -d)"
+read -r grpc_port http_port metrics_port < <("$root/scripts/free_ports.sh" 3)
+"$bin/evasion-server" --grpc-port "$grpc_port" --http-port "$http_port" \
+  --metrics-port "$metrics_port" --log-level warn ${EVASION_SERVER_FLAGS:-} &
+server_pid=$!
+trap 'kill -TERM "$server_pid" 2>/dev/null; wait "$server_pid" 2>/dev/null; rm -rf "$work"' EXIT
+for _ in $(seq 1 100); do
+  curl -fsS --max-time 1 "http://127.0.0.1:$http_port/readyz" >/dev/null 2>&1 && break
+  sleep 0.1
+done
+
+# Request bodies: InterceptTimeRequest with n seeded evaders at speed 0.4, as gRPC frames
+# (flag byte, 4-byte length, message) and as proto3 JSON; the health frame is empty.
+/usr/bin/python3 - "$root/tests/e2e" "$work" <<'PY'
+import random, struct, sys
+sys.path.insert(0, sys.argv[1])
+import harness
+from google.protobuf import json_format
+pb = harness.load_stubs()["evasion_pb2"]
+out = sys.argv[2]
+def frame(msg):
+    data = msg.SerializeToString()
+    return b"\0" + struct.pack(">I", len(data)) + data
+for n in (10, 100):
+    rng = random.Random(n)
+    r = pb.InterceptTimeRequest()
+    for _ in range(n):
+        p = r.evaders.add(); p.x = rng.uniform(-20, 20); p.y = rng.uniform(-20, 20)
+        r.speeds.append(0.4)
+    open(f"{out}/it{n}.grpc", "wb").write(frame(r))
+    open(f"{out}/it{n}.json", "w").write(json_format.MessageToJson(r))
+open(f"{out}/health.grpc", "wb").write(b"\0\0\0\0\0")
+PY
+
+ok_count() {  # OK calls the server counted for InterceptTime on transport $1
+  curl -fsS "http://127.0.0.1:$metrics_port/metrics" |
+    awk -v t="$1" '$1 ~ /^evasion_requests_total\{/ && $1 ~ /method="InterceptTime"/ &&
+                   $1 ~ /code="OK"/ && $1 ~ ("transport=\"" t "\"") { s += $2 } END { print s + 0 }'
+}
+G="http://127.0.0.1:$grpc_port"
+GH=(-H 'content-type: application/grpc' -H 'te: trailers')
+rows=()
+run() {  # label in_flight transport h2load-args...
+  local label="$1" inflight="$2" transport="$3"; shift 3
+  local before after out secs done_
+  before=$(ok_count "$transport")
+  out="$(h2load -t 1 "$@" 2>&1)"
+  after=$(ok_count "$transport")
+  secs=$(grep -oP 'finished in \K[0-9.]+(ms|s)' <<<"$out" | head -1 |
+         awk '/ms$/ { printf "%.3f", $0 / 1000; next } { printf "%.3f", $0 + 0 }')
+  done_=$(grep -oP 'requests: .* \K[0-9]+(?= succeeded)' <<<"$out" | head -1)
+  local counted=$((after - before))
+  [[ "$label" == *health* ]] && counted="$done_"
+  rows+=("$label|$inflight|$counted/$calls|$secs")
+}
+run "gRPC health Check" 64 grpc -c 4 -m 16 -n "$calls" "${GH[@]}" -d "$work/health.grpc" \
+  "$G/grpc.health.v1.Health/Check"
+run "gRPC InterceptTime n = 10" 64 grpc -c 4 -m 16 -n "$calls" "${GH[@]}" -d "$work/it10.grpc" \
+  "$G/evasion.v1.EvasionService/InterceptTime"
+run "gRPC InterceptTime n = 100" 64 grpc -c 4 -m 16 -n "$calls" "${GH[@]}" -d "$work/it100.grpc" \
+  "$G/evasion.v1.EvasionService/InterceptTime"
+run "HTTP/1.1 keep-alive POST n = 10" 4 http --h1 -c 4 -n "$calls" \
+  -H 'content-type: application/json' -d "$work/it10.json" \
+  "http://127.0.0.1:$http_port/v1/intercept-time"
+run "gRPC InterceptTime n = 10, 4 in flight" 4 grpc -c 4 -m 1 -n "$calls" "${GH[@]}" \
+  -d "$work/it10.grpc" "$G/evasion.v1.EvasionService/InterceptTime"
+
+/usr/bin/python3 - "${rows[@]}" <<'PY'
+import sys
+rows = [r.split("|") for r in sys.argv[1:]]
+rate = {}
+for label, _, counted, secs in rows:
+    s = float(secs) if secs else 0.0
+    rate[label] = int(counted.split("/")[0]) / s if s > 0 else 0.0
+health, g10 = rate["gRPC health Check"], rate["gRPC InterceptTime n = 10"]
+g10_4 = rate["gRPC InterceptTime n = 10, 4 in flight"]
+print("| call | in flight | OK calls (server-counted) | time s | OK calls/s | ratio |")
+print("|---|---:|---:|---:|---:|---|")
+for label, inflight, counted, secs in rows:
+    ratio = ""
+    if label in ("gRPC InterceptTime n = 10", "gRPC InterceptTime n = 100"):
+        ratio = "%.2fx health" % (rate[label] / health)
+    elif label.startswith("HTTP"):
+        ratio = "%.2fx gRPC n = 10 at 64 in flight, %.2fx at 4 in flight" % (
+            rate[label] / g10, rate[label] / g10_4)
+    print(f"| {label} | {inflight} | {counted} | {secs} | {rate[label]:.0f} | {ratio} |")
+PY
