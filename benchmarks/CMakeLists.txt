@@ -5,6 +5,11 @@ add_executable(evasion-core-bench core_bench.cc)
 target_link_libraries(evasion-core-bench PRIVATE evasion_core benchmark::benchmark
   evasion_warnings)
 
+# The request boundary's JSON reader against protobuf's parser.
+add_executable(evasion-json-bench json_bench.cc)
+target_link_libraries(evasion-json-bench PRIVATE evasion_api evasion_proto benchmark::benchmark
+  evasion_warnings)
+
 # Closed-loop gRPC load against a running evasion-server on loopback.
 add_executable(evasion-loadgen loadgen.cc)
 target_link_libraries(evasion-loadgen PRIVATE evasion_api evasion_proto gRPC::grpc++ CLI11::CLI11
