@@ -9,9 +9,11 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
 #include "google/protobuf/message.h"
 
 namespace evasion::api {
@@ -39,8 +41,23 @@ class JsonObject {
     return Add(key, std::string_view(value));
   }
   JsonObject& Add(std::string_view key, int64_t value);
+  JsonObject& Add(std::string_view key, bool value);
   // `value` with `decimals` digits after the point; non-finite values print as null.
   JsonObject& AddFixed(std::string_view key, double value, int decimals);
+  // `value` as %.<digits>g (17 round-trips every double); non-finite values print as null.
+  JsonObject& AddDouble(std::string_view key, double value, int digits = 17);
+  // An array of integers: "key": [1,2,3] (no spaces inside, in every style).
+  template <class Int>
+  JsonObject& AddIntegers(std::string_view key, const std::vector<Int>& values) {
+    Key(key);
+    out_ += '[';
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (i > 0) out_ += ',';
+      absl::StrAppend(&out_, values[i]);
+    }
+    out_ += ']';
+    return *this;
+  }
 
   // The object, closed. The writer is not used afterwards.
   std::string Finish();

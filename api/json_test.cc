@@ -2,6 +2,7 @@
 #include "api/json.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -10,6 +11,7 @@
 #include "api/test_util.h"
 #include "evasion/v1/evasion.pb.h"
 #include "gmock/gmock.h"
+#include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
 
 namespace evasion::api {
@@ -253,6 +255,139 @@ TEST(ToJson, AnInterceptWithoutAPointPrintsAsProtobufDoes) {
   EXPECT_EQ(ToJson(r), ToJsonWithProtobuf(r));
   r.mutable_intercepts(0)->mutable_point()->set_x(2.0);
   EXPECT_EQ(ToJson(r), ToJsonWithProtobuf(r));
+}
+
+TEST(ParseJson, ErrorsNameTheFieldPath) {
+  v1::InterceptTimeRequest r;
+  absl::Status s = ParseJson(R"({"evaders":[{"x":1},{"x":1,"w":2}]})", &r);
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument,
+                          HasSubstr("(evaders[1]) w: Cannot find field.")));
+  s = ParseJson(R"({"evaders":[{"x":1},{"x":"one"}]})", &r);
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument,
+                          HasSubstr(R"((evaders[1].x): invalid value "one" for type TYPE_DOUBLE)")));
+  s = ParseJson(R"({"evaders":[1]})", &r);
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument,
+                          HasSubstr("(evaders[0]): invalid value 1 for type "
+                                    "type.googleapis.com/evasion.v1.Point")));
+  s = ParseJson(R"({"evaders":[{"x":1e999}]})", &r);
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument,
+                          HasSubstr("Number exceeds the range of double.")));
+}
+
+TEST(ParseJson, ReadsNumbersAsTheProto3MappingDoes) {
+  v1::ComputeStrategyRequest r;
+  // Numbers as strings; an integral number with an exponent for an integer field.
+  ASSERT_TRUE(ParseJson(R"({"u_min":"0.1","seq_grec_max_passes":"3","seed":1e3,
+                            "include_intercepts":"true"})", &r).ok());
+  EXPECT_EQ(r.u_min(), 0.1);
+  EXPECT_EQ(r.seq_grec_max_passes(), 3u);
+  EXPECT_EQ(r.seed(), 1000u);
+  EXPECT_TRUE(r.include_intercepts());
+  ASSERT_TRUE(ParseJson(R"({"evaders":[{"x":1e-400}]})", &r).ok());  // underflow reads as 0
+  EXPECT_EQ(r.evaders(0).x(), 0.0);
+  for (const char* bad : {R"({"seed":1.5})", R"({"seed":-1})", R"({"seed":"1e3"})",
+                          R"({"seed":"0x10"})", R"({"seq_grec_max_passes":4294967296})",
+                          R"({"seq_grec_max_passes":-1})", R"({"delta":" 0.1"})",
+                          R"({"include_intercepts":1})", R"({"seed":18446744073709551616})",
+                          R"({"u_min":true})", R"({"u_min":[0.1]})", R"({"u_min":{}})"}) {
+    EXPECT_THAT(ParseJson(bad, &r), StatusIs(absl::StatusCode::kInvalidArgument,
+                                             HasSubstr("invalid value")))
+        << bad;
+  }
+}
+
+TEST(ParseJson, NullIsNotSetAndNullElementsAreSkipped) {
+  v1::ComputeStrategyRequest r;
+  ASSERT_TRUE(ParseJson(R"({"pursuer":null,"u_min":null,"algorithm":null,
+                            "evaders":[null,{"x":2},null]})", &r).ok());
+  EXPECT_FALSE(r.has_pursuer());
+  EXPECT_EQ(r.u_min(), 0.0);
+  ASSERT_EQ(r.evaders_size(), 1);
+  EXPECT_EQ(r.evaders(0).x(), 2.0);
+}
+
+TEST(ParseJson, StringsAreUnescapedAndMustBeUtf8) {
+  v1::Error e;
+  ASSERT_TRUE(ParseJson(R"({"message":"a\"b\\c\/d\n\u00e9\ud83d\ude00"})", &e).ok());
+  EXPECT_EQ(e.message(), "a\"b\\c/d\n\xc3\xa9\xf0\x9f\x98\x80");
+  // An escaped key names the same field.
+  ASSERT_TRUE(ParseJson(R"({"m\u0065ssage":"x"})", &e).ok());
+  EXPECT_EQ(e.message(), "x");
+  for (const char* bad : {"{\"message\":\"\xff\"}", "{\"message\":\"\xc0\xaf\"}",
+                          R"({"message":"\ud83d"})", R"({"message":"\ude00x"})",
+                          R"({"message":"\x"})", R"({"message":"\u12"})",
+                          "{\"message\":\"a\nb\"}", R"({"message":1})"}) {
+    EXPECT_THAT(ParseJson(bad, &e), StatusIs(absl::StatusCode::kInvalidArgument,
+                                             HasSubstr("not valid JSON for evasion.v1.Error")))
+        << bad;
+  }
+}
+
+// Every -0.0 in `m` made +0.0 (protobuf reads "-0" as +0; this reader keeps the sign).
+void PositiveZeros(google::protobuf::Message* m) {
+  const google::protobuf::Reflection* r = m->GetReflection();
+  for (int i = 0; i < m->GetDescriptor()->field_count(); ++i) {
+    const google::protobuf::FieldDescriptor* f = m->GetDescriptor()->field(i);
+    if (f->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE) {
+      if (f->is_repeated()) {
+        for (int k = 0; k < r->FieldSize(*m, f); ++k) {
+          if (r->GetRepeatedDouble(*m, f, k) == 0.0) r->SetRepeatedDouble(m, f, k, 0.0);
+        }
+      } else if (r->GetDouble(*m, f) == 0.0) {
+        r->SetDouble(m, f, 0.0);
+      }
+    } else if (f->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE) {
+      if (f->is_repeated()) {
+        for (int k = 0; k < r->FieldSize(*m, f); ++k) PositiveZeros(r->MutableRepeatedMessage(m, f, k));
+      } else if (r->HasField(*m, f)) {
+        PositiveZeros(r->MutableMessage(m, f));
+      }
+    }
+  }
+}
+
+// The second way: protobuf's own (lenient) parser. Whatever this reader accepts, protobuf
+// accepts too and reads into the same message; seeded random responses and mutants.
+TEST(ParseJson, AgreesWithProtobufOnEverythingItAccepts) {
+  std::mt19937_64 rng(4242);
+  const char kChars[] = "{}[]:,\"-.0123456789eE+ntrufalsNIy\\u";
+  int accepted = 0, rejected = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    v1::ComputeStrategyResponse a;
+    const int n = static_cast<int>(rng() % 6);
+    for (int i = 0; i < n; ++i) {
+      a.add_speeds(AwkwardDouble(rng));
+      v1::Intercept* x = a.add_intercepts();
+      x->set_time(AwkwardDouble(rng));
+      x->mutable_point()->set_x(AwkwardDouble(rng));
+      x->set_evader_index(static_cast<uint32_t>(rng()));
+      x->set_above(rng() % 2 == 0);
+    }
+    a.set_samples(rng());
+    a.set_optimality_note(trial % 3 ? "plain" : "quote \" back\\slash \xc3\xa9 \x01");
+    a.set_algorithm_used(static_cast<v1::Algorithm>(rng() % 5));
+    std::string body = ToJson(a, trial % 4 == 0);
+    for (int m = static_cast<int>(rng() % 3); m > 0 && !body.empty(); --m) {
+      const std::size_t at = rng() % body.size();
+      switch (rng() % 3) {
+        case 0: body[at] = kChars[rng() % (sizeof kChars - 1)]; break;
+        case 1: body.erase(at, 1); break;
+        default: body.insert(at, 1, kChars[rng() % (sizeof kChars - 1)]);
+      }
+    }
+    v1::ComputeStrategyResponse ours, theirs;
+    if (!ParseJson(body, &ours).ok()) {
+      ++rejected;
+      continue;
+    }
+    ++accepted;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(body, &theirs).ok()) << body;
+    PositiveZeros(&ours);
+    ASSERT_EQ(ours.SerializeAsString(), theirs.SerializeAsString()) << body;
+  }
+  std::printf("[ counts ] %d accepted, %d rejected\n", accepted, rejected);
+  EXPECT_GT(accepted, 1000);
+  EXPECT_GT(rejected, 300);
 }
 
 }  // namespace
