@@ -14,6 +14,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "api/json.h"
 #include "client/table.h"
 #include "client/util.h"
 #include "evasion/tour.h"
@@ -132,12 +133,6 @@ struct PathFlags {
   uint64_t seed = 1;
 };
 
-std::string Exact(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
-
 absl::Status RunPath(const PathFlags& f, const std::string& format, bool pretty) {
   absl::StatusOr<std::string> text = ReadInput(f.input);
   if (!text.ok()) return text.status();
@@ -200,7 +195,6 @@ absl::Status RunPath(const PathFlags& f, const std::string& format, bool pretty)
   const double area = (xmax - xmin) * (ymax - ymin);
   const double length = PathLength(*pts, path->order);
   const double ratio = area > 0.0 ? length / std::sqrt(static_cast<double>(m) * area) : NAN;
-  const std::string ratio_text = std::isfinite(ratio) ? Exact(ratio) : "null";
 
   std::string out;
   if (format == "table") {
@@ -221,15 +215,17 @@ absl::Status RunPath(const PathFlags& f, const std::string& format, bool pretty)
     }
     out += FormatTable(order);
   } else {
-    const std::string nl = pretty ? "\n  " : "";
-    const std::string colon = pretty ? ": " : ":";
-    out = absl::StrCat("{", nl, "\"order\"", colon, "[");
-    for (std::size_t i = 0; i < m; ++i) absl::StrAppend(&out, i ? "," : "", path->order[i]);
-    absl::StrAppend(&out, "],", nl, "\"length\"", colon, Exact(length), ",", nl,
-                    "\"length_over_sqrt_mA\"", colon, ratio_text, ",", nl, "\"seconds\"", colon,
-                    Num(seconds), ",", nl, "\"m\"", colon, m, ",", nl, "\"kicks\"", colon,
-                    path->kicks, ",", nl, "\"optimal\"", colon,
-                    path->optimal ? "true" : "false", pretty ? "\n" : "", "}\n");
+    out = api::JsonObject(pretty ? api::JsonObject::Style::kPretty
+                                 : api::JsonObject::Style::kCompact)
+              .AddIntegers("order", path->order)
+              .AddDouble("length", length)
+              .AddDouble("length_over_sqrt_mA", ratio)
+              .AddDouble("seconds", seconds, 10)
+              .Add("m", static_cast<int64_t>(m))
+              .Add("kicks", static_cast<int64_t>(path->kicks))
+              .Add("optimal", path->optimal)
+              .Finish() +
+          "\n";
   }
   return WriteOutput("-", out);
 }

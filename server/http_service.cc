@@ -49,6 +49,9 @@ HttpResponse ErrorResponse(const absl::Status& status) {
   return r;
 }
 
+// The /healthz and /readyz body, {"status": "SERVING"}.
+std::string ServingBody() { return api::JsonObject().Add("status", "SERVING").Finish(); }
+
 HttpResponse JsonResponse(std::string body) {
   HttpResponse r;
   r.body = std::move(body);
@@ -239,12 +242,12 @@ class Connection final : public HttpService::Impl::ConnectionBase,
     route_ = impl_->Find(path_, method_, &allowed);
     if (route_ == nullptr) {
       if (!allowed.empty()) {
-        HttpResponse r;
+        // As grpc-gateway answers a wrong method: 405 with code UNIMPLEMENTED (which
+        // ToHttpStatus maps to 501 when a handler returns it).
+        HttpResponse r = ErrorResponse(absl::UnimplementedError(absl::StrCat(
+            "method ", method_, " is not allowed on ", path_, "; use ", allowed)));
         r.status = 405;
         r.headers.emplace_back("Allow", allowed);
-        r.body = ErrorBody("METHOD_NOT_ALLOWED",
-                           absl::StrCat("method ", method_, " is not allowed on ", path_,
-                                        "; use ", allowed));
         return Respond(std::move(r), !has_body);
       }
       return Respond(ErrorResponse(absl::NotFoundError(absl::StrCat(
@@ -537,10 +540,10 @@ std::vector<HttpRoute> HttpService::Routes() {
       ApiRoute<v1::UpperBoundRequest>(),
       ApiRoute<v1::CaptureTourRequest>(),
       ApiRoute<v1::PlanCaptureRequest>(),
-      {"GET", "/healthz", "", Fixed("application/json", R"({"status": "SERVING"})")},
+      {"GET", "/healthz", "", Fixed("application/json", ServingBody())},
       {"GET", "/readyz", "",
        [this](const HttpRequest&, HttpReply r) {
-         if (ready_->load() && !abort_->load()) return r(JsonResponse(R"({"status": "SERVING"})"));
+         if (ready_->load() && !abort_->load()) return r(JsonResponse(ServingBody()));
          r(ErrorResponse(absl::UnavailableError("server is starting or shutting down")));
        }},
   };

@@ -113,7 +113,7 @@ class HttpE2eTest(unittest.TestCase):
     def test_unknown_path_is_404_and_wrong_method_405(self):
         self.assertError(post(self.server, "/v2/strategy", "{}"), 404, "NOT_FOUND")
         result = harness.http("GET", self.server.url("/v1/strategy"))
-        self.assertError(result, 405, "METHOD_NOT_ALLOWED")
+        self.assertError(result, 405, "UNIMPLEMENTED")
         self.assertEqual(result[2].get("Allow"), "POST")
 
     def test_health_and_ready(self):

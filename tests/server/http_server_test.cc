@@ -186,7 +186,7 @@ TEST_F(HttpServerTest, WrongMethodIs405WithAllow) {
   ASSERT_TRUE(get);
   EXPECT_EQ(get->status, 405);
   EXPECT_EQ(get->get_header_value("Allow"), "POST");
-  EXPECT_THAT(get->body, HasSubstr("METHOD_NOT_ALLOWED"));
+  EXPECT_THAT(get->body, HasSubstr(R"("code": "UNIMPLEMENTED")"));
   auto post = Post("/healthz", "{}");
   ASSERT_TRUE(post);
   EXPECT_EQ(post->status, 405);

@@ -63,7 +63,7 @@ class WebServingTest(unittest.TestCase):
         status, body, headers = harness.http("POST", self.server.url("/"), "{}")
         self.assertEqual(status, 405, body)
         self.assertEqual(headers.get("Allow"), "GET")
-        self.assertEqual(json.loads(body)["code"], "METHOD_NOT_ALLOWED")
+        self.assertEqual(json.loads(body)["code"], "UNIMPLEMENTED")
 
 
 if __name__ == "__main__":
