@@ -18,7 +18,6 @@ namespace evasion::api {
 namespace {
 
 // CaptureTourRequest.max_passes is kicks per point of the EMHP local search.
-constexpr uint32_t kMaxTourPasses = 100;
 
 // The n_max values of the curve: every one of 0..n, or `points` of them spread evenly.
 std::vector<uint32_t> CurveAt(uint32_t n, uint32_t points) {
@@ -138,8 +137,8 @@ absl::StatusOr<v1::CaptureTourResponse> CaptureTour(const v1::CaptureTourRequest
       !s.ok()) {
     return s;
   }
-  if (request.max_passes() > kMaxTourPasses) {
-    return InvalidFieldError("max_passes", absl::StrCat("max_passes must be <= ", kMaxTourPasses,
+  if (request.max_passes() > kMaxKicksPerPoint) {
+    return InvalidFieldError("max_passes", absl::StrCat("max_passes must be <= ", kMaxKicksPerPoint,
                                                         " (got ", request.max_passes(), ")"));
   }
 

@@ -47,11 +47,8 @@ absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(const v1::PlanCaptureRequest
                                                     const Limits& limits,
                                                     const Interrupt& interrupt) {
   const auto start = std::chrono::steady_clock::now();
-  if (request.pursuers_size() == 0) {
-    return absl::InvalidArgumentError("pursuers must contain at least 1 pursuer (got 0)");
-  }
+  // Empty pursuers or evaders are refused by PlanProblem::Validate, the one check.
   const int n = request.evaders_size();
-  if (n == 0) return absl::InvalidArgumentError("evaders must contain at least 1 evader (got 0)");
   if (static_cast<uint64_t>(n) > limits.max_plan_evaders) {
     return absl::ResourceExhaustedError(absl::StrCat(
         "evaders: ", n, " exceeds the limit of ", limits.max_plan_evaders, " for PlanCapture"));

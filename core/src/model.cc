@@ -24,10 +24,13 @@ absl::Status ValidatePoint(Point p, absl::string_view field) {
   return RequireFinite(p.y, absl::StrCat(field, ".y"));
 }
 
+absl::Status ValidateNotEmpty(std::size_t count, absl::string_view field, absl::string_view item) {
+  if (count >= 1) return absl::OkStatus();
+  return InvalidFieldError(field, absl::StrCat(field, " must contain at least 1 ", item, " (got 0)"));
+}
+
 absl::Status ValidatePositions(Point pursuer, absl::Span<const Point> evaders) {
-  if (evaders.empty()) {
-    return InvalidFieldError("evaders", "evaders must contain at least 1 evader (got 0)");
-  }
+  if (auto s = ValidateNotEmpty(evaders.size(), "evaders", "evader"); !s.ok()) return s;
   if (auto s = ValidatePoint(pursuer, "pursuer"); !s.ok()) return s;
   for (std::size_t i = 0; i < evaders.size(); ++i) {
     if (auto s = ValidatePoint(evaders[i], absl::StrCat("evaders[", i, "]")); !s.ok()) {

@@ -42,8 +42,11 @@ struct Scenario {
   absl::Status Validate() const;
 };
 
-// Checks that both coordinates are finite; names `field` + ".x" / ".y".
+// Checks that both coordinates are finite; names `field` + ".x" / ".y". The one point
+// check of the core (scenarios, plans, tours).
 absl::Status ValidatePoint(Point p, absl::string_view field);
+// Checks count >= 1: "`field` must contain at least 1 `item` (got 0)", naming `field`.
+absl::Status ValidateNotEmpty(std::size_t count, absl::string_view field, absl::string_view item);
 // Checks n >= 1 ("evaders"), then the pursuer ("pursuer") and every evader
 // ("evaders[i]") with ValidatePoint. The one check of positions for every entry point.
 absl::Status ValidatePositions(Point pursuer, absl::Span<const Point> evaders);

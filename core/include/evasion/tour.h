@@ -23,6 +23,8 @@ namespace evasion {
 
 // Held-Karp refuses more points than this (2^(m-1) (m-1) doubles of memory).
 inline constexpr std::size_t kHeldKarpMaxPoints = 16;
+// Upper limit of TourOptions::kicks_per_point (and of the API's max_passes, which sets it).
+inline constexpr double kMaxKicksPerPoint = 100.0;
 // Upper limit of TourOptions::time_limit_seconds (one day).
 inline constexpr double kMaxTourTimeLimitSeconds = 86400.0;
 
@@ -36,7 +38,7 @@ struct TourOptions {
   // Chained Lin-Kernighan kicks after the first local optimum (a local double bridge,
   // then local search from its endpoints, undone unless the objective improves), as a
   // multiple of max(m, 100). 0 disables them. Not used when time_limit_seconds > 0.
-  // REQUIRES: finite, 0 <= kicks_per_point <= 100. Default: 0.1 (about 0.15 s of CPU at
+  // REQUIRES: finite, 0 <= kicks_per_point <= kMaxKicksPerPoint. Default: 0.1 (about 0.15 s of CPU at
   // m = 10^4, shorter than 1 kick per point of the former 2-opt + Or-opt kicks).
   double kicks_per_point = 0.1;
   // A kick count kicks_per_point * max(m, 100) above this is refused (ResourceExhausted

@@ -23,16 +23,6 @@ double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
-absl::Status CheckPoint(Point p, const char* field, std::size_t i) {
-  if (!std::isfinite(p.x)) {
-    return absl::InvalidArgumentError(absl::StrCat(field, "[", i, "].x must be finite (got ", p.x, ")"));
-  }
-  if (!std::isfinite(p.y)) {
-    return absl::InvalidArgumentError(absl::StrCat(field, "[", i, "].y must be finite (got ", p.y, ")"));
-  }
-  return absl::OkStatus();
-}
-
 // Lemma 3 of docs/plan.md: whatever the plan, some pursuer must catch evader e, no sooner
 // than the earliest (straight-line) intercept from its start; the evaders may pick e's
 // speed to make that as late as possible.
@@ -159,13 +149,17 @@ const char* PlanMethodName(PlanMethod m) {
 }
 
 absl::Status PlanProblem::Validate() const {
-  if (pursuers.empty()) return absl::InvalidArgumentError("pursuers: at least one is required");
-  if (evaders.empty()) return absl::InvalidArgumentError("evaders: at least one is required");
+  if (absl::Status s = ValidateNotEmpty(pursuers.size(), "pursuers", "pursuer"); !s.ok()) return s;
+  if (absl::Status s = ValidateNotEmpty(evaders.size(), "evaders", "evader"); !s.ok()) return s;
   for (std::size_t i = 0; i < pursuers.size(); ++i) {
-    if (absl::Status s = CheckPoint(pursuers[i], "pursuers", i); !s.ok()) return s;
+    if (absl::Status s = ValidatePoint(pursuers[i], absl::StrCat("pursuers[", i, "]")); !s.ok()) {
+      return s;
+    }
   }
   for (std::size_t i = 0; i < evaders.size(); ++i) {
-    if (absl::Status s = CheckPoint(evaders[i], "evaders", i); !s.ok()) return s;
+    if (absl::Status s = ValidatePoint(evaders[i], absl::StrCat("evaders[", i, "]")); !s.ok()) {
+      return s;
+    }
   }
   if (absl::Status s = ValidateSpeedRange(u_min, u_max); !s.ok()) return s;
   if (!speeds.empty()) {

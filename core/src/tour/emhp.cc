@@ -25,13 +25,8 @@ namespace {
 absl::Status ValidatePoints(absl::Span<const Point> points) {
   if (points.empty()) return absl::InvalidArgumentError("points must not be empty");
   for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!std::isfinite(points[i].x)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("points[", i, "].x must be finite (got ", points[i].x, ")"));
-    }
-    if (!std::isfinite(points[i].y)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("points[", i, "].y must be finite (got ", points[i].y, ")"));
+    if (absl::Status s = ValidatePoint(points[i], absl::StrCat("points[", i, "]")); !s.ok()) {
+      return s;
     }
   }
   return absl::OkStatus();
@@ -129,9 +124,11 @@ absl::Status TourOptions::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("neighbours must be in [2, 64] (got ", neighbours, ")"));
   }
-  if (!std::isfinite(kicks_per_point) || kicks_per_point < 0.0 || kicks_per_point > 100.0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("kicks_per_point must be in [0, 100] (got ", kicks_per_point, ")"));
+  if (!std::isfinite(kicks_per_point) || kicks_per_point < 0.0 ||
+      kicks_per_point > kMaxKicksPerPoint) {
+    return absl::InvalidArgumentError(absl::StrCat("kicks_per_point must be in [0, ",
+                                                   kMaxKicksPerPoint, "] (got ",
+                                                   kicks_per_point, ")"));
   }
   if (!std::isfinite(time_limit_seconds) || time_limit_seconds < 0.0 ||
       time_limit_seconds > kMaxTourTimeLimitSeconds) {
