@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
 
 #include "benchmark/benchmark.h"
 #include "evasion/model.h"
@@ -245,12 +244,5 @@ BENCHMARK(BM_PlanHeuristic)
 }  // namespace evasion::bench
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  const auto colour = isatty(STDOUT_FILENO) ? benchmark::ConsoleReporter::OO_ColorTabular
-                                            : benchmark::ConsoleReporter::OO_Tabular;
-  evasion::bench::RatioReporter reporter("BM_Small_Exhaustive", colour);
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return evasion::bench::RunWithRatios(argc, argv, "BM_Small_Exhaustive");
 }

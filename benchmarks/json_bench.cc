@@ -1,8 +1,6 @@
 // Google Benchmark of the request boundary's JSON reader: api::ParseJson (strict, one
 // pass over the text) against protobuf's own lenient JsonStringToMessage on the same
 // InterceptTime bodies, n = 10 and 100 evaders. Ratios within one run are printed last.
-#include <unistd.h>
-
 #include <cstdint>
 #include <string>
 
@@ -68,12 +66,5 @@ BENCHMARK(BM_Parse_Protobuf)->Arg(10)->Arg(100);
 }  // namespace evasion::bench
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  const auto colour = isatty(STDOUT_FILENO) ? benchmark::ConsoleReporter::OO_ColorTabular
-                                            : benchmark::ConsoleReporter::OO_Tabular;
-  evasion::bench::RatioReporter reporter("BM_Parse_Protobuf", colour);
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return evasion::bench::RunWithRatios(argc, argv, "BM_Parse_Protobuf");
 }

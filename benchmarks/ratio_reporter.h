@@ -5,6 +5,8 @@
 #ifndef EVASION_BENCHMARKS_RATIO_REPORTER_H_
 #define EVASION_BENCHMARKS_RATIO_REPORTER_H_
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -116,6 +118,19 @@ class RatioReporter final : public benchmark::ConsoleReporter {
   std::string reference_;
   std::map<std::string, std::map<int64_t, double>> times_;
 };
+
+// The main() of a benchmark program: Google Benchmark's flags, the usual lines, then the
+// ratio tables with `reference` as the family the others are compared with.
+inline int RunWithRatios(int argc, char** argv, std::string reference) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  const auto colour = isatty(STDOUT_FILENO) ? benchmark::ConsoleReporter::OO_ColorTabular
+                                            : benchmark::ConsoleReporter::OO_Tabular;
+  RatioReporter reporter(std::move(reference), colour);
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}
 
 }  // namespace evasion::bench
 

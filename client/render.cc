@@ -100,6 +100,73 @@ std::string Name(v1::Pursuit p) {
   return n.rfind("PURSUIT_", 0) == 0 ? n.substr(8) : n;
 }
 
+// World -> SVG coordinates of one plot: y through the symmetric log of RenderOptions
+// (threshold c = max(1, |y| of the start points)), the points' ranges padded, and equal
+// scales on both axes unless that would squash one below a quarter of its room (the
+// totals grow exponentially with n, so tall plots are common).
+class Frame {
+ public:
+  explicit Frame(bool symlog) : symlog_(symlog) {}
+
+  // A start point's y widens the symlog threshold; call before Add.
+  void Threshold(const v1::Point& p) {
+    if (symlog_) c_ = std::max(c_, std::abs(p.y()));
+  }
+  // A point the plot must show; OutOfRange naming `what` when it is not finite.
+  absl::Status Add(const v1::Point& p, const std::string& what) {
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) {
+      return absl::OutOfRangeError(absl::StrCat("render: ", what, " is not finite"));
+    }
+    xr_.Add(p.x());
+    yr_.Add(T(p.y()));
+    return absl::OkStatus();
+  }
+  // After the last Add: pads the ranges and fixes the scales.
+  void Fit() {
+    xr_ = Padded(xr_);
+    yr_ = Padded(yr_);
+    const double pw = kWidth - kLeft - kRight;
+    const double ph = kHeight - kTop - kBottom;
+    sx_ = pw / xr_.Span();
+    sy_ = ph / yr_.Span();
+    const double s = std::min(sx_, sy_);
+    equal_ = !symlog_ && xr_.Span() * s >= 0.25 * pw && yr_.Span() * s >= 0.25 * ph;
+    if (equal_) sx_ = sy_ = s;
+    ox_ = kLeft + (pw - xr_.Span() * sx_) / 2.0;
+    oy_ = kTop + (ph - yr_.Span() * sy_) / 2.0;
+  }
+
+  double T(double y) const {
+    return symlog_ ? std::copysign(std::log10(1.0 + std::abs(y) / c_), y) : y;
+  }
+  double X(double x) const { return ox_ + (x - xr_.lo) * sx_; }
+  double Y(double y) const { return oy_ + (yr_.hi - T(y)) * sy_; }
+  const Range& xr() const { return xr_; }
+  const Range& yr() const { return yr_; }
+  double c() const { return c_; }
+  bool equal() const { return equal_; }  // both axes at one scale
+  double top() const { return oy_; }
+  double bottom() const { return oy_ + yr_.Span() * sy_; }
+
+ private:
+  bool symlog_;
+  double c_ = 1.0;
+  Range xr_, yr_;
+  double sx_ = 1.0, sy_ = 1.0, ox_ = 0.0, oy_ = 0.0;
+  bool equal_ = false;
+};
+
+// The document's start: XML declaration, the <svg> element, its title, a white page.
+std::string SvgStart(const std::string& title) {
+  return absl::StrCat(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 ", F(kWidth), " ", F(kHeight),
+      "\" width=\"", F(kWidth), "\" height=\"", F(kHeight),
+      "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"13\">\n", "<title>", title,
+      "</title>\n", "<rect x=\"0\" y=\"0\" width=\"", F(kWidth), "\" height=\"", F(kHeight),
+      "\" fill=\"white\"/>\n");
+}
+
 }  // namespace
 
 absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
@@ -111,27 +178,12 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
                                                    response.intercepts_size(),
                                                    " intercepts for ", n, " evaders"));
   }
-  // World y -> plotted y: the identity, or the symmetric log of RenderOptions.
-  double c = 1.0;
-  if (options.symlog_y) {
-    c = std::max(c, std::abs(request.pursuer().y()));
-    for (const v1::Point& e : request.evaders()) c = std::max(c, std::abs(e.y()));
-  }
-  auto T = [&](double y) {
-    return options.symlog_y ? std::copysign(std::log10(1.0 + std::abs(y) / c), y) : y;
-  };
-  Range xr, yr;
-  auto add = [&](const v1::Point& p, const std::string& what) -> absl::Status {
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) {
-      return absl::OutOfRangeError(absl::StrCat("render: ", what, " is not finite"));
-    }
-    xr.Add(p.x());
-    yr.Add(T(p.y()));
-    return absl::OkStatus();
-  };
-  if (absl::Status s = add(request.pursuer(), "pursuer"); !s.ok()) return s;
+  Frame frame(options.symlog_y);
+  frame.Threshold(request.pursuer());
+  for (const v1::Point& e : request.evaders()) frame.Threshold(e);
+  if (absl::Status s = frame.Add(request.pursuer(), "pursuer"); !s.ok()) return s;
   for (int i = 0; i < n; ++i) {
-    if (absl::Status s = add(request.evaders(i), absl::StrCat("evaders[", i, "]")); !s.ok()) {
+    if (absl::Status s = frame.Add(request.evaders(i), absl::StrCat("evaders[", i, "]")); !s.ok()) {
       return s;
     }
     const v1::Intercept& c = response.intercepts(i);
@@ -140,42 +192,24 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
                                                      "].evader_index ", c.evader_index(),
                                                      " is not below ", n));
     }
-    if (absl::Status s = add(c.point(), absl::StrCat("intercepts[", i, "].point")); !s.ok()) {
+    if (absl::Status s = frame.Add(c.point(), absl::StrCat("intercepts[", i, "].point")); !s.ok()) {
       return s;
     }
   }
-  xr = Padded(xr);
-  yr = Padded(yr);
+  frame.Fit();
+  const Range& xr = frame.xr();
+  const Range& yr = frame.yr();
+  const double c = frame.c();
+  auto T = [&](double y) { return frame.T(y); };
+  auto X = [&](double x) { return frame.X(x); };
+  auto Y = [&](double y) { return frame.Y(y); };
 
-  // Equal scales unless that would squash one axis below a quarter of its room; the
-  // totals grow exponentially with n, so tall plots are common.
-  const double pw = kWidth - kLeft - kRight;
-  const double ph = kHeight - kTop - kBottom;
-  double sx = pw / xr.Span();
-  double sy = ph / yr.Span();
-  const double s = std::min(sx, sy);
-  const bool equal =
-      !options.symlog_y && xr.Span() * s >= 0.25 * pw && yr.Span() * s >= 0.25 * ph;
-  if (equal) sx = sy = s;
-  const double ox = kLeft + (pw - xr.Span() * sx) / 2.0;
-  const double oy = kTop + (ph - yr.Span() * sy) / 2.0;
-  auto X = [&](double x) { return ox + (x - xr.lo) * sx; };
-  auto Y = [&](double y) { return oy + (yr.hi - T(y)) * sy; };
-
-  std::string svg;
-  svg += absl::StrCat(
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 ", F(kWidth), " ", F(kHeight),
-      "\" width=\"", F(kWidth), "\" height=\"", F(kHeight),
-      "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"13\">\n");
-  svg += absl::StrCat("<title>Cooperative evasion: ", n, " evaders, total time ",
-                      G(response.total_time(), 10), "</title>\n");
-  svg += absl::StrCat("<rect x=\"0\" y=\"0\" width=\"", F(kWidth), "\" height=\"", F(kHeight),
-                      "\" fill=\"white\"/>\n");
+  std::string svg = SvgStart(absl::StrCat("Cooperative evasion: ", n, " evaders, total time ",
+                                          G(response.total_time(), 10)));
 
   // Frame and ticks.
   const double fx0 = X(xr.lo), fx1 = X(xr.hi);
-  const double fy0 = oy, fy1 = oy + yr.Span() * sy;  // top and bottom of the frame
+  const double fy0 = frame.top(), fy1 = frame.bottom();  // top and bottom of the frame
   svg += absl::StrCat("<g class=\"axes\" stroke=\"#999\" fill=\"none\">\n<rect x=\"", F(fx0),
                       "\" y=\"", F(fy0), "\" width=\"", F(fx1 - fx0), "\" height=\"",
                       F(fy1 - fy0), "\"/>\n</g>\n<g class=\"ticks\" fill=\"#555\" font-size=\"11\">\n");
@@ -283,7 +317,7 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
   if (options.symlog_y) {
     line(absl::StrCat("y: symlog, linear to ±", G(c, 3)),
          " font-style=\"italic\" fill=\"#666\"");
-  } else if (!equal) {
+  } else if (!frame.equal()) {
     line("x and y scaled separately", " font-style=\"italic\" fill=\"#666\"");
   }
   ly += 10;
@@ -512,28 +546,14 @@ absl::StatusOr<std::string> RenderPlanSvg(const v1::PlanCaptureRequest& request,
                                                    response.plans_size(), " plans for ",
                                                    request.pursuers_size(), " pursuers"));
   }
-  double c = 1.0;
-  if (options.symlog_y) {
-    for (const v1::Point& p : request.pursuers()) c = std::max(c, std::abs(p.y()));
-    for (const v1::Point& e : request.evaders()) c = std::max(c, std::abs(e.y()));
-  }
-  auto T = [&](double y) {
-    return options.symlog_y ? std::copysign(std::log10(1.0 + std::abs(y) / c), y) : y;
-  };
-  Range xr, yr;
-  auto add = [&](const v1::Point& p, const std::string& what) -> absl::Status {
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) {
-      return absl::OutOfRangeError(absl::StrCat("render: ", what, " is not finite"));
-    }
-    xr.Add(p.x());
-    yr.Add(T(p.y()));
-    return absl::OkStatus();
-  };
+  Frame frame(options.symlog_y);
+  for (const v1::Point& p : request.pursuers()) frame.Threshold(p);
+  for (const v1::Point& e : request.evaders()) frame.Threshold(e);
   for (int j = 0; j < request.pursuers_size(); ++j) {
-    if (absl::Status s = add(request.pursuers(j), absl::StrCat("pursuers[", j, "]")); !s.ok()) return s;
+    if (absl::Status s = frame.Add(request.pursuers(j), absl::StrCat("pursuers[", j, "]")); !s.ok()) return s;
   }
   for (int i = 0; i < n; ++i) {
-    if (absl::Status s = add(request.evaders(i), absl::StrCat("evaders[", i, "]")); !s.ok()) return s;
+    if (absl::Status s = frame.Add(request.evaders(i), absl::StrCat("evaders[", i, "]")); !s.ok()) return s;
   }
   int captured = 0;
   for (const v1::PursuerPlan& plan : response.plans()) {
@@ -545,7 +565,7 @@ absl::StatusOr<std::string> RenderPlanSvg(const v1::PlanCaptureRequest& request,
         return absl::InvalidArgumentError(absl::StrCat("render: evader_index ", ic.evader_index(),
                                                        " is not below ", n));
       }
-      if (absl::Status s = add(ic.point(), "an intercept point"); !s.ok()) return s;
+      if (absl::Status s = frame.Add(ic.point(), "an intercept point"); !s.ok()) return s;
       ++captured;
     }
   }
@@ -553,28 +573,17 @@ absl::StatusOr<std::string> RenderPlanSvg(const v1::PlanCaptureRequest& request,
     return absl::InvalidArgumentError(
         absl::StrCat("render: response has ", captured, " intercepts for ", n, " evaders"));
   }
-  xr = Padded(xr);
-  yr = Padded(yr);
-  const double pw = kWidth - kLeft - kRight;
-  const double ph = kHeight - kTop - kBottom;
-  double sx = pw / xr.Span();
-  double sy = ph / yr.Span();
-  const double s = std::min(sx, sy);
-  if (!options.symlog_y && xr.Span() * s >= 0.25 * pw && yr.Span() * s >= 0.25 * ph) sx = sy = s;
-  const double ox = kLeft + (pw - xr.Span() * sx) / 2.0;
-  const double oy = kTop + (ph - yr.Span() * sy) / 2.0;
-  auto X = [&](double x) { return ox + (x - xr.lo) * sx; };
-  auto Y = [&](double y) { return oy + (yr.hi - T(y)) * sy; };
+  frame.Fit();
+  const Range& xr = frame.xr();
+  const Range& yr = frame.yr();
+  const double oy = frame.top();
+  auto X = [&](double x) { return frame.X(x); };
+  auto Y = [&](double y) { return frame.Y(y); };
 
-  std::string svg = absl::StrCat(
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 ", F(kWidth), " ", F(kHeight),
-      "\" width=\"", F(kWidth), "\" height=\"", F(kHeight),
-      "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"13\">\n",
-      "<title>Capture plan: ", request.pursuers_size(), " pursuers, ", n, " evaders, makespan ",
-      G(response.makespan(), 10), "</title>\n<rect x=\"0\" y=\"0\" width=\"", F(kWidth),
-      "\" height=\"", F(kHeight), "\" fill=\"white\"/>\n");
-  const double fx0 = X(xr.lo), fx1 = X(xr.hi), fy1 = oy + yr.Span() * sy;
+  std::string svg = SvgStart(absl::StrCat("Capture plan: ", request.pursuers_size(),
+                                          " pursuers, ", n, " evaders, makespan ",
+                                          G(response.makespan(), 10)));
+  const double fx0 = X(xr.lo), fx1 = X(xr.hi), fy1 = frame.bottom();
   svg += absl::StrCat("<rect class=\"axes\" x=\"", F(fx0), "\" y=\"", F(oy), "\" width=\"",
                       F(fx1 - fx0), "\" height=\"", F(fy1 - oy),
                       "\" stroke=\"#999\" fill=\"none\"/>\n<g class=\"ticks\" fill=\"#555\" font-size=\"11\">\n");

@@ -34,18 +34,31 @@ std::string_view TransportName(Transport t);
 template <class Request>
 struct MethodTraits;
 
+// What every method shares: the response type, the api handler, and the defaults (n =
+// evaders_size(), never inline, algorithm label "NONE"). A specialisation adds its name
+// and path and overrides only what differs.
+template <class Request, class ResponseType,
+          absl::StatusOr<ResponseType> (*Handler)(const Request&, const api::Limits&,
+                                                  const Interrupt&)>
+struct MethodTraitsBase {
+  using Response = ResponseType;
+  static absl::StatusOr<Response> Call(const Request& r, const api::Limits& l,
+                                       const Interrupt& i) {
+    return Handler(r, l, i);
+  }
+  static std::size_t Evaders(const Request& r) { return static_cast<std::size_t>(r.evaders_size()); }
+  static bool Inline(const Request&) { return false; }
+  static std::string_view Algorithm(const Request&, const absl::StatusOr<Response>&) {
+    return "NONE";
+  }
+};
+
 template <>
-struct MethodTraits<v1::ComputeStrategyRequest> {
-  using Response = v1::ComputeStrategyResponse;
+struct MethodTraits<v1::ComputeStrategyRequest>
+    : MethodTraitsBase<v1::ComputeStrategyRequest, v1::ComputeStrategyResponse,
+                       &api::ComputeStrategy> {
   static constexpr std::string_view kName = "ComputeStrategy";
   static constexpr std::string_view kHttpPath = "/v1/strategy";
-  static absl::StatusOr<Response> Call(const v1::ComputeStrategyRequest& r,
-                                       const api::Limits& l, const Interrupt& i) {
-    return api::ComputeStrategy(r, l, i);
-  }
-  static std::size_t Evaders(const v1::ComputeStrategyRequest& r) {
-    return static_cast<std::size_t>(r.evaders_size());
-  }
   // EXACT and GREEDY are linear (~140 and ~80 ns per evader): at most ~10 us up to 64.
   static bool Inline(const v1::ComputeStrategyRequest& r) {
     const v1::Algorithm a = r.algorithm();
@@ -58,75 +71,36 @@ struct MethodTraits<v1::ComputeStrategyRequest> {
 };
 
 template <>
-struct MethodTraits<v1::InterceptTimeRequest> {
-  using Response = v1::InterceptTimeResponse;
+struct MethodTraits<v1::InterceptTimeRequest>
+    : MethodTraitsBase<v1::InterceptTimeRequest, v1::InterceptTimeResponse,
+                       &api::InterceptTime> {
   static constexpr std::string_view kName = "InterceptTime";
   static constexpr std::string_view kHttpPath = "/v1/intercept-time";
-  static absl::StatusOr<Response> Call(const v1::InterceptTimeRequest& r,
-                                       const api::Limits& l, const Interrupt& i) {
-    return api::InterceptTime(r, l, i);
-  }
-  static std::size_t Evaders(const v1::InterceptTimeRequest& r) {
-    return static_cast<std::size_t>(r.evaders_size());
-  }
   // One closed-form pass, ~20 ns per evader: a few microseconds up to 64 evaders, less
   // than handing the call to a worker costs.
   static bool Inline(const v1::InterceptTimeRequest& r) { return r.evaders_size() <= 64; }
-  static std::string_view Algorithm(const v1::InterceptTimeRequest&,
-                                    const absl::StatusOr<Response>&) {
-    return "NONE";
-  }
 };
 
 template <>
-struct MethodTraits<v1::UpperBoundRequest> {
-  using Response = v1::UpperBoundResponse;
+struct MethodTraits<v1::UpperBoundRequest>
+    : MethodTraitsBase<v1::UpperBoundRequest, v1::UpperBoundResponse, &api::UpperBound> {
   static constexpr std::string_view kName = "UpperBound";
   static constexpr std::string_view kHttpPath = "/v1/upper-bound";
-  static absl::StatusOr<Response> Call(const v1::UpperBoundRequest& r, const api::Limits& l,
-                                       const Interrupt& i) {
-    return api::UpperBound(r, l, i);
-  }
   static std::size_t Evaders(const v1::UpperBoundRequest& r) { return r.n(); }
-  static bool Inline(const v1::UpperBoundRequest&) { return false; }
-  static std::string_view Algorithm(const v1::UpperBoundRequest&,
-                                    const absl::StatusOr<Response>&) {
-    return "NONE";
-  }
 };
 
 template <>
-struct MethodTraits<v1::CaptureTourRequest> {
-  using Response = v1::CaptureTourResponse;
+struct MethodTraits<v1::CaptureTourRequest>
+    : MethodTraitsBase<v1::CaptureTourRequest, v1::CaptureTourResponse, &api::CaptureTour> {
   static constexpr std::string_view kName = "CaptureTour";
   static constexpr std::string_view kHttpPath = "/v1/capture-tour";
-  static absl::StatusOr<Response> Call(const v1::CaptureTourRequest& r,
-                                       const api::Limits& l, const Interrupt& i) {
-    return api::CaptureTour(r, l, i);
-  }
-  static std::size_t Evaders(const v1::CaptureTourRequest& r) {
-    return static_cast<std::size_t>(r.evaders_size());
-  }
-  static bool Inline(const v1::CaptureTourRequest&) { return false; }
-  static std::string_view Algorithm(const v1::CaptureTourRequest&,
-                                    const absl::StatusOr<Response>&) {
-    return "NONE";
-  }
 };
 
 template <>
-struct MethodTraits<v1::PlanCaptureRequest> {
-  using Response = v1::PlanCaptureResponse;
+struct MethodTraits<v1::PlanCaptureRequest>
+    : MethodTraitsBase<v1::PlanCaptureRequest, v1::PlanCaptureResponse, &api::PlanCapture> {
   static constexpr std::string_view kName = "PlanCapture";
   static constexpr std::string_view kHttpPath = "/v1/plan";
-  static absl::StatusOr<Response> Call(const v1::PlanCaptureRequest& r,
-                                       const api::Limits& l, const Interrupt& i) {
-    return api::PlanCapture(r, l, i);
-  }
-  static std::size_t Evaders(const v1::PlanCaptureRequest& r) {
-    return static_cast<std::size_t>(r.evaders_size());
-  }
-  static bool Inline(const v1::PlanCaptureRequest&) { return false; }
   // The plan method used when known, else the one asked for. PlanMethod_Name returns a
   // string the descriptor pool keeps for the life of the process.
   static std::string_view Algorithm(const v1::PlanCaptureRequest& r,

@@ -21,4 +21,5 @@ set_tests_properties(cli_experiment_shard PROPERTIES TIMEOUT 300)
 # `evasion path` against the real binary.
 evasion_test(path_e2e_test path_e2e_test.cc protobuf::libprotobuf)
 target_compile_definitions(path_e2e_test PRIVATE EVASION_CLI_BIN="$<TARGET_FILE:evasion>")
+target_include_directories(path_e2e_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(path_e2e_test evasion)

@@ -24,6 +24,7 @@
 #include "evasion/v1/evasion.pb.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/cli/cli_test_util.h"
 
 namespace {
 
@@ -31,67 +32,12 @@ using ::testing::HasSubstr;
 using ::testing::StartsWith;
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class TempDir {
- public:
-  TempDir() {
-    char tmpl[] = "/tmp/evasion_cli_test_XXXXXX";
-    path_ = mkdtemp(tmpl);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-  std::string Write(const std::string& name, const std::string& contents) const {
-    std::ofstream(path_ / name, std::ios::binary) << contents;
-    return (path_ / name).string();
-  }
-
- private:
-  fs::path path_;
-};
-
-// Runs `evasion <args>` through the shell (args are trusted test strings).
-Result RunCli(const TempDir& dir, const std::string& args, const std::string& stdin_file = "") {
-  const std::string err = (dir / "stderr.txt").string();
-  std::string cmd = std::string(EVASION_CLI_BIN) + " " + args + " 2>" + err;
-  if (!stdin_file.empty()) cmd += " <" + stdin_file;
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  std::size_t got;
-  while ((got = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, got);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = Slurp(err);
-  return r;
-}
-
-int Lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
-// Exactly one line "evasion: ...", nothing on stdout.
-void ExpectOneLineError(const Result& r, int code, const std::string& substr) {
-  EXPECT_EQ(r.code, code) << r.err;
-  EXPECT_EQ(r.out, "");
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
-  EXPECT_THAT(r.err, StartsWith("evasion: "));
-  EXPECT_THAT(r.err, HasSubstr(substr));
-}
+using ::evasion::cli_test::ExpectOneLineError;
+using ::evasion::cli_test::Lines;
+using ::evasion::cli_test::Result;
+using ::evasion::cli_test::RunCli;
+using ::evasion::cli_test::Slurp;
+using ::evasion::cli_test::TempDir;
 
 constexpr char kRequest[] =
     R"({"pursuer":{"x":0,"y":0},"evaders":[{"x":3,"y":4},{"x":-2,"y":1},{"x":5,"y":-3}],)"

@@ -21,6 +21,7 @@
 #include "google/protobuf/struct.pb.h"
 #include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
+#include "tests/cli/cli_test_util.h"
 
 namespace {
 
@@ -28,66 +29,23 @@ using ::testing::HasSubstr;
 using ::testing::StartsWith;
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
 struct Pt {
   double x, y;
 };
 
-class TempDir {
- public:
-  TempDir() {
-    char tmpl[] = "/tmp/evasion_path_test_XXXXXX";
-    path_ = mkdtemp(tmpl);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string Write(const std::string& name, const std::string& contents) const {
-    std::ofstream(path_ / name, std::ios::binary) << contents;
-    return (path_ / name).string();
-  }
-  std::string Path(const std::string& name) const { return (path_ / name).string(); }
+using ::evasion::cli_test::Lines;
+using ::evasion::cli_test::Result;
+using ::evasion::cli_test::RunCli;
+using ::evasion::cli_test::Slurp;
 
- private:
-  fs::path path_;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Runs `evasion <args>` through the shell (args are trusted test strings).
-Result RunCli(const TempDir& dir, const std::string& args, const std::string& stdin_file = "") {
-  const std::string err = dir.Path("stderr.txt");
-  std::string cmd = std::string(EVASION_CLI_BIN) + " " + args + " 2>" + err;
-  if (!stdin_file.empty()) cmd += " <" + stdin_file;
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  std::size_t got;
-  while ((got = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, got);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = Slurp(err);
-  return r;
-}
-
-int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
+// `evasion path` refuses bad input with exit 2.
 void ExpectOneLineError(const Result& r, const std::string& substr) {
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_EQ(r.out, "");
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
-  EXPECT_THAT(r.err, StartsWith("evasion: "));
-  EXPECT_THAT(r.err, HasSubstr(substr));
+  ::evasion::cli_test::ExpectOneLineError(r, 2, substr);
 }
+
+struct TempDir : ::evasion::cli_test::TempDir {
+  TempDir() : ::evasion::cli_test::TempDir("evasion_path_test") {}
+};
 
 std::vector<Pt> RandomPoints(uint64_t seed, std::size_t m, double side) {
   std::mt19937_64 rng(seed);
