@@ -21,5 +21,8 @@ if(EVASION_BUILD_TESTS)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.sh core $<TARGET_FILE_DIR:evasion-core-bench>)
   add_test(NAME benchmarks.loadgen_smoke
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.sh loadgen $<TARGET_FILE_DIR:evasion-loadgen>)
-  set_tests_properties(benchmarks.core_smoke benchmarks.loadgen_smoke PROPERTIES TIMEOUT 120)
+  add_test(NAME benchmarks.json_smoke
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.sh json $<TARGET_FILE_DIR:evasion-json-bench>)
+  set_tests_properties(benchmarks.core_smoke benchmarks.loadgen_smoke benchmarks.json_smoke
+    PROPERTIES TIMEOUT 120)
 endif()

@@ -2,6 +2,8 @@
 # Functional smoke test of the benchmark programs (no timing is asserted):
 #   smoke_test.sh core BIN_DIR     every core benchmark runs once, none reports an error,
 #                                  and the ratio tables are printed;
+#   smoke_test.sh json BIN_DIR     evasion-json-bench runs both parsers at n = 10 and 100
+#                                  without an error and prints the ratio table;
 #   smoke_test.sh loadgen BIN_DIR  evasion-loadgen refuses non-loopback targets and bad
 #                                  flags, and completes exactly --requests calls against a
 #                                  real evasion-server on free loopback ports.
@@ -30,6 +32,16 @@ core)
         <<<"$out" || fail "$family/$n of_optimum is not 1"
     done
   done
+  ;;
+json)
+  out="$("$bin/evasion-json-bench" --benchmark_min_time=0.001)"
+  echo "$out"
+  if grep -q "ERROR OCCURRED" <<<"$out"; then fail "a benchmark reported an error"; fi
+  for run in BM_Parse_ParseJson/10 BM_Parse_ParseJson/100 BM_Parse_Protobuf/10 \
+             BM_Parse_Protobuf/100; do
+    grep -qE "^$run " <<<"$out" || fail "$run did not run"
+  done
+  grep -q "^Speed-up over BM_Parse_Protobuf" <<<"$out" || fail "no speed-up table"
   ;;
 loadgen)
   status=0
@@ -89,7 +101,7 @@ loadgen)
     <<<"$metrics" || fail "server did not count 40 OK gRPC InterceptTime calls"
   ;;
 *)
-  fail "mode must be core or loadgen (got '$mode')"
+  fail "mode must be core, json or loadgen (got '$mode')"
   ;;
 esac
 echo "PASS: $mode"
