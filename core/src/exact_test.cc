@@ -16,12 +16,6 @@
 namespace evasion {
 namespace {
 
-using ::evasion::testing::RandomScenario;
-using ::evasion::testing::RelNear;
-using ::evasion::testing::StatusIs;
-using ::evasion::testing::Uniform;
-using ::testing::HasSubstr;
-
 double Solve(const Scenario& sc, Algorithm a, Pursuit p = Pursuit::kManhattan) {
   StrategyOptions opt;
   opt.algorithm = a;

@@ -14,12 +14,6 @@
 namespace evasion {
 namespace {
 
-using ::evasion::testing::RandomScenario;
-using ::evasion::testing::RelNear;
-using ::evasion::testing::StatusIs;
-using ::evasion::testing::Uniform;
-using ::testing::HasSubstr;
-
 // Lemma "Time to intercept a single evader".
 double LemmaSingle(Point P, Point e, double v) {
   const double dx = std::abs(P.x - e.x);

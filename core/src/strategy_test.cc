@@ -15,12 +15,6 @@
 namespace evasion {
 namespace {
 
-using ::evasion::testing::RandomScenario;
-using ::evasion::testing::RelNear;
-using ::evasion::testing::StatusIs;
-using ::evasion::testing::Uniform;
-using ::testing::HasSubstr;
-
 StrategyResult Solve(const Scenario& sc, Algorithm a, StrategyOptions opt = {}) {
   opt.algorithm = a;
   absl::StatusOr<StrategyResult> r = ComputeStrategy(sc, opt);

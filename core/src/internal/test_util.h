@@ -49,4 +49,15 @@ inline ::testing::AssertionResult RelNear(double expected, double actual, double
 
 }  // namespace evasion::testing
 
+// The helpers' short names in every core test (namespace evasion and the namespaces in
+// it), with gMock's HasSubstr: one list instead of a using block per test file.
+namespace evasion {
+using ::evasion::testing::RandomScenario;
+using ::evasion::testing::RelNear;
+using ::evasion::testing::StatusIs;
+using ::evasion::testing::Uniform;
+using ::evasion::testing::UniformPoints;
+using ::testing::HasSubstr;
+}  // namespace evasion
+
 #endif  // EVASION_INTERNAL_TEST_UTIL_H_

@@ -17,12 +17,6 @@
 namespace evasion {
 namespace {
 
-using ::evasion::testing::RandomScenario;
-using ::evasion::testing::RelNear;
-using ::evasion::testing::StatusIs;
-using ::evasion::testing::Uniform;
-using ::testing::HasSubstr;
-
 // The capture time of one order, computed without the planner's code: EXACT of the
 // reordered scenario (worst case) or Evaluate at the known speeds.
 double IndependentRouteTime(const PlanProblem& p, std::size_t j,
