@@ -38,6 +38,16 @@ class GrpcServerTest : public ::testing::Test {
     ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(ms));
   }
 
+  // One unary call on a fresh context with a deadline of `ms` milliseconds.
+  template <class Request, class Response>
+  grpc::Status Call(grpc::Status (v1::EvasionService::Stub::*method)(grpc::ClientContext*,
+                                                                     const Request&, Response*),
+                    const Request& request, Response* response, int ms = 20'000) {
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx, ms);
+    return (stub_.get()->*method)(&ctx, request, response);
+  }
+
   double InFlight() const {
     return MetricValue(server_->metrics(), "evasion_requests_in_flight", {{"transport", "grpc"}});
   }
@@ -54,10 +64,9 @@ TEST_F(GrpcServerTest, ComputeStrategyMatchesTheHandlerForEveryAlgorithm) {
                           v1::ALGORITHM_EXHAUSTIVE}) {
     SCOPED_TRACE(v1::Algorithm_Name(a));
     const v1::ComputeStrategyRequest request = StrategyRequest(8, a);
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
     v1::ComputeStrategyResponse response;
-    const grpc::Status s = stub_->ComputeStrategy(&ctx, request, &response);
+    const grpc::Status s =
+        Call(&v1::EvasionService::Stub::ComputeStrategy, request, &response);
     ASSERT_TRUE(s.ok()) << s.error_message();
     const auto want = api::ComputeStrategy(request, options_.limits);
     ASSERT_TRUE(want.ok()) << want.status();
@@ -70,10 +79,9 @@ TEST_F(GrpcServerTest, ComputeStrategyMatchesTheHandlerForEveryAlgorithm) {
 }
 
 TEST_F(GrpcServerTest, InterceptTimeOfOneEvaderIsTheClosedForm) {
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
   v1::InterceptTimeResponse response;
-  const grpc::Status s = stub_->InterceptTime(&ctx, SingleEvaderIntercept(), &response);
+  const grpc::Status s =
+      Call(&v1::EvasionService::Stub::InterceptTime, SingleEvaderIntercept(), &response);
   ASSERT_TRUE(s.ok()) << s.error_message();
   EXPECT_NEAR(response.total_time(), kSingleEvaderTime, 1e-12);
   ASSERT_EQ(response.intercepts_size(), 1);
@@ -82,10 +90,9 @@ TEST_F(GrpcServerTest, InterceptTimeOfOneEvaderIsTheClosedForm) {
 }
 
 TEST_F(GrpcServerTest, UpperBoundMatchesTheHandler) {
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
   v1::UpperBoundResponse response;
-  const grpc::Status s = stub_->UpperBound(&ctx, BoundRequest(), &response);
+  const grpc::Status s =
+      Call(&v1::EvasionService::Stub::UpperBound, BoundRequest(), &response);
   ASSERT_TRUE(s.ok()) << s.error_message();
   const auto want = api::UpperBound(BoundRequest(), options_.limits);
   ASSERT_TRUE(want.ok()) << want.status();
@@ -94,10 +101,9 @@ TEST_F(GrpcServerTest, UpperBoundMatchesTheHandler) {
 }
 
 TEST_F(GrpcServerTest, CaptureTourMatchesTheHandler) {
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
   v1::CaptureTourResponse response;
-  const grpc::Status s = stub_->CaptureTour(&ctx, TourRequest(9), &response);
+  const grpc::Status s =
+      Call(&v1::EvasionService::Stub::CaptureTour, TourRequest(9), &response);
   ASSERT_TRUE(s.ok()) << s.error_message();
   const auto want = api::CaptureTour(TourRequest(9), options_.limits);
   ASSERT_TRUE(want.ok()) << want.status();
@@ -108,10 +114,9 @@ TEST_F(GrpcServerTest, CaptureTourMatchesTheHandler) {
 TEST_F(GrpcServerTest, BadFieldIsInvalidArgumentNamingTheField) {
   v1::ComputeStrategyRequest request = StrategyRequest(3, v1::ALGORITHM_EXACT);
   request.set_u_max(1.2);
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
   v1::ComputeStrategyResponse response;
-  const grpc::Status s = stub_->ComputeStrategy(&ctx, request, &response);
+  const grpc::Status s =
+      Call(&v1::EvasionService::Stub::ComputeStrategy, request, &response);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(s.error_message(), HasSubstr("u_max"));
   EXPECT_EQ(Requests(server_->metrics(), "ComputeStrategy", "INVALID_ARGUMENT", "grpc"), 1.0);
@@ -125,11 +130,9 @@ TEST_F(GrpcServerTest, BadFieldIsInvalidArgumentNamingTheField) {
 }
 
 TEST_F(GrpcServerTest, ExhaustiveOverItsLimitIsResourceExhaustedNamingTheLimit) {
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
   v1::ComputeStrategyResponse response;
   const grpc::Status s =
-      stub_->ComputeStrategy(&ctx, StrategyRequest(25, v1::ALGORITHM_EXHAUSTIVE), &response);
+      Call(&v1::EvasionService::Stub::ComputeStrategy, StrategyRequest(25, v1::ALGORITHM_EXHAUSTIVE), &response);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_THAT(s.error_message(), HasSubstr("24"));
   EXPECT_THAT(s.error_message(), HasSubstr("evaders"));
@@ -140,11 +143,9 @@ TEST_F(GrpcServerTest, MaxEvadersFlagIsEnforced) {
   o.limits.max_evaders = 5;
   server_.reset();
   StartWith(o);
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
   v1::ComputeStrategyResponse response;
   const grpc::Status s =
-      stub_->ComputeStrategy(&ctx, StrategyRequest(6, v1::ALGORITHM_GREEDY), &response);
+      Call(&v1::EvasionService::Stub::ComputeStrategy, StrategyRequest(6, v1::ALGORITHM_GREEDY), &response);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_THAT(s.error_message(), HasSubstr("5"));
 }
@@ -156,20 +157,17 @@ TEST_F(GrpcServerTest, MessageOverMaxBytesIsResourceExhausted) {
   StartWith(o);
   const v1::ComputeStrategyRequest request = StrategyRequest(400, v1::ALGORITHM_GREEDY);
   ASSERT_GT(request.ByteSizeLong(), 2048u);
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
   v1::ComputeStrategyResponse response;
-  const grpc::Status s = stub_->ComputeStrategy(&ctx, request, &response);
+  const grpc::Status s =
+      Call(&v1::EvasionService::Stub::ComputeStrategy, request, &response);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_THAT(s.error_message(), HasSubstr("2048"));
 }
 
 TEST_F(GrpcServerTest, DeadlineStopsExhaustiveOnTheServer) {
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx, 50);
   v1::ComputeStrategyResponse response;
   const grpc::Status s =
-      stub_->ComputeStrategy(&ctx, StrategyRequest(24, v1::ALGORITHM_EXHAUSTIVE), &response);
+      Call(&v1::EvasionService::Stub::ComputeStrategy, StrategyRequest(24, v1::ALGORITHM_EXHAUSTIVE), &response, 50);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   // The server itself ends the call with DEADLINE_EXCEEDED (not OK after finishing).
   EXPECT_TRUE(WaitFor([&] {
@@ -186,10 +184,9 @@ TEST_F(GrpcServerTest, RandomSamplingStopsAtTheDeadline) {
   StartWith(o);
   v1::ComputeStrategyRequest request = StrategyRequest(2000, v1::ALGORITHM_RANDOM_SAMPLING);
   request.set_delta(1e-9);  // ~ 10 n ln(2e9) = 4.3e5 samples of 2000 evaders: minutes
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx, 100);
   v1::ComputeStrategyResponse response;
-  const grpc::Status s = stub_->ComputeStrategy(&ctx, request, &response);
+  const grpc::Status s =
+      Call(&v1::EvasionService::Stub::ComputeStrategy, request, &response, 100);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   EXPECT_TRUE(WaitFor([&] {
     return Requests(server_->metrics(), "ComputeStrategy", "DEADLINE_EXCEEDED", "grpc") == 1.0;
