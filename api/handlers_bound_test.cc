@@ -8,6 +8,7 @@
 
 #include "absl/status/status.h"
 #include "api/handlers.h"
+#include "api/test_util.h"
 #include "evasion/testing/status_matchers.h"
 #include "evasion/tour.h"
 #include "evasion/upper_bound.h"
@@ -34,16 +35,8 @@ v1::UpperBoundRequest BoundRequest() {
 
 v1::CaptureTourRequest TourRequest(int n, uint64_t seed = 3) {
   std::mt19937_64 rng(seed);
-  auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53 * 10.0; };
   v1::CaptureTourRequest r;
-  r.mutable_pursuer()->set_x(u());
-  r.mutable_pursuer()->set_y(u());
-  for (int i = 0; i < n; ++i) {
-    v1::Point* p = r.add_evaders();
-    p->set_x(u());
-    p->set_y(u());
-    r.add_fast(rng() % 2 == 0);
-  }
+  ::evasion::api::testing::FillRandomPositions(rng, n, &r, [&](int) { r.add_fast(rng() % 2 == 0); });
   r.set_u_min(0.2);
   r.set_u_max(0.6);
   return r;

@@ -1,5 +1,6 @@
 // The binding's validation, limits, defaults and conversion, against the core directly.
 #include "api/handlers.h"
+#include "api/test_util.h"
 
 #include <cmath>
 #include <limits>
@@ -24,15 +25,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 v1::ComputeStrategyRequest Request(int n, uint64_t seed = 1) {
   std::mt19937_64 rng(seed);
-  auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53 * 10.0; };
   v1::ComputeStrategyRequest r;
-  r.mutable_pursuer()->set_x(u());
-  r.mutable_pursuer()->set_y(u());
-  for (int i = 0; i < n; ++i) {
-    v1::Point* p = r.add_evaders();
-    p->set_x(u());
-    p->set_y(u());
-  }
+  ::evasion::api::testing::FillRandomPositions(rng, n, &r, [](int) {});
   r.set_u_min(0.2);
   r.set_u_max(0.6);
   return r;

@@ -1,10 +1,12 @@
-// Test-only helper of the api tests: the oracle that every double of a response is
+// Test-only helpers of the api tests: the oracle that every double of a response is
 // finite (the core guarantees it at its entry points; this checks that guarantee from
-// outside, by reflection over any message). Header-only; thread-safe.
+// outside, by reflection over any message), and seeded random positions for requests.
+// Header-only; thread-safe (the caller owns the generator).
 #ifndef EVASION_API_TEST_UTIL_H_
 #define EVASION_API_TEST_UTIL_H_
 
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -91,6 +93,22 @@ inline absl::Status CheckFiniteRec(const Message& message, const std::string& pr
 // "intercepts[3].time is not finite (inf): the result exceeds the range of double".
 inline absl::Status CheckAllFinite(const google::protobuf::Message& message) {
   return internal_finite::CheckFiniteRec(message, "");
+}
+
+// Writes a pursuer and n evaders uniform in [0, 10)^2, drawn from `rng` in that order,
+// into any request with `pursuer` and `evaders`; `after_each(i)` runs after evader i (to
+// draw per-evader fields from the same stream).
+template <class Request, class AfterEach>
+void FillRandomPositions(std::mt19937_64& rng, int n, Request* r, AfterEach after_each) {
+  auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53 * 10.0; };
+  r->mutable_pursuer()->set_x(u());
+  r->mutable_pursuer()->set_y(u());
+  for (int i = 0; i < n; ++i) {
+    auto* p = r->add_evaders();
+    p->set_x(u());
+    p->set_y(u());
+    after_each(i);
+  }
 }
 
 }  // namespace evasion::api::testing
