@@ -7,18 +7,13 @@
 #include <random>
 #include <vector>
 
+#include "evasion/field_error.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "internal/test_util.h"
 
 namespace evasion {
 namespace {
-
-using ::evasion::testing::RandomScenario;
-using ::evasion::testing::RelNear;
-using ::evasion::testing::StatusIs;
-using ::evasion::testing::Uniform;
-using ::testing::HasSubstr;
 
 // Lemma "Time to intercept a single evader".
 double LemmaSingle(Point P, Point e, double v) {
@@ -182,6 +177,21 @@ TEST(Evaluate, ReportsTheEvaderWhereTimeOverflows) {
   const std::vector<double> speeds{0.5, 0.5, 0.5};
   EXPECT_THAT(Evaluate({0, 0}, evaders, speeds, Pursuit::kManhattan).status(),
               StatusIs(absl::StatusCode::kOutOfRange, HasSubstr("at evader 2 (evaders[2])")));
+}
+
+TEST(ValidatePoints, NamesTheFirstNonFiniteElementAndItsCoordinate) {
+  std::vector<Point> points(1000, Point{1.0, 2.0});
+  EXPECT_TRUE(ValidatePoints(points, "targets").ok());
+  EXPECT_TRUE(ValidatePoints({}, "targets").ok());
+  points[417].y = -INFINITY;
+  points[903].x = NAN;
+  const absl::Status s = ValidatePoints(points, "targets");
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument,
+                          HasSubstr("targets[417].y must be finite (got -inf)")));
+  EXPECT_EQ(ErrorField(s), "targets[417].y");
+  points[417].y = 0.0;
+  EXPECT_THAT(ValidatePoints(points, "pursuers"),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("pursuers[903].x must be finite")));
 }
 
 TEST(Scenario, ValidateNamesTheField) {

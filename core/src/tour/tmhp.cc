@@ -55,10 +55,7 @@ absl::StatusOr<TmhpPath> SolveTmhp(Point start, absl::Span<const Point> targets,
   if (absl::Status s = ValidateSpeed(v, "v"); !s.ok()) return s;
   if (absl::Status s = options.Validate(); !s.ok()) return s;
   if (absl::Status s = ValidatePoint(start, "start"); !s.ok()) return s;
-  for (std::size_t i = 0; i < targets.size(); ++i) {
-    if (std::isfinite(targets[i].x) && std::isfinite(targets[i].y)) continue;
-    return ValidatePoint(targets[i], absl::StrCat("targets[", i, "]"));
-  }
+  if (absl::Status s = ValidatePoints(targets, "targets"); !s.ok()) return s;
   TmhpPath out;
   if (targets.empty()) {
     out.optimal = true;
