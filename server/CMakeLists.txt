@@ -11,6 +11,17 @@ add_library(evasion_web_assets STATIC web_assets.cc ${EVASION_WEB_ASSETS_CC})
 target_include_directories(evasion_web_assets PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evasion_web_assets PRIVATE evasion_warnings)
 
+# The OpenAPI description (generated in proto/CMakeLists.txt), embedded as bytes like web/:
+# the binary serves GET /v1/openapi.json with no file beside it (server/openapi.h).
+set(EVASION_OPENAPI_CC ${CMAKE_BINARY_DIR}/generated/openapi/openapi_data.cc)
+add_custom_command(
+  OUTPUT ${EVASION_OPENAPI_CC}
+  COMMAND ${CMAKE_COMMAND} -DIN=${EVASION_OPENAPI_JSON} -DOUT=${EVASION_OPENAPI_CC}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.cmake
+  DEPENDS ${EVASION_OPENAPI_JSON} ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.cmake
+  COMMENT "Embedding the OpenAPI description into evasion-server"
+  VERBATIM)
+
 # Library for the in-process tests in tests/server; the binary only adds main.cc.
 add_library(evasion_server_lib
   compute_pool.cc
@@ -24,8 +35,10 @@ add_library(evasion_server_lib
   server.cc
   status_mapping.cc
   auth.cc
-  tls.cc)
+  tls.cc
+  ${EVASION_OPENAPI_CC})
 target_include_directories(evasion_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
+add_dependencies(evasion_server_lib evasion_openapi)
 target_link_libraries(evasion_server_lib
   PUBLIC
     evasion_api

@@ -23,6 +23,7 @@
 #include "boost/beast/core.hpp"
 #include "boost/beast/http.hpp"
 #include "boost/beast/ssl.hpp"
+#include "server/openapi.h"
 #include "server/request_log.h"
 #include "server/status_mapping.h"
 #include "server/web_assets.h"
@@ -252,7 +253,9 @@ class Connection final : public HttpService::Impl::ConnectionBase,
                      !has_body);
     }
     const auto& authorize = impl_->options.http_security.authorize;
-    if (authorize && path_.rfind("/v1/", 0) == 0) {
+    // Every /v1 route needs the token except the API's description, which holds no data
+    // (docs/security.md).
+    if (authorize && path_.rfind("/v1/", 0) == 0 && path_ != kOpenApiPath) {
       const absl::Status s = authorize(S(req[http::field::authorization]));
       if (!s.ok()) {
         const absl::Status refused = absl::UnauthenticatedError(s.message());
@@ -538,6 +541,8 @@ std::vector<HttpRoute> HttpService::Routes() {
       ApiRoute<v1::CaptureTourRequest>(),
       ApiRoute<v1::PlanCaptureRequest>(),
       {"GET", "/healthz", "", Fixed("application/json", R"({"status": "SERVING"})")},
+      // The OpenAPI description generated from evasion.proto's google.api.http annotations.
+      {"GET", kOpenApiPath, "", Fixed("application/json", std::string(OpenApiJson()))},
       {"GET", "/readyz", "",
        [this](const HttpRequest&, HttpReply r) {
          if (ready_->load() && !abort_->load()) return r(JsonResponse(R"({"status": "SERVING"})"));

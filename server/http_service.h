@@ -1,7 +1,8 @@
 // HTTP/JSON transport on Boost.Beast/Asio (event-driven: a few I/O threads serve every
 // connection; computations run on the Dispatcher's compute slots). Routes come from one
 // table (Routes() in http_service.cc): POST /v1/strategy, /v1/intercept-time,
-// /v1/upper-bound, /v1/capture-tour, /v1/plan with proto3 JSON bodies, GET /healthz and /readyz.
+// /v1/upper-bound, /v1/capture-tour, /v1/plan with proto3 JSON bodies (the google.api.http
+// annotations of evasion.proto), GET /healthz, /readyz, /v1/openapi.json and the playground.
 // Errors are {"code": ..., "message": ...} from status_mapping.h. Keep-alive with
 // TCP_NODELAY; header, body and idle timeouts; a connection limit; a client that closes
 // its connection cancels its computation (seen by the server's own event loop).
