@@ -10,7 +10,7 @@ endif()
 
 # security: TLS, mutual TLS, tokens (needs openssl); limits: bounded work per request.
 find_program(EVASION_OPENSSL openssl)
-set(EVASION_E2E_TESTS grpc_interop http shutdown edge keepalive plan limits)
+set(EVASION_E2E_TESTS grpc_interop http shutdown edge keepalive plan limits openapi)
 if(EVASION_OPENSSL)
   list(APPEND EVASION_E2E_TESTS security)
 else()
