@@ -18,6 +18,7 @@ add_custom_command(
   COMMAND protobuf::protoc
     --proto_path=${CMAKE_CURRENT_SOURCE_DIR}
     --proto_path=${EVASION_GOOGLEAPIS_DIR}
+    --proto_path=${EVASION_SWAGGER_OPTIONS_DIR}
     --cpp_out=${EVASION_PROTO_OUT}
     --grpc_out=${EVASION_PROTO_OUT}
     --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
@@ -48,6 +49,7 @@ add_custom_command(
   COMMAND protobuf::protoc
     --proto_path=${EVASION_OPENAPI_SRC_DIR}
     --proto_path=${EVASION_GOOGLEAPIS_DIR}
+    --proto_path=${EVASION_SWAGGER_OPTIONS_DIR}
     --plugin=protoc-gen-swagger=${EVASION_PROTOC_GEN_SWAGGER}
     --swagger_out=${EVASION_PROTO_OUT}
     evasion/v1/evasion.proto

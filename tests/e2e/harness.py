@@ -27,8 +27,9 @@ THIRD_PARTY = os.path.join(PROTO_DIR, "third_party")  # google.rpc, as the serve
 GRPC_PROTO_DIR = "/usr/share/grpc-proto"  # Debian's grpc-proto
 # google/api/annotations.proto and http.proto (evasion.proto's HTTP mapping), as the server
 # has them: Debian's golang-github-grpc-ecosystem-grpc-gateway-dev.
-GOOGLEAPIS_DIR = ("/usr/share/gocode/src/github.com/grpc-ecosystem/grpc-gateway/"
-                  "third_party/googleapis")
+# and protoc-gen-swagger's options (the OpenAPI info and error responses it declares).
+GRPC_GATEWAY_DIR = "/usr/share/gocode/src/github.com/grpc-ecosystem/grpc-gateway"
+GOOGLEAPIS_DIR = GRPC_GATEWAY_DIR + "/third_party/googleapis"
 
 _STUB_DIR = None
 
@@ -37,7 +38,7 @@ def load_stubs():
     """Generates evasion/health/reflection/google.rpc stubs once per process and imports them.
 
     The schema is proto/; google.rpc comes from proto/third_party/ (the server's own copy),
-    google.api (the HTTP annotations) from grpc-gateway's package;
+    google.api (the HTTP annotations) and the swagger options from grpc-gateway's package;
     grpc.health.v1 and grpc.reflection.v1alpha from Debian's grpc-proto. Those two are
     copied to the root of a temporary include directory first so that their modules do not
     live under a "grpc" package, which would shadow grpcio itself.
@@ -51,8 +52,11 @@ def load_stubs():
         shutil.copy(os.path.join(GRPC_PROTO_DIR, "grpc/reflection/v1alpha/reflection.proto"), flat)
         protos = ["evasion/v1/evasion.proto", "health.proto", "reflection.proto",
                   "google/rpc/status.proto", "google/rpc/error_details.proto",
-                  "google/api/annotations.proto", "google/api/http.proto"]
-        includes = [f"-I{PROTO_DIR}", f"-I{flat}", f"-I{THIRD_PARTY}", f"-I{GOOGLEAPIS_DIR}"]
+                  "google/api/annotations.proto", "google/api/http.proto",
+                  "protoc-gen-swagger/options/annotations.proto",
+                  "protoc-gen-swagger/options/openapiv2.proto"]
+        includes = [f"-I{PROTO_DIR}", f"-I{flat}", f"-I{THIRD_PARTY}", f"-I{GOOGLEAPIS_DIR}",
+                    f"-I{GRPC_GATEWAY_DIR}"]
         plugin = shutil.which("grpc_python_plugin") or "/usr/bin/grpc_python_plugin"
         protoc = shutil.which("protoc")
         if protoc and os.path.exists(plugin):

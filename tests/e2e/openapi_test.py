@@ -117,12 +117,21 @@ class OpenApiE2eTest(unittest.TestCase):
                                  name + " response")
         self.assertEqual(seen, set(SAMPLES), "a sample for an operation the schema lacks")
 
-    def test_a_property_the_schema_lacks_is_refused(self):
-        # The check above means something: the server rejects names outside the schema.
-        body = dict(SAMPLES["InterceptTime"], not_in_schema=1)
-        status, text, _ = harness.http("POST", self.server.url("/v1/intercept-time"),
-                                       json.dumps(body))
-        self.assertEqual(status, 400, text)
+    def test_a_property_the_schema_lacks_is_refused_as_described(self):
+        # The check above means something: the server rejects names outside the schema,
+        # with a status and a body that the description declares.
+        doc = json.loads(self.fetch())
+        schema = Schema(doc)
+        responses = doc["paths"]["/v1/intercept-time"]["post"]["responses"]
+        for body, field in ((dict(SAMPLES["InterceptTime"], not_in_schema=1), ""),
+                            (dict(SAMPLES["InterceptTime"], speeds=[0.3, 0.5, 1.5]),
+                             "speeds[2]")):
+            status, text, _ = harness.http("POST", self.server.url("/v1/intercept-time"),
+                                           json.dumps(body))
+            self.assertEqual(status, 400, text)
+            self.assertIn(str(status), responses)
+            schema.check(json.loads(text), responses[str(status)]["schema"], "error")
+            self.assertEqual(json.loads(text)["field"], field, text)
 
     def test_the_server_lists_no_v1_route_the_schema_lacks(self):
         # The 404 answer lists every path the server has (the route table, in order).
@@ -142,6 +151,9 @@ class OpenApiE2eTest(unittest.TestCase):
             status, text, _ = harness.http("POST", secured.url("/v1/intercept-time"),
                                            json.dumps(SAMPLES["InterceptTime"]))
             self.assertEqual(status, 401, text)
+            doc = json.loads(self.fetch(secured))
+            Schema(doc).check(json.loads(text), doc["paths"]["/v1/intercept-time"]["post"]
+                              ["responses"]["401"]["schema"], "401")
             status, text, _ = harness.http(
                 "POST", secured.url("/v1/intercept-time"), json.dumps(SAMPLES["InterceptTime"]),
                 {"Authorization": "Bearer tok-openapi-0123456789",

@@ -99,11 +99,21 @@ TEST(OpenApiTest, EveryRpcIsAnnotatedAndTheRouteTableHasExactlyThoseV1Routes) {
 TEST(OpenApiTest, TheDocumentDescribesExactlyTheRouteTable) {
   const google::protobuf::Struct doc = Document();
   EXPECT_EQ(doc.fields().at("swagger").string_value(), "2.0");
+  EXPECT_EQ(Field(doc, "info").fields().at("version").string_value(), "v1");
   std::map<Route, std::string> described;
   for (const auto& [path, item] : Field(doc, "paths").fields()) {
     for (const auto& [method, op] : item.struct_value().fields()) {
       described.emplace(Route(Upper(method), path),
                         op.struct_value().fields().at("operationId").string_value());
+      // The statuses a call can answer (docs/service.md, "Errors"), each with its body.
+      std::map<std::string, std::string> responses;
+      for (const auto& [code, r] : Field(op.struct_value(), "responses").fields()) {
+        responses[code] = Field(r.struct_value(), "schema").fields().at("$ref").string_value();
+      }
+      for (const char* code : {"400", "401", "413", "500", "503", "504"}) {
+        EXPECT_EQ(responses[code], "#/definitions/v1Error") << path << " " << code;
+      }
+      EXPECT_NE(responses["200"], "") << path;
     }
   }
   EXPECT_EQ(described, ServerV1Routes());
@@ -120,6 +130,7 @@ TEST(OpenApiTest, EveryRequestAndResponseHasADefinitionWithTheServersJsonNames) 
     todo.insert(service->method(i)->input_type());
     todo.insert(service->method(i)->output_type());
   }
+  todo.insert(v1::Error::descriptor());  // every error response's body
   std::set<const google::protobuf::Descriptor*> done;
   while (!todo.empty()) {
     const google::protobuf::Descriptor* d = *todo.begin();
@@ -139,7 +150,7 @@ TEST(OpenApiTest, EveryRequestAndResponseHasADefinitionWithTheServersJsonNames) 
     }
     EXPECT_EQ(properties, fields);
   }
-  EXPECT_GE(done.size(), 11u);  // 10 requests and responses, and Point at least
+  EXPECT_GE(done.size(), 12u);  // 10 requests and responses, Error and Point at least
 }
 
 }  // namespace
