@@ -45,7 +45,7 @@ grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext*
   }
   // `request` and `response` live until Finish; Finish may be called from any thread.
   dispatcher_->Submit(Transport::kGrpc, request, ControlFor(context),
-                      [reactor, request, response](absl::StatusOr<Response> result) {
+                      [reactor, response](absl::StatusOr<Response> result) {
                         if (!result.ok()) {
                           reactor->Finish(ToGrpcStatus(result.status()));
                           return;
