@@ -71,6 +71,17 @@ absl::StatusOr<EmhpPath> HeldKarpEmhp(absl::Span<const Point> points,
       last = j;
     }
   }
+  if (best == kInf) {
+    // No path of finite length (coordinates near the range of double; found by
+    // fuzz_proto_request through PlanCapture): the parents are unset, so keep a valid
+    // order instead, as TinyEmhp does; the caller reports the non-finite length.
+    std::vector<std::size_t> order{options.start};
+    for (std::size_t k = 0; k < r; ++k) {
+      if (k != fixed_end) order.push_back(others[k]);
+    }
+    if (fixed_end < r) order.push_back(others[fixed_end]);
+    return FinishEmhp(points, std::move(order), options, false);
+  }
   std::vector<std::size_t> order(m);
   std::size_t mask = full, j = last;
   for (std::size_t i = m - 1; i >= 1; --i) {

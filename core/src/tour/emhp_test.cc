@@ -206,6 +206,30 @@ TEST(SolveEmhp, RejectsBadInputNamingTheField) {
   EXPECT_THAT(s.message(), HasSubstr("m <= 16 points (got 17)"));
 }
 
+// Found by fuzz_proto_request (fuzz/regressions/proto_request/held-karp-no-finite-path):
+// when every path overflows to infinity the parents stay unset, and walking them read
+// past `others`. Now a valid order comes back, with or without a fixed end.
+TEST(HeldKarpEmhp, NoFinitePathStillGivesAValidOrder) {
+  const std::vector<Point> pts = {{0, 0}, {1.7e308, 0}, {-1.7e308, 0}, {1.7e308, 1.7e308},
+                                  {-1.7e308, -1.7e308}, {0, 1.7e308}};
+  for (int fixed = 0; fixed < 2; ++fixed) {
+    EmhpOptions o;
+    o.start = 2;
+    if (fixed == 1) o.end = 4;
+    absl::StatusOr<EmhpPath> path = HeldKarpEmhp(pts, o);
+    ASSERT_TRUE(path.ok()) << path.status();
+    ASSERT_EQ(path->order.size(), pts.size());
+    EXPECT_EQ(path->order.front(), 2u);
+    if (fixed == 1) {
+      EXPECT_EQ(path->order.back(), 4u);
+    }
+    std::vector<std::size_t> sorted = path->order;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 0; i < sorted.size(); ++i) EXPECT_EQ(sorted[i], i);
+    EXPECT_FALSE(std::isfinite(path->length));
+  }
+}
+
 TEST(HeuristicEmhp, HonoursAnExplicitKickCountAndRefusesOneAboveMaxKicks) {
   std::mt19937_64 rng(21);
   const std::vector<Point> pts = UniformPoints(rng, 700, 1.0);
