@@ -66,11 +66,6 @@ absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(const v1::PlanCaptureRequest
       !s.ok()) {
     return s;
   }
-  if (request.speeds_size() != 0 && request.speeds_size() != n) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "speeds must be empty (worst case) or have one entry per evader (got ",
-        request.speeds_size(), " for ", n, " evaders)"));
-  }
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
   absl::StatusOr<PlanMethod> method = PlanMethodFromProto(request.method());

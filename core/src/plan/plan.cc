@@ -6,10 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "evasion/field_error.h"
 #include "evasion/strategy.h"
 #include "plan/plan_internal.h"
 
@@ -156,13 +158,16 @@ absl::Status PlanProblem::Validate() const {
   if (absl::Status s = ValidateSpeedRange(u_min, u_max); !s.ok()) return s;
   if (!speeds.empty()) {
     if (speeds.size() != evaders.size()) {
-      return absl::InvalidArgumentError(absl::StrCat("speeds: expected one per evader (",
-                                                     evaders.size(), "), got ", speeds.size()));
+      return InvalidFieldError(
+          "speeds", absl::StrCat("speeds must be empty (worst case) or have one entry per "
+                                 "evader (got ", speeds.size(), " for ", evaders.size(),
+                                 " evaders)"));
     }
     for (std::size_t i = 0; i < speeds.size(); ++i) {
       if (!(speeds[i] >= u_min && speeds[i] <= u_max)) {
-        return absl::InvalidArgumentError(absl::StrCat("speeds[", i, "] must be in [u_min, u_max] = [",
-                                                       u_min, ", ", u_max, "] (got ", speeds[i], ")"));
+        const std::string field = absl::StrCat("speeds[", i, "]");
+        return InvalidFieldError(field, absl::StrCat(field, " must be in [u_min, u_max] = [", u_min,
+                                                     ", ", u_max, "] (got ", speeds[i], ")"));
       }
     }
   }

@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "evasion/field_error.h"
 #include "evasion/strategy.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -254,7 +255,8 @@ TEST(PlanCapture, BadInputNamesTheField) {
   PlanProblem wrong = p;
   wrong.speeds = {p.u_min, p.u_max};
   EXPECT_THAT(PlanCapture(wrong, {}).status(),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speeds: expected one per evader (4), got 2")));
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speeds must be empty (worst case) or have one entry per evader (got 2 for 4 evaders)")));
+  EXPECT_EQ(ErrorField(PlanCapture(wrong, {}).status()), "speeds");
   PlanProblem fast = p;
   fast.speeds.assign(4, p.u_max + 0.01);
   EXPECT_THAT(PlanCapture(fast, {}).status(),
