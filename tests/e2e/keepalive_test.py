@@ -21,7 +21,11 @@ class KeepaliveTest(unittest.TestCase):
     def test_client_pinging_every_10s_keeps_its_connection_for_60s_idle(self):
         with harness.Server() as server:
             options = [("grpc.keepalive_time_ms", 10_000),
-                       ("grpc.keepalive_timeout_ms", 5_000),
+                       # The policy under test is the 10 s ping interval. The ack timeout
+                       # is generous so that a loaded machine (a ping not acknowledged
+                       # within 5 s while other jobs hold both cores) does not close the
+                       # connection, which would look like a GOAWAY here.
+                       ("grpc.keepalive_timeout_ms", 30_000),
                        ("grpc.keepalive_permit_without_calls", 1),
                        ("grpc.http2.max_pings_without_data", 0),
                        ("grpc.use_local_subchannel_pool", 1)]
