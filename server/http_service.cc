@@ -86,6 +86,11 @@ struct HttpService::Impl {
   std::atomic<bool> draining{false};
   std::optional<ssl::context> tls;  // outlives every TLS stream
   asio::io_context ioc;
+  // Keeps the io threads running until Join has seen the last connection go: without it,
+  // run() returns as soon as no operation is pending (acceptor closed, last read done),
+  // and a handler posted after that (CloseIfReading, a computed reply) holds its
+  // connection forever, so Join never returns.
+  std::optional<asio::executor_work_guard<asio::io_context::executor_type>> work;
   std::optional<tcp::acceptor> acceptor;
   std::vector<std::thread> threads;
 
@@ -623,6 +628,7 @@ absl::StatusOr<int> HttpService::Start(const std::string& address, int port) {
                                                port, " (", ec.message(), ")"));
   }
   const int bound = impl.acceptor->local_endpoint().port();
+  impl.work.emplace(impl.ioc.get_executor());
   impl.Accept();
   const int io_threads = std::clamp(options_.ResolvedWorkers(), 1, 4);
   for (int i = 0; i < io_threads; ++i) {
@@ -655,6 +661,7 @@ void HttpService::Join() {
     std::unique_lock<std::mutex> lock(impl.mu);
     impl.cv.wait(lock, [&] { return impl.connections.empty(); });
   }
+  impl.work.reset();
   impl.ioc.stop();
   for (std::thread& t : impl.threads) {
     if (t.joinable()) t.join();

@@ -236,6 +236,55 @@ TEST_F(HttpServerTest, CallStillRunningAfterTheDrainGets503) {
   EXPECT_THAT(res->body, HasSubstr("UNAVAILABLE"));
 }
 
+// Regression: Shutdown once hung for ever (CI, under load). StopAccepting held the live
+// connections while the acceptor closed; when a connection's last read ended in between,
+// the io_context ran out of work, its threads returned, and the CloseIfReading handler
+// posted next kept that connection alive, so Join waited for it without end. Each round
+// answers one call from a compute worker (Connection: close) and then closes the client's
+// socket at a varying moment around the start of Shutdown, which must return in time.
+// The window is microseconds wide, so this guards rather than proves: the old code hung
+// about once in 1000 rounds with the CPUs busy (scripts/hunt_hang.sh is that loop).
+TEST_F(HttpServerTest, ShutdownWhileTheLastClientClosesAlwaysReturns) {
+  constexpr int kRounds = 200;
+  const std::string body = api::ToJson(StrategyRequest(25, v1::ALGORITHM_EXHAUSTIVE));
+  const std::string request = "POST /v1/strategy HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                              "Connection: close\r\nContent-Type: application/json\r\n"
+                              "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" +
+                              body;
+  for (int round = 0; round < kRounds; ++round) {
+    server_.reset();
+    StartWith(TestOptions());
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    ASSERT_GE(fd, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(server_->http_port()));
+    inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
+    ASSERT_EQ(::send(fd, request.data(), request.size(), MSG_NOSIGNAL),
+              static_cast<ssize_t>(request.size()));
+    std::string reply;
+    char buf[4096];
+    for (ssize_t n; (n = ::recv(fd, buf, sizeof(buf), 0)) > 0;) reply.append(buf, n);
+    ASSERT_EQ(reply.rfind("HTTP/1.1 413", 0), 0u) << "round " << round << ": " << reply;
+    // The server has half-closed and is discarding input until the client closes.
+    const auto jitter = std::chrono::microseconds(25 * (round % 20));
+    std::thread closer([fd, jitter] {
+      std::this_thread::sleep_for(jitter);
+      ::close(fd);
+    });
+    std::future<void> stopped = std::async(std::launch::async, [&] { server_->Shutdown(); });
+    const bool returned = stopped.wait_for(std::chrono::seconds(30)) == std::future_status::ready;
+    closer.join();
+    if (!returned) {
+      // The server cannot be destroyed while Shutdown is stuck: report and stop here.
+      ADD_FAILURE() << "Shutdown did not return within 30 s in round " << round;
+      std::fflush(nullptr);
+      std::_Exit(1);
+    }
+  }
+}
+
 TEST_F(HttpServerTest, MetricsEndpointServesTheCounters) {
   ServerOptions o = TestOptions();
   o.metrics_port = 0;
