@@ -146,6 +146,14 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
 absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeRequest& request,
                                                         const Limits& limits,
                                                         const Interrupt& interrupt) {
+  v1::InterceptTimeResponse response;
+  if (absl::Status s = InterceptTime(request, limits, interrupt, &response); !s.ok()) return s;
+  return response;
+}
+
+absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
+                           const Interrupt& interrupt, v1::InterceptTimeResponse* response) {
+  response->Clear();
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
@@ -170,12 +178,11 @@ absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeR
     if (absl::Status s = interrupt(); !s.ok()) return s;
   }
 
-  v1::InterceptTimeResponse response;
-  response.set_total_time(schedule->total_time);
-  if (with_intercepts) ToProto(schedule->intercepts, response.mutable_intercepts());
-  response.set_pursuit(PursuitToProto(*pursuit));
-  response.set_compute_seconds(SecondsSince(start));
-  return response;
+  response->set_total_time(schedule->total_time);
+  if (with_intercepts) ToProto(schedule->intercepts, response->mutable_intercepts());
+  response->set_pursuit(PursuitToProto(*pursuit));
+  response->set_compute_seconds(SecondsSince(start));
+  return absl::OkStatus();
 }
 
 }  // namespace evasion::api

@@ -61,6 +61,11 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
 absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(
     const v1::InterceptTimeRequest& request, const Limits& limits,
     const Interrupt& interrupt = nullptr);
+// The same, written into `*response` (which may live on a protobuf Arena, as the gRPC
+// server's does: then its n intercepts cost no heap allocation). On error `*response` is
+// left cleared. REQUIRES: response != nullptr.
+absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
+                           const Interrupt& interrupt, v1::InterceptTimeResponse* response);
 
 absl::StatusOr<v1::UpperBoundResponse> UpperBound(
     const v1::UpperBoundRequest& request, const Limits& limits,

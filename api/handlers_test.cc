@@ -11,6 +11,7 @@
 #include "evasion/strategy.h"
 #include "evasion/testing/status_matchers.h"
 #include "gmock/gmock.h"
+#include "google/protobuf/arena.h"
 #include "gtest/gtest.h"
 
 namespace evasion::api {
@@ -386,6 +387,41 @@ TEST(InterceptTime, HonoursAnExpiredDeadline) {
   Interrupt expired = [] { return absl::DeadlineExceededError("deadline passed"); };
   EXPECT_THAT(InterceptTime(TimeRequest(3, 0.5), Limits{}, expired),
               StatusIs(absl::StatusCode::kDeadlineExceeded, HasSubstr("deadline passed")));
+}
+
+// The in-place form on an Arena answers exactly as the returning form, and a reused
+// response holds nothing of an earlier call (an error leaves it cleared).
+TEST(InterceptTime, InPlaceOnAnArenaMatchesTheReturningForm) {
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> coord(-50.0, 50.0), speed(0.05, 0.95);
+  google::protobuf::Arena arena;
+  auto* in_place = google::protobuf::Arena::CreateMessage<v1::InterceptTimeResponse>(&arena);
+  for (int trial = 0; trial < 200; ++trial) {
+    v1::InterceptTimeRequest req;
+    const int n = 1 + trial % 120;
+    req.mutable_pursuer()->set_x(coord(rng));
+    req.mutable_pursuer()->set_y(coord(rng));
+    for (int i = 0; i < n; ++i) {
+      v1::Point* p = req.add_evaders();
+      p->set_x(coord(rng));
+      p->set_y(coord(rng));
+      req.add_speeds(speed(rng));
+    }
+    if (trial % 3 == 0) req.set_pursuit(v1::PURSUIT_EUCLIDEAN);
+    absl::StatusOr<v1::InterceptTimeResponse> returned = InterceptTime(req, Limits{});
+    ASSERT_TRUE(returned.ok()) << returned.status();
+    ASSERT_TRUE(InterceptTime(req, Limits{}, nullptr, in_place).ok());
+    in_place->clear_compute_seconds();
+    returned->clear_compute_seconds();
+    EXPECT_EQ(in_place->SerializeAsString(), returned->SerializeAsString()) << "trial " << trial;
+    EXPECT_EQ(in_place->GetArena(), &arena);
+    if (trial % 10 == 9) {
+      req.set_speeds(0, 1.5);
+      EXPECT_THAT(InterceptTime(req, Limits{}, nullptr, in_place),
+                  StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speeds[0]")));
+      EXPECT_EQ(in_place->ByteSizeLong(), 0u);
+    }
+  }
 }
 
 TEST(Limits, ValidateNamesTheField) {

@@ -11,8 +11,8 @@ std::string_view TransportName(Transport t) {
 }
 
 std::string_view MethodTraits<v1::ComputeStrategyRequest>::Algorithm(
-    const v1::ComputeStrategyRequest& r, const absl::StatusOr<Response>& response) {
-  v1::Algorithm a = response.ok() ? response->algorithm_used() : r.algorithm();
+    const v1::ComputeStrategyRequest& r, const absl::Status& status, const Response& response) {
+  v1::Algorithm a = status.ok() ? response.algorithm_used() : r.algorithm();
   if (a == v1::ALGORITHM_UNSPECIFIED) a = v1::ALGORITHM_EXACT;
   // Algorithm_Name returns a reference to a string the descriptor pool keeps for the
   // life of the process, so the view stays valid (it labels a cached metric series).

@@ -7,9 +7,6 @@
 #define EVASION_SERVER_DISPATCH_H_
 
 #include <chrono>
-#include <condition_variable>
-#include <mutex>
-#include <optional>
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -42,13 +39,22 @@ template <class Request, class ResponseType,
                                                   const Interrupt&)>
 struct MethodTraitsBase {
   using Response = ResponseType;
-  static absl::StatusOr<Response> Call(const Request& r, const api::Limits& l,
-                                       const Interrupt& i) {
-    return Handler(r, l, i);
+  // Whether CallInto builds the response in place. Only then does the gRPC service put the
+  // response on the call's Arena (server/grpc_service.h); otherwise the handler's heap
+  // result is swapped in, which an Arena message would turn into a deep copy.
+  static constexpr bool kWritesInPlace = false;
+  // Runs the handler and leaves its response in `*out` (swapped in, not copied).
+  static absl::Status CallInto(const Request& r, const api::Limits& l, const Interrupt& i,
+                               Response* out) {
+    absl::StatusOr<Response> result = Handler(r, l, i);
+    if (!result.ok()) return result.status();
+    out->Swap(&*result);
+    return absl::OkStatus();
   }
   static std::size_t Evaders(const Request& r) { return static_cast<std::size_t>(r.evaders_size()); }
   static bool Inline(const Request&) { return false; }
-  static std::string_view Algorithm(const Request&, const absl::StatusOr<Response>&) {
+  // The algorithm label of the call's metrics and log line.
+  static std::string_view Algorithm(const Request&, const absl::Status&, const Response&) {
     return "NONE";
   }
 };
@@ -67,7 +73,7 @@ struct MethodTraits<v1::ComputeStrategyRequest>
   }
   // The algorithm used when known, else the one asked for (UNSPECIFIED means EXACT).
   static std::string_view Algorithm(const v1::ComputeStrategyRequest& r,
-                                    const absl::StatusOr<Response>& response);
+                                    const absl::Status& status, const Response& response);
 };
 
 template <>
@@ -79,6 +85,13 @@ struct MethodTraits<v1::InterceptTimeRequest>
   // One closed-form pass, ~20 ns per evader: a few microseconds up to 64 evaders, less
   // than handing the call to a worker costs.
   static bool Inline(const v1::InterceptTimeRequest& r) { return r.evaders_size() <= 64; }
+  // n intercepts of two messages each: on the gRPC call's Arena they cost no heap
+  // allocation (about a third of a gRPC call's instructions at n = 100 before).
+  static constexpr bool kWritesInPlace = true;
+  static absl::Status CallInto(const v1::InterceptTimeRequest& r, const api::Limits& l,
+                               const Interrupt& i, Response* out) {
+    return api::InterceptTime(r, l, i, out);
+  }
 };
 
 template <>
@@ -104,8 +117,8 @@ struct MethodTraits<v1::PlanCaptureRequest>
   // The plan method used when known, else the one asked for. PlanMethod_Name returns a
   // string the descriptor pool keeps for the life of the process.
   static std::string_view Algorithm(const v1::PlanCaptureRequest& r,
-                                    const absl::StatusOr<Response>& response) {
-    return v1::PlanMethod_Name(response.ok() ? response->method_used() : r.method());
+                                    const absl::Status& status, const Response& response) {
+    return v1::PlanMethod_Name(status.ok() ? response.method_used() : r.method());
   }
 };
 
@@ -117,18 +130,17 @@ class Dispatcher final {
   Dispatcher(const Dispatcher&) = delete;
   Dispatcher& operator=(const Dispatcher&) = delete;
 
-  // Queues `request` for a compute slot and returns at once. `done(StatusOr<Response>)` is
-  // called exactly once: on a worker thread with the handler's result, on the queue's
-  // watcher when the call ends while it waits, or before Submit returns when the call is
-  // shed (UNAVAILABLE) or was cheap (Inline) and a slot was free, so it ran on the
-  // caller's thread. `request` must stay valid until `done` has been called.
+  // Queues `request` for a compute slot and returns at once. The handler writes its
+  // response into `*response`, then `done(absl::Status)` is called exactly once: on a
+  // worker thread with the handler's status, on the queue's watcher when the call ends
+  // while it waits, or before Submit returns when the call is shed (UNAVAILABLE) or was
+  // cheap (Inline) and a slot was free, so it ran on the caller's thread. `*response` is
+  // meaningful only when the status is OK. `request` and `response` must stay valid until
+  // `done` has been called.
   template <class Request, class Done>
-  void Submit(Transport transport, const Request* request, CallControl control, Done done);
-
-  // Blocking form of Submit (for callers that have a thread to spare).
-  template <class Request>
-  absl::StatusOr<typename MethodTraits<Request>::Response> Run(
-      Transport transport, const Request& request, const CallControl& control);
+  void Submit(Transport transport, const Request* request,
+              typename MethodTraits<Request>::Response* response, CallControl control,
+              Done done);
 
   // Counts and logs a request on `method` that never reached its handler (unparsable
   // body, body over the size limit, bad deadline header, refused authorization).
@@ -150,10 +162,10 @@ class Dispatcher final {
 };
 
 template <class Request, class Done>
-void Dispatcher::Submit(Transport transport, const Request* request, CallControl control,
-                        Done done) {
+void Dispatcher::Submit(Transport transport, const Request* request,
+                        typename MethodTraits<Request>::Response* response,
+                        CallControl control, Done done) {
   using Traits = MethodTraits<Request>;
-  using Response = typename Traits::Response;
   const Clock::time_point started = Clock::now();
   Metrics::Method* m = metrics_->ForMethod(Traits::kName);
   prometheus::Gauge* in_flight = metrics_->in_flight(static_cast<int>(transport));
@@ -161,15 +173,15 @@ void Dispatcher::Submit(Transport transport, const Request* request, CallControl
   const std::size_t n = Traits::Evaders(*request);
   m->RecordEvaders(n);
 
-  auto job = [this, m, in_flight, transport, request, n, started, done = std::move(done)](
-                 const CallControl& c, const absl::Status& ready) mutable {
-    absl::StatusOr<Response> response =
-        ready.ok() ? Traits::Call(*request, limits_, [&c] { return CheckCall(c); })
-                   : absl::StatusOr<Response>(ready);
-    Finish(m, Traits::kName, transport, n, Traits::Algorithm(*request, response),
-           response.status(), started);
+  auto job = [this, m, in_flight, transport, request, response, n, started,
+              done = std::move(done)](const CallControl& c, const absl::Status& ready) mutable {
+    const absl::Status status =
+        ready.ok() ? Traits::CallInto(*request, limits_, [&c] { return CheckCall(c); }, response)
+                   : ready;
+    Finish(m, Traits::kName, transport, n, Traits::Algorithm(*request, status, *response),
+           status, started);
     in_flight->Decrement();
-    done(std::move(response));
+    done(status);
   };
   if (Traits::Inline(*request) && pool_.TryTakeSlot()) {
     job(control, CheckCall(control));
@@ -183,23 +195,6 @@ void Dispatcher::Submit(Transport transport, const Request* request, CallControl
     m->RecordShed(static_cast<int>(transport), accepted.code());
     pooled(control, accepted);
   }
-}
-
-template <class Request>
-absl::StatusOr<typename MethodTraits<Request>::Response> Dispatcher::Run(
-    Transport transport, const Request& request, const CallControl& control) {
-  using Response = typename MethodTraits<Request>::Response;
-  std::mutex mu;
-  std::condition_variable cv;
-  std::optional<absl::StatusOr<Response>> result;
-  Submit(transport, &request, control, [&](absl::StatusOr<Response> r) {
-    std::lock_guard<std::mutex> lock(mu);
-    result.emplace(std::move(r));
-    cv.notify_one();
-  });
-  std::unique_lock<std::mutex> lock(mu);
-  cv.wait(lock, [&] { return result.has_value(); });
-  return *std::move(result);
 }
 
 }  // namespace evasion::server

@@ -44,14 +44,9 @@ grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext*
     }
   }
   // `request` and `response` live until Finish; Finish may be called from any thread.
-  dispatcher_->Submit(Transport::kGrpc, request, ControlFor(context),
-                      [reactor, response](absl::StatusOr<Response> result) {
-                        if (!result.ok()) {
-                          reactor->Finish(ToGrpcStatus(result.status()));
-                          return;
-                        }
-                        response->Swap(&*result);
-                        reactor->Finish(grpc::Status::OK);
+  dispatcher_->Submit(Transport::kGrpc, request, response, ControlFor(context),
+                      [reactor](const absl::Status& status) {
+                        reactor->Finish(status.ok() ? grpc::Status::OK : ToGrpcStatus(status));
                       });
   return reactor;
 }

@@ -18,8 +18,10 @@
 namespace evasion::server {
 
 // Allocates each call's request on a protobuf Arena whose first block lives in the
-// holder itself (one heap allocation per call instead of one per repeated Point), and its
-// response on the heap, so that the handler's heap result is swapped in, not copied.
+// holder itself (one heap allocation per call instead of one per repeated Point). The
+// response goes on the same Arena when its handler builds it in place
+// (MethodTraits::kWritesInPlace: its repeated messages then cost no heap allocation);
+// otherwise on the heap, so that the handler's heap result is swapped in, not copied.
 // Thread-safe (stateless).
 template <class Request, class Response>
 class ArenaRequestAllocator final : public grpc::MessageAllocator<Request, Response> {
@@ -31,7 +33,11 @@ class ArenaRequestAllocator final : public grpc::MessageAllocator<Request, Respo
    public:
     Holder() : arena_(Options(initial_, sizeof(initial_))) {
       this->set_request(google::protobuf::Arena::CreateMessage<Request>(&arena_));
-      this->set_response(&response_);
+      if constexpr (MethodTraits<Request>::kWritesInPlace) {
+        this->set_response(google::protobuf::Arena::CreateMessage<Response>(&arena_));
+      } else {
+        this->set_response(&response_);
+      }
     }
     void Release() override { delete this; }
 
@@ -42,9 +48,11 @@ class ArenaRequestAllocator final : public grpc::MessageAllocator<Request, Respo
       options.initial_block_size = size;
       return options;
     }
-    // 4 KiB hold a request of about 100 evaders; larger ones continue on the heap.
-    alignas(16) char initial_[4096];
+    // 8 KiB hold a request and an in-place response of about 100 evaders; larger ones
+    // continue on the heap.
+    alignas(16) char initial_[8192];
     google::protobuf::Arena arena_;
+    // Unused (default-constructed, no allocation) when the response is on the Arena.
     Response response_;
   };
 };

@@ -514,12 +514,14 @@ void HttpService::HandleApi(const HttpRequest& req, HttpReply reply) {
     dispatcher_->RecordRejected(Traits::kName, Transport::kHttp, parsed, started);
     return reply(ErrorResponse(parsed));
   }
-  const Request* raw = request.get();
-  dispatcher_->Submit(Transport::kHttp, raw, std::move(control),
-                      [request = std::move(request), reply = std::move(reply)](
-                          absl::StatusOr<Response> result) mutable {
-                        if (!result.ok()) return reply(ErrorResponse(result.status()));
-                        reply(JsonResponse(api::ToJson(*result)));
+  auto response = std::make_unique<Response>();
+  const Request* raw_request = request.get();
+  Response* raw_response = response.get();
+  dispatcher_->Submit(Transport::kHttp, raw_request, raw_response, std::move(control),
+                      [request = std::move(request), response = std::move(response),
+                       reply = std::move(reply)](const absl::Status& status) mutable {
+                        if (!status.ok()) return reply(ErrorResponse(status));
+                        reply(JsonResponse(api::ToJson(*response)));
                       });
 }
 
