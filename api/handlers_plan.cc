@@ -51,15 +51,15 @@ absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(const v1::PlanCaptureRequest
   const auto start = std::chrono::steady_clock::now();
   // Empty pursuers or evaders are refused by PlanProblem::Validate, the one check.
   const int n = request.evaders_size();
-  if (static_cast<uint64_t>(n) > limits.max_plan_evaders) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "evaders: ", n, " exceeds the limit of ", limits.max_plan_evaders, " for PlanCapture"));
+  if (absl::Status s = CheckLimit("evaders", static_cast<uint64_t>(n), limits.max_plan_evaders,
+                                  " for PlanCapture");
+      !s.ok()) {
+    return s;
   }
-  if (static_cast<uint64_t>(request.pursuers_size()) > limits.max_plan_pursuers) {
-    return absl::ResourceExhaustedError(absl::StrCat("pursuers: ", request.pursuers_size(),
-                                                     " exceeds the limit of ",
-                                                     limits.max_plan_pursuers,
-                                                     " for PlanCapture"));
+  if (absl::Status s = CheckLimit("pursuers", static_cast<uint64_t>(request.pursuers_size()),
+                                  limits.max_plan_pursuers, " for PlanCapture");
+      !s.ok()) {
+    return s;
   }
   if (absl::Status s = CheckBudget(BudgetOf(request), limits, absl::StrCat("evaders (", n, ")"),
                                    "split the evaders across several calls");

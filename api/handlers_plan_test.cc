@@ -141,6 +141,9 @@ TEST(PlanCaptureHandler, LimitsGiveResourceExhausted) {
   EXPECT_EQ(got->method_used(), v1::PLAN_METHOD_HEURISTIC);
   EXPECT_THAT(PlanCapture(PlanRequest(9, 1), limits), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("evaders: 9 exceeds the limit of 8")));
   EXPECT_THAT(PlanCapture(PlanRequest(4, 3), limits), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("pursuers: 3 exceeds the limit of 2")));
+  // The field travels as structure too, as in every other limit (CheckLimit).
+  EXPECT_THAT(PlanCapture(PlanRequest(9, 1), limits), ::evasion::testing::HasErrorField("evaders"));
+  EXPECT_THAT(PlanCapture(PlanRequest(4, 3), limits), ::evasion::testing::HasErrorField("pursuers"));
   Limits bad;
   bad.max_plan_exact_evaders = 30;
   EXPECT_THAT(std::string(bad.Validate().message()), HasSubstr("max_plan_exact_evaders"));
