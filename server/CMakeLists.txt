@@ -19,6 +19,7 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -DIN=${EVASION_OPENAPI_JSON} -DOUT=${EVASION_OPENAPI_CC}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.cmake
   DEPENDS ${EVASION_OPENAPI_JSON} ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.cmake
+          ${PROJECT_SOURCE_DIR}/cmake/hex_array.cmake
   COMMENT "Embedding the OpenAPI description into evasion-server"
   VERBATIM)
 

@@ -5,7 +5,7 @@
 set(EVASION_WEB_FILES index.html playground.css playground.js favicon.svg)
 
 set(EVASION_WEB_ASSETS_CC ${CMAKE_BINARY_DIR}/generated/web/web_assets_data.cc)
-set(_evasion_web_deps ${PROJECT_SOURCE_DIR}/web/embed.cmake)
+set(_evasion_web_deps ${PROJECT_SOURCE_DIR}/web/embed.cmake ${PROJECT_SOURCE_DIR}/cmake/hex_array.cmake)
 foreach(_f IN LISTS EVASION_WEB_FILES)
   list(APPEND _evasion_web_deps ${PROJECT_SOURCE_DIR}/web/${_f})
 endforeach()

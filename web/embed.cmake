@@ -1,19 +1,14 @@
 # cmake -DWEB_DIR=web -DFILES=a.html,b.js -DOUT=out.cc -P embed.cmake
 # Writes a C++ source holding each file's bytes and the table that server/web_assets.cc
 # looks paths up in. Run at build time by the rule in web/assets.cmake.
+include(${CMAKE_CURRENT_LIST_DIR}/../cmake/hex_array.cmake)
 string(REPLACE "," ";" files "${FILES}")
 set(body "")
 set(table "")
 set(i 0)
 foreach(f IN LISTS files)
-  file(READ "${WEB_DIR}/${f}" hex HEX)
-  string(LENGTH "${hex}" hex_length)
-  math(EXPR size "${hex_length} / 2")
-  # 0x.. per byte, 16 bytes a line; a trailing 0 keeps empty files legal C++.
-  string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," bytes "${hex}")
-  string(REPEAT "0x..," 16 line)
-  string(REGEX REPLACE "(${line})" "\\1\n    " bytes "${bytes}")
-  string(APPEND body "const unsigned char kFile${i}[] = {\n    ${bytes}0x00};\n")
+  evasion_hex_array("${WEB_DIR}/${f}" bytes size)
+  string(APPEND body "const unsigned char kFile${i}[] = {\n    ${bytes}};\n")
   string(APPEND table "    {\"${f}\", kFile${i}, ${size}},\n")
   math(EXPR i "${i} + 1")
 endforeach()
