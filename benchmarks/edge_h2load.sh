@@ -15,15 +15,11 @@ bin="${1:-$root/build/bin}"
 calls="${2:-20000}"
 command -v h2load >/dev/null || { echo "edge_h2load.sh: h2load not found (apt-get install nghttp2-client)" >&2; exit 2; }
 work="$(mktemp -d)"
-read -r grpc_port http_port metrics_port < <("$root/scripts/free_ports.sh" 3)
-"$bin/evasion-server" --grpc-port "$grpc_port" --http-port "$http_port" \
-  --metrics-port "$metrics_port" --log-level warn ${EVASION_SERVER_FLAGS:-} &
-server_pid=$!
-trap 'kill -TERM "$server_pid" 2>/dev/null; wait "$server_pid" 2>/dev/null; rm -rf "$work"' EXIT
-for _ in $(seq 1 100); do
-  curl -fsS --max-time 1 "http://127.0.0.1:$http_port/readyz" >/dev/null 2>&1 && break
-  sleep 0.1
-done
+# shellcheck source=scripts/server_lib.sh
+source "$root/scripts/server_lib.sh"
+trap 'evasion_stop_server; rm -rf "$work"' EXIT
+# shellcheck disable=SC2086  # EVASION_SERVER_FLAGS is a word list on purpose
+evasion_start_server "$bin" - --log-level warn ${EVASION_SERVER_FLAGS:-} || exit 1
 
 # Request bodies: InterceptTimeRequest with n seeded evaders at speed 0.4, as gRPC frames
 # (flag byte, 4-byte length, message) and as proto3 JSON; the health frame is empty.

@@ -57,15 +57,10 @@ loadgen)
   grep -q "port must be 1..65535" /tmp/loadgen.$$ || fail "no port message"
   rm -f /tmp/loadgen.$$
 
-  read -r grpc_port http_port metrics_port < <("$here/../scripts/free_ports.sh" 3)
-  "$bin/evasion-server" --grpc-port "$grpc_port" --http-port "$http_port" \
-    --metrics-port "$metrics_port" --log-level warn &
-  server_pid=$!
-  trap 'kill -TERM "$server_pid" 2>/dev/null; wait "$server_pid" 2>/dev/null' EXIT
-  for _ in $(seq 1 100); do
-    curl -fsS --max-time 1 "http://127.0.0.1:$http_port/readyz" >/dev/null 2>&1 && break
-    sleep 0.1
-  done
+  # shellcheck source=scripts/server_lib.sh
+  source "$here/../scripts/server_lib.sh"
+  trap 'evasion_stop_server' EXIT
+  evasion_start_server "$bin" - --log-level warn || fail "evasion-server did not start"
   out="$("$bin/evasion-loadgen" --server "127.0.0.1:$grpc_port" --channels 3 \
            --requests 60 --duration 30 --n 12 --json)"
   echo "$out"

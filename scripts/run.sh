@@ -28,40 +28,14 @@ bin="$build_dir/bin"
 
 if [[ "${EVASION_DEFAULT_PORTS:-0}" == 1 ]]; then
   grpc_port=50051 http_port=8080 metrics_port=9464
-else
-  read -r grpc_port http_port metrics_port < <(scripts/free_ports.sh 3)
 fi
 
+# shellcheck source=scripts/server_lib.sh
+source scripts/server_lib.sh
 log="$(mktemp -t evasion-server.XXXXXX.log)"
-"$bin/evasion-server" --grpc-port "$grpc_port" --http-port "$http_port" \
-  --metrics-port "$metrics_port" >"$log" 2>&1 &
-server_pid=$!
-stop_server() {
-  if kill -0 "$server_pid" 2>/dev/null; then
-    kill -TERM "$server_pid" 2>/dev/null || true
-    wait "$server_pid" 2>/dev/null || true
-  fi
-}
+stop_server() { evasion_stop_server || true; }
 trap stop_server EXIT
-
-ready=0
-for _ in $(seq 1 100); do   # up to ~20 s
-  if ! kill -0 "$server_pid" 2>/dev/null; then
-    echo "run.sh: evasion-server exited early; its log:" >&2
-    cat "$log" >&2
-    exit 1
-  fi
-  if curl -fsS --max-time 1 "http://127.0.0.1:$http_port/readyz" >/dev/null 2>&1; then
-    ready=1
-    break
-  fi
-  sleep 0.2
-done
-if [[ "$ready" != 1 ]]; then
-  echo "run.sh: evasion-server not ready on 127.0.0.1:$http_port/readyz after 20 s; log:" >&2
-  cat "$log" >&2
-  exit 1
-fi
+evasion_start_server "$bin" "$log" || exit 1
 echo "evasion-server ready: gRPC 127.0.0.1:$grpc_port, HTTP 127.0.0.1:$http_port," \
   "metrics 127.0.0.1:$metrics_port/metrics"
 echo "\$ evasion generate --n 8 --seed 1 | evasion strategy --server 127.0.0.1:$grpc_port --input - --format table"
