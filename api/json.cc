@@ -636,21 +636,90 @@ namespace {
 // float, a map, a well-known type, a non-finite double, a string needing escapes) makes
 // it return false and protobuf prints the whole message. json_test compares the two on
 // seeded random messages of every response type.
+// Appends `digits` (d1 d2 ... dk, no trailing zeros) times 10^(exp10 - k + 1), that is
+// d1.d2...dk x 10^exp10, as printf's %.Pg prints it when the value rounded to P >= k
+// significant digits is those digits: fixed notation when -4 <= exp10 < P, else
+// scientific with a sign and at least two exponent digits; trailing zeros never printed.
+void AppendAsG(std::string* out, bool negative, std::string_view digits, int exp10, int p) {
+  if (negative) out->push_back('-');
+  const int k = static_cast<int>(digits.size());
+  if (exp10 < -4 || exp10 >= p) {
+    out->push_back(digits[0]);
+    if (k > 1) {
+      out->push_back('.');
+      out->append(digits.substr(1));
+    }
+    out->push_back('e');
+    out->push_back(exp10 < 0 ? '-' : '+');
+    const int e = exp10 < 0 ? -exp10 : exp10;
+    if (e < 10) out->push_back('0');
+    char buf[8];
+    out->append(buf, std::to_chars(buf, buf + sizeof(buf), e).ptr);
+  } else if (exp10 < 0) {
+    out->append("0.");
+    out->append(static_cast<std::size_t>(-exp10 - 1), '0');
+    out->append(digits);
+  } else if (k <= exp10 + 1) {
+    out->append(digits);
+    out->append(static_cast<std::size_t>(exp10 + 1 - k), '0');
+  } else {
+    out->append(digits.substr(0, static_cast<std::size_t>(exp10 + 1)));
+    out->push_back('.');
+    out->append(digits.substr(static_cast<std::size_t>(exp10 + 1)));
+  }
+}
+
+// protobuf's SimpleDtoa (%.15g when that reads back as `v`, else %.17g), the same text,
+// from the shortest round-trip digits (std::to_chars, Ryu) in most cases:
+// - k <= 15 shortest digits: the value rounded to 15 digits is those digits (a 15-digit
+//   step is wider than a double's ulp, so the nearest 15-digit number is the one within
+//   half an ulp), and %.15g reads back;
+// - k = 17: %.15g cannot read back (else k <= 15), and the nearest 17-digit number lies
+//   within the rounding interval (a 17-digit half step is below a quarter ulp), so the
+//   shortest 17 digits, the correctly rounded ones Ryu picks, are %.17g's;
+// - k = 16: %.17g is not derivable from them; std::to_chars with precision 17 prints it
+//   (Ryu printf: exact, several times slower);
+// - subnormals (an ulp wider than a 15-digit step): SimpleDtoa's own two steps.
+// An InterceptTime n = 10 answer printed in 156 k instructions before (each double as
+// precision 15, from_chars, often precision 17); json_test checks this against printf on
+// a million doubles of every kind.
 bool AppendDouble(std::string* out, double v) {
   if (!std::isfinite(v)) return false;
-  // std::to_chars with a precision prints exactly what printf's %.Ng prints (C++17
-  // [charconv.to.chars]) through Ryu, not glibc's multi-precision printf_fp, and
-  // from_chars reads it back without strtod: the same text, and the printing of an
-  // InterceptTime n = 10 answer fell from 418 k to 125 k instructions (callgrind,
-  // docs/benchmarks.md).
-  char buf[40];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::general, 15);
-  double back = 0.0;
-  std::from_chars(buf, end, back);
-  if (ec != std::errc() || back != v) {
-    end = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::general, 17).ptr;
+  if (v == 0.0) {
+    out->append(std::signbit(v) ? "-0" : "0");
+    return true;
   }
-  out->append(buf, end);
+  char buf[40];
+  if (std::fabs(v) < std::numeric_limits<double>::min()) {
+    // Subnormal: fewer than 15 significant digits of precision, so the argument above
+    // fails (5e-324 is shortest, %.15g prints 4.94065645841247e-324): SimpleDtoa itself.
+    auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::general, 15);
+    double back = 0.0;
+    std::from_chars(buf, end, back);
+    if (ec != std::errc() || back != v) {
+      end = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::general, 17).ptr;
+    }
+    out->append(buf, end);
+    return true;
+  }
+  const char* end = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::scientific).ptr;
+  // buf: [-]d[.ddd]e(+|-)XX
+  const char* p = buf;
+  const bool negative = *p == '-';
+  if (negative) ++p;
+  char digits[20];
+  int k = 0;
+  for (; p < end && *p != 'e'; ++p) {
+    if (*p != '.') digits[k++] = *p;
+  }
+  int exp10 = 0;
+  std::from_chars(p + (p[1] == '+' ? 2 : 1), end, exp10);
+  if (k == 16) {
+    out->append(buf, std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::general, 17).ptr);
+    return true;
+  }
+  AppendAsG(out, negative, std::string_view(digits, static_cast<std::size_t>(k)), exp10,
+            k <= 15 ? 15 : 17);
   return true;
 }
 

@@ -8,6 +8,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "api/handlers.h"
 #include "api/test_util.h"
@@ -250,6 +251,93 @@ TEST(ToJson, BulkFieldsPrintExactlyAsProtobufDoes) {
     if (rng() % 2) *c.add_intercepts() = v1::Intercept();
     c.set_fast_optimal(true);
     EXPECT_EQ(ToJson(c), ToJsonWithProtobuf(c)) << "trial " << trial;
+  }
+}
+
+// protobuf 3.21's SimpleDtoa, which its JSON printer uses for doubles, written out with
+// printf and strtod: the oracle for the printer's own double formatting.
+std::string SimpleDtoaByPrintf(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.15g", v);
+  if (std::strtod(buf, nullptr) != v) std::snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
+// Doubles of every kind the printer treats differently: random bit patterns (mostly 16-
+// and 17-digit shortest forms), short decimals (<= 15 digits), integers, powers of 2 and
+// 10, subnormals, and the neighbours of %g's switch points 1e-5 and 1e15..1e17.
+std::vector<double> DoublesOfEveryKind(int count, uint32_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<double> out;
+  std::uniform_int_distribution<int> digits(1, 17), exp10(-30, 30), kind(0, 5);
+  for (int i = 0; i < count; ++i) {
+    double v = 0.0;
+    switch (kind(rng)) {
+      case 0: {  // any finite double
+        do {
+          const uint64_t bits = rng();
+          std::memcpy(&v, &bits, sizeof(v));
+        } while (!std::isfinite(v));
+        break;
+      }
+      case 1: {  // a decimal of 1..17 digits at a scale 10^-30..10^30
+        const int d = digits(rng);
+        const auto mantissa = static_cast<double>(rng() % static_cast<uint64_t>(std::pow(10.0, d)));
+        v = mantissa * std::pow(10.0, exp10(rng) - d);
+        break;
+      }
+      case 2:  // integers, with 1..22 digits
+        v = static_cast<double>(rng() >> (rng() % 60)) * (rng() % 2 == 0 ? 1.0 : 1e6);
+        break;
+      case 3:  // powers of 2 (subnormal to huge) and of 10
+        v = rng() % 2 == 0 ? std::ldexp(1.0, static_cast<int>(rng() % 2098) - 1074)
+                           : std::pow(10.0, static_cast<int>(rng() % 600) - 300);
+        break;
+      case 4: {  // the neighbours of %g's switch points
+        static constexpr double kEdges[] = {1e-5, 1e-4, 1e14, 1e15, 1e16, 1e17, 0.1, 1.0};
+        v = kEdges[rng() % 8];
+        for (int steps = static_cast<int>(rng() % 5); steps > 0; --steps) {
+          v = std::nextafter(v, rng() % 2 == 0 ? 0.0 : 1e300);
+        }
+        break;
+      }
+      default:  // subnormals
+        v = std::ldexp(static_cast<double>(rng() % (uint64_t{1} << 52)), -1074);
+        break;
+    }
+    out.push_back(rng() % 2 == 0 ? v : -v);
+  }
+  out.push_back(0.0);
+  out.push_back(-0.0);
+  out.push_back(std::numeric_limits<double>::max());
+  out.push_back(std::numeric_limits<double>::min());
+  out.push_back(std::numeric_limits<double>::denorm_min());
+  return out;
+}
+
+TEST(ToJson, DoublesPrintAsProtobufsSimpleDtoa) {
+  int checked = 0;
+  for (double v : DoublesOfEveryKind(200'000, 20261214)) {
+    v1::Point p;
+    p.set_x(v);
+    p.set_y(-v);
+    std::string got;
+    ASSERT_TRUE(ToJsonWithoutProtobuf(p, &got)) << v;
+    const std::string want =
+        "{\"x\":" + SimpleDtoaByPrintf(v) + ",\"y\":" + SimpleDtoaByPrintf(-v) + "}";
+    ASSERT_EQ(got, want) << "bits of x: " << std::hexfloat << v;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 200'005);
+  // And protobuf's own printer agrees on a sample (its text, spaces and all, differs only
+  // in layout, so the values are compared through the compact form).
+  for (double v : DoublesOfEveryKind(2'000, 7)) {
+    v1::Point p;
+    p.set_x(v);
+    std::string mine;
+    ASSERT_TRUE(ToJsonWithoutProtobuf(p, &mine));
+    EXPECT_EQ(mine, "{\"x\":" + SimpleDtoaByPrintf(v) + ",\"y\":0}");
+    EXPECT_THAT(ToJsonWithProtobuf(p), HasSubstr(SimpleDtoaByPrintf(v)));
   }
 }
 
