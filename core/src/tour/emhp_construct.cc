@@ -188,7 +188,10 @@ absl::StatusOr<std::vector<std::size_t>> GreedyPath(const std::vector<Point>& pt
         remaining.push_back(node);
         if (!usable(node)) continue;
         const double d = Dist(tail, pts[node]);
-        if (d < best_d) {
+        // The first usable endpoint stands when no distance is finite (coordinates near
+        // the range of double): there is always one while fragments are left, and
+        // without it `best` stayed kNone and was followed (UBSan, fuzz_proto_request).
+        if (best == kNone || d < best_d) {
           best_d = d;
           best = node;
         }

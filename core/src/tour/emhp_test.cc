@@ -230,6 +230,37 @@ TEST(HeldKarpEmhp, NoFinitePathStillGivesAValidOrder) {
   }
 }
 
+// Three clusters a range of double apart: the greedy fragments inside each are finite,
+// every distance between them is infinite. Joining the fragments once followed an unset
+// choice past the point list (ASan, fuzz/regressions/proto_request/
+// greedy-path-no-finite-distance); any order is as long as any other here, but it must be
+// a valid one that starts (and ends) where asked.
+TEST(HeuristicEmhp, FragmentsWithNoFiniteDistanceBetweenThemStillGiveAValidOrder) {
+  std::vector<Point> pts;
+  for (int i = 0; i < 15; ++i) {
+    pts.push_back({-1.7e308, static_cast<double>(i)});
+    pts.push_back({1.7e308, static_cast<double>(-i)});
+    pts.push_back({static_cast<double>(i), 1.7e308});
+  }
+  for (int fixed = 0; fixed < 2; ++fixed) {
+    EmhpOptions o;
+    o.start = 4;
+    if (fixed == 1) o.end = 9;
+    o.kicks_per_point = 0.1;
+    absl::StatusOr<EmhpPath> path = HeuristicEmhp(pts, o);
+    ASSERT_TRUE(path.ok()) << path.status();
+    ASSERT_EQ(path->order.size(), pts.size());
+    EXPECT_EQ(path->order.front(), 4u);
+    if (fixed == 1) {
+      EXPECT_EQ(path->order.back(), 9u);
+    }
+    std::vector<std::size_t> sorted = path->order;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 0; i < sorted.size(); ++i) EXPECT_EQ(sorted[i], i);
+    EXPECT_FALSE(std::isfinite(path->length));
+  }
+}
+
 TEST(HeuristicEmhp, HonoursAnExplicitKickCountAndRefusesOneAboveMaxKicks) {
   std::mt19937_64 rng(21);
   const std::vector<Point> pts = UniformPoints(rng, 700, 1.0);
