@@ -61,8 +61,13 @@ std::vector<uint32_t> NeighbourLists(const std::vector<Point>& pts, std::size_t 
       if (idx[j] != i) cand.emplace_back(d2[j], idx[j]);
     }
     std::sort(cand.begin(), cand.end());
+    // With coordinates near the range of double the squared distances overflow and the
+    // tree can return no other point at all (fuzz_proto_request: cand.back() of an empty
+    // list); then other indices stand in, so that every list names k points other than i.
     for (std::size_t j = 0; j < k; ++j) {
-      out[i * k + j] = j < cand.size() ? cand[j].second : cand.back().second;
+      out[i * k + j] = j < cand.size()   ? cand[j].second
+                       : !cand.empty() ? cand.back().second
+                                       : static_cast<uint32_t>((i + 1 + j) % m);
     }
   }
   return out;
