@@ -197,6 +197,23 @@ class HttpTimeoutsAndLimitsTest(unittest.TestCase):
         self.assertGreater(time.monotonic() - start, 0.3)
         c.close()
 
+
+class HttpConnectionLimitTest(unittest.TestCase):
+    """--http-max-connections on a server of its own: with the 600 ms idle timeout of the
+    class above, a loaded machine could take that long to open the eight connections,
+    and the first one was closed as idle before the ninth arrived (CI saw 200, not 503)."""
+
+    @classmethod
+    def setUpClass(cls):
+        raise_fd_limit()
+        cls.server = harness.Server("--http-idle-timeout-ms", "60000",
+                                    "--http-max-connections", "8").__enter__()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.server.__exit__(None, None, None)
+        assert cls.server.proc.returncode == 0, cls.server.read_log()
+
     def test_connections_past_the_limit_get_503(self):
         held = []
         try:
