@@ -206,6 +206,22 @@ TEST(SolveEmhp, RejectsBadInputNamingTheField) {
   EXPECT_THAT(s.message(), HasSubstr("m <= 16 points (got 17)"));
 }
 
+// For inputs whose every path overflows: `path` is OK, a permutation of 0..m-1 that
+// starts (and ends) where `o` asks, and its length is not finite.
+void ExpectAnyValidOrderOfInfiniteLength(const absl::StatusOr<EmhpPath>& path, std::size_t m,
+                                         const EmhpOptions& o) {
+  ASSERT_TRUE(path.ok()) << path.status();
+  ASSERT_EQ(path->order.size(), m);
+  EXPECT_EQ(path->order.front(), o.start);
+  if (o.end) {
+    EXPECT_EQ(path->order.back(), *o.end);
+  }
+  std::vector<std::size_t> sorted = path->order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < sorted.size(); ++i) EXPECT_EQ(sorted[i], i);
+  EXPECT_FALSE(std::isfinite(path->length));
+}
+
 // Found by fuzz_proto_request (fuzz/regressions/proto_request/held-karp-no-finite-path):
 // when every path overflows to infinity the parents stay unset, and walking them read
 // past `others`. Now a valid order comes back, with or without a fixed end.
@@ -217,16 +233,7 @@ TEST(HeldKarpEmhp, NoFinitePathStillGivesAValidOrder) {
     o.start = 2;
     if (fixed == 1) o.end = 4;
     absl::StatusOr<EmhpPath> path = HeldKarpEmhp(pts, o);
-    ASSERT_TRUE(path.ok()) << path.status();
-    ASSERT_EQ(path->order.size(), pts.size());
-    EXPECT_EQ(path->order.front(), 2u);
-    if (fixed == 1) {
-      EXPECT_EQ(path->order.back(), 4u);
-    }
-    std::vector<std::size_t> sorted = path->order;
-    std::sort(sorted.begin(), sorted.end());
-    for (std::size_t i = 0; i < sorted.size(); ++i) EXPECT_EQ(sorted[i], i);
-    EXPECT_FALSE(std::isfinite(path->length));
+    ExpectAnyValidOrderOfInfiniteLength(path, pts.size(), o);
   }
 }
 
@@ -248,16 +255,7 @@ TEST(HeuristicEmhp, FragmentsWithNoFiniteDistanceBetweenThemStillGiveAValidOrder
     if (fixed == 1) o.end = 9;
     o.kicks_per_point = 0.1;
     absl::StatusOr<EmhpPath> path = HeuristicEmhp(pts, o);
-    ASSERT_TRUE(path.ok()) << path.status();
-    ASSERT_EQ(path->order.size(), pts.size());
-    EXPECT_EQ(path->order.front(), 4u);
-    if (fixed == 1) {
-      EXPECT_EQ(path->order.back(), 9u);
-    }
-    std::vector<std::size_t> sorted = path->order;
-    std::sort(sorted.begin(), sorted.end());
-    for (std::size_t i = 0; i < sorted.size(); ++i) EXPECT_EQ(sorted[i], i);
-    EXPECT_FALSE(std::isfinite(path->length));
+    ExpectAnyValidOrderOfInfiniteLength(path, pts.size(), o);
   }
 }
 
