@@ -7,7 +7,8 @@ add_library(evasion_api
   handlers_bound.cc
   budget.cc
   handlers_plan.cc
-  json.cc)
+  json.cc
+  wire.cc)
 target_include_directories(evasion_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evasion_api PUBLIC evasion_proto evasion_core PRIVATE absl::str_format evasion_warnings)
 
@@ -18,4 +19,5 @@ if(EVASION_BUILD_TESTS)
   evasion_test(api_json_test json_test.cc evasion_api)
   evasion_test(api_robustness_test robustness_test.cc evasion_api)
   evasion_test(api_budget_test budget_test.cc evasion_api)
+  evasion_test(api_wire_test wire_test.cc evasion_api)
 endif()

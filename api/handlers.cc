@@ -154,6 +154,14 @@ absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeR
 absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
                            const Interrupt& interrupt, v1::InterceptTimeResponse* response) {
   response->Clear();
+  InterceptTimeResult result;
+  if (absl::Status s = InterceptTime(request, limits, interrupt, &result); !s.ok()) return s;
+  ToProto(result, response);
+  return absl::OkStatus();
+}
+
+absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
+                           const Interrupt& interrupt, InterceptTimeResult* result) {
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
@@ -178,11 +186,18 @@ absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits
     if (absl::Status s = interrupt(); !s.ok()) return s;
   }
 
-  response->set_total_time(schedule->total_time);
-  if (with_intercepts) ToProto(schedule->intercepts, response->mutable_intercepts());
-  response->set_pursuit(PursuitToProto(*pursuit));
-  response->set_compute_seconds(SecondsSince(start));
+  result->schedule = *std::move(schedule);
+  if (!with_intercepts) result->schedule.intercepts.clear();
+  result->pursuit = PursuitToProto(*pursuit);
+  result->compute_seconds = SecondsSince(start);
   return absl::OkStatus();
+}
+
+void ToProto(const InterceptTimeResult& result, v1::InterceptTimeResponse* response) {
+  response->set_total_time(result.schedule.total_time);
+  ToProto(result.schedule.intercepts, response->mutable_intercepts());
+  response->set_pursuit(result.pursuit);
+  response->set_compute_seconds(result.compute_seconds);
 }
 
 }  // namespace evasion::api

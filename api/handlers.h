@@ -12,6 +12,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "evasion/model.h"
 #include "evasion/strategy.h"
 #include "evasion/v1/evasion.pb.h"
 
@@ -61,11 +62,25 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
 absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(
     const v1::InterceptTimeRequest& request, const Limits& limits,
     const Interrupt& interrupt = nullptr);
-// The same, written into `*response` (which may live on a protobuf Arena, as the gRPC
-// server's does: then its n intercepts cost no heap allocation). On error `*response` is
-// left cleared. REQUIRES: response != nullptr.
+// The same, written into `*response` (which may live on a protobuf Arena). On error
+// `*response` is left cleared. REQUIRES: response != nullptr.
 absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
                            const Interrupt& interrupt, v1::InterceptTimeResponse* response);
+
+// InterceptTime's answer before it becomes a message: the core's schedule (its
+// intercepts left empty when the request sets include_intercepts: false) and the
+// response's other fields. ToProto makes the InterceptTimeResponse of it; api/wire.h
+// encodes the same bytes without building the 2n messages (the gRPC server's path).
+struct InterceptTimeResult {
+  Schedule schedule;
+  v1::Pursuit pursuit = v1::PURSUIT_UNSPECIFIED;
+  double compute_seconds = 0.0;
+};
+// The same handler, its answer left in `*result` (meaningful only when OK).
+// REQUIRES: result != nullptr.
+absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
+                           const Interrupt& interrupt, InterceptTimeResult* result);
+void ToProto(const InterceptTimeResult& result, v1::InterceptTimeResponse* response);
 
 absl::StatusOr<v1::UpperBoundResponse> UpperBound(
     const v1::UpperBoundRequest& request, const Limits& limits,

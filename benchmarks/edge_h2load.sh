@@ -6,13 +6,18 @@
 # keep-alive POST /v1/intercept-time n = 10, and the same gRPC call at 4 in flight. A call
 # counts only when the server's evasion_requests_total{code="OK"} moved by it (scraped
 # before and after each row), because h2load counts gRPC errors in trailers as HTTP 200.
-# Prints one markdown table with the ratios of that run.
-# Usage: benchmarks/edge_h2load.sh [BIN_DIR] [CALLS]   (default build/bin, 20000)
+# Prints one markdown table with the ratios of that run. The rows run ROUNDS times in turn
+# (health, n = 10, n = 100, HTTP, 4 in flight; then again), and each ratio is taken within
+# a round, so that a change of load on this shared machine between two rows moves one
+# round's ratio, not the table: the table gives the median rate of each row and the median
+# ratio over the rounds with its range.
+# Usage: benchmarks/edge_h2load.sh [BIN_DIR] [CALLS] [ROUNDS]   (default build/bin, 20000, 3)
 # Performance numbers only: nothing is asserted. Traffic goes to 127.0.0.1 only.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${1:-$root/build/bin}"
 calls="${2:-20000}"
+rounds="${3:-3}"
 command -v h2load >/dev/null || { echo "edge_h2load.sh: h2load not found (apt-get install nghttp2-client)" >&2; exit 2; }
 work="$(mktemp -d)"
 # shellcheck source=scripts/server_lib.sh
@@ -63,37 +68,53 @@ run() {  # label in_flight transport h2load-args...
   done_=$(grep -oP 'requests: .* \K[0-9]+(?= succeeded)' <<<"$out" | head -1)
   local counted=$((after - before))
   [[ "$label" == *health* ]] && counted="$done_"
-  rows+=("$label|$inflight|$counted/$calls|$secs")
+  rows+=("$round|$label|$inflight|$counted|$secs")
 }
-run "gRPC health Check" 64 grpc -c 4 -m 16 -n "$calls" "${GH[@]}" -d "$work/health.grpc" \
-  "$G/grpc.health.v1.Health/Check"
-run "gRPC InterceptTime n = 10" 64 grpc -c 4 -m 16 -n "$calls" "${GH[@]}" -d "$work/it10.grpc" \
-  "$G/evasion.v1.EvasionService/InterceptTime"
-run "gRPC InterceptTime n = 100" 64 grpc -c 4 -m 16 -n "$calls" "${GH[@]}" -d "$work/it100.grpc" \
-  "$G/evasion.v1.EvasionService/InterceptTime"
-run "HTTP/1.1 keep-alive POST n = 10" 4 http --h1 -c 4 -n "$calls" \
-  -H 'content-type: application/json' -d "$work/it10.json" \
-  "http://127.0.0.1:$http_port/v1/intercept-time"
-run "gRPC InterceptTime n = 10, 4 in flight" 4 grpc -c 4 -m 1 -n "$calls" "${GH[@]}" \
-  -d "$work/it10.grpc" "$G/evasion.v1.EvasionService/InterceptTime"
+for round in $(seq 1 "$rounds"); do
+  run "gRPC health Check" 64 grpc -c 4 -m 16 -n "$calls" "${GH[@]}" -d "$work/health.grpc" \
+    "$G/grpc.health.v1.Health/Check"
+  run "gRPC InterceptTime n = 10" 64 grpc -c 4 -m 16 -n "$calls" "${GH[@]}" -d "$work/it10.grpc" \
+    "$G/evasion.v1.EvasionService/InterceptTime"
+  run "gRPC InterceptTime n = 100" 64 grpc -c 4 -m 16 -n "$calls" "${GH[@]}" -d "$work/it100.grpc" \
+    "$G/evasion.v1.EvasionService/InterceptTime"
+  run "HTTP/1.1 keep-alive POST n = 10" 4 http --h1 -c 4 -n "$calls" \
+    -H 'content-type: application/json' -d "$work/it10.json" \
+    "http://127.0.0.1:$http_port/v1/intercept-time"
+  run "gRPC InterceptTime n = 10, 4 in flight" 4 grpc -c 4 -m 1 -n "$calls" "${GH[@]}" \
+    -d "$work/it10.grpc" "$G/evasion.v1.EvasionService/InterceptTime"
+done
 
-/usr/bin/python3 - "${rows[@]}" <<'PY'
-import sys
-rows = [r.split("|") for r in sys.argv[1:]]
-rate = {}
-for label, _, counted, secs in rows:
-    s = float(secs) if secs else 0.0
-    rate[label] = int(counted.split("/")[0]) / s if s > 0 else 0.0
-health, g10 = rate["gRPC health Check"], rate["gRPC InterceptTime n = 10"]
-g10_4 = rate["gRPC InterceptTime n = 10, 4 in flight"]
-print("| call | in flight | OK calls (server-counted) | time s | OK calls/s | ratio |")
+/usr/bin/python3 - "$calls" "${rows[@]}" <<'PY'
+import statistics, sys
+calls = int(sys.argv[1])
+rows = [r.split("|") for r in sys.argv[2:]]
+labels = list(dict.fromkeys(r[1] for r in rows))          # in run order
+inflight = {r[1]: r[2] for r in rows}
+rate, counted, secs = {}, {}, {}                           # per (round, label)
+for rnd, label, _, ok, s in rows:
+    s = float(s) if s else 0.0
+    rate[rnd, label] = int(ok) / s if s > 0 else 0.0
+    counted[label] = counted.get(label, 0) + int(ok)
+    secs.setdefault(label, []).append(s)
+rounds = sorted(set(r[0] for r in rows), key=int)
+def ratios(num, den):
+    return [rate[r, num] / rate[r, den] if rate[r, den] > 0 else 0.0 for r in rounds]
+def show(values, what):
+    return "%.2fx %s (%.2f-%.2f)" % (statistics.median(values), what, min(values), max(values))
+print(f"{len(rounds)} rounds of {calls} calls a row; median (min-max) over the rounds")
+print()
+print("| call | in flight | OK calls (server-counted) | median time s | median OK calls/s | ratio |")
 print("|---|---:|---:|---:|---:|---|")
-for label, inflight, counted, secs in rows:
+H, G10, G10_4 = ("gRPC health Check", "gRPC InterceptTime n = 10",
+                 "gRPC InterceptTime n = 10, 4 in flight")
+for label in labels:
     ratio = ""
-    if label in ("gRPC InterceptTime n = 10", "gRPC InterceptTime n = 100"):
-        ratio = "%.2fx health" % (rate[label] / health)
+    if label in (G10, "gRPC InterceptTime n = 100"):
+        ratio = show(ratios(label, H), "health")
     elif label.startswith("HTTP"):
-        ratio = "%.2fx gRPC n = 10 at 64 in flight, %.2fx at 4 in flight" % (
-            rate[label] / g10, rate[label] / g10_4)
-    print(f"| {label} | {inflight} | {counted} | {secs} | {rate[label]:.0f} | {ratio} |")
+        ratio = show(ratios(label, G10), "gRPC n = 10 at 64 in flight") + ", " + \
+                show(ratios(label, G10_4), "at 4 in flight")
+    median_rate = statistics.median(rate[r, label] for r in rounds)
+    print(f"| {label} | {inflight[label]} | {counted[label]}/{calls * len(rounds)} | "
+          f"{statistics.median(secs[label]):.3f} | {median_rate:.0f} | {ratio} |")
 PY

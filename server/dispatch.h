@@ -39,10 +39,6 @@ template <class Request, class ResponseType,
                                                   const Interrupt&)>
 struct MethodTraitsBase {
   using Response = ResponseType;
-  // Whether CallInto builds the response in place. Only then does the gRPC service put the
-  // response on the call's Arena (server/grpc_service.h); otherwise the handler's heap
-  // result is swapped in, which an Arena message would turn into a deep copy.
-  static constexpr bool kWritesInPlace = false;
   // Runs the handler and leaves its response in `*out` (swapped in, not copied).
   static absl::Status CallInto(const Request& r, const api::Limits& l, const Interrupt& i,
                                Response* out) {
@@ -53,8 +49,9 @@ struct MethodTraitsBase {
   }
   static std::size_t Evaders(const Request& r) { return static_cast<std::size_t>(r.evaders_size()); }
   static bool Inline(const Request&) { return false; }
-  // The algorithm label of the call's metrics and log line.
-  static std::string_view Algorithm(const Request&, const absl::Status&, const Response&) {
+  // The algorithm label of the call's metrics and log line (`Out`: what CallInto filled).
+  template <class Out>
+  static std::string_view Algorithm(const Request&, const absl::Status&, const Out&) {
     return "NONE";
   }
 };
@@ -85,11 +82,14 @@ struct MethodTraits<v1::InterceptTimeRequest>
   // One closed-form pass, ~20 ns per evader: a few microseconds up to 64 evaders, less
   // than handing the call to a worker costs.
   static bool Inline(const v1::InterceptTimeRequest& r) { return r.evaders_size() <= 64; }
-  // n intercepts of two messages each: on the gRPC call's Arena they cost no heap
-  // allocation (about a third of a gRPC call's instructions at n = 100 before).
-  static constexpr bool kWritesInPlace = true;
   static absl::Status CallInto(const v1::InterceptTimeRequest& r, const api::Limits& l,
                                const Interrupt& i, Response* out) {
+    return api::InterceptTime(r, l, i, out);
+  }
+  // The gRPC path: the result before it becomes a message, which api/wire.h encodes
+  // without building the response's 2n messages (server/grpc_service.cc).
+  static absl::Status CallInto(const v1::InterceptTimeRequest& r, const api::Limits& l,
+                               const Interrupt& i, api::InterceptTimeResult* out) {
     return api::InterceptTime(r, l, i, out);
   }
 };
@@ -131,15 +131,15 @@ class Dispatcher final {
   Dispatcher& operator=(const Dispatcher&) = delete;
 
   // Queues `request` for a compute slot and returns at once. The handler writes its
-  // response into `*response`, then `done(absl::Status)` is called exactly once: on a
-  // worker thread with the handler's status, on the queue's watcher when the call ends
+  // answer into `*response` (the method's Response, or another type its
+  // MethodTraits::CallInto accepts), then `done(absl::Status)` is called exactly once: on
+  // a worker thread with the handler's status, on the queue's watcher when the call ends
   // while it waits, or before Submit returns when the call is shed (UNAVAILABLE) or was
   // cheap (Inline) and a slot was free, so it ran on the caller's thread. `*response` is
   // meaningful only when the status is OK. `request` and `response` must stay valid until
   // `done` has been called.
-  template <class Request, class Done>
-  void Submit(Transport transport, const Request* request,
-              typename MethodTraits<Request>::Response* response, CallControl control,
+  template <class Request, class Out, class Done>
+  void Submit(Transport transport, const Request* request, Out* response, CallControl control,
               Done done);
 
   // Counts and logs a request on `method` that never reached its handler (unparsable
@@ -161,9 +161,8 @@ class Dispatcher final {
   Metrics* metrics_;
 };
 
-template <class Request, class Done>
-void Dispatcher::Submit(Transport transport, const Request* request,
-                        typename MethodTraits<Request>::Response* response,
+template <class Request, class Out, class Done>
+void Dispatcher::Submit(Transport transport, const Request* request, Out* response,
                         CallControl control, Done done) {
   using Traits = MethodTraits<Request>;
   const Clock::time_point started = Clock::now();

@@ -1,7 +1,12 @@
 #include "server/grpc_service.h"
 
 #include <chrono>
+#include <memory>
+#include <string_view>
 
+#include "api/wire.h"
+#include "grpc/slice.h"
+#include "grpcpp/support/slice.h"
 #include "server/status_mapping.h"
 
 namespace evasion::server {
@@ -25,23 +30,27 @@ CallControl EvasionGrpcService::ControlFor(grpc::CallbackServerContext* context)
   return control;
 }
 
+absl::Status EvasionGrpcService::Authorize(grpc::CallbackServerContext* context,
+                                           std::string_view method) const {
+  if (tokens_ == nullptr) return absl::OkStatus();
+  const auto& metadata = context->client_metadata();
+  const auto it = metadata.find("authorization");
+  const std::string_view header =
+      it == metadata.end() ? std::string_view()
+                           : std::string_view(it->second.data(), it->second.size());
+  absl::Status s = tokens_->Check(header);
+  if (!s.ok()) dispatcher_->RecordRejected(method, Transport::kGrpc, s, Clock::now());
+  return s;
+}
+
 template <class Request, class Response>
 grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext* context,
                                                     const Request* request,
                                                     Response* response) {
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  if (tokens_ != nullptr) {
-    const auto& metadata = context->client_metadata();
-    const auto it = metadata.find("authorization");
-    const std::string_view header =
-        it == metadata.end() ? std::string_view()
-                             : std::string_view(it->second.data(), it->second.size());
-    if (absl::Status s = tokens_->Check(header); !s.ok()) {
-      dispatcher_->RecordRejected(MethodTraits<Request>::kName, Transport::kGrpc, s,
-                                  Clock::now());
-      reactor->Finish(ToGrpcStatus(s));
-      return reactor;
-    }
+  if (absl::Status s = Authorize(context, MethodTraits<Request>::kName); !s.ok()) {
+    reactor->Finish(ToGrpcStatus(s));
+    return reactor;
   }
   // `request` and `response` live until Finish; Finish may be called from any thread.
   dispatcher_->Submit(Transport::kGrpc, request, response, ControlFor(context),
@@ -51,15 +60,79 @@ grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext*
   return reactor;
 }
 
+namespace {
+
+// One raw InterceptTime call, alive from the parse to Finish: the request on an Arena
+// whose first block is inline, and the handler's result.
+struct RawInterceptCall {
+  RawInterceptCall()
+      : arena(ArenaWithBlock(block, sizeof(block))),
+        request(google::protobuf::Arena::CreateMessage<v1::InterceptTimeRequest>(&arena)) {}
+  // Holds a request of about 200 evaders; larger ones continue on the heap.
+  alignas(16) char block[8192];
+  google::protobuf::Arena arena;
+  v1::InterceptTimeRequest* request;
+  api::InterceptTimeResult result;
+};
+
+// Parses the call's bytes as protobuf's own deserializer would, from one contiguous slice.
+absl::Status ParseRequest(const grpc::ByteBuffer& bytes, v1::InterceptTimeRequest* request) {
+  if (!bytes.Valid() || bytes.Length() == 0) return absl::OkStatus();  // all defaults
+  grpc::Slice slice;
+  if (!bytes.TrySingleSlice(&slice).ok() && !bytes.DumpToSingleSlice(&slice).ok()) {
+    return absl::InternalError("request message: its bytes could not be read");
+  }
+  if (!request->ParseFromArray(slice.begin(), static_cast<int>(slice.size()))) {
+    return absl::InvalidArgumentError(
+        "request message is not a valid evasion.v1.InterceptTimeRequest (protobuf wire "
+        "format)");
+  }
+  return absl::OkStatus();
+}
+
+// The response's bytes in one slice, written by api::WriteWire.
+grpc::ByteBuffer EncodeResponse(const api::InterceptTimeResult& result) {
+  grpc_slice bytes = grpc_slice_malloc(api::WireSize(result));
+  api::WriteWire(result, GRPC_SLICE_START_PTR(bytes));
+  grpc::Slice slice(bytes, grpc::Slice::STEAL_REF);
+  return grpc::ByteBuffer(&slice, 1);
+}
+
+}  // namespace
+
+grpc::ServerUnaryReactor* EvasionGrpcService::InterceptTime(grpc::CallbackServerContext* context,
+                                                            const grpc::ByteBuffer* request,
+                                                            grpc::ByteBuffer* response) {
+  using Traits = MethodTraits<v1::InterceptTimeRequest>;
+  const Clock::time_point started = Clock::now();
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  if (absl::Status s = Authorize(context, Traits::kName); !s.ok()) {
+    reactor->Finish(ToGrpcStatus(s));
+    return reactor;
+  }
+  auto call = std::make_unique<RawInterceptCall>();
+  if (absl::Status s = ParseRequest(*request, call->request); !s.ok()) {
+    dispatcher_->RecordRejected(Traits::kName, Transport::kGrpc, s, started);
+    reactor->Finish(ToGrpcStatus(s));
+    return reactor;
+  }
+  // `call` and `response` live until `done`; Finish may be called from any thread.
+  RawInterceptCall* c = call.release();
+  dispatcher_->Submit(Transport::kGrpc, c->request, &c->result, ControlFor(context),
+                      [reactor, c, response](const absl::Status& status) {
+                        if (status.ok()) {
+                          grpc::ByteBuffer bytes = EncodeResponse(c->result);
+                          response->Swap(&bytes);
+                        }
+                        delete c;
+                        reactor->Finish(status.ok() ? grpc::Status::OK : ToGrpcStatus(status));
+                      });
+  return reactor;
+}
+
 grpc::ServerUnaryReactor* EvasionGrpcService::ComputeStrategy(
     grpc::CallbackServerContext* context, const v1::ComputeStrategyRequest* request,
     v1::ComputeStrategyResponse* response) {
-  return Serve(context, request, response);
-}
-
-grpc::ServerUnaryReactor* EvasionGrpcService::InterceptTime(
-    grpc::CallbackServerContext* context, const v1::InterceptTimeRequest* request,
-    v1::InterceptTimeResponse* response) {
   return Serve(context, request, response);
 }
 

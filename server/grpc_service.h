@@ -1,7 +1,8 @@
 // evasion.v1.EvasionService over gRPC (callback API): each RPC builds a CallControl from
 // its CallbackServerContext (deadline, IsCancelled), submits the request to the
 // Dispatcher's compute queue and returns; the worker that computes it finishes the call.
-// No gRPC thread waits for a computation. Thread-safe; holds only pointers.
+// No gRPC thread waits for a computation. InterceptTime is served raw: its response is
+// encoded by api/wire.h from the core's result. Thread-safe; holds only pointers.
 #ifndef EVASION_SERVER_GRPC_SERVICE_H_
 #define EVASION_SERVER_GRPC_SERVICE_H_
 
@@ -11,18 +12,25 @@
 
 #include "evasion/v1/evasion.grpc.pb.h"
 #include "google/protobuf/arena.h"
+#include "grpcpp/support/byte_buffer.h"
 #include "grpcpp/support/message_allocator.h"
 #include "server/auth.h"
 #include "server/dispatch.h"
 
 namespace evasion::server {
 
+// ArenaOptions whose first block is `block` (`size` bytes, outliving the Arena).
+inline google::protobuf::ArenaOptions ArenaWithBlock(char* block, std::size_t size) {
+  google::protobuf::ArenaOptions options;
+  options.initial_block = block;
+  options.initial_block_size = size;
+  return options;
+}
+
 // Allocates each call's request on a protobuf Arena whose first block lives in the
 // holder itself (one heap allocation per call instead of one per repeated Point). The
-// response goes on the same Arena when its handler builds it in place
-// (MethodTraits::kWritesInPlace: its repeated messages then cost no heap allocation);
-// otherwise on the heap, so that the handler's heap result is swapped in, not copied.
-// Thread-safe (stateless).
+// response stays on the heap, so that the handler's heap result is swapped in (an Arena
+// message would turn the swap into a deep copy). Thread-safe (stateless).
 template <class Request, class Response>
 class ArenaRequestAllocator final : public grpc::MessageAllocator<Request, Response> {
  public:
@@ -31,33 +39,32 @@ class ArenaRequestAllocator final : public grpc::MessageAllocator<Request, Respo
  private:
   class Holder final : public grpc::MessageHolder<Request, Response> {
    public:
-    Holder() : arena_(Options(initial_, sizeof(initial_))) {
+    Holder() : arena_(ArenaWithBlock(initial_, sizeof(initial_))) {
       this->set_request(google::protobuf::Arena::CreateMessage<Request>(&arena_));
-      if constexpr (MethodTraits<Request>::kWritesInPlace) {
-        this->set_response(google::protobuf::Arena::CreateMessage<Response>(&arena_));
-      } else {
-        this->set_response(&response_);
-      }
+      this->set_response(&response_);
     }
     void Release() override { delete this; }
 
    private:
-    static google::protobuf::ArenaOptions Options(char* block, std::size_t size) {
-      google::protobuf::ArenaOptions options;
-      options.initial_block = block;
-      options.initial_block_size = size;
-      return options;
-    }
-    // 8 KiB hold a request and an in-place response of about 100 evaders; larger ones
-    // continue on the heap.
+    // 8 KiB hold a request of about 200 evaders; larger ones continue on the heap.
     alignas(16) char initial_[8192];
     google::protobuf::Arena arena_;
-    // Unused (default-constructed, no allocation) when the response is on the Arena.
     Response response_;
   };
 };
 
-class EvasionGrpcService final : public v1::EvasionService::CallbackService {
+// The service: every method through the generated callback API, but InterceptTime raw
+// (its request and response as bytes), so that its answer is encoded straight from the
+// core's result (api/wire.h) rather than built as a message of 2n sub-messages and then
+// serialized: that took about a third of a call's instructions at n = 100.
+using EvasionServiceBase = v1::EvasionService::WithCallbackMethod_ComputeStrategy<
+    v1::EvasionService::WithRawCallbackMethod_InterceptTime<
+        v1::EvasionService::WithCallbackMethod_UpperBound<
+            v1::EvasionService::WithCallbackMethod_CaptureTour<
+                v1::EvasionService::WithCallbackMethod_PlanCapture<
+                    v1::EvasionService::Service>>>>>;
+
+class EvasionGrpcService final : public EvasionServiceBase {
  public:
   // `dispatcher` and `abort` must outlive the service. Deadlines beyond
   // `max_deadline_ms` are shortened to it. With `tokens` (which must outlive the service)
@@ -70,7 +77,6 @@ class EvasionGrpcService final : public v1::EvasionService::CallbackService {
         max_deadline_ms_(max_deadline_ms),
         tokens_(tokens) {
     SetMessageAllocatorFor_ComputeStrategy(&strategy_allocator_);
-    SetMessageAllocatorFor_InterceptTime(&intercept_allocator_);
     SetMessageAllocatorFor_UpperBound(&bound_allocator_);
     SetMessageAllocatorFor_CaptureTour(&tour_allocator_);
     SetMessageAllocatorFor_PlanCapture(&plan_allocator_);
@@ -79,9 +85,11 @@ class EvasionGrpcService final : public v1::EvasionService::CallbackService {
   grpc::ServerUnaryReactor* ComputeStrategy(grpc::CallbackServerContext* context,
                                             const v1::ComputeStrategyRequest* request,
                                             v1::ComputeStrategyResponse* response) override;
+  // Raw: parses the request itself (INVALID_ARGUMENT when the bytes are no
+  // InterceptTimeRequest) and answers with api::WriteWire's bytes.
   grpc::ServerUnaryReactor* InterceptTime(grpc::CallbackServerContext* context,
-                                          const v1::InterceptTimeRequest* request,
-                                          v1::InterceptTimeResponse* response) override;
+                                          const grpc::ByteBuffer* request,
+                                          grpc::ByteBuffer* response) override;
   grpc::ServerUnaryReactor* UpperBound(grpc::CallbackServerContext* context,
                                        const v1::UpperBoundRequest* request,
                                        v1::UpperBoundResponse* response) override;
@@ -97,6 +105,9 @@ class EvasionGrpcService final : public v1::EvasionService::CallbackService {
   grpc::ServerUnaryReactor* Serve(grpc::CallbackServerContext* context,
                                   const Request* request, Response* response);
   CallControl ControlFor(grpc::CallbackServerContext* context) const;
+  // With tokens set, checks the call's `authorization` metadata; a refusal is recorded
+  // against `method` and the status returned.
+  absl::Status Authorize(grpc::CallbackServerContext* context, std::string_view method) const;
 
   Dispatcher* dispatcher_;
   const std::atomic<bool>* abort_;
@@ -104,8 +115,6 @@ class EvasionGrpcService final : public v1::EvasionService::CallbackService {
   const TokenSet* tokens_;
   ArenaRequestAllocator<v1::ComputeStrategyRequest, v1::ComputeStrategyResponse>
       strategy_allocator_;
-  ArenaRequestAllocator<v1::InterceptTimeRequest, v1::InterceptTimeResponse>
-      intercept_allocator_;
   ArenaRequestAllocator<v1::UpperBoundRequest, v1::UpperBoundResponse> bound_allocator_;
   ArenaRequestAllocator<v1::CaptureTourRequest, v1::CaptureTourResponse> tour_allocator_;
   ArenaRequestAllocator<v1::PlanCaptureRequest, v1::PlanCaptureResponse> plan_allocator_;

@@ -2,6 +2,7 @@
 // matches the api handler it wraps, every error code reaches the client, deadlines and
 // cancellation stop the server's work, health, metrics and the graceful shutdown.
 #include <future>
+#include <random>
 #include <thread>
 
 #include "gmock/gmock.h"
@@ -13,6 +14,7 @@
 #include "grpcpp/support/error_details.h"
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
+#include "api/handlers.h"
 #include "evasion/v1/evasion.grpc.pb.h"
 #include "server_test_util.h"
 
@@ -87,6 +89,61 @@ TEST_F(GrpcServerTest, InterceptTimeOfOneEvaderIsTheClosedForm) {
   ASSERT_EQ(response.intercepts_size(), 1);
   EXPECT_NEAR(response.intercepts(0).point().y(), 4 + 0.5 * 14, 1e-12);
   EXPECT_GE(response.compute_seconds(), 0.0);
+}
+
+// InterceptTime is served raw (its bytes encoded by api/wire.h): over seeded requests on
+// both sides of the inline limit and of the request Arena's first block, with and without
+// intercepts, every pursuit, the answer equals the handler's (its compute time aside).
+TEST_F(GrpcServerTest, InterceptTimeMatchesTheHandlerOverSeededRequests) {
+  std::mt19937_64 rng(41);
+  google::protobuf::util::MessageDifferencer differ;
+  differ.IgnoreField(v1::InterceptTimeResponse::descriptor()->FindFieldByName("compute_seconds"));
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 1 + static_cast<int>(rng() % 400);
+    std::uniform_real_distribution<double> pos(-30, 30), speed(0.05, 0.9);
+    v1::InterceptTimeRequest request;
+    *request.mutable_pursuer() = P(pos(rng), pos(rng));
+    for (int k = 0; k < n; ++k) {
+      *request.add_evaders() = P(pos(rng), pos(rng));
+      request.add_speeds(speed(rng));
+    }
+    request.set_pursuit(static_cast<v1::Pursuit>(rng() % 3));
+    if (rng() % 3 == 0) request.set_include_intercepts(false);
+    v1::InterceptTimeResponse served;
+    const grpc::Status s = Call(&v1::EvasionService::Stub::InterceptTime, request, &served);
+    ASSERT_TRUE(s.ok()) << s.error_message();
+    auto direct = api::InterceptTime(request, api::Limits{});
+    ASSERT_TRUE(direct.ok()) << direct.status();
+    std::string diff;
+    differ.ReportDifferencesToString(&diff);
+    EXPECT_TRUE(differ.Compare(*direct, served)) << "trial " << trial << " n " << n << ": " << diff;
+    EXPECT_GE(served.compute_seconds(), 0.0);
+  }
+}
+
+// Bytes that are no InterceptTimeRequest: INVALID_ARGUMENT naming the message, counted and
+// logged like every refusal (gRPC's own parser would have answered INTERNAL, uncounted).
+TEST_F(GrpcServerTest, UnparsableInterceptTimeBytesAreInvalidArgumentAndCounted) {
+  grpc::GenericStub generic(channel_);
+  const char garbage[] = {'\x12', '\x7f', '\x01'};  // field 2, length 127, one byte left
+  grpc::Slice slice(garbage, sizeof(garbage));
+  const grpc::ByteBuffer request(&slice, 1);
+  grpc::ByteBuffer reply;
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  std::promise<grpc::Status> done;
+  generic.UnaryCall(&ctx, "/evasion.v1.EvasionService/InterceptTime", grpc::StubOptions(),
+                    &request, &reply, [&done](grpc::Status s) { done.set_value(s); });
+  const grpc::Status s = done.get_future().get();
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << s.error_message();
+  EXPECT_THAT(s.error_message(), HasSubstr("evasion.v1.InterceptTimeRequest"));
+  EXPECT_EQ(Requests(server_->metrics(), "InterceptTime", "INVALID_ARGUMENT", "grpc"), 1);
+  // An empty message is a valid request (every field at its default): the core refuses it
+  // for what it lacks, not as unparsable.
+  v1::InterceptTimeResponse answer;
+  const grpc::Status s2 =
+      Call(&v1::EvasionService::Stub::InterceptTime, v1::InterceptTimeRequest(), &answer);
+  EXPECT_THAT(s2.error_message(), ::testing::Not(HasSubstr("not a valid"))) << s2.error_code();
 }
 
 TEST_F(GrpcServerTest, UpperBoundMatchesTheHandler) {
