@@ -12,6 +12,7 @@
 
 #include "api/handlers.h"
 #include "api/json.h"
+#include "api/wire.h"
 #include "evasion/v1/evasion.pb.h"
 
 namespace evasion::fuzz {
@@ -58,6 +59,17 @@ void CheckAnswer(const absl::StatusOr<Response>& answer) {
   if (!api::ParseJson(json, &back).ok()) std::abort();
 }
 
+// The gRPC server's encoding of an InterceptTime answer (api/wire.h) must be exactly the
+// bytes protobuf gives for the same answer as a message.
+inline void CheckWire(const api::InterceptTimeResult& result) {
+  std::string bytes(api::WireSize(result), '\0');
+  uint8_t* begin = reinterpret_cast<uint8_t*>(bytes.data());
+  if (api::WriteWire(result, begin) != begin + bytes.size()) std::abort();
+  v1::InterceptTimeResponse message;
+  api::ToProto(result, &message);
+  if (bytes != message.SerializeAsString()) std::abort();
+}
+
 // Runs request type `(selector - '0') % 5` ('0' ComputeStrategy, '1' InterceptTime,
 // '2' UpperBound, '3' CaptureTour, '4' PlanCapture) on the bytes `parse` reads.
 template <class Parse>
@@ -71,7 +83,10 @@ void RunOne(uint8_t selector, Parse parse) {
     }
     case 1: {
       v1::InterceptTimeRequest r;
-      if (parse(&r)) CheckAnswer(api::InterceptTime(r, limits, Budget()));
+      if (!parse(&r)) break;
+      CheckAnswer(api::InterceptTime(r, limits, Budget()));
+      api::InterceptTimeResult result;
+      if (api::InterceptTime(r, limits, Budget(), &result).ok()) CheckWire(result);
       break;
     }
     case 2: {
