@@ -79,9 +79,11 @@ struct MethodTraits<v1::InterceptTimeRequest>
                        &api::InterceptTime> {
   static constexpr std::string_view kName = "InterceptTime";
   static constexpr std::string_view kHttpPath = "/v1/intercept-time";
-  // One closed-form pass, ~20 ns per evader: a few microseconds up to 64 evaders, less
-  // than handing the call to a worker costs.
-  static bool Inline(const v1::InterceptTimeRequest& r) { return r.evaders_size() <= 64; }
+  // One closed-form pass: with its validation and the gRPC encoding about 220
+  // instructions per evader (callgrind, 22 k at n = 100), so at most ~15 us up to 256
+  // evaders, less than handing the call to a worker and back costs (at n = 100 inline,
+  // 0.54-0.57x the health Check's throughput; through a worker, 0.38-0.43x).
+  static bool Inline(const v1::InterceptTimeRequest& r) { return r.evaders_size() <= 256; }
   static absl::Status CallInto(const v1::InterceptTimeRequest& r, const api::Limits& l,
                                const Interrupt& i, Response* out) {
     return api::InterceptTime(r, l, i, out);
