@@ -37,6 +37,13 @@ namespace http = beast::http;
 namespace ssl = asio::ssl;
 using tcp = asio::ip::tcp;
 using Millis = std::chrono::milliseconds;
+// Each connection runs on a strand of its own, named by its concrete type: beast's
+// tcp_stream holds a type-erased any_io_executor, which cost a shared_ptr copy and an
+// indirect call for every read, write, timer and post of every request.
+using Strand = asio::strand<asio::io_context::executor_type>;
+using StrandSocket = tcp::socket::rebind_executor<Strand>::other;
+using PlainStream = beast::basic_stream<tcp, Strand>;
+using TlsStream = beast::ssl_stream<PlainStream>;
 
 absl::string_view A(std::string_view s) { return absl::string_view(s.data(), s.size()); }
 std::string_view S(beast::string_view s) { return std::string_view(s.data(), s.size()); }
@@ -124,18 +131,18 @@ struct HttpService::Impl {
 
   void Accept();
   template <class Stream>
-  void StartConnection(tcp::socket socket);
+  void StartConnection(StrandSocket socket);
 };
 
 namespace {
 
 template <class Stream>
-tcp::socket& Socket(Stream& s) {
+StrandSocket& Socket(Stream& s) {
   return beast::get_lowest_layer(s).socket();
 }
 
 template <class Stream>
-constexpr bool kIsTls = !std::is_same_v<Stream, beast::tcp_stream>;
+constexpr bool kIsTls = !std::is_same_v<Stream, PlainStream>;
 
 }  // namespace
 
@@ -146,7 +153,7 @@ class Connection final : public HttpService::Impl::ConnectionBase,
   using Impl = HttpService::Impl;
 
   template <class... Args>
-  Connection(Impl* impl, tcp::socket socket, Args&&... args)
+  Connection(Impl* impl, StrandSocket socket, Args&&... args)
       : impl_(impl), stream_(std::move(socket), std::forward<Args>(args)...) {}
 
   ~Connection() override { impl_->Unregister(id_); }
@@ -431,7 +438,7 @@ class Connection final : public HttpService::Impl::ConnectionBase,
 };
 
 template <class Stream>
-void HttpService::Impl::StartConnection(tcp::socket socket) {
+void HttpService::Impl::StartConnection(StrandSocket socket) {
   std::shared_ptr<Connection<Stream>> c;
   if constexpr (kIsTls<Stream>) {
     c = std::make_shared<Connection<Stream>>(this, std::move(socket), *tls);
@@ -443,7 +450,7 @@ void HttpService::Impl::StartConnection(tcp::socket socket) {
 
 void HttpService::Impl::Accept() {
   acceptor->async_accept(
-      asio::make_strand(ioc), [this](beast::error_code ec, tcp::socket socket) {
+      asio::make_strand(ioc), [this](beast::error_code ec, StrandSocket socket) {
         if (ec) {
           if (ec == asio::error::operation_aborted || !acceptor->is_open()) return;
           // EMFILE and friends: log, back off briefly, keep accepting.
@@ -459,7 +466,7 @@ void HttpService::Impl::Accept() {
         if (static_cast<int>(Live()) >= options.http_max_connections) {
           LogEvent(spdlog::level::warn, "http_connection_refused",
                    {{"limit", static_cast<int64_t>(options.http_max_connections)}});
-          auto s = std::make_shared<tcp::socket>(std::move(socket));
+          auto s = std::make_shared<StrandSocket>(std::move(socket));
           static const std::string kBusy = absl::StrCat(
               "HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/json\r\n"
               "Retry-After: 1\r\nConnection: close\r\nContent-Length: ",
@@ -471,9 +478,9 @@ void HttpService::Impl::Accept() {
             s->close(e);
           });
         } else if (tls) {
-          StartConnection<beast::ssl_stream<beast::tcp_stream>>(std::move(socket));
+          StartConnection<TlsStream>(std::move(socket));
         } else {
-          StartConnection<beast::tcp_stream>(std::move(socket));
+          StartConnection<PlainStream>(std::move(socket));
         }
         Accept();
       });
