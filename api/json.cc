@@ -1,12 +1,15 @@
 #include "api/json.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <system_error>
 #include <memory>
 #include <string>
@@ -30,6 +33,215 @@ using google::protobuf::FieldDescriptor;
 using google::protobuf::Message;
 using google::protobuf::Reflection;
 
+// What the reader and the printer need of a message type, resolved once per Descriptor
+// instead of once per field per call: each field's kind, presence and oneof, its key
+// quoted for printing, the plan of its message type, enum names by number, and the
+// field names sorted for lookup. Built under a mutex; found without one (Plans()).
+enum class Kind : uint8_t {
+  kDouble, kFloat, kInt32, kInt64, kUInt32, kUInt64, kBool, kEnum, kString, kBytes,
+  kMessage, kMap,
+};
+
+struct MessagePlan;
+
+struct FieldPlan {
+  const FieldDescriptor* field = nullptr;
+  Kind kind = Kind::kDouble;
+  bool repeated = false;
+  bool in_oneof = false;  // containing_oneof() != nullptr (proto3 `optional` included)
+  const google::protobuf::OneofDescriptor* real_oneof = nullptr;
+  std::string key;  // "name": as printed
+  const MessagePlan* message = nullptr;  // kMessage: the plan of its type
+  // kMessage of a google.protobuf.* type: that type's full name (the reader rejects it).
+  std::string well_known_name;
+  // kEnum: for numbers enum_min .. enum_min + size - 1, the value's name quoted ("" when
+  // no value has that number or its name is not plain: the printer then asks the enum).
+  int enum_min = 0;
+  std::vector<std::string> enum_names;
+};
+
+struct MessagePlan {
+  const google::protobuf::Descriptor* descriptor = nullptr;
+  bool well_known = false;  // a google.protobuf well-known type: left to protobuf
+  std::vector<FieldPlan> fields;  // declaration order
+  // protobuf's printing order: the fields outside any oneof in declaration order, then
+  // (from first_oneof on) the oneof members by field number, printed when set.
+  std::vector<const FieldPlan*> print_order;
+  std::size_t first_oneof = 0;
+  // (name, field) and (json_name, field), sorted by name, declaration order among equals.
+  std::vector<std::pair<std::string_view, const FieldPlan*>> by_name;
+  std::vector<std::pair<std::string_view, const FieldPlan*>> by_json_name;
+  // The longest compact text printed for this type so far (capped): ToJson reserves it.
+  mutable std::atomic<std::size_t> size_hint{0};
+
+  // The field named `key` (its proto name first, else its JSON name), or nullptr.
+  const FieldPlan* Find(std::string_view key) const {
+    for (const auto* table : {&by_name, &by_json_name}) {
+      auto it = std::lower_bound(table->begin(), table->end(), key,
+                                 [](const auto& e, std::string_view k) { return e.first < k; });
+      if (it != table->end() && it->first == key) return it->second;
+    }
+    return nullptr;
+  }
+};
+
+bool IsPlainChar(char c);
+
+// Owns plans; builds the plan of a type and of every type it reaches. Not thread-safe.
+class PlanSet {
+ public:
+  const MessagePlan* Build(const google::protobuf::Descriptor* d) {
+    auto it = plans_.find(d);
+    if (it != plans_.end()) return it->second.get();
+    // Registered before its fields, so a type that contains itself finds its own plan.
+    MessagePlan* p = (plans_[d] = std::make_unique<MessagePlan>()).get();
+    p->descriptor = d;
+    p->well_known =
+        d->well_known_type() != google::protobuf::Descriptor::WELLKNOWNTYPE_UNSPECIFIED;
+    p->fields.resize(static_cast<std::size_t>(d->field_count()));
+    for (int i = 0; i < d->field_count(); ++i) {
+      Fill(d->field(i), &p->fields[static_cast<std::size_t>(i)]);
+    }
+    for (const FieldPlan& f : p->fields) {
+      if (!f.in_oneof) p->print_order.push_back(&f);
+    }
+    p->first_oneof = p->print_order.size();
+    for (const FieldPlan& f : p->fields) {
+      if (f.in_oneof) p->print_order.push_back(&f);
+    }
+    std::stable_sort(p->print_order.begin() + static_cast<std::ptrdiff_t>(p->first_oneof),
+                     p->print_order.end(), [](const FieldPlan* a, const FieldPlan* b) {
+                       return a->field->number() < b->field->number();
+                     });
+    for (const FieldPlan& f : p->fields) {
+      p->by_name.emplace_back(f.field->name(), &f);
+      p->by_json_name.emplace_back(f.field->json_name(), &f);
+    }
+    for (auto* table : {&p->by_name, &p->by_json_name}) {
+      std::stable_sort(table->begin(), table->end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+    }
+    return p;
+  }
+
+ private:
+  void Fill(const FieldDescriptor* f, FieldPlan* out) {
+    out->field = f;
+    out->repeated = f->is_repeated();
+    out->in_oneof = f->containing_oneof() != nullptr;
+    out->real_oneof = f->real_containing_oneof();
+    out->key = absl::StrCat("\"", f->name(), "\":");
+    switch (f->cpp_type()) {
+      case FieldDescriptor::CPPTYPE_DOUBLE: out->kind = Kind::kDouble; break;
+      case FieldDescriptor::CPPTYPE_FLOAT: out->kind = Kind::kFloat; break;
+      case FieldDescriptor::CPPTYPE_INT32: out->kind = Kind::kInt32; break;
+      case FieldDescriptor::CPPTYPE_INT64: out->kind = Kind::kInt64; break;
+      case FieldDescriptor::CPPTYPE_UINT32: out->kind = Kind::kUInt32; break;
+      case FieldDescriptor::CPPTYPE_UINT64: out->kind = Kind::kUInt64; break;
+      case FieldDescriptor::CPPTYPE_BOOL: out->kind = Kind::kBool; break;
+      case FieldDescriptor::CPPTYPE_STRING:
+        out->kind = f->type() == FieldDescriptor::TYPE_BYTES ? Kind::kBytes : Kind::kString;
+        break;
+      case FieldDescriptor::CPPTYPE_ENUM: {
+        out->kind = Kind::kEnum;
+        const google::protobuf::EnumDescriptor* e = f->enum_type();
+        int lo = 0, hi = -1;
+        for (int i = 0; i < e->value_count(); ++i) {
+          const int n = e->value(i)->number();
+          lo = i == 0 ? n : std::min(lo, n);
+          hi = i == 0 ? n : std::max(hi, n);
+        }
+        if (hi >= lo && static_cast<int64_t>(hi) - lo < 1024) {
+          out->enum_min = lo;
+          for (int n = lo; n <= hi; ++n) {
+            const google::protobuf::EnumValueDescriptor* v = e->FindValueByNumber(n);
+            const bool plain = v != nullptr && std::all_of(v->name().begin(), v->name().end(),
+                                                           [](char c) { return IsPlainChar(c); });
+            out->enum_names.push_back(plain ? absl::StrCat("\"", v->name(), "\"") : "");
+          }
+        }
+        break;
+      }
+      case FieldDescriptor::CPPTYPE_MESSAGE:
+        if (f->is_map()) {
+          out->kind = Kind::kMap;
+          break;
+        }
+        out->kind = Kind::kMessage;
+        if (absl::StartsWith(f->message_type()->full_name(), "google.protobuf.")) {
+          out->well_known_name = f->message_type()->full_name();
+        }
+        out->message = Build(f->message_type());
+        break;
+    }
+  }
+
+  std::map<const google::protobuf::Descriptor*, std::unique_ptr<MessagePlan>> plans_;
+};
+
+// ToJson reserves at most this much ahead (larger answers grow as they are written).
+constexpr std::size_t kMaxSizeHint = 64 * 1024;
+
+// The plans of the generated pool's types, shared by all threads. Lookups read a fixed
+// open-addressing table of atomic pointers (no lock); a miss builds the plan under the
+// mutex and publishes it there. Types of other pools are never cached (their descriptors
+// may be freed and their addresses reused): WithPlan builds those for the one call.
+class PlanCache {
+ public:
+  static PlanCache& Instance() {
+    static PlanCache* const cache = new PlanCache;  // never destroyed: used until exit
+    return *cache;
+  }
+
+  const MessagePlan* Get(const google::protobuf::Descriptor* d) {
+    const std::size_t h = Hash(d);
+    for (std::size_t i = 0; i < kSlots; ++i) {
+      const MessagePlan* p = slots_[(h + i) % kSlots].load(std::memory_order_acquire);
+      if (p == nullptr) break;
+      if (p->descriptor == d) return p;
+    }
+    std::lock_guard<std::mutex> lock(mu_);
+    const MessagePlan* p = set_.Build(d);
+    // The table stays at most half full; past that, the types left out take the mutex.
+    if (published_ < kSlots / 2) {
+      std::size_t i = h;
+      while (true) {
+        const MessagePlan* q = slots_[i % kSlots].load(std::memory_order_relaxed);
+        if (q == p) break;  // published meanwhile by another thread
+        if (q == nullptr) {
+          slots_[i % kSlots].store(p, std::memory_order_release);
+          ++published_;
+          break;
+        }
+        ++i;
+      }
+    }
+    return p;
+  }
+
+ private:
+  static constexpr std::size_t kSlots = 256;
+  static std::size_t Hash(const google::protobuf::Descriptor* d) {
+    return static_cast<std::size_t>((reinterpret_cast<std::uintptr_t>(d) >> 4) *
+                                    0x9E3779B97F4A7C15ull >> 56);
+  }
+
+  std::atomic<const MessagePlan*> slots_[kSlots] = {};
+  std::mutex mu_;
+  PlanSet set_;  // guarded by mu_
+  std::size_t published_ = 0;  // guarded by mu_
+};
+
+// Calls fn(plan of d) and returns its result.
+template <class Fn>
+auto WithPlan(const google::protobuf::Descriptor* d, Fn fn) {
+  if (d->file()->pool() == google::protobuf::DescriptorPool::generated_pool()) {
+    return fn(*PlanCache::Instance().Get(d));
+  }
+  PlanSet local;
+  return fn(*local.Build(d));
+}
+
 // The one reader of request JSON: a strict RFC 8259 parser driven by the message's
 // Descriptor, writing each value through Reflection as it is read (one pass over the
 // text, no intermediate tree). protobuf 3.21's own parser is lenient (trailing commas, a
@@ -44,12 +256,12 @@ class Reader {
  public:
   explicit Reader(absl::string_view text) : text_(text) {}
 
-  absl::Status Read(Message* message) {
+  absl::Status Read(Message* message, const MessagePlan& plan) {
     SkipSpace();
     if (Peek() != '{') {
       return Error(AtEnd() ? "unexpected end of input" : "expected a JSON object");
     }
-    if (absl::Status s = Object(message, 0); !s.ok()) return s;
+    if (absl::Status s = Object(message, plan, 0); !s.ok()) return s;
     SkipSpace();
     if (!AtEnd()) return Error("unexpected text after the JSON value");
     return absl::OkStatus();
@@ -64,7 +276,17 @@ class Reader {
   // protobuf's wording for a value of the wrong type, which callers already know.
   absl::Status BadValue(absl::string_view shown, absl::string_view type) const {
     return absl::InvalidArgumentError(
-        absl::StrCat("(", path_, "): invalid value ", shown, " for type ", type));
+        absl::StrCat("(", Path(), "): invalid value ", shown, " for type ", type));
+  }
+  // The field being read, e.g. "evaders[3].x", built only for an error message.
+  std::string Path() const {
+    std::string path;
+    for (const Frame& f : path_) {
+      if (!path.empty()) path += '.';
+      path += f.field->name();
+      if (f.index >= 0) absl::StrAppend(&path, "[", f.index, "]");
+    }
+    return path;
   }
   bool AtEnd() const { return pos_ >= text_.size(); }
   char Peek() const { return AtEnd() ? '\0' : text_[pos_]; }
@@ -80,22 +302,13 @@ class Reader {
     return true;
   }
 
-  static const FieldDescriptor* FindField(const google::protobuf::Descriptor* type,
-                                          absl::string_view key) {
-    const FieldDescriptor* f = type->FindFieldByName(std::string(key));
-    for (int i = 0; f == nullptr && i < type->field_count(); ++i) {
-      if (type->field(i)->json_name() == key) f = type->field(i);
-    }
-    return f;
-  }
-
-  // At '{': the members of `message`, each bound to its field as it is read.
-  absl::Status Object(Message* message, int depth) {
+  // At '{': the members of `message` (of type `plan`), each bound to its field as it is
+  // read.
+  absl::Status Object(Message* message, const MessagePlan& plan, int depth) {
     if (depth > kMaxDepth) return Error(absl::StrCat("nesting deeper than ", kMaxDepth));
     ++pos_;  // '{'
-    const google::protobuf::Descriptor* type = message->GetDescriptor();
+    const Reflection* r = message->GetReflection();
     absl::InlinedVector<int, 16> seen;  // field numbers read in this object
-    const std::size_t path_size = path_.size();
     SkipSpace();
     if (Peek() == '}') {
       ++pos_;
@@ -106,24 +319,24 @@ class Reader {
       if (Peek() != '"') return Error("expected a quoted key");
       absl::string_view key;
       if (absl::Status s = String(&key); !s.ok()) return s;
-      const FieldDescriptor* field = FindField(type, key);
+      const FieldPlan* field = plan.Find(std::string_view(key.data(), key.size()));
       if (field == nullptr) {
         return absl::InvalidArgumentError(
             path_.empty() ? absl::StrCat(key, ": Cannot find field.")
-                          : absl::StrCat("(", path_, ") ", key, ": Cannot find field."));
+                          : absl::StrCat("(", Path(), ") ", key, ": Cannot find field."));
       }
-      if (std::find(seen.begin(), seen.end(), field->number()) != seen.end()) {
+      const int number = field->field->number();
+      if (std::find(seen.begin(), seen.end(), number) != seen.end()) {
         return Error(absl::StrCat("duplicate key '", key, "'"));
       }
-      seen.push_back(field->number());
+      seen.push_back(number);
       SkipSpace();
       if (Peek() != ':') return Error("expected ':'");
       ++pos_;
       SkipSpace();
-      if (!path_.empty()) path_ += '.';
-      path_ += field->name();
-      if (absl::Status s = Member(message, field, depth); !s.ok()) return s;
-      path_.resize(path_size);
+      path_.push_back({field->field, -1});
+      if (absl::Status s = Member(message, r, *field, depth); !s.ok()) return s;
+      path_.pop_back();
       SkipSpace();
       if (Peek() == ',') {
         ++pos_;
@@ -139,27 +352,25 @@ class Reader {
     }
   }
 
-  // The value of `field` in `message`, at its first character.
-  absl::Status Member(Message* message, const FieldDescriptor* field, int depth) {
-    if (field->is_map()) {
-      return absl::InvalidArgumentError(absl::StrCat("(", path_, "): map fields are not supported"));
+  // The value of `plan.field` in `message` (whose reflection is `r`), at its first
+  // character.
+  absl::Status Member(Message* message, const Reflection* r, const FieldPlan& plan, int depth) {
+    if (plan.kind == Kind::kMap) {
+      return absl::InvalidArgumentError(absl::StrCat("(", Path(), "): map fields are not supported"));
     }
-    if (field->message_type() != nullptr &&
-        absl::StartsWith(field->message_type()->full_name(), "google.protobuf.")) {
+    if (!plan.well_known_name.empty()) {
       return absl::InvalidArgumentError(absl::StrCat(
-          "(", path_, "): well-known type ", field->message_type()->full_name(),
-          " is not supported"));
+          "(", Path(), "): well-known type ", plan.well_known_name, " is not supported"));
     }
     if (Literal("null")) return absl::OkStatus();  // not set; for a repeated field, empty
-    if (const google::protobuf::OneofDescriptor* oneof = field->real_containing_oneof();
-        oneof != nullptr && message->GetReflection()->HasOneof(*message, oneof)) {
+    if (const google::protobuf::OneofDescriptor* oneof = plan.real_oneof;
+        oneof != nullptr && r->HasOneof(*message, oneof)) {
       return absl::InvalidArgumentError(
-          absl::StrCat("(", path_, "): oneof ", oneof->name(), " already has a value"));
+          absl::StrCat("(", Path(), "): oneof ", oneof->name(), " already has a value"));
     }
-    if (!field->is_repeated()) return Single(message, field, depth);
+    if (!plan.repeated) return Single(message, r, plan, depth);
     if (Peek() != '[') return Error("a repeated field needs a JSON array");
     ++pos_;
-    const std::size_t path_size = path_.size();
     SkipSpace();
     if (Peek() == ']') {
       ++pos_;
@@ -168,9 +379,9 @@ class Reader {
     for (int index = 0;; ++index) {
       SkipSpace();
       if (!Literal("null")) {  // protobuf skips null elements
-        absl::StrAppend(&path_, "[", index, "]");
-        if (absl::Status s = Single(message, field, depth); !s.ok()) return s;
-        path_.resize(path_size);
+        path_.back().index = index;
+        if (absl::Status s = Single(message, r, plan, depth); !s.ok()) return s;
+        path_.back().index = -1;
       }
       SkipSpace();
       if (Peek() == ',') {
@@ -188,11 +399,11 @@ class Reader {
   }
 
   // One value (singular, or appended to a repeated field), not null.
-  absl::Status Single(Message* message, const FieldDescriptor* field, int depth) {
-    const Reflection* r = message->GetReflection();
-    const bool rep = field->is_repeated();
+  absl::Status Single(Message* message, const Reflection* r, const FieldPlan& plan, int depth) {
+    const FieldDescriptor* field = plan.field;
+    const bool rep = plan.repeated;
     const char c = Peek();
-    if (field->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
+    if (plan.kind == Kind::kMessage) {
       if (c != '{') {
         if (c != '[' && c != '"' && c != '-' && !(c >= '0' && c <= '9') && c != 't' &&
             c != 'f') {
@@ -202,7 +413,7 @@ class Reader {
                                               field->message_type()->full_name()));
       }
       return Object(rep ? r->AddMessage(message, field) : r->MutableMessage(message, field),
-                    depth + 1);
+                    *plan.message, depth + 1);
     }
     // A scalar: a number, a string or a literal.
     absl::string_view text;     // the number's text, or the string's content
@@ -226,7 +437,10 @@ class Reader {
     } else {
       return Error(AtEnd() ? "unexpected end of input" : "unexpected character");
     }
-    const std::string shown = quoted ? JsonQuote(std::string_view(text.data(), text.size())) : std::string(text);
+    // The value as protobuf shows it in an error, built only for one.
+    const auto shown = [&] {
+      return quoted ? JsonQuote(std::string_view(text.data(), text.size())) : std::string(text);
+    };
     switch (field->cpp_type()) {
       case FieldDescriptor::CPPTYPE_DOUBLE:
       case FieldDescriptor::CPPTYPE_FLOAT: {
@@ -238,13 +452,13 @@ class Reader {
             if (!quoted) return Error("Number exceeds the range of double.");
             [[fallthrough]];
           case Parsed::kBad:
-            return BadValue(shown, TypeName(field));
+            return BadValue(shown(), TypeName(field));
         }
         if (field->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE) {
           rep ? r->AddDouble(message, field, v) : r->SetDouble(message, field, v);
         } else {
           if (std::isfinite(v) && std::fabs(v) > std::numeric_limits<float>::max()) {
-            return BadValue(shown, TypeName(field));
+            return BadValue(shown(), TypeName(field));
           }
           const float f = static_cast<float>(v);
           rep ? r->AddFloat(message, field, f) : r->SetFloat(message, field, f);
@@ -259,7 +473,7 @@ class Reader {
         uint64_t magnitude = 0;
         if (!ToInteger(text, quoted, &negative, &magnitude) ||
             !SetInteger(message, field, negative, magnitude)) {
-          return BadValue(shown, TypeName(field));
+          return BadValue(shown(), TypeName(field));
         }
         return absl::OkStatus();
       }
@@ -267,8 +481,11 @@ class Reader {
         const google::protobuf::EnumDescriptor* e = field->enum_type();
         int number = 0;
         if (quoted) {
-          const google::protobuf::EnumValueDescriptor* v = e->FindValueByName(std::string(text));
-          if (v == nullptr) return BadValue(shown, absl::StrCat("type.googleapis.com/", e->full_name()));
+          const google::protobuf::EnumValueDescriptor* v = nullptr;
+          for (int i = 0; v == nullptr && i < e->value_count(); ++i) {
+            if (e->value(i)->name() == text) v = e->value(i);
+          }
+          if (v == nullptr) return BadValue(shown(), absl::StrCat("type.googleapis.com/", e->full_name()));
           number = v->number();
         } else {
           bool negative = false;
@@ -279,7 +496,7 @@ class Reader {
                e->FindValueByNumber(static_cast<int>(negative ? -static_cast<int64_t>(magnitude)
                                                               : static_cast<int64_t>(magnitude))) ==
                    nullptr)) {
-            return BadValue(shown, absl::StrCat("type.googleapis.com/", e->full_name()));
+            return BadValue(shown(), absl::StrCat("type.googleapis.com/", e->full_name()));
           }
           number = static_cast<int>(negative ? -static_cast<int64_t>(magnitude)
                                              : static_cast<int64_t>(magnitude));
@@ -288,16 +505,16 @@ class Reader {
         return absl::OkStatus();
       }
       case FieldDescriptor::CPPTYPE_BOOL: {
-        if (!quoted || (text != "true" && text != "false")) return BadValue(shown, TypeName(field));
+        if (!quoted || (text != "true" && text != "false")) return BadValue(shown(), TypeName(field));
         rep ? r->AddBool(message, field, text == "true") : r->SetBool(message, field, text == "true");
         return absl::OkStatus();
       }
       case FieldDescriptor::CPPTYPE_STRING: {
-        if (!quoted) return BadValue(shown, TypeName(field));
+        if (!quoted) return BadValue(shown(), TypeName(field));
         std::string value;
         if (field->type() == FieldDescriptor::TYPE_BYTES) {
           if (!absl::Base64Unescape(text, &value) && !absl::WebSafeBase64Unescape(text, &value)) {
-            return BadValue(shown, TypeName(field));
+            return BadValue(shown(), TypeName(field));
           }
         } else {
           value.assign(text.data(), text.size());
@@ -309,7 +526,7 @@ class Reader {
       case FieldDescriptor::CPPTYPE_MESSAGE:
         break;  // handled above
     }
-    return BadValue(shown, TypeName(field));
+    return BadValue(shown(), TypeName(field));
   }
 
   // The value at pos_ as protobuf shows it in a type error (a number or a literal word).
@@ -586,7 +803,11 @@ class Reader {
 
   absl::string_view text_;
   std::size_t pos_ = 0;
-  std::string path_;          // the field being read, e.g. "evaders[3].x"
+  struct Frame {
+    const FieldDescriptor* field;
+    int index;  // the element of a repeated field being read, or -1
+  };
+  absl::InlinedVector<Frame, 16> path_;  // the field being read (see Path())
   std::string scratch_[2];    // unescaped strings (a key and then its value)
   unsigned scratch_next_ = 0;
 };
@@ -611,8 +832,10 @@ std::string DoubleIndent(const std::string& json) {
 
 absl::Status ParseJson(std::string_view json, google::protobuf::Message* message) {
   message->Clear();
-  if (absl::Status s = Reader(absl::string_view(json.data(), json.size())).Read(message);
-      !s.ok()) {
+  const absl::Status s = WithPlan(message->GetDescriptor(), [&](const MessagePlan& plan) {
+    return Reader(absl::string_view(json.data(), json.size())).Read(message, plan);
+  });
+  if (!s.ok()) {
     message->Clear();
     return absl::InvalidArgumentError(absl::StrCat("request body is not valid JSON for ",
                                                    message->GetDescriptor()->full_name(),
@@ -740,101 +963,109 @@ bool AppendPlainString(std::string* out, const std::string& s) {
   return true;
 }
 
-bool AppendMessage(std::string* out, const Message& m, int depth);
+bool AppendMessage(std::string* out, const Message& m, const MessagePlan& plan, int depth);
 
-// Element `index` of repeated `f`, or singular `f` when index < 0.
-bool AppendValue(std::string* out, const Message& m, const FieldDescriptor* f, int index,
-                 int depth) {
-  const Reflection* r = m.GetReflection();
+template <class Int>
+void AppendInteger(std::string* out, Int v, bool quoted) {
+  char buf[24];
+  char* p = buf;
+  if (quoted) *p++ = '"';
+  p = std::to_chars(p, buf + sizeof(buf), v).ptr;
+  if (quoted) *p++ = '"';
+  out->append(buf, p);
+}
+
+// Element `index` of repeated `f.field` in `m` (whose reflection is `r`), or singular
+// `f.field` when index < 0.
+bool AppendValue(std::string* out, const Message& m, const Reflection* r, const FieldPlan& f,
+                 int index, int depth) {
+  const FieldDescriptor* d = f.field;
   const bool rep = index >= 0;
-  switch (f->cpp_type()) {
-    case FieldDescriptor::CPPTYPE_DOUBLE:
-      return AppendDouble(out, rep ? r->GetRepeatedDouble(m, f, index) : r->GetDouble(m, f));
-    case FieldDescriptor::CPPTYPE_UINT32:
-      absl::StrAppend(out, rep ? r->GetRepeatedUInt32(m, f, index) : r->GetUInt32(m, f));
+  switch (f.kind) {
+    case Kind::kDouble:
+      return AppendDouble(out, rep ? r->GetRepeatedDouble(m, d, index) : r->GetDouble(m, d));
+    case Kind::kUInt32:
+      AppendInteger(out, rep ? r->GetRepeatedUInt32(m, d, index) : r->GetUInt32(m, d), false);
       return true;
-    case FieldDescriptor::CPPTYPE_INT32:
-      absl::StrAppend(out, rep ? r->GetRepeatedInt32(m, f, index) : r->GetInt32(m, f));
+    case Kind::kInt32:
+      AppendInteger(out, rep ? r->GetRepeatedInt32(m, d, index) : r->GetInt32(m, d), false);
       return true;
-    case FieldDescriptor::CPPTYPE_UINT64:
-      absl::StrAppend(out, "\"", rep ? r->GetRepeatedUInt64(m, f, index) : r->GetUInt64(m, f),
-                      "\"");
+    case Kind::kUInt64:
+      AppendInteger(out, rep ? r->GetRepeatedUInt64(m, d, index) : r->GetUInt64(m, d), true);
       return true;
-    case FieldDescriptor::CPPTYPE_INT64:
-      absl::StrAppend(out, "\"", rep ? r->GetRepeatedInt64(m, f, index) : r->GetInt64(m, f),
-                      "\"");
+    case Kind::kInt64:
+      AppendInteger(out, rep ? r->GetRepeatedInt64(m, d, index) : r->GetInt64(m, d), true);
       return true;
-    case FieldDescriptor::CPPTYPE_BOOL:
-      out->append((rep ? r->GetRepeatedBool(m, f, index) : r->GetBool(m, f)) ? "true" : "false");
+    case Kind::kBool:
+      out->append((rep ? r->GetRepeatedBool(m, d, index) : r->GetBool(m, d)) ? "true" : "false");
       return true;
-    case FieldDescriptor::CPPTYPE_ENUM: {
-      const int v = rep ? r->GetRepeatedEnumValue(m, f, index) : r->GetEnumValue(m, f);
-      const google::protobuf::EnumValueDescriptor* e = f->enum_type()->FindValueByNumber(v);
+    case Kind::kEnum: {
+      const int v = rep ? r->GetRepeatedEnumValue(m, d, index) : r->GetEnumValue(m, d);
+      const int64_t slot = static_cast<int64_t>(v) - f.enum_min;
+      if (slot >= 0 && slot < static_cast<int64_t>(f.enum_names.size()) &&
+          !f.enum_names[static_cast<std::size_t>(slot)].empty()) {
+        out->append(f.enum_names[static_cast<std::size_t>(slot)]);
+        return true;
+      }
+      const google::protobuf::EnumValueDescriptor* e = d->enum_type()->FindValueByNumber(v);
       if (e == nullptr) {
-        absl::StrAppend(out, v);
+        AppendInteger(out, v, false);
         return true;
       }
       return AppendPlainString(out, e->name());
     }
-    case FieldDescriptor::CPPTYPE_STRING: {
-      if (f->type() == FieldDescriptor::TYPE_BYTES) return false;
+    case Kind::kString: {
       std::string scratch;
-      const std::string& v = rep ? r->GetRepeatedStringReference(m, f, index, &scratch)
-                                 : r->GetStringReference(m, f, &scratch);
+      const std::string& v = rep ? r->GetRepeatedStringReference(m, d, index, &scratch)
+                                 : r->GetStringReference(m, d, &scratch);
       return AppendPlainString(out, v);
     }
-    case FieldDescriptor::CPPTYPE_MESSAGE:
-      return AppendMessage(out, rep ? r->GetRepeatedMessage(m, f, index) : r->GetMessage(m, f),
-                           depth + 1);
-    default:  // float
-      return false;
+    case Kind::kMessage:
+      return AppendMessage(out, rep ? r->GetRepeatedMessage(m, d, index) : r->GetMessage(m, d),
+                           *f.message, depth + 1);
+    case Kind::kFloat:
+    case Kind::kBytes:
+    case Kind::kMap:
+      break;
   }
+  return false;
 }
 
-bool AppendField(std::string* out, const Message& m, const FieldDescriptor* f, bool* first,
-                 int depth) {
-  if (f->is_map()) return false;
+bool AppendField(std::string* out, const Message& m, const Reflection* r, const FieldPlan& f,
+                 bool* first, int depth) {
+  if (f.kind == Kind::kMap) return false;
   if (!*first) out->push_back(',');
   *first = false;
-  absl::StrAppend(out, "\"", f->name(), "\":");
-  if (!f->is_repeated()) return AppendValue(out, m, f, -1, depth);
+  out->append(f.key);
+  if (!f.repeated) return AppendValue(out, m, r, f, -1, depth);
   out->push_back('[');
-  const int n = m.GetReflection()->FieldSize(m, f);
+  const int n = r->FieldSize(m, f.field);
   for (int k = 0; k < n; ++k) {
     if (k > 0) out->push_back(',');
-    if (!AppendValue(out, m, f, k, depth)) return false;
+    if (!AppendValue(out, m, r, f, k, depth)) return false;
   }
   out->push_back(']');
   return true;
 }
 
-bool AppendMessage(std::string* out, const Message& m, int depth) {
-  const google::protobuf::Descriptor* d = m.GetDescriptor();
-  if (depth > 16 || d->well_known_type() != google::protobuf::Descriptor::WELLKNOWNTYPE_UNSPECIFIED) {
-    return false;
-  }
+// `m`, of the type `plan` describes.
+bool AppendMessage(std::string* out, const Message& m, const MessagePlan& plan, int depth) {
+  if (depth > 16 || plan.well_known) return false;
   const Reflection* r = m.GetReflection();
   out->push_back('{');
   bool first = true;
   // protobuf's order: the fields outside any oneof in declaration order (an unset message
   // field left out), then the members of oneofs (proto3 `optional` included) that are
   // set, by field number.
-  for (int i = 0; i < d->field_count(); ++i) {
-    const FieldDescriptor* f = d->field(i);
-    if (f->containing_oneof() != nullptr) continue;
-    if (f->message_type() != nullptr && !f->is_repeated() && !r->HasField(m, f)) continue;
-    if (!AppendField(out, m, f, &first, depth)) return false;
+  for (std::size_t i = 0; i < plan.first_oneof; ++i) {
+    const FieldPlan& f = *plan.print_order[i];
+    if (f.kind == Kind::kMessage && !f.repeated && !r->HasField(m, f.field)) continue;
+    if (!AppendField(out, m, r, f, &first, depth)) return false;
   }
-  std::vector<const FieldDescriptor*> set;
-  for (int i = 0; i < d->field_count(); ++i) {
-    const FieldDescriptor* f = d->field(i);
-    if (f->containing_oneof() != nullptr && r->HasField(m, f)) set.push_back(f);
-  }
-  std::sort(set.begin(), set.end(), [](const FieldDescriptor* a, const FieldDescriptor* b) {
-    return a->number() < b->number();
-  });
-  for (const FieldDescriptor* f : set) {
-    if (!AppendField(out, m, f, &first, depth)) return false;
+  for (std::size_t i = plan.first_oneof; i < plan.print_order.size(); ++i) {
+    const FieldPlan& f = *plan.print_order[i];
+    if (!r->HasField(m, f.field)) continue;
+    if (!AppendField(out, m, r, f, &first, depth)) return false;
   }
   out->push_back('}');
   return true;
@@ -853,7 +1084,15 @@ std::string ToJsonWithProtobuf(const google::protobuf::Message& message) {
 
 bool ToJsonWithoutProtobuf(const google::protobuf::Message& message, std::string* out) {
   out->clear();
-  return AppendMessage(out, message, 0);
+  return WithPlan(message.GetDescriptor(), [&](const MessagePlan& plan) {
+    // One allocation for the usual answer: the longest text of this type so far.
+    out->reserve(plan.size_hint.load(std::memory_order_relaxed));
+    if (!AppendMessage(out, message, plan, 0)) return false;
+    if (out->size() > plan.size_hint.load(std::memory_order_relaxed) && out->size() <= kMaxSizeHint) {
+      plan.size_hint.store(out->size(), std::memory_order_relaxed);
+    }
+    return true;
+  });
 }
 
 std::string ToJson(const google::protobuf::Message& message, bool pretty) {
