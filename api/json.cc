@@ -1,12 +1,14 @@
 #include "api/json.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -48,7 +50,9 @@ struct FieldPlan {
   const FieldDescriptor* field = nullptr;
   Kind kind = Kind::kDouble;
   bool repeated = false;
-  bool in_oneof = false;  // containing_oneof() != nullptr (proto3 `optional` included)
+  // A scalar in a oneof (proto3 `optional` included): protobuf prints it after the other
+  // fields, by number, when set. (A message in a oneof keeps its place.)
+  bool appended = false;
   const google::protobuf::OneofDescriptor* real_oneof = nullptr;
   std::string key;  // "name": as printed
   const MessagePlan* message = nullptr;  // kMessage: the plan of its type
@@ -64,8 +68,8 @@ struct MessagePlan {
   const google::protobuf::Descriptor* descriptor = nullptr;
   bool well_known = false;  // a google.protobuf well-known type: left to protobuf
   std::vector<FieldPlan> fields;  // declaration order
-  // protobuf's printing order: the fields outside any oneof in declaration order, then
-  // (from first_oneof on) the oneof members by field number, printed when set.
+  // protobuf's printing order: the fields in declaration order except the `appended`
+  // ones, then (from first_oneof on) those by field number, printed when set.
   std::vector<const FieldPlan*> print_order;
   std::size_t first_oneof = 0;
   // (name, field) and (json_name, field), sorted by name, declaration order among equals.
@@ -103,11 +107,11 @@ class PlanSet {
       Fill(d->field(i), &p->fields[static_cast<std::size_t>(i)]);
     }
     for (const FieldPlan& f : p->fields) {
-      if (!f.in_oneof) p->print_order.push_back(&f);
+      if (!f.appended) p->print_order.push_back(&f);
     }
     p->first_oneof = p->print_order.size();
     for (const FieldPlan& f : p->fields) {
-      if (f.in_oneof) p->print_order.push_back(&f);
+      if (f.appended) p->print_order.push_back(&f);
     }
     std::stable_sort(p->print_order.begin() + static_cast<std::ptrdiff_t>(p->first_oneof),
                      p->print_order.end(), [](const FieldPlan* a, const FieldPlan* b) {
@@ -128,7 +132,8 @@ class PlanSet {
   void Fill(const FieldDescriptor* f, FieldPlan* out) {
     out->field = f;
     out->repeated = f->is_repeated();
-    out->in_oneof = f->containing_oneof() != nullptr;
+    out->appended = f->containing_oneof() != nullptr &&
+                    f->cpp_type() != FieldDescriptor::CPPTYPE_MESSAGE;
     out->real_oneof = f->real_containing_oneof();
     out->key = absl::StrCat("\"", f->name(), "\":");
     switch (f->cpp_type()) {
@@ -852,44 +857,104 @@ namespace {
 // about 60 times the encoded size in memory, seconds for a 4 MiB response (which would
 // let serialisation outlive a deadline), and most of an HTTP call's CPU for small ones.
 // This printer walks the message by reflection and writes the same text: every field in
-// declaration order; scalars without presence always; unset message fields and unset
-// fields with presence left out; doubles as SimpleDtoa (%.15g, or %.17g when that does
-// not round-trip); 32-bit integers and bools bare, 64-bit integers quoted; enums by name
-// (by number when unknown); strings of plain characters as they are. Anything else (a
-// float, a map, a well-known type, a non-finite double, a string needing escapes) makes
-// it return false and protobuf prints the whole message. json_test compares the two on
+// declaration order (set scalars of oneofs last, by number); scalars without presence
+// always; unset message fields and unset fields with presence left out; doubles as
+// SimpleDtoa (%.15g, or %.17g when that does not round-trip); 32-bit integers and bools
+// bare, 64-bit integers quoted; enums by name (by number when unknown); strings of plain
+// characters as they are. Anything else (a float, a map, a well-known type, a non-finite
+// double, a string needing escapes) makes it return false and protobuf prints the whole
+// message. json_test compares the two on
 // seeded random messages of every response type.
 // Appends `digits` (d1 d2 ... dk, no trailing zeros) times 10^(exp10 - k + 1), that is
 // d1.d2...dk x 10^exp10, as printf's %.Pg prints it when the value rounded to P >= k
 // significant digits is those digits: fixed notation when -4 <= exp10 < P, else
 // scientific with a sign and at least two exponent digits; trailing zeros never printed.
 void AppendAsG(std::string* out, bool negative, std::string_view digits, int exp10, int p) {
-  if (negative) out->push_back('-');
+  // Composed on the stack, appended once: at most 17 digits, "-", "0.0000" or "e-308".
+  char buf[48];
+  char* o = buf;
+  if (negative) *o++ = '-';
   const int k = static_cast<int>(digits.size());
+  const auto put = [&o](std::string_view t) {
+    std::memcpy(o, t.data(), t.size());
+    o += t.size();
+  };
   if (exp10 < -4 || exp10 >= p) {
-    out->push_back(digits[0]);
+    *o++ = digits[0];
     if (k > 1) {
-      out->push_back('.');
-      out->append(digits.substr(1));
+      *o++ = '.';
+      put(digits.substr(1));
     }
-    out->push_back('e');
-    out->push_back(exp10 < 0 ? '-' : '+');
+    *o++ = 'e';
+    *o++ = exp10 < 0 ? '-' : '+';
     const int e = exp10 < 0 ? -exp10 : exp10;
-    if (e < 10) out->push_back('0');
-    char buf[8];
-    out->append(buf, std::to_chars(buf, buf + sizeof(buf), e).ptr);
+    if (e < 10) *o++ = '0';
+    o = std::to_chars(o, buf + sizeof(buf), e).ptr;
   } else if (exp10 < 0) {
-    out->append("0.");
-    out->append(static_cast<std::size_t>(-exp10 - 1), '0');
-    out->append(digits);
+    put("0.");
+    for (int i = 0; i < -exp10 - 1; ++i) *o++ = '0';
+    put(digits);
   } else if (k <= exp10 + 1) {
-    out->append(digits);
-    out->append(static_cast<std::size_t>(exp10 + 1 - k), '0');
+    put(digits);
+    for (int i = 0; i < exp10 + 1 - k; ++i) *o++ = '0';
   } else {
-    out->append(digits.substr(0, static_cast<std::size_t>(exp10 + 1)));
-    out->push_back('.');
-    out->append(digits.substr(static_cast<std::size_t>(exp10 + 1)));
+    put(digits.substr(0, static_cast<std::size_t>(exp10 + 1)));
+    *o++ = '.';
+    put(digits.substr(static_cast<std::size_t>(exp10 + 1)));
   }
+  out->append(buf, o);
+}
+
+// |v| (a normal double whose decimal exponent is exp10, 10^exp10 <= |v| < 10^(exp10+1))
+// rounded to 17 significant digits, half to even, exactly: the 17 digits printf's %.17g
+// prints. With v = m 2^e (m < 2^53) and p = 16 - exp10, that is round(m 5^p 2^(e+p)) for
+// p >= 0 (m 5^p < 2^116 while p <= 27) and round(m 2^e / 10^-p) for p < 0 (m 2^e < 2^128
+// while e <= 74), in 128-bit integers. False outside 10^-11 <= |v| < 2^127 (the caller
+// then asks std::to_chars).
+bool Round17(double v, int exp10, uint64_t* out) {
+  using U = unsigned __int128;
+  uint64_t bits = 0;
+  std::memcpy(&bits, &v, sizeof(bits));
+  const int biased = static_cast<int>((bits >> 52) & 0x7FF);
+  if (biased == 0 || biased == 0x7FF) return false;
+  const uint64_t m = (bits & ((uint64_t{1} << 52) - 1)) | (uint64_t{1} << 52);
+  const int e = biased - 1075;
+  const int p = 16 - exp10;
+  U q = 0;
+  if (p >= 0) {
+    if (p > 27) return false;
+    static constexpr auto kPow5 = [] {
+      std::array<uint64_t, 28> t{};
+      t[0] = 1;
+      for (std::size_t i = 1; i < t.size(); ++i) t[i] = t[i - 1] * 5;  // 5^27 < 2^63
+      return t;
+    }();
+    const U n = U{m} * kPow5[static_cast<std::size_t>(p)];
+    const int t = e + p;
+    if (t >= 0) {
+      if (t > 10) return false;
+      q = n << t;
+    } else {
+      const int shift = -t;
+      if (shift >= 127) return false;
+      q = n >> shift;
+      const U rem = n - (q << shift);
+      const U half = U{1} << (shift - 1);
+      if (rem > half || (rem == half && (q & 1) != 0)) ++q;
+    }
+  } else {
+    if (e < 0 || e > 74) return false;
+    U den = 1;
+    for (int i = 0; i < -p; ++i) den *= 10;
+    const U num = U{m} << e;
+    q = num / den;
+    const U rem = num - q * den;
+    if (2 * rem > den || (2 * rem == den && (q & 1) != 0)) ++q;
+  }
+  // 17 digits exactly (a guard: the arithmetic above never leaves this range for exp10).
+  if (q < U{10'000'000'000'000'000} || q >= U{100'000'000'000'000'000}) return false;
+  *out = static_cast<uint64_t>(q);
+  return true;
 }
 
 // protobuf's SimpleDtoa (%.15g when that reads back as `v`, else %.17g), the same text,
@@ -900,8 +965,10 @@ void AppendAsG(std::string* out, bool negative, std::string_view digits, int exp
 // - k = 17: %.15g cannot read back (else k <= 15), and the nearest 17-digit number lies
 //   within the rounding interval (a 17-digit half step is below a quarter ulp), so the
 //   shortest 17 digits, the correctly rounded ones Ryu picks, are %.17g's;
-// - k = 16: %.17g is not derivable from them; std::to_chars with precision 17 prints it
-//   (Ryu printf: exact, several times slower);
+// - k = 16: %.17g is not derivable from them; Round17 computes it exactly (the decimal
+//   exponent is the shortest form's: 16 digits ending in a non-zero digit lie more than
+//   an ulp from any power of ten), and outside Round17's range std::to_chars with
+//   precision 17 prints it (Ryu printf: exact, several times slower);
 // - subnormals (an ulp wider than a 15-digit step): SimpleDtoa's own two steps.
 // An InterceptTime n = 10 answer printed in 156 k instructions before (each double as
 // precision 15, from_chars, often precision 17); json_test checks this against printf on
@@ -935,10 +1002,20 @@ bool AppendDouble(std::string* out, double v) {
   for (; p < end && *p != 'e'; ++p) {
     if (*p != '.') digits[k++] = *p;
   }
+  ++p;  // 'e'
+  const bool exp_negative = *p == '-';
   int exp10 = 0;
-  std::from_chars(p + (p[1] == '+' ? 2 : 1), end, exp10);
+  for (++p; p < end; ++p) exp10 = exp10 * 10 + (*p - '0');
+  if (exp_negative) exp10 = -exp10;
   if (k == 16) {
-    out->append(buf, std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::general, 17).ptr);
+    uint64_t r17 = 0;
+    if (!Round17(v, exp10, &r17)) {
+      out->append(buf, std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::general, 17).ptr);
+      return true;
+    }
+    k = static_cast<int>(std::to_chars(digits, digits + sizeof(digits), r17).ptr - digits);
+    while (k > 1 && digits[k - 1] == '0') --k;
+    AppendAsG(out, negative, std::string_view(digits, static_cast<std::size_t>(k)), exp10, 17);
     return true;
   }
   AppendAsG(out, negative, std::string_view(digits, static_cast<std::size_t>(k)), exp10,
@@ -1054,9 +1131,9 @@ bool AppendMessage(std::string* out, const Message& m, const MessagePlan& plan, 
   const Reflection* r = m.GetReflection();
   out->push_back('{');
   bool first = true;
-  // protobuf's order: the fields outside any oneof in declaration order (an unset message
-  // field left out), then the members of oneofs (proto3 `optional` included) that are
-  // set, by field number.
+  // protobuf's order (DefaultValueObjectWriter's tree): the fields in declaration order
+  // (an unset message field left out), except the scalar members of oneofs (proto3
+  // `optional` included), which follow when set, by field number.
   for (std::size_t i = 0; i < plan.first_oneof; ++i) {
     const FieldPlan& f = *plan.print_order[i];
     if (f.kind == Kind::kMessage && !f.repeated && !r->HasField(m, f.field)) continue;
