@@ -593,9 +593,10 @@ TEST(ParseJson, AgreesWithProtobufOnEverythingItAccepts) {
 }
 
 
-// The 16-digit doubles whose %.17g the printer computes in 128-bit integers (10^-11 to
-// 2^127), and the neighbours of that range, against printf.
-TEST(ToJson, SixteenDigitDoublesPrintAsPrintfInTheIntegerRange) {
+// The doubles the printer formats in 128-bit integers (10^-11 <= |v| < 2^127), the
+// 16-digit ones (shortest form) counted apart, and the neighbours of that range, against
+// printf.
+TEST(ToJson, DoublesOfTheIntegerRangePrintAsPrintf) {
   std::mt19937_64 rng(16);
   int sixteen = 0;
   for (int i = 0; i < 300'000; ++i) {
