@@ -80,6 +80,14 @@ struct MessagePlan {
 
   // The field named `key` (its proto name first, else its JSON name), or nullptr.
   const FieldPlan* Find(std::string_view key) const {
+    if (by_name.size() <= 8) {  // a few fields: a scan, each compared by length first
+      for (const auto* table : {&by_name, &by_json_name}) {
+        for (const auto& [name, field] : *table) {
+          if (name.size() == key.size() && name == key) return field;
+        }
+      }
+      return nullptr;
+    }
     for (const auto* table : {&by_name, &by_json_name}) {
       auto it = std::lower_bound(table->begin(), table->end(), key,
                                  [](const auto& e, std::string_view k) { return e.first < k; });
@@ -296,13 +304,19 @@ class Reader {
   bool AtEnd() const { return pos_ >= text_.size(); }
   char Peek() const { return AtEnd() ? '\0' : text_[pos_]; }
   void SkipSpace() {
-    while (!AtEnd() && (text_[pos_] == ' ' || text_[pos_] == '\t' || text_[pos_] == '\n' ||
-                        text_[pos_] == '\r')) {
-      ++pos_;
+    // ' ', '\t', '\n' and '\r' as bits of a mask.
+    constexpr uint64_t kSpaces = (uint64_t{1} << ' ') | (uint64_t{1} << '\t') |
+                                 (uint64_t{1} << '\n') | (uint64_t{1} << '\r');
+    const char* p = text_.data() + pos_;
+    const char* const end = text_.data() + text_.size();
+    while (p < end && static_cast<unsigned char>(*p) <= ' ' &&
+           ((kSpaces >> static_cast<unsigned char>(*p)) & 1) != 0) {
+      ++p;
     }
+    pos_ = static_cast<std::size_t>(p - text_.data());
   }
   bool Literal(absl::string_view word) {
-    if (text_.substr(pos_, word.size()) != word) return false;
+    if (Peek() != word[0] || text_.substr(pos_, word.size()) != word) return false;
     pos_ += word.size();
     return true;
   }
@@ -784,25 +798,35 @@ class Reader {
 
   // At '-' or a digit: skips one number of RFC 8259's grammar.
   absl::Status Number() {
-    if (Peek() == '-') ++pos_;
-    if (Peek() == '0') {
-      ++pos_;
-    } else if (Peek() >= '1' && Peek() <= '9') {
-      while (Peek() >= '0' && Peek() <= '9') ++pos_;
-    } else {
+    const char* const t = text_.data();
+    const std::size_t n = text_.size();
+    std::size_t i = pos_;
+    const auto is = [&](char c) { return i < n && t[i] == c; };
+    const auto digit = [&] { return i < n && static_cast<unsigned char>(t[i] - '0') < 10; };
+    const auto bad = [&] {
+      pos_ = i;
       return Error("bad number");
+    };
+    if (is('-')) ++i;
+    if (is('0')) {
+      ++i;
+    } else if (digit()) {
+      while (digit()) ++i;
+    } else {
+      return bad();
     }
-    if (Peek() == '.') {
-      ++pos_;
-      if (!(Peek() >= '0' && Peek() <= '9')) return Error("bad number");
-      while (Peek() >= '0' && Peek() <= '9') ++pos_;
+    if (is('.')) {
+      ++i;
+      if (!digit()) return bad();
+      while (digit()) ++i;
     }
-    if (Peek() == 'e' || Peek() == 'E') {
-      ++pos_;
-      if (Peek() == '+' || Peek() == '-') ++pos_;
-      if (!(Peek() >= '0' && Peek() <= '9')) return Error("bad number");
-      while (Peek() >= '0' && Peek() <= '9') ++pos_;
+    if (is('e') || is('E')) {
+      ++i;
+      if (is('+') || is('-')) ++i;
+      if (!digit()) return bad();
+      while (digit()) ++i;
     }
+    pos_ = i;
     return absl::OkStatus();
   }
 
