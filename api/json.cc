@@ -38,7 +38,7 @@ using google::protobuf::Reflection;
 // What the reader and the printer need of a message type, resolved once per Descriptor
 // instead of once per field per call: each field's kind, presence and oneof, its key
 // quoted for printing, the plan of its message type, enum names by number, and the
-// field names sorted for lookup. Built under a mutex; found without one (Plans()).
+// field names sorted for lookup. Built under a mutex; found without one (PlanCache).
 enum class Kind : uint8_t {
   kDouble, kFloat, kInt32, kInt64, kUInt32, kUInt64, kBool, kEnum, kString, kBytes,
   kMessage, kMap,
@@ -1145,9 +1145,8 @@ bool AppendDoubleExactly(std::string* out, double v) {
 // - k = 16: %.17g is not derivable from them; std::to_chars with precision 17 prints it
 //   (Ryu printf: exact, several times slower);
 // - subnormals (an ulp wider than a 15-digit step): SimpleDtoa's own two steps.
-// An InterceptTime n = 10 answer printed in 156 k instructions before (each double as
-// precision 15, from_chars, often precision 17); json_test checks this against printf on
-// a million doubles of every kind.
+// json_test checks this against printf on 700 000 doubles of every kind (and their
+// negatives), and against protobuf's own printer on random messages.
 bool AppendDouble(std::string* out, double v) {
   if (!std::isfinite(v)) return false;
   if (v == 0.0) {

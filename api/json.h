@@ -2,7 +2,8 @@
 // InvalidArgument errors; output uses the proto3 JSON mapping with original field names
 // and always prints fields that hold default values (so "total_time": 0 is visible).
 // JsonObject is the one writer of the other JSON the project prints (HTTP error bodies,
-// JSON log lines, the CLI's health answer). Thread-safe (no shared state).
+// JSON log lines, the CLI's health answer). Thread-safe: the per-type field tables that
+// ParseJson and ToJson share are built once under a mutex and then read without locks.
 #ifndef EVASION_API_JSON_H_
 #define EVASION_API_JSON_H_
 
