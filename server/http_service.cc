@@ -336,14 +336,31 @@ class Connection final : public HttpService::Impl::ConnectionBase,
       return S(parser_->get()[beast::string_view(name.data(), name.size())]);
     };
     request_.client_gone = &client_gone_;
-    WatchHangUp();
+    // A reply given before the handler returns (a cheap call computed inline, a fixed
+    // route, a refusal) is written at once, here on the strand: no post back to the
+    // strand (which could wake the other io thread) and no hang-up watch to arm and
+    // cancel. Only a reply from another thread (a compute worker) is posted.
     auto self = this->shared_from_this();
-    route_->handler(request_, [self](HttpResponse response) {
+    in_handler_ = true;
+    route_->handler(request_, [self, strand_thread = std::this_thread::get_id()](
+                                  HttpResponse response) {
+      // Another thread never reads in_handler_: the thread test comes first.
+      if (std::this_thread::get_id() == strand_thread && self->in_handler_) {
+        self->inline_reply_ = std::move(response);
+        return;
+      }
       asio::post(self->stream_.get_executor(),
                  [self, response = std::move(response)]() mutable {
                    self->Respond(std::move(response), true);
                  });
     });
+    in_handler_ = false;
+    if (inline_reply_.has_value()) {
+      HttpResponse response = *std::move(inline_reply_);
+      inline_reply_.reset();
+      return Respond(std::move(response), true);
+    }
+    WatchHangUp();
   }
 
   // While a request computes, the socket is watched for the client's hang-up (FIN or
@@ -429,6 +446,9 @@ class Connection final : public HttpService::Impl::ConnectionBase,
   bool header_deadline_set_ = false;
   bool keep_alive_ = true;
   bool watching_ = false;
+  // Serve's handler call is on the stack (strand thread only), and the reply it gave.
+  bool in_handler_ = false;
+  std::optional<HttpResponse> inline_reply_;
   std::string path_, method_;
   const HttpRoute* route_ = nullptr;
   Clock::time_point started_;
