@@ -37,19 +37,30 @@ class KeepaliveTest(unittest.TestCase):
                 with lock:
                     states.append((time.monotonic(), state))
 
-            channel.subscribe(seen, try_to_connect=True)
             stub = STUBS["evasion_pb2_grpc"].EvasionServiceStub(channel)
             request = pb.InterceptTimeRequest(pursuer=pb.Point(), evaders=[pb.Point(x=3, y=4)],
                                               speeds=[0.5])
             self.assertAlmostEqual(stub.InterceptTime(request, timeout=10).total_time, 14.0)
-            ready_at = time.monotonic()
+            # Subscribed once the call has made the channel READY: grpc delivers the state
+            # at subscription (READY) on a thread of its own, possibly late; it once came
+            # after the call when subscribed before it (the initial IDLE), which looked like
+            # a change. Wait for that first report, then watch the idle minute.
+            channel.subscribe(seen, try_to_connect=False)
+            deadline = time.monotonic() + 10
+            while time.monotonic() < deadline:
+                with lock:
+                    if states:
+                        break
+                time.sleep(0.05)
             time.sleep(IDLE_SECONDS)
             # A GOAWAY (too_many_pings) takes the channel out of READY (to IDLE, then
-            # CONNECTING); a late delivery of the first READY notification is no change.
+            # CONNECTING): any report other than READY.
             def left_ready():
                 with lock:
-                    return [s for t, s in states
-                            if t > ready_at and s != grpc.ChannelConnectivity.READY]
+                    seq = [s for _, s in states]
+                if not seq:
+                    return ["no state reported"]
+                return [s for s in seq if s != grpc.ChannelConnectivity.READY]
             after = left_ready()
             self.assertEqual(after, [], f"connectivity changed while idle: {after}")
             self.assertAlmostEqual(stub.InterceptTime(request, timeout=10).total_time, 14.0)
