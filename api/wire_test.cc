@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "api/handlers.h"
+#include "api/test_util.h"
 #include "gtest/gtest.h"
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/util/message_differencer.h"
@@ -101,15 +102,9 @@ TEST(Wire, HandlerResultsEncodeAsTheirResponses) {
   for (int trial = 0; trial < 300; ++trial) {
     const int n = 1 + static_cast<int>(rng() % 150);
     v1::InterceptTimeRequest request;
-    std::uniform_real_distribution<double> pos(-50, 50), speed(0.05, 0.95);
-    request.mutable_pursuer()->set_x(pos(rng));
-    request.mutable_pursuer()->set_y(pos(rng));
-    for (int k = 0; k < n; ++k) {
-      v1::Point* p = request.add_evaders();
-      p->set_x(pos(rng));
-      p->set_y(pos(rng));
-      request.add_speeds(speed(rng));
-    }
+    std::uniform_real_distribution<double> speed(0.05, 0.95);
+    testing::FillRandomPositions(rng, n, &request,
+                                 [&](int) { request.add_speeds(speed(rng)); });
     request.set_pursuit(static_cast<v1::Pursuit>(rng() % 3));
     if (rng() % 4 == 0) request.set_include_intercepts(false);
     InterceptTimeResult result;
