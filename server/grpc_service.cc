@@ -62,16 +62,10 @@ grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext*
 
 namespace {
 
-// One raw InterceptTime call, alive from the parse to Finish: the request on an Arena
-// whose first block is inline, and the handler's result.
+// One raw InterceptTime call, alive from the parse to Finish: its request and the
+// handler's result.
 struct RawInterceptCall {
-  RawInterceptCall()
-      : arena(ArenaWithBlock(block, sizeof(block))),
-        request(google::protobuf::Arena::CreateMessage<v1::InterceptTimeRequest>(&arena)) {}
-  // Holds a request of about 200 evaders; larger ones continue on the heap.
-  alignas(16) char block[8192];
-  google::protobuf::Arena arena;
-  v1::InterceptTimeRequest* request;
+  ArenaRequest<v1::InterceptTimeRequest> request;
   api::InterceptTimeResult result;
 };
 
@@ -111,14 +105,14 @@ grpc::ServerUnaryReactor* EvasionGrpcService::InterceptTime(grpc::CallbackServer
     return reactor;
   }
   auto call = std::make_unique<RawInterceptCall>();
-  if (absl::Status s = ParseRequest(*request, call->request); !s.ok()) {
+  if (absl::Status s = ParseRequest(*request, call->request.get()); !s.ok()) {
     dispatcher_->RecordRejected(Traits::kName, Transport::kGrpc, s, started);
     reactor->Finish(ToGrpcStatus(s));
     return reactor;
   }
   // `call` and `response` live until `done`; Finish may be called from any thread.
   RawInterceptCall* c = call.release();
-  dispatcher_->Submit(Transport::kGrpc, c->request, &c->result, ControlFor(context),
+  dispatcher_->Submit(Transport::kGrpc, c->request.get(), &c->result, ControlFor(context),
                       [reactor, c, response](const absl::Status& status) {
                         if (status.ok()) {
                           grpc::ByteBuffer bytes = EncodeResponse(c->result);

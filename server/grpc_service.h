@@ -19,18 +19,35 @@
 
 namespace evasion::server {
 
-// ArenaOptions whose first block is `block` (`size` bytes, outliving the Arena).
-inline google::protobuf::ArenaOptions ArenaWithBlock(char* block, std::size_t size) {
-  google::protobuf::ArenaOptions options;
-  options.initial_block = block;
-  options.initial_block_size = size;
-  return options;
-}
+// A request on a protobuf Arena whose first block lives in this object: one heap
+// allocation per call instead of one per repeated Point. 8 KiB hold a request of about
+// 200 evaders; larger ones continue on the heap. Not copyable or movable (the Arena
+// points into it).
+template <class Request>
+class ArenaRequest {
+ public:
+  ArenaRequest()
+      : arena_(Options(block_, sizeof(block_))),
+        request_(google::protobuf::Arena::CreateMessage<Request>(&arena_)) {}
+  ArenaRequest(const ArenaRequest&) = delete;
+  ArenaRequest& operator=(const ArenaRequest&) = delete;
+  Request* get() const { return request_; }
 
-// Allocates each call's request on a protobuf Arena whose first block lives in the
-// holder itself (one heap allocation per call instead of one per repeated Point). The
-// response stays on the heap, so that the handler's heap result is swapped in (an Arena
-// message would turn the swap into a deep copy). Thread-safe (stateless).
+ private:
+  static google::protobuf::ArenaOptions Options(char* block, std::size_t size) {
+    google::protobuf::ArenaOptions options;
+    options.initial_block = block;
+    options.initial_block_size = size;
+    return options;
+  }
+  alignas(16) char block_[8192];
+  google::protobuf::Arena arena_;
+  Request* request_;
+};
+
+// Gives each call's request an ArenaRequest. The response stays on the heap, so that the
+// handler's heap result is swapped in (an Arena message would turn the swap into a deep
+// copy). Thread-safe (stateless).
 template <class Request, class Response>
 class ArenaRequestAllocator final : public grpc::MessageAllocator<Request, Response> {
  public:
@@ -39,16 +56,14 @@ class ArenaRequestAllocator final : public grpc::MessageAllocator<Request, Respo
  private:
   class Holder final : public grpc::MessageHolder<Request, Response> {
    public:
-    Holder() : arena_(ArenaWithBlock(initial_, sizeof(initial_))) {
-      this->set_request(google::protobuf::Arena::CreateMessage<Request>(&arena_));
+    Holder() {
+      this->set_request(request_.get());
       this->set_response(&response_);
     }
     void Release() override { delete this; }
 
    private:
-    // 8 KiB hold a request of about 200 evaders; larger ones continue on the heap.
-    alignas(16) char initial_[8192];
-    google::protobuf::Arena arena_;
+    ArenaRequest<Request> request_;
     Response response_;
   };
 };
