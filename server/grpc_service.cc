@@ -65,6 +65,9 @@ namespace {
 // One raw InterceptTime call, alive from the parse to Finish: its request and the
 // handler's result.
 struct RawInterceptCall {
+  // User-provided, so that make_unique's value-initialization does not first zero the
+  // whole object, the request's 8 KiB block included (+8 k instructions a call).
+  RawInterceptCall() {}  // NOLINT(modernize-use-equals-default)
   ArenaRequest<v1::InterceptTimeRequest> request;
   api::InterceptTimeResult result;
 };
