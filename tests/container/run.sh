@@ -45,12 +45,34 @@ cleanup() {
     "${compose[@]}" down -t 5 >/dev/null 2>&1
   fi
   podman network rm -f "${project}_default" >/dev/null 2>&1
+  stop_dns_watchdog
   rm -rf "$tmp"
   podman rmi -f "$tests_tag" "$lb_tag" "$prom_tag" "$tag" >/dev/null 2>&1
   exit "$status"
 }
 tmp="$(mktemp -d -t evasion-container-test.XXXXXX)"
 trap cleanup EXIT
+
+# Debian 12's aardvark-dns (the compose network's DNS server) often falls silent after the
+# SIGHUP podman sends it when a container starts or stops while queries are in flight;
+# tests/container/dns_watchdog.py restarts it when it does (docs/deploy.md, "Limits").
+watchdog_pid=""
+start_dns_watchdog() {
+  local gateway lb_pid
+  gateway="$(podman network inspect "${project}_default" --format '{{(index .Subnets 0).Gateway}}')"
+  lb_pid="$(podman inspect -f '{{.State.Pid}}' "${project}_lb_1")"
+  python3 tests/container/dns_watchdog.py --pid "$lb_pid" --server "$gateway" \
+    --name server.dns.podman --log "$tmp/dns_watchdog.log" --max-seconds 1800 &
+  watchdog_pid=$!
+}
+stop_dns_watchdog() {
+  [[ -n "$watchdog_pid" ]] || return 0
+  kill "$watchdog_pid" 2>/dev/null
+  wait "$watchdog_pid" 2>/dev/null
+  watchdog_pid=""
+  echo "--- DNS watchdog (tests/container/dns_watchdog.py):"
+  cat "$tmp/dns_watchdog.log" 2>/dev/null
+}
 
 step "base image"
 deploy/make-base-image.sh
@@ -137,6 +159,7 @@ export EVASION_IMAGE="$tag" EVASION_LB_IMAGE="$lb_tag" EVASION_PROMETHEUS_IMAGE=
   EVASION_PROMETHEUS_PORT="$c_prom" GIT_REVISION="$revision"
 compose_up=1
 "${compose[@]}" up --no-build -d server lb prometheus >/dev/null
+start_dns_watchdog
 replicas=($(podman ps --format '{{.Names}}' --filter "name=^${project}_server_" | sort))
 [[ "${#replicas[@]}" == 3 ]] || fail "want 3 server replicas, got: ${replicas[*]}"
 
@@ -173,6 +196,7 @@ step "compose suite: ${replicas[1]} is counted again"
 stack_test back
 
 step "compose: down"
+stop_dns_watchdog || true
 "${compose[@]}" down -t 10 >/dev/null 2>&1
 compose_up=0
 
