@@ -48,7 +48,11 @@ if(EVASION_WERROR)
   target_compile_options(evasion_warnings INTERFACE -Werror)
 endif()
 if(EVASION_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # -O1 -g1 come after the build type's -O2 -g and win: -O1 is what the sanitizers'
+  # documentation suggests, and line tables (-g1) are all their reports use for file:line.
+  # Measured on three TUs under ASan + UBSan: 38 % less compile time (api/handlers_test.cc
+  # 34.2 s -> 21.1 s of CPU), the largest stage of an uncached CI run.
+  add_compile_options(-O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12 documents that -fsanitize=address makes -Wmaybe-uninitialized report false

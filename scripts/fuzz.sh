@@ -25,7 +25,8 @@ if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCH
 if [[ ! -f "$build/build.ninja" ]]; then
   cmake -S . -B "$build" -G Ninja -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_C_COMPILER="$cc" \
     -DEVASION_FUZZ=ON -DEVASION_BUILD_TESTS=OFF -DEVASION_BUILD_BENCHMARKS=OFF \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}"
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG"  # line tables: enough for reports
 fi
 cmake --build "$build" -j"${EVASION_FUZZ_JOBS:-2}" --target "${targets[@]/#/fuzz_}"
 
