@@ -48,15 +48,8 @@ for round in $(seq 1 "$rounds"); do
   podman stop -t 0 "${names[1]}" >/dev/null 2>&1
   podman start "${names[1]}" >/dev/null
   sleep 3
-  if ! nsenter -t "$pid" -n timeout 2 python3 - "$gateway" <<'EOF'
-import socket, struct, sys
-s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.settimeout(2)
-q = struct.pack(">HHHHHH", 7, 0x0100, 1, 0, 0, 0)
-q += b"".join(bytes([len(p)]) + p.encode() for p in "server.dns.podman".split("."))
-s.sendto(q + b"\0" + struct.pack(">HH", 1, 1), (sys.argv[1], 53))
-s.recvfrom(4096)
-EOF
-  then
+  if ! python3 "$root/tests/container/dns_watchdog.py" --pid "$pid" --server "$gateway" \
+      --name server.dns.podman --once --interval 2; then
     silent=$((silent + 1))
   fi
 done

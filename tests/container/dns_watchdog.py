@@ -19,6 +19,8 @@ same command line (podman would start the same one; a fresh process serves until
 next bad SIGHUP). Only ever talks to the gateway of the test's own network.
 
     python3 dns_watchdog.py --pid PID --server GATEWAY --name server.dns.podman --log FILE
+    python3 dns_watchdog.py --pid PID --server GATEWAY --name NAME --once --interval 2
+        one probe: exit 0 when answered within INTERVAL seconds, 1 when not
 """
 
 import argparse
@@ -29,6 +31,7 @@ import signal
 import socket
 import struct
 import subprocess
+import sys
 import time
 
 CLONE_NEWNET = 0x40000000
@@ -133,11 +136,14 @@ def main():
     parser.add_argument("--pid", type=int, required=True)
     parser.add_argument("--server", required=True)
     parser.add_argument("--name", required=True)
-    parser.add_argument("--log", required=True)
+    parser.add_argument("--log")
+    parser.add_argument("--once", action="store_true")
     parser.add_argument("--interval", type=float, default=0.5)
     parser.add_argument("--misses", type=int, default=3)
     parser.add_argument("--max-seconds", type=float, default=3600)
     args = parser.parse_args()
+    if not args.once and not args.log:
+        parser.error("--log is required unless --once")
 
     def log(text):
         with open(args.log, "a") as f:
@@ -145,6 +151,9 @@ def main():
 
     host_ns = os.open("/proc/self/ns/net", os.O_RDONLY)
     container_ns = os.open(f"/proc/{args.pid}/ns/net", os.O_RDONLY)
+    if args.once:
+        sys.exit(0 if query(container_ns, host_ns, args.server, args.name,
+                            args.interval) else 1)
 
     def on_sigterm(*_):
         global stopping

@@ -30,6 +30,8 @@ compose_up=0
 cleanup() {
   local status=$?
   set +e
+  # First: once the stack goes down the watchdog would take the silence for the fault.
+  stop_dns_watchdog
   if [[ "$status" != 0 && -n "$(podman ps -a -q --filter "name=^$name\$")" ]]; then
     echo "--- logs of $name:" >&2
     podman logs "$name" >&2
@@ -45,7 +47,6 @@ cleanup() {
     "${compose[@]}" down -t 5 >/dev/null 2>&1
   fi
   podman network rm -f "${project}_default" >/dev/null 2>&1
-  stop_dns_watchdog
   rm -rf "$tmp"
   podman rmi -f "$tests_tag" "$lb_tag" "$prom_tag" "$tag" >/dev/null 2>&1
   exit "$status"
