@@ -7,14 +7,15 @@ to three server replicas (DNS name `server`), the HAProxy balancer (`lb`) and Pr
                             the request counters; bad input is INVALID_ARGUMENT / 400
     stack_test.py load      a bounded run of calls (count and time), through the balancer
                             and dns:/// at once; prints a JSON summary; exit 1 on any
-                            failed call. tests/compose/run.sh stops and restarts a replica
+                            failed call. tests/container/run.sh stops and restarts a replica
                             while it runs.
     stack_test.py back      after that: every replica (the restarted one too) serves calls
                             again and Prometheus has every replica up again
     stack_test.py all       checks (what `docker compose run tests` runs)
 
 Each mode prints "stack_test <mode>: PASSED" as its last line on success (podman-compose
-1.0.3 does not pass the exit status of `run` on, so run.sh looks for this line).
+1.0.3 does not pass the exit status of `run` on; tests/container/run.sh runs every mode
+with `podman exec` in one long-lived runner container and wants exit 0 and this line).
 Uses Debian's python3-grpcio; stubs come from tests/e2e/harness.py. Traffic goes only to
 the containers of this compose project.
 """

@@ -21,6 +21,9 @@ next bad SIGHUP). Only ever talks to the gateway of the test's own network.
     python3 dns_watchdog.py --pid PID --server GATEWAY --name server.dns.podman --log FILE
     python3 dns_watchdog.py --pid PID --server GATEWAY --name NAME --once --interval 2
         one probe: exit 0 when answered within INTERVAL seconds, 1 when not
+    python3 dns_watchdog.py --pid PID --server GATEWAY --name NAME --steady 4 --max-seconds 60
+        probes every INTERVAL until 4 in a row were answered (exit 0, prints how long it
+        took) or MAX_SECONDS passed (exit 1); restarts nothing
 """
 
 import argparse
@@ -131,6 +134,26 @@ def restart(log, answered):
         f" ({' '.join(argv)})")
 
 
+def wait_steady(answered, in_a_row, interval, max_seconds):
+    """0 once `in_a_row` probes in a row were answered, 1 after `max_seconds` without."""
+    start = time.monotonic()
+    streak, probes = 0, 0
+    while streak < in_a_row:
+        if time.monotonic() - start > max_seconds:
+            print(f"DNS: not {in_a_row} answers in a row within {max_seconds:.0f} s "
+                  f"({probes} probes)")
+            return 1
+        began = time.monotonic()
+        probes += 1
+        streak = streak + 1 if answered() else 0
+        if streak < in_a_row:
+            time.sleep(max(0.0, interval - (time.monotonic() - began)))
+    waited = time.monotonic() - start
+    if probes > in_a_row:  # quiet when the first probes were all answered
+        print(f"DNS: steady after {waited:.1f} s ({probes} probes)")
+    return 0
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--pid", type=int, required=True)
@@ -138,12 +161,13 @@ def main():
     parser.add_argument("--name", required=True)
     parser.add_argument("--log")
     parser.add_argument("--once", action="store_true")
+    parser.add_argument("--steady", type=int, default=0)
     parser.add_argument("--interval", type=float, default=0.5)
     parser.add_argument("--misses", type=int, default=3)
     parser.add_argument("--max-seconds", type=float, default=3600)
     args = parser.parse_args()
-    if not args.once and not args.log:
-        parser.error("--log is required unless --once")
+    if not args.once and not args.steady and not args.log:
+        parser.error("--log is required unless --once or --steady")
 
     def log(text):
         with open(args.log, "a") as f:
@@ -154,6 +178,11 @@ def main():
     if args.once:
         sys.exit(0 if query(container_ns, host_ns, args.server, args.name,
                             args.interval) else 1)
+
+    if args.steady:
+        sys.exit(wait_steady(lambda: query(container_ns, host_ns, args.server, args.name,
+                                           args.interval),
+                             args.steady, args.interval, args.max_seconds))
 
     def on_sigterm(*_):
         global stopping

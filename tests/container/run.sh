@@ -14,7 +14,10 @@ export BUILDAH_ISOLATION=chroot
 
 t0=$(date +%s)
 step() { echo "== container test: $1 ($(( $(date +%s) - t0 )) s)"; }
-fail() { echo "container test FAILED: $*" >&2; exit 1; }
+# The reason is printed again as the very last line (after the containers' logs), where a
+# CI log cut to its tail still shows it.
+failure=""
+fail() { failure="$*"; echo "container test FAILED: $*" >&2; exit 1; }
 
 id="$$"
 tag="localhost/evasion:test-$id"
@@ -26,6 +29,7 @@ project="evasiontest$id"
 revision="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
 compose=(podman-compose -p "$project" -f deploy/compose.yaml)
 compose_up=0
+runner="${project}_tests_runner"
 
 cleanup() {
   local status=$?
@@ -44,9 +48,16 @@ cleanup() {
         podman logs --tail 30 "$c" >&2
       done
     fi
+    podman rm -f -t 2 "$runner" >/dev/null 2>&1
     "${compose[@]}" down -t 5 >/dev/null 2>&1
   fi
   podman network rm -f "${project}_default" >/dev/null 2>&1
+  if [[ "$status" != 0 ]]; then
+    echo "--- summary: DNS watchdog log, then the failed step's last lines" >&2
+    cat "$tmp/dns_watchdog.log" >&2 2>/dev/null
+    [[ -s "$tmp/failed_step.log" ]] && tail -n 25 "$tmp/failed_step.log" >&2
+    echo "container test FAILED after $(( $(date +%s) - t0 )) s: ${failure:-exit status $status}" >&2
+  fi
   rm -rf "$tmp"
   podman rmi -f "$tests_tag" "$lb_tag" "$prom_tag" "$tag" >/dev/null 2>&1
   exit "$status"
@@ -58,9 +69,9 @@ trap cleanup EXIT
 # SIGHUP podman sends it when a container starts or stops while queries are in flight;
 # tests/container/dns_watchdog.py restarts it when it does (docs/deploy.md, "Limits").
 watchdog_pid=""
+gateway=""
 start_dns_watchdog() {
-  local gateway lb_pid
-  gateway="$(podman network inspect "${project}_default" --format '{{(index .Subnets 0).Gateway}}')"
+  local lb_pid
   lb_pid="$(podman inspect -f '{{.State.Pid}}' "${project}_lb_1")"
   python3 tests/container/dns_watchdog.py --pid "$lb_pid" --server "$gateway" \
     --name server.dns.podman --log "$tmp/dns_watchdog.log" --max-seconds 1800 &
@@ -160,26 +171,56 @@ export EVASION_IMAGE="$tag" EVASION_LB_IMAGE="$lb_tag" EVASION_PROMETHEUS_IMAGE=
   EVASION_PROMETHEUS_PORT="$c_prom" GIT_REVISION="$revision"
 compose_up=1
 "${compose[@]}" up --no-build -d server lb prometheus >/dev/null
+gateway="$(podman network inspect "${project}_default" --format '{{(index .Subnets 0).Gateway}}')"
+# The test runner: the compose `tests` service's image, mounts and environment, started
+# once and kept for every mode of the suite (each mode is a `podman exec` in it). Why not
+# `compose run --rm tests` per mode: every container that starts or stops on the network
+# sends aardvark-dns a SIGHUP, and a SIGHUP under load is what makes it fall silent
+# (above). And its resolv.conf lists the network's DNS server alone: podman adds the
+# host's resolver after it, which answers "not found" for every name of the stack, so a
+# client that found aardvark-dns silent for a moment failed at once ("DNS resolution
+# failed ... Domain name not found") instead of asking again.
+podman run -d --name "$runner" --network "${project}_default" \
+  --dns "$gateway" --dns-search dns.podman \
+  -v "$root:/src:ro" -e EVASION_PROTO_DIR=/src/proto -e PYTHONDONTWRITEBYTECODE=1 \
+  "$tests_tag" sleep 3600 >/dev/null
 start_dns_watchdog
 replicas=($(podman ps --format '{{.Names}}' --filter "name=^${project}_server_" | sort))
 [[ "${#replicas[@]}" == 3 ]] || fail "want 3 server replicas, got: ${replicas[*]}"
+[[ "$(podman inspect --format '{{.State.Running}}' "$runner" 2>/dev/null)" == true ]] ||
+  fail "the test runner container $runner is not running"
 
-# Runs stack_test.py MODE in the compose `tests` service; podman-compose 1.0.3 does not pass
-# the exit status of `run` on, so the mode's last line "stack_test MODE: PASSED" decides.
+# Waits (at most 60 s) until the network's DNS server answered 4 probes in a row from the
+# runner's network namespace: right after containers start or stop it is often silent,
+# and the watchdog may be restarting it.
+dns_steady() {
+  python3 tests/container/dns_watchdog.py --pid "$(podman inspect -f '{{.State.Pid}}' "$runner")" \
+    --server "$gateway" --name server.dns.podman --steady 4 --max-seconds 60 ||
+    fail "the network's DNS server did not answer steadily within 60 s (watchdog log above)"
+}
+
+# Runs stack_test.py MODE in the test runner; it passes when it exits 0 and its last line
+# is "stack_test MODE: PASSED". Its output is kept for the failure summary.
 stack_test() {
-  local mode="$1" out
-  out="$("${compose[@]}" run --rm --no-deps -T tests python3 /src/tests/compose/stack_test.py "$@" 2>&1)" || true
-  echo "$out" | grep -vE '^(podman|exit code|\*\*|\[|using|[0-9a-f]{64}$)' || true
-  grep -qx "stack_test $mode: PASSED" <<<"$out" || fail "stack_test $mode did not pass"
+  local mode="$1" rc=0
+  podman exec "$runner" python3 /src/tests/compose/stack_test.py "$@" \
+    > "$tmp/step.log" 2>&1 || rc=$?
+  cat "$tmp/step.log"
+  if [[ "$rc" != 0 ]] || ! grep -qx "stack_test $mode: PASSED" "$tmp/step.log"; then
+    cp "$tmp/step.log" "$tmp/failed_step.log"
+    fail "stack_test $mode did not pass (exit $rc)"
+  fi
 }
 
 step "compose suite: answers, every replica, Prometheus, bad input"
+dns_steady
 stack_test checks
 # The balancer from the host too (published on loopback).
 curl -fsS --max-time 5 "http://127.0.0.1:$c_http/readyz" >/dev/null ||
   fail "balancer not reachable on 127.0.0.1:$c_http"
 
 step "compose suite: ${replicas[1]} stopped and started during a bounded run of calls"
+dns_steady
 stack_test load 25 4000 > "$tmp/load.log" 2>&1 &
 load_pid=$!
 sleep 6
@@ -191,13 +232,16 @@ echo "started ${replicas[1]} at $(( $(date +%s) - t0 )) s"
 load_status=0
 wait "$load_pid" || load_status=$?
 cat "$tmp/load.log"
-[[ "$load_status" == 0 ]] || fail "the bounded run of calls had failures"
+[[ "$load_status" == 0 ]] || { cp "$tmp/load.log" "$tmp/failed_step.log"
+                               fail "the bounded run of calls had failures"; }
 
 step "compose suite: ${replicas[1]} is counted again"
+dns_steady
 stack_test back
 
 step "compose: down"
 stop_dns_watchdog || true
+podman rm -f -t 2 "$runner" >/dev/null 2>&1
 "${compose[@]}" down -t 10 >/dev/null 2>&1
 compose_up=0
 
