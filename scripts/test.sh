@@ -3,7 +3,8 @@
 # build, and run every ctest-registered test (unit, property, service and interop tests).
 # Environment: EVASION_BUILD_DIR (default build), EVASION_JOBS (default 2),
 # EVASION_TEST_TIMEOUT seconds per test (default 300), EVASION_SANITIZE=ON for ASan/UBSan,
-# EVASION_CTEST_ARGS extra ctest arguments (e.g. "-E e2e_" to leave out a group).
+# EVASION_CTEST_ARGS extra ctest arguments (e.g. "-E e2e_" to leave out a group),
+# EVASION_CMAKE_ARGS extra configure arguments (e.g. -DEVASION_BUILD_BENCHMARKS=OFF).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -17,10 +18,12 @@ jobs="${EVASION_JOBS:-2}"
 timeout="${EVASION_TEST_TIMEOUT:-300}"
 
 start=$(date +%s)
+# shellcheck disable=SC2086  # EVASION_CMAKE_ARGS is a word list on purpose
 cmake -S . -B "$build_dir" -G Ninja \
   -DEVASION_WERROR=ON \
   -DEVASION_BUILD_TESTS=ON \
-  -DEVASION_SANITIZE="${EVASION_SANITIZE:-OFF}"
+  -DEVASION_SANITIZE="${EVASION_SANITIZE:-OFF}" \
+  ${EVASION_CMAKE_ARGS:-}
 cmake --build "$build_dir" -j "$jobs"
 built=$(date +%s)
 echo "test.sh: configure+build took $((built - start)) s"
