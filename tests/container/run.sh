@@ -2,9 +2,11 @@
 # Container test: builds the image with podman (the unchanged Dockerfile), runs it with
 # ports published on loopback, queries it from the host (HTTP, gRPC via the host CLI when
 # built, metrics, health check), checks the recorded revision, non-root user and SIGTERM
-# exit, then runs deploy/compose.yaml (server + one-shot client by service name).
-# Everything it starts is removed on exit, also on failure. Needs root and podman
-# (apt-get install podman buildah podman-compose runc debootstrap uidmap slirp4netns).
+# exit, then brings deploy/compose.yaml up (3 replicas, HAProxy, Prometheus) and runs the
+# compose suite (tests/compose/stack_test.py) against it, a replica stopped and started
+# during a bounded run of calls. Everything it starts is removed on exit, also on
+# failure. Needs root and podman (apt-get install podman buildah podman-compose runc
+# debootstrap uidmap slirp4netns iproute2).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -30,12 +32,14 @@ revision="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
 compose=(podman-compose -p "$project" -f deploy/compose.yaml)
 compose_up=0
 runner="${project}_tests_runner"
+network="${project}_default"
+gateway="" bridge="" monitor_pid=""
 
 cleanup() {
   local status=$?
   set +e
-  # First: once the stack goes down the watchdog would take the silence for the fault.
-  stop_dns_watchdog
+  # First: once the stack goes down the monitor would log the silence as an outage.
+  stop_dns_monitor
   if [[ "$status" != 0 && -n "$(podman ps -a -q --filter "name=^$name\$")" ]]; then
     echo "--- logs of $name:" >&2
     podman logs "$name" >&2
@@ -51,10 +55,10 @@ cleanup() {
     podman rm -f -t 2 "$runner" >/dev/null 2>&1
     "${compose[@]}" down -t 5 >/dev/null 2>&1
   fi
-  podman network rm -f "${project}_default" >/dev/null 2>&1
+  podman network rm -f "$network" >/dev/null 2>&1
   if [[ "$status" != 0 ]]; then
-    echo "--- summary: DNS watchdog log, then the failed step's last lines" >&2
-    cat "$tmp/dns_watchdog.log" >&2 2>/dev/null
+    echo "--- summary: DNS monitor log, then the failed step's last lines" >&2
+    cat "$tmp/dns_monitor.log" >&2 2>/dev/null
     [[ -s "$tmp/failed_step.log" ]] && tail -n 25 "$tmp/failed_step.log" >&2
     echo "container test FAILED after $(( $(date +%s) - t0 )) s: ${failure:-exit status $status}" >&2
   fi
@@ -65,25 +69,24 @@ cleanup() {
 tmp="$(mktemp -d -t evasion-container-test.XXXXXX)"
 trap cleanup EXIT
 
-# Debian 12's aardvark-dns (the compose network's DNS server) often falls silent after the
-# SIGHUP podman sends it when a container starts or stops while queries are in flight;
-# tests/container/dns_watchdog.py restarts it when it does (docs/deploy.md, "Limits").
-watchdog_pid=""
-gateway=""
-start_dns_watchdog() {
+# tests/container/dns_monitor.py logs every outage of the compose network's DNS server
+# seen from the balancer's network namespace, with the listener's state (docs/deploy.md,
+# "Limits found on the way"); it changes nothing.
+start_dns_monitor() {
   local lb_pid
   lb_pid="$(podman inspect -f '{{.State.Pid}}' "${project}_lb_1")"
-  python3 tests/container/dns_watchdog.py --pid "$lb_pid" --server "$gateway" \
-    --name server.dns.podman --log "$tmp/dns_watchdog.log" --max-seconds 1800 &
-  watchdog_pid=$!
+  python3 tests/container/dns_monitor.py --pid "$lb_pid" --server "$gateway" \
+    --bridge "$bridge" --name server.dns.podman --log "$tmp/dns_monitor.log" \
+    --max-seconds 1800 &
+  monitor_pid=$!
 }
-stop_dns_watchdog() {
-  [[ -n "$watchdog_pid" ]] || return 0
-  kill "$watchdog_pid" 2>/dev/null
-  wait "$watchdog_pid" 2>/dev/null
-  watchdog_pid=""
-  echo "--- DNS watchdog (tests/container/dns_watchdog.py):"
-  cat "$tmp/dns_watchdog.log" 2>/dev/null
+stop_dns_monitor() {
+  [[ -n "$monitor_pid" ]] || return 0
+  kill "$monitor_pid" 2>/dev/null
+  wait "$monitor_pid" 2>/dev/null
+  monitor_pid=""
+  echo "--- DNS monitor (tests/container/dns_monitor.py):"
+  cat "$tmp/dns_monitor.log" 2>/dev/null
 }
 
 step "base image"
@@ -170,33 +173,44 @@ export EVASION_IMAGE="$tag" EVASION_LB_IMAGE="$lb_tag" EVASION_PROMETHEUS_IMAGE=
   EVASION_TESTS_IMAGE="$tests_tag" EVASION_GRPC_PORT="$c_grpc" EVASION_HTTP_PORT="$c_http" \
   EVASION_PROMETHEUS_PORT="$c_prom" GIT_REVISION="$revision"
 compose_up=1
-"${compose[@]}" up --no-build -d server lb prometheus >/dev/null
-gateway="$(podman network inspect "${project}_default" --format '{{(index .Subnets 0).Gateway}}')"
-# The test runner: the compose `tests` service's image, mounts and environment, started
-# once and kept for every mode of the suite (each mode is a `podman exec` in it). Why not
-# `compose run --rm tests` per mode: every container that starts or stops on the network
-# sends aardvark-dns a SIGHUP, and a SIGHUP under load is what makes it fall silent
-# (above). And its resolv.conf lists the network's DNS server alone: podman adds the
-# host's resolver after it, which answers "not found" for every name of the stack, so a
-# client that found aardvark-dns silent for a moment failed at once ("DNS resolution
-# failed ... Domain name not found") instead of asking again.
-podman run -d --name "$runner" --network "${project}_default" \
+# The project's network is made here (podman-compose uses a network of its name as it
+# finds it), so that its bridge's MAC address can be set before the stack's containers
+# ask for the gateway's: a Linux bridge whose MAC was never set takes the lowest MAC of
+# its ports and changes it as containers come and go, and every container's ARP entry
+# for the gateway (where the DNS server listens) then points at nothing for 20-40 s.
+# That was the "silent DNS" of earlier CI runs (tests/container/dns_outage_repro.sh:
+# silent after 7 of 15 container restarts as it was, 0 of 20 with the MAC set).
+podman network create --label "io.podman.compose.project=$project" \
+  --label "com.docker.compose.project=$project" "$network" >/dev/null
+gateway="$(podman network inspect "$network" --format '{{(index .Subnets 0).Gateway}}')"
+bridge="$(podman network inspect "$network" --format '{{.NetworkInterface}}')"
+# The test runner, the first container on the network (netavark makes the bridge with
+# it): the compose `tests` service's image, mounts and environment, started once and
+# kept for every mode of the suite (each mode is a `podman exec` in it), so no container
+# comes or goes during the suite but the replica it stops and starts on purpose. Its
+# resolv.conf lists the network's DNS server alone: podman adds the host's resolver after
+# it, which answers "not found" for every name of the stack, so a client that found the
+# network's server slow for a moment failed at once instead of asking it again.
+podman run -d --name "$runner" --network "$network" \
   --dns "$gateway" --dns-search dns.podman \
   -v "$root:/src:ro" -e EVASION_PROTO_DIR=/src/proto -e PYTHONDONTWRITEBYTECODE=1 \
   "$tests_tag" sleep 3600 >/dev/null
-start_dns_watchdog
+[[ -e "/sys/class/net/$bridge/address" ]] || fail "no bridge $bridge for network $network"
+ip link set dev "$bridge" address "$(cat "/sys/class/net/$bridge/address")"
+echo "network $network: bridge $bridge, MAC set to $(cat "/sys/class/net/$bridge/address")"
+"${compose[@]}" up --no-build -d server lb prometheus >/dev/null
+start_dns_monitor
 replicas=($(podman ps --format '{{.Names}}' --filter "name=^${project}_server_" | sort))
 [[ "${#replicas[@]}" == 3 ]] || fail "want 3 server replicas, got: ${replicas[*]}"
 [[ "$(podman inspect --format '{{.State.Running}}' "$runner" 2>/dev/null)" == true ]] ||
   fail "the test runner container $runner is not running"
 
 # Waits (at most 60 s) until the network's DNS server answered 4 probes in a row from the
-# runner's network namespace: right after containers start or stop it is often silent,
-# and the watchdog may be restarting it.
+# runner's network namespace; prints how long when it had to wait.
 dns_steady() {
-  python3 tests/container/dns_watchdog.py --pid "$(podman inspect -f '{{.State.Pid}}' "$runner")" \
+  python3 tests/container/dns_monitor.py --pid "$(podman inspect -f '{{.State.Pid}}' "$runner")" \
     --server "$gateway" --name server.dns.podman --steady 4 --max-seconds 60 ||
-    fail "the network's DNS server did not answer steadily within 60 s (watchdog log above)"
+    fail "the network's DNS server did not answer 4 probes in a row within 60 s"
 }
 
 # Runs stack_test.py MODE in the test runner; it passes when it exits 0 and its last line
@@ -240,7 +254,7 @@ dns_steady
 stack_test back
 
 step "compose: down"
-stop_dns_watchdog || true
+stop_dns_monitor || true
 podman rm -f -t 2 "$runner" >/dev/null 2>&1
 "${compose[@]}" down -t 10 >/dev/null 2>&1
 compose_up=0

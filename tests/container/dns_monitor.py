@@ -1,29 +1,28 @@
-"""Keeps the compose network's DNS server (podman's aardvark-dns) answering during the
-container test, and logs every time it had to step in.
+"""Watches the compose network's DNS server (podman's aardvark-dns, at the network's
+gateway address) during the container test and logs every outage: when it began and
+ended, and what the kernel said of the DNS listener meanwhile. It changes nothing.
 
-Why: Debian 12's aardvark-dns 1.4.0 tears its listener down and sets it up again on every
-SIGHUP (containers/aardvark-dns#389), and podman sends it one whenever a container on any
-network starts or stops. When that SIGHUP arrives while queries are in flight, it often
-stops answering altogether until some later SIGHUP happens to bring it back
-(tests/container/aardvark_repro.sh: with one container querying in a loop, 14 of 20
-restarts of another container left it silent; docs/deploy.md). HAProxy, Prometheus and the
-gRPC clients of deploy/compose.yaml query it all the time and the suite starts and stops
-containers, so a silent resolver fails the suite sooner or later (one CI run: silent for
-over 30 s from the start of the suite, longer than HAProxy then held its last answer).
+Why: after a container on the network started or stopped, the other containers often got
+no answer from the gateway for 20-40 s. The cause (tests/container/dns_outage_repro.sh,
+docs/deploy.md): the network is a Linux bridge whose MAC address was never set, so the
+kernel gives it the lowest MAC of its ports, which changes as containers come and go;
+every container's ARP entry for the gateway then names a MAC that no longer exists until
+the entry is re-checked. The queries never reach aardvark-dns (its receive queue stays
+empty; restarting it, which an earlier version of this script did, never helped).
+tests/container/run.sh now sets the bridge's MAC once; this monitor shows that it holds.
 
-What it does: every INTERVAL seconds it sends one DNS query for NAME to the network's
-gateway (where aardvark-dns listens) from inside the network namespace of a container of
-the test (PID), so the query is what a container sends. After MISSES queries in a row got
-no answer within INTERVAL, it stops that aardvark-dns process and starts it again with the
-same command line (podman would start the same one; a fresh process serves until the
-next bad SIGHUP). Only ever talks to the gateway of the test's own network.
+Every INTERVAL seconds it sends one DNS query for NAME to the gateway from inside the
+network namespace of a container of the test (PID), so the query is what a container
+sends. MISSES probes in a row without an answer within INTERVAL make an outage. Only ever
+talks to the gateway of the test's own network.
 
-    python3 dns_watchdog.py --pid PID --server GATEWAY --name server.dns.podman --log FILE
-    python3 dns_watchdog.py --pid PID --server GATEWAY --name NAME --once --interval 2
+    python3 dns_monitor.py --pid PID --server GATEWAY --name server.dns.podman --log FILE \
+        [--bridge IFNAME]
+    python3 dns_monitor.py --pid PID --server GATEWAY --name NAME --once --interval 2
         one probe: exit 0 when answered within INTERVAL seconds, 1 when not
-    python3 dns_watchdog.py --pid PID --server GATEWAY --name NAME --steady 4 --max-seconds 60
+    python3 dns_monitor.py --pid PID --server GATEWAY --name NAME --steady 4 --max-seconds 60
         probes every INTERVAL until 4 in a row were answered (exit 0, prints how long it
-        took) or MAX_SECONDS passed (exit 1); restarts nothing
+        took) or MAX_SECONDS passed (exit 1)
 """
 
 import argparse
@@ -39,8 +38,7 @@ import time
 
 CLONE_NEWNET = 0x40000000
 libc = ctypes.CDLL("libc.so.6", use_errno=True)
-# Set by SIGTERM: the loop ends after the current probe, and a restart under way is
-# finished first (never left with aardvark-dns stopped and not started again).
+# Set by SIGTERM: the loop ends after the current probe.
 stopping = False
 
 
@@ -77,8 +75,8 @@ def query(container_ns, host_ns, server, name, timeout):
                 return False
 
 
-def aardvark_processes():
-    """(pid, argv) of every running aardvark-dns."""
+def aardvark_states():
+    """'PID:STATE' of every aardvark-dns process (STATE as in /proc/PID/stat)."""
     found = []
     for entry in os.listdir("/proc"):
         if not entry.isdigit():
@@ -87,51 +85,33 @@ def aardvark_processes():
             with open(f"/proc/{entry}/comm") as f:
                 if f.read().strip() != "aardvark-dns":
                     continue
-            with open(f"/proc/{entry}/cmdline", "rb") as f:
-                argv = [a.decode() for a in f.read().split(b"\0") if a]
             with open(f"/proc/{entry}/stat") as f:
-                state = f.read().rsplit(")", 1)[1].split()[0]
+                found.append(f"{entry}:{f.read().rsplit(')', 1)[1].split()[0]}")
         except OSError:
             continue
-        if argv and state != "Z":
-            found.append((int(entry), argv))
     return found
 
 
-def restart(log, answered):
-    """Stops the running aardvark-dns and starts it again; `answered()` is one probe."""
-    processes = aardvark_processes()
-    if not processes:
-        log("no aardvark-dns process to restart")
-        return
-    pid, argv = processes[0]
-    started = time.monotonic()
-    os.kill(pid, signal.SIGTERM)
-    end = time.monotonic() + 3
-    while time.monotonic() < end and any(p == pid for p, _ in aardvark_processes()):
-        time.sleep(0.02)
-    how = "SIGTERM"
-    if any(p == pid for p, _ in aardvark_processes()):
-        os.kill(pid, signal.SIGKILL)
-        how = "SIGKILL"
-        time.sleep(0.2)
-    stopped = time.monotonic()
-    # Detached (setsid -f): it outlives this watchdog, as the one podman starts does, and
-    # podman's next SIGHUP or network teardown finds it through its pid file.
-    subprocess.run(["setsid", "-f", *argv], stdin=subprocess.DEVNULL,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
-    first = None
-    for _ in range(10):
-        if stopping:
-            break
-        if answered():
-            first = time.monotonic()
-            break
-    new = [p for p, _ in aardvark_processes()]
-    log(f"restarted aardvark-dns: pid {pid} stopped by {how} in {stopped - started:.2f} s, "
-        f"now pid {new}; " +
-        (f"answered {first - stopped:.2f} s after the start" if first else "no answer yet") +
-        f" ({' '.join(argv)})")
+def listener_state(server, bridge):
+    """What the kernel says of the DNS listener, for the log: the UDP sockets bound to
+    SERVER:53 with their receive queue (a queue that grows while nothing answers means
+    the process stopped reading; an empty one, that the queries do not arrive), the
+    state of each aardvark-dns process, and the bridge's MAC address."""
+    try:
+        out = subprocess.run(["ss", "-H", "-uanp", "sport", "=", ":53"], capture_output=True,
+                             text=True, timeout=5, check=False).stdout
+    except (OSError, subprocess.SubprocessError) as e:
+        out = f"ss failed: {e}"
+    sockets = [" ".join(line.split()[:5]) for line in out.splitlines() if f"{server}:53" in line]
+    mac = "?"
+    if bridge:
+        try:
+            with open(f"/sys/class/net/{bridge}/address") as f:
+                mac = f.read().strip()
+        except OSError:
+            pass
+    return (f"udp sockets [{'; '.join(sockets) or 'none'}], "
+            f"aardvark-dns [{' '.join(aardvark_states())}], bridge {bridge or '?'} MAC {mac}")
 
 
 def wait_steady(answered, in_a_row, interval, max_seconds):
@@ -160,6 +140,7 @@ def main():
     parser.add_argument("--server", required=True)
     parser.add_argument("--name", required=True)
     parser.add_argument("--log")
+    parser.add_argument("--bridge", help="the network's bridge interface, for the log")
     parser.add_argument("--once", action="store_true")
     parser.add_argument("--steady", type=int, default=0)
     parser.add_argument("--interval", type=float, default=0.5)
@@ -189,25 +170,32 @@ def main():
         stopping = True
     signal.signal(signal.SIGTERM, on_sigterm)
     log(f"watching {args.server}:53 for {args.name} from the netns of pid {args.pid}")
-    misses, queries, restarts = 0, 0, 0
+    misses, queries, outages, longest = 0, 0, 0, 0.0
+    first_miss = 0.0
     deadline = time.monotonic() + args.max_seconds  # bounded, even if never stopped
     try:
         while time.monotonic() < deadline and not stopping:
             started = time.monotonic()
             queries += 1
             if query(container_ns, host_ns, args.server, args.name, args.interval):
+                if misses >= args.misses:
+                    length = time.monotonic() - first_miss
+                    longest = max(longest, length)
+                    log(f"answered again after {length:.1f} s without ({misses} probes)")
                 misses = 0
             else:
                 misses += 1
+                if misses == 1:
+                    first_miss = started
                 if misses == args.misses:
-                    log(f"no answer to {misses} queries in a row")
-                    restart(log, lambda: query(container_ns, host_ns, args.server,
-                                               args.name, args.interval))
-                    restarts += 1
-                    misses = 0
+                    outages += 1
+                    log(f"no answer to {misses} probes in a row: "
+                        f"{listener_state(args.server, args.bridge)}")
             time.sleep(max(0.0, args.interval - (time.monotonic() - started)))
     finally:
-        log(f"stopped after {queries} queries, {restarts} restarts")
+        if misses >= args.misses:
+            log(f"still no answer at the end, for {time.monotonic() - first_miss:.1f} s")
+        log(f"stopped after {queries} queries: {outages} outages, longest {longest:.1f} s")
 
 
 if __name__ == "__main__":
