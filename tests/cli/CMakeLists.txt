@@ -23,3 +23,9 @@ evasion_test(path_e2e_test path_e2e_test.cc protobuf::libprotobuf)
 target_compile_definitions(path_e2e_test PRIVATE EVASION_CLI_BIN="$<TARGET_FILE:evasion>")
 target_include_directories(path_e2e_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(path_e2e_test evasion)
+# docs/figures/ and the numbers the docs quote are what the code makes (scripts/figures.sh;
+# --quick regenerates a deterministic subset of the rows: docs/experiments.md, "Regenerating").
+add_test(NAME docs_figures
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/figures.sh --check --quick
+          --evasion $<TARGET_FILE:evasion> --closed-form-test $<TARGET_FILE:closed_form_test>)
+set_tests_properties(docs_figures PROPERTIES TIMEOUT 300)
