@@ -14,7 +14,7 @@ Timing columns (seconds) are measurements: they are written, never compared.
 
 import argparse
 import csv
-import io
+import json
 import math
 import os
 import re
@@ -25,58 +25,12 @@ import tempfile
 import time
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-FIG = os.path.join(REPO, "docs", "figures")
-
-# ---- What produces each committed file ------------------------------------------------
-# argv lists: "{out}" is the output directory, "{tmp}" a scratch directory, "{fig}" the
-# committed docs/figures (inputs only). `quick` replaces `cmds` under --quick (CI): a
-# subset of the rows (every (n, trial), m, or plan row has its own seed, so a row does not
-# depend on which other rows are run); the committed file must contain those rows exactly.
-# quick=SKIP: not run under --quick (tsp_kicks10: 15-20 s for the same code as tsp).
-SKIP = []
-
-class Job:
-    def __init__(self, name, cmds, files, quick=None, rename=None, svg_from_csv=(), py=None):
-        self.name, self.cmds, self.files, self.py = name, cmds, files, py
-        self.quick, self.rename = quick, rename or {}
-        self.svg_from_csv = svg_from_csv  # SVGs drawn from the CSV alone (compared when full)
+ROOT = REPO  # where docs/ is read and written (--root; the drift test uses a copy)
+FIG = os.path.join(ROOT, "docs", "figures")
 
 
-JOBS = [
-    Job("sims", [["experiment", "sims", "--n-max", "40", "--out-dir", "{out}"]],
-        ["sims.csv", "sims.svg", "sims_ratio.svg"], svg_from_csv=("sims.svg", "sims_ratio.svg")),
-    Job("upperbound",
-        [["experiment", "upperbound", "--n-min", "10", "--n-max", "200", "--n-step", "10",
-          "--out-dir", "{out}"]],
-        ["upperbound.csv", "upperbound.svg"], svg_from_csv=("upperbound.svg",),
-        quick=[["experiment", "upperbound", "--n-min", "10", "--n-max", "30", "--n-step", "10",
-                "--out-dir", "{out}"]]),
-    Job("tsp", [["experiment", "tsp", "--m", "1000", "10000", "100000", "--kicks", "1",
-                 "--out-dir", "{out}"]],
-        ["tsp.csv"],
-        quick=[["experiment", "tsp", "--m", "1000", "10000", "--kicks", "1",
-                "--out-dir", "{out}"]]),
-    Job("tsp_kicks10", [["experiment", "tsp", "--m", "10000", "100000", "--kicks", "10",
-                         "--out-dir", "{out}"]],
-        ["tsp_kicks10.csv"], rename={"tsp.csv": "tsp_kicks10.csv"}, quick=SKIP),
-    Job("plan", [["experiment", "plan", "--out-dir", "{out}"]],
-        ["plan.csv", "plan_quality.csv", "plan.svg"], svg_from_csv=("plan.svg",),
-        quick=[["experiment", "plan", "--n", "5", "10", "--quality-n", "9", "10",
-                "--out-dir", "{out}"]]),
-    Job("upperbound_table", [], ["upperbound_table.csv"],
-        py=lambda evasion, out, timeout: upperbound_table(evasion, out, timeout)),
-    # docs/cli.md's render examples; cli-render-plan.json is a hand-written input.
-    Job("render",
-        [["generate", "--n", "12", "--seed", "7", "--side", "20", "--u-min", "0.1", "--u-max",
-          "0.5", "--out", "{tmp}/g12.json"],
-         ["render", "--input", "{tmp}/g12.json", "--out", "{out}/cli-render.svg"],
-         ["render", "--input", "{tmp}/g12.json", "--out", "{out}/cli-render-symlog.svg",
-          "--y-scale", "symlog"],
-         ["render", "--input", "{fig}/cli-render-plan.json", "--out", "{out}/cli-render-plan.svg"]],
-        ["cli-render.svg", "cli-render-symlog.svg", "cli-render-plan.svg"],
-        svg_from_csv=("cli-render.svg", "cli-render-symlog.svg", "cli-render-plan.svg")),
-]
-COUNTS_FILE = "closed_form_counts.txt"
+class Failure(Exception):
+    pass
 
 
 def evasion_cli(evasion, argv, timeout, what, stdin=None):
@@ -94,7 +48,6 @@ UB_TABLE_N = (10, 1000, 100000)
 
 
 def upperbound_table(evasion, out, timeout):
-    import json
     lines = ["u_min,u_max,n,n_max_star,n_max_star_real,bound,n_max_argmax,bound_argmax"]
     for u_min, u_max in UB_TABLE_U:
         for n in UB_TABLE_N:
@@ -106,6 +59,57 @@ def upperbound_table(evasion, out, timeout):
     with open(os.path.join(out, "upperbound_table.csv"), "w") as f:
         f.write("\n".join(lines) + "\n")
 
+
+# ---- What produces each committed file ------------------------------------------------
+# argv lists: "{out}" is the output directory, "{tmp}" a scratch directory, "{fig}" the
+# committed docs/figures (inputs only). `quick` replaces `cmds` under --quick (CI): a
+# subset of the rows (every (n, trial), m, or plan row has its own seed, so a row does not
+# depend on which other rows are run); the committed file must contain those rows exactly.
+# quick=SKIP: not run under --quick (tsp_kicks10: 15-20 s for the same code as tsp).
+SKIP = []
+
+
+class Job:
+    def __init__(self, name, cmds, files, quick=None, rename=None, py=None):
+        self.name, self.cmds, self.files = name, cmds, files
+        self.quick, self.rename = quick, rename or {}
+        self.py = py  # a function (evasion, out_dir, timeout) run after cmds
+
+
+JOBS = [
+    Job("sims", [["experiment", "sims", "--n-max", "40", "--out-dir", "{out}"]],
+        ["sims.csv", "sims.svg", "sims_ratio.svg"]),
+    Job("upperbound",
+        [["experiment", "upperbound", "--n-min", "10", "--n-max", "200", "--n-step", "10",
+          "--out-dir", "{out}"]],
+        ["upperbound.csv", "upperbound.svg"],
+        quick=[["experiment", "upperbound", "--n-min", "10", "--n-max", "30", "--n-step", "10",
+                "--out-dir", "{out}"]]),
+    Job("tsp", [["experiment", "tsp", "--m", "1000", "10000", "100000", "--kicks", "1",
+                 "--out-dir", "{out}"]],
+        ["tsp.csv"],
+        quick=[["experiment", "tsp", "--m", "1000", "10000", "--kicks", "1",
+                "--out-dir", "{out}"]]),
+    Job("tsp_kicks10", [["experiment", "tsp", "--m", "10000", "100000", "--kicks", "10",
+                         "--out-dir", "{out}"]],
+        ["tsp_kicks10.csv"], rename={"tsp.csv": "tsp_kicks10.csv"}, quick=SKIP),
+    Job("plan", [["experiment", "plan", "--out-dir", "{out}"]],
+        ["plan.csv", "plan_quality.csv", "plan.svg"],
+        quick=[["experiment", "plan", "--n", "5", "10", "--quality-n", "9", "10",
+                "--out-dir", "{out}"]]),
+    Job("upperbound_table", [], ["upperbound_table.csv"], py=upperbound_table),
+    # docs/cli.md's render examples; cli-render-plan.json is a hand-written input.
+    Job("render",
+        [["generate", "--n", "12", "--seed", "7", "--side", "20", "--u-min", "0.1", "--u-max",
+          "0.5", "--out", "{tmp}/g12.json"],
+         ["render", "--input", "{tmp}/g12.json", "--out", "{out}/cli-render.svg"],
+         ["render", "--input", "{tmp}/g12.json", "--out", "{out}/cli-render-symlog.svg",
+          "--y-scale", "symlog"],
+         ["render", "--input", "{fig}/cli-render-plan.json", "--out", "{out}/cli-render-plan.svg"]],
+        ["cli-render.svg", "cli-render-symlog.svg", "cli-render-plan.svg"]),
+]
+COUNTS_FILE = "closed_form_counts.txt"
+
 # Row keys and measured (never compared) columns of each CSV.
 KEYS = {"sims.csv": ("n",), "upperbound.csv": ("n",), "tsp.csv": ("m",),
         "tsp_kicks10.csv": ("m",), "plan.csv": ("n", "u_max"),
@@ -114,15 +118,11 @@ KEYS = {"sims.csv": ("n",), "upperbound.csv": ("n",), "tsp.csv": ("m",),
 TIMING = {"tsp.csv": ("seconds",), "tsp_kicks10.csv": ("seconds",), "plan.csv": ("mean_seconds",)}
 
 
-class Failure(Exception):
-    pass
-
-
-def run_jobs(evasion, closed_form_test, out, quick, timeout):
+def run_jobs(evasion, closed_form_test, out, quick, timeout, selected):
     tmp = tempfile.mkdtemp(prefix="figures-scratch-")
     try:
         for job in JOBS:
-            if quick and job.quick is SKIP:
+            if job.name not in selected or (quick and job.quick is SKIP):
                 continue
             cmds = job.quick if (quick and job.quick) else job.cmds
             jobdir = os.path.join(tmp, job.name)
@@ -141,6 +141,8 @@ def run_jobs(evasion, closed_form_test, out, quick, timeout):
             if missing:
                 raise Failure(f"{job.name}: did not write {', '.join(missing)}")
             print(f"figures: {job.name}: {time.monotonic() - start:.1f} s", file=sys.stderr)
+        if "counts" not in selected:
+            return
         start = time.monotonic()
         r = subprocess.run([closed_form_test], capture_output=True, text=True, timeout=timeout)
         if r.returncode != 0:
@@ -192,10 +194,10 @@ def compare_csv(name, fresh_path, committed_path, full):
     return errors
 
 
-def compare_all(out, full):
+def compare_all(out, full, selected):
     errors = []
     for job in JOBS:
-        if not full and job.quick is SKIP:
+        if job.name not in selected or (not full and job.quick is SKIP):
             continue
         if not full and job.quick:
             names = [f for f in job.files if f.endswith(".csv")]
@@ -210,6 +212,8 @@ def compare_all(out, full):
             elif open(fresh, "rb").read() != open(committed, "rb").read():
                 errors.append(f"docs/figures/{name}: differs from what the code draws "
                               f"(regenerate with scripts/figures.sh)")
+    if "counts" not in selected:
+        return errors
     fresh, committed = os.path.join(out, COUNTS_FILE), os.path.join(FIG, COUNTS_FILE)
     old = open(committed).read().splitlines() if os.path.exists(committed) else []
     new = open(fresh).read().splitlines()
@@ -639,7 +643,7 @@ def apply_claims(data, write, errors):
     docs = {}
     for doc, template, values in CLAIMS:
         if doc not in docs:
-            docs[doc] = open(os.path.join(REPO, doc)).read()
+            docs[doc] = open(os.path.join(ROOT, doc)).read()
         content = docs[doc]
         regex, names = template_regex(template)
         matches = list(regex.finditer(content))
@@ -671,7 +675,7 @@ def apply_claims(data, write, errors):
         docs[doc] = new
     if write:
         for doc, content in docs.items():
-            path = os.path.join(REPO, doc)
+            path = os.path.join(ROOT, doc)
             if open(path).read() != content:
                 with open(path, "w") as f:
                     f.write(content)
@@ -691,11 +695,25 @@ def main():
     ap.add_argument("--numbers-only", action="store_true",
                     help="run nothing: rewrite (or with --check, compare) the quoted numbers "
                          "from the committed files")
+    names = [job.name for job in JOBS] + ["counts"]
+    ap.add_argument("--jobs", default=",".join(names),
+                    help=f"with --check: only these, comma-separated (default: all of "
+                         f"{','.join(names)})")
+    ap.add_argument("--root", default=REPO,
+                    help="the tree whose docs/ and docs/figures/ are written or checked "
+                         "(default: this repository)")
     ap.add_argument("--timeout", type=float, default=900,
                     help="seconds allowed to each command (default 900)")
     args = ap.parse_args()
-    if args.quick and not args.check:
-        ap.error("--quick needs --check (the committed files are always the full set)")
+    global ROOT, FIG
+    ROOT = os.path.abspath(args.root)
+    FIG = os.path.join(ROOT, "docs", "figures")
+    selected = set(args.jobs.split(","))
+    if selected - set(names):
+        ap.error(f"--jobs: unknown {', '.join(sorted(selected - set(names)))} "
+                 f"(known: {', '.join(names)})")
+    if (args.quick or selected != set(names)) and not args.check:
+        ap.error("--quick and --jobs need --check (the committed files are always the full set)")
     if args.numbers_only:
         errors = []
         try:
@@ -711,9 +729,9 @@ def main():
     out = tempfile.mkdtemp(prefix="figures-")
     errors = []
     try:
-        run_jobs(args.evasion, args.closed_form_test, out, args.quick, args.timeout)
+        run_jobs(args.evasion, args.closed_form_test, out, args.quick, args.timeout, selected)
         if args.check:
-            errors = compare_all(out, full=not args.quick)
+            errors = compare_all(out, not args.quick, selected)
             # Quoted numbers from the committed files (just checked against the code).
             apply_claims(Data(FIG), write=False, errors=errors)
         else:

@@ -28,4 +28,10 @@ add_dependencies(path_e2e_test evasion)
 add_test(NAME docs_figures
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/figures.sh --check --quick
           --evasion $<TARGET_FILE:evasion> --closed-form-test $<TARGET_FILE:closed_form_test>)
-set_tests_properties(docs_figures PROPERTIES TIMEOUT 300)
+set_tests_properties(docs_figures PROPERTIES TIMEOUT 120)
+# ... and that check fails, naming file, row and column, when a figure or quoted number
+# drifts (on copies of docs/; a timing column may change).
+add_test(NAME docs_figures_drift
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/figures_drift_test.sh ${PROJECT_SOURCE_DIR}
+          $<TARGET_FILE:evasion> $<TARGET_FILE:closed_form_test>)
+set_tests_properties(docs_figures_drift PROPERTIES TIMEOUT 120)
