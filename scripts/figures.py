@@ -647,7 +647,7 @@ def apply_claims(data, write, errors):
         content = docs[doc]
         regex, names = template_regex(template)
         matches = list(regex.finditer(content))
-        short = template.replace("\n", " ")
+        short = re.sub(r"\s+", " ", template)
         if len(matches) != 1:
             errors.append(f"{doc}: the quoted text `{short}` is found {len(matches)} times "
                           f"(want once; update CLAIMS in scripts/figures.py with the doc)")
