@@ -565,6 +565,42 @@ CLAIMS += [
 ]
 
 
+TWO = (r"Conditions on cooperation' \(2 evaders, seed 301\): (\d+) scored.*\n"
+       r".*vs evaluation: (\d+) agree")
+TWO_ROWS = r"Conditions on cooperation' \(2 evaders, seed 301\).*\n.*\n"
+CELL = r" +-> eval none +(\d+) case1 +(\d+) case2 +(\d+)"
+CLAIMS += [
+    (PN, "| {a} stages in 4,000 instances (n ≤ 10), seed 103 |",
+     {"a": count(r"Time to intercept E_k': (\d+) stages in 4000 instances agree",
+                 label="(Time to intercept E_k: stages)")}),
+    (PN, "| {a}/{b}, seed 201 |",
+     {"a": count(r"Single evader optimal strategy': (\d+)/(\d+) agree", 1,
+                 label="(Single evader: agree)"),
+      "b": count(r"Single evader optimal strategy': (\d+)/(\d+) agree", 2,
+                 label="(Single evader: instances)")}),
+    (PN, "| {a}/{b} ({c} u_max), seed 202 |",
+     {"a": count(r"E_2's greedy strategy\": (\d+)/(\d+) agree \((\d+) u_max", 1,
+                 label="(E_2's greedy: agree)"),
+      "b": count(r"E_2's greedy strategy\": (\d+)/(\d+) agree \((\d+) u_max", 2,
+                 label="(E_2's greedy: instances)"),
+      "c": count(r"E_2's greedy strategy\": (\d+)/(\d+) agree \((\d+) u_max", 3,
+                 label="(E_2's greedy: u_max)")}),
+    (PN, "| {a}/{b} stages, seed 203 |",
+     {"a": count(r"Evader k's greedy strategy\": (\d+)/(\d+) stages", 1,
+                 label="(Evader k's greedy: agree)"),
+      "b": count(r"Evader k's greedy strategy\": (\d+)/(\d+) stages", 2,
+                 label="(Evader k's greedy: stages)")}),
+    (PN, "| {a}/{b}, seed 301 |",
+     {"a": count(TWO, 2, label="(2 evaders: agree)"),
+      "b": count(TWO, 1, label="(2 evaders: scored)")}),
+]
+for row, (label, skip) in enumerate((("none", ""), ("case 1", r".*\n"), ("case 2", r".*\n.*\n"))):
+    pat = TWO_ROWS + skip + r".*formula \S+" + CELL
+    CLAIMS.append((PN, f"| {label} | {{a}} | {{b}} | {{c}} |",
+                   {k: count(pat, i + 1, label=f"(2 evaders: formula {label}, eval column {i + 1})")
+                    for i, k in enumerate("abc")}))
+
+
 def quality_row(n):
     pat = (rf"n={n} \(300 instances.*\n.*better (\d+), equal (\d+), worse (\d+); = EXACT in "
            rf"(\d+); mean SEQ/EXACT ([0-9.]+) \(min ([0-9.]+)\); mean GREEDY/EXACT ([0-9.]+)")
