@@ -758,6 +758,8 @@ def main():
             errors.append(str(e))
         for e in errors:
             print(f"figures: {e}", file=sys.stderr)
+        if not errors and args.check:
+            print("figures: the quoted numbers match the committed files")
         return 1 if errors else 0
     for path, flag in ((args.evasion, "--evasion"), (args.closed_form_test, "--closed-form-test")):
         if not os.access(path, os.X_OK):
