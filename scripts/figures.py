@@ -95,7 +95,7 @@ JOBS = [
         ["tsp_kicks10.csv"], rename={"tsp.csv": "tsp_kicks10.csv"}, quick=SKIP),
     Job("plan", [["experiment", "plan", "--out-dir", "{out}"]],
         ["plan.csv", "plan_quality.csv", "plan.svg"],
-        quick=[["experiment", "plan", "--n", "5", "10", "--quality-n", "9", "10",
+        quick=[["experiment", "plan", "--n", "5", "10", "--quality-n", "9",
                 "--out-dir", "{out}"]]),
     Job("upperbound_table", [], ["upperbound_table.csv"], py=upperbound_table),
     # docs/cli.md's render examples; cli-render-plan.json is a hand-written input.
