@@ -14,7 +14,7 @@ RUN apt-get update \
       libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler \
       libabsl-dev libeigen3-dev libspdlog-dev prometheus-cpp-dev \
       libcli11-dev libboost-dev libssl-dev libnanoflann-dev grpc-proto \
-      golang-github-grpc-ecosystem-grpc-gateway-dev golang-grpc-gateway \
+      golang-grpc-gateway \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .

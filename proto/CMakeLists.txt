@@ -1,7 +1,7 @@
 # evasion_proto: generated messages and gRPC stubs for proto/evasion/v1/evasion.proto.
-# proto/ holds schemas only; the binding to the core is api/. Third-party protos are in
-# third_party/ (one target, evasion_third_party_proto; evasion.proto imports its
-# google/api/annotations.proto for the HTTP mapping).
+# proto/ holds schemas only; the binding to the core is api/. Every proto evasion.proto
+# imports is vendored in third_party/ (one target, evasion_third_party_proto; its
+# README.md), so the two include folders proto and proto/third_party are all protoc needs.
 add_subdirectory(third_party)
 
 set(EVASION_PROTO ${CMAKE_CURRENT_SOURCE_DIR}/evasion/v1/evasion.proto)
@@ -17,8 +17,7 @@ add_custom_command(
   OUTPUT ${EVASION_PROTO_SRCS} ${EVASION_PROTO_HDRS}
   COMMAND protobuf::protoc
     --proto_path=${CMAKE_CURRENT_SOURCE_DIR}
-    --proto_path=${EVASION_GOOGLEAPIS_DIR}
-    --proto_path=${EVASION_SWAGGER_OPTIONS_DIR}
+    --proto_path=${EVASION_THIRD_PARTY_PROTO_DIR}
     --cpp_out=${EVASION_PROTO_OUT}
     --grpc_out=${EVASION_PROTO_OUT}
     --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
@@ -48,8 +47,7 @@ add_custom_command(
     -P ${CMAKE_CURRENT_SOURCE_DIR}/openapi_source.cmake
   COMMAND protobuf::protoc
     --proto_path=${EVASION_OPENAPI_SRC_DIR}
-    --proto_path=${EVASION_GOOGLEAPIS_DIR}
-    --proto_path=${EVASION_SWAGGER_OPTIONS_DIR}
+    --proto_path=${EVASION_THIRD_PARTY_PROTO_DIR}
     --plugin=protoc-gen-swagger=${EVASION_PROTOC_GEN_SWAGGER}
     --swagger_out=${EVASION_PROTO_OUT}
     evasion/v1/evasion.proto

@@ -17,9 +17,9 @@ EVASION_APT_PACKAGES=(
   libssl-dev openssl
   clang-14 libclang-rt-14-dev
   nghttp2-client
-  # google/api/{annotations,http}.proto (the HTTP mapping in evasion.proto) and
-  # protoc-gen-swagger (docs/openapi.json, GET /v1/openapi.json)
-  golang-github-grpc-ecosystem-grpc-gateway-dev golang-grpc-gateway
+  # protoc-gen-swagger (docs/openapi.json, GET /v1/openapi.json); the protos evasion.proto
+  # imports are vendored in proto/third_party/
+  golang-grpc-gateway
 )
 
 evasion_missing_packages() {

@@ -33,3 +33,12 @@ set_tests_properties(e2e_soak PROPERTIES
   TIMEOUT 420
   RUN_SERIAL TRUE
   LABELS "e2e;soak")
+
+# The schema stands alone (plain protoc with proto/ and proto/third_party/, the README's
+# Python recipe against the server).
+add_test(NAME e2e_schema_standalone
+  COMMAND ${EVASION_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/schema_test.py)
+set_tests_properties(e2e_schema_standalone PROPERTIES
+  ENVIRONMENT "EVASION_SERVER=$<TARGET_FILE:evasion-server>;EVASION_PROTO_DIR=${PROJECT_SOURCE_DIR}/proto;PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 240
+  LABELS e2e)

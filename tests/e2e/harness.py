@@ -23,13 +23,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
 SERVER = os.environ.get("EVASION_SERVER", os.path.join(REPO, "build", "bin", "evasion-server"))
 PROTO_DIR = os.environ.get("EVASION_PROTO_DIR", os.path.join(REPO, "proto"))
-THIRD_PARTY = os.path.join(PROTO_DIR, "third_party")  # google.rpc, as the server has it
+# google.rpc, google.api (evasion.proto's HTTP mapping) and protoc-gen-swagger's options,
+# vendored beside the schema: the files the server is built from (proto/third_party/README.md).
+THIRD_PARTY = os.path.join(PROTO_DIR, "third_party")
 GRPC_PROTO_DIR = "/usr/share/grpc-proto"  # Debian's grpc-proto
-# google/api/annotations.proto and http.proto (evasion.proto's HTTP mapping), as the server
-# has them: Debian's golang-github-grpc-ecosystem-grpc-gateway-dev.
-# and protoc-gen-swagger's options (the OpenAPI info and error responses it declares).
-GRPC_GATEWAY_DIR = "/usr/share/gocode/src/github.com/grpc-ecosystem/grpc-gateway"
-GOOGLEAPIS_DIR = GRPC_GATEWAY_DIR + "/third_party/googleapis"
 
 _STUB_DIR = None
 
@@ -37,9 +34,8 @@ _STUB_DIR = None
 def load_stubs():
     """Generates evasion/health/reflection/google.rpc stubs once per process and imports them.
 
-    The schema is proto/; google.rpc comes from proto/third_party/ (the server's own copy),
-    google.api (the HTTP annotations) and the swagger options from grpc-gateway's package;
-    grpc.health.v1 and grpc.reflection.v1alpha from Debian's grpc-proto. Those two are
+    The schema is proto/; google.rpc, google.api (the HTTP annotations) and the swagger
+    options come from proto/third_party/ (the server's own copies); grpc.health.v1 and grpc.reflection.v1alpha from Debian's grpc-proto. Those two are
     copied to the root of a temporary include directory first so that their modules do not
     live under a "grpc" package, which would shadow grpcio itself.
     """
@@ -55,8 +51,7 @@ def load_stubs():
                   "google/api/annotations.proto", "google/api/http.proto",
                   "protoc-gen-swagger/options/annotations.proto",
                   "protoc-gen-swagger/options/openapiv2.proto"]
-        includes = [f"-I{PROTO_DIR}", f"-I{flat}", f"-I{THIRD_PARTY}", f"-I{GOOGLEAPIS_DIR}",
-                    f"-I{GRPC_GATEWAY_DIR}"]
+        includes = [f"-I{PROTO_DIR}", f"-I{flat}", f"-I{THIRD_PARTY}"]
         plugin = shutil.which("grpc_python_plugin") or "/usr/bin/grpc_python_plugin"
         protoc = shutil.which("protoc")
         if protoc and os.path.exists(plugin):
