@@ -4,15 +4,25 @@
 # 8-evader scenario through the CLI, check that GET / serves the web playground, then keep
 # the server in the foreground (its addresses printed, its log followed) until Ctrl-C or
 # SIGTERM, which stop it cleanly.
+# Usage: run.sh [--serve | --once]. --serve (the default) keeps the server running after
+# the query; --once stops it right after (as EVASION_RUN_ONCE=1 does; CI and tests).
 # Environment: EVASION_BUILD_DIR (default build), EVASION_JOBS (default 2),
 # EVASION_DEFAULT_PORTS=1 to use 50051/8080/9464 instead of free ports,
-# EVASION_RUN_ONCE=1 to stop the server right after the demo query (CI and tests).
+# EVASION_RUN_ONCE=1 to stop the server right after the demo query (--serve overrides it).
 set -euo pipefail
 
-if [[ $# -gt 0 ]]; then
-  echo "run.sh: takes no arguments (got $1); EVASION_RUN_ONCE=1 stops after the query" >&2
+usage="usage: run.sh [--serve | --once]  (--serve, the default: keep the server running until Ctrl-C; --once: stop it after the query, as EVASION_RUN_ONCE=1)"
+if [[ $# -gt 1 ]]; then
+  echo "run.sh: takes at most one argument (got $#: $*); $usage" >&2
   exit 2
 fi
+case "${1:-}" in
+  "") ;;
+  --serve) EVASION_RUN_ONCE=0 ;;
+  --once) EVASION_RUN_ONCE=1 ;;
+  -h|--help) echo "$usage"; exit 0 ;;
+  *) echo "run.sh: unknown argument '$1'; $usage" >&2; exit 2 ;;
+esac
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -43,8 +53,11 @@ echo "\$ evasion generate --n 8 --seed 1 | evasion strategy --server 127.0.0.1:$
 "$bin/evasion" generate --n 8 --seed 1 |
   "$bin/evasion" strategy --server "127.0.0.1:$grpc_port" --input - --format table
 
-# The web playground is the server's GET / (web/, compiled in).
-if ! curl -fsS --max-time 5 "http://127.0.0.1:$http_port/" | grep -q 'data-role="total-time"'; then
+# The web playground is the server's GET / (web/, compiled in). The page is read whole
+# before grep: `curl | grep -q` under pipefail fails when grep stops reading early
+# (curl: (23) Failed writing body).
+page="$(curl -fsS --max-time 5 "http://127.0.0.1:$http_port/" || true)"
+if ! grep -q 'data-role="total-time"' <<<"$page"; then
   echo "run.sh: GET / on 127.0.0.1:$http_port did not serve the web playground" >&2
   exit 1
 fi
