@@ -35,10 +35,14 @@ set_tests_properties(e2e_soak PROPERTIES
   LABELS "e2e;soak")
 
 # The schema stands alone (plain protoc with proto/ and proto/third_party/, the README's
-# Python recipe against the server).
+# Python recipe against the server), and the docs' commands run as shown
+# (scripts/doctest.py: every shell block of README.md and docs/*.md, docs/service.md).
 add_test(NAME e2e_schema_standalone
   COMMAND ${EVASION_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/schema_test.py)
-set_tests_properties(e2e_schema_standalone PROPERTIES
+add_test(NAME e2e_docs_commands
+  COMMAND ${EVASION_SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/doctest.py
+    --build-dir ${CMAKE_BINARY_DIR})
+set_tests_properties(e2e_schema_standalone e2e_docs_commands PROPERTIES
   ENVIRONMENT "EVASION_SERVER=$<TARGET_FILE:evasion-server>;EVASION_PROTO_DIR=${PROJECT_SOURCE_DIR}/proto;PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 240
   LABELS e2e)
