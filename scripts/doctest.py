@@ -300,7 +300,7 @@ class Runner:
             [os.path.join(self.bin, "evasion-server"), "--bind-address", "127.0.0.1",
              "--grpc-port", "0", "--http-port", "0", "--metrics-port", "0",
              "--log-format", "json"], stdout=self.log, stderr=subprocess.STDOUT,
-            start_new_session=True)
+            stdin=subprocess.DEVNULL, start_new_session=True)
         deadline = time.time() + 30
         while time.time() < deadline:
             text = open(self.log.name).read()
@@ -373,7 +373,7 @@ class Runner:
         script.append("jobs -p | xargs -r kill 2>/dev/null; wait 2>/dev/null; exit 0")
         p = subprocess.Popen(["bash", "-c", "\n".join(script)], cwd=self.scratch, env=self.env,
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                             errors="replace", start_new_session=True)
+                             errors="replace", stdin=subprocess.DEVNULL, start_new_session=True)
         try:
             out, _ = p.communicate(timeout=BLOCK_TIMEOUT)
         except subprocess.TimeoutExpired:
@@ -411,7 +411,7 @@ class Runner:
             with open(logp, "w") as log:
                 p = subprocess.Popen(["bash", "-c", "exec " + self.rewrite(c.text, ports)],
                                      cwd=REPO, env=self.env, stdout=log,
-                                     stderr=subprocess.STDOUT, start_new_session=True)
+                                     stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
             expected = [self.rewrite(e, ports) for e in c.expected]
             started = time.time()
             deadline, seen = started + SERVE_TIMEOUT, False
@@ -449,6 +449,7 @@ class Runner:
         src = self.rewrite("\n".join(block.body), self.ports)
         try:
             r = subprocess.run([PYTHON, "-c", src], cwd=self.scratch, env=self.env,
+                               stdin=subprocess.DEVNULL,
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                timeout=BLOCK_TIMEOUT)
         except subprocess.TimeoutExpired:
