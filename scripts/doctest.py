@@ -86,7 +86,13 @@ class Block:
         self.commands = []
 
     def where(self, line=None):
-        return f"{os.path.relpath(self.path, REPO)}:{line or self.line}"
+        return f"{rel(self.path)}:{line or self.line}"
+
+
+def rel(path):
+    """The path as a failure names it: relative to the repository when inside it."""
+    r = os.path.relpath(path, REPO)
+    return path if r.startswith("..") else r
 
 
 class DocError(Exception):
@@ -205,7 +211,7 @@ def extract(path, path_dirs):
             while j < n and not lines[j].startswith(ticks):
                 j += 1
             if j >= n:
-                raise DocError(f"{os.path.relpath(path, REPO)}:{i + 1}: fence never closed")
+                raise DocError(f"{rel(path)}:{i + 1}: fence never closed")
             body = lines[i + 1:j]
             marker, mline = marker_before(i)
             first = next((b for b in body if b.strip()), "")
@@ -221,7 +227,7 @@ def extract(path, path_dirs):
             if kind:
                 blocks.append(Block(path, i + 1, kind, body, marker))
             elif marker:
-                raise DocError(f"{os.path.relpath(path, REPO)}:{mline}: marker before a block that is not a command block")
+                raise DocError(f"{rel(path)}:{mline}: marker before a block that is not a command block")
             i = j + 1
             continue
         if line.startswith("    ") and (i == 0 or not lines[i - 1].strip()):

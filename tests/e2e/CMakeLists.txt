@@ -42,7 +42,10 @@ add_test(NAME e2e_schema_standalone
 add_test(NAME e2e_docs_commands
   COMMAND ${EVASION_SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/doctest.py
     --build-dir ${CMAKE_BINARY_DIR})
-set_tests_properties(e2e_schema_standalone e2e_docs_commands PROPERTIES
+# ... and fails when a doc drifts (changed output, exit status, unparsable block, marker).
+add_test(NAME e2e_doctest_selftest
+  COMMAND ${EVASION_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/doctest_selftest.py)
+set_tests_properties(e2e_schema_standalone e2e_docs_commands e2e_doctest_selftest PROPERTIES
   ENVIRONMENT "EVASION_SERVER=$<TARGET_FILE:evasion-server>;EVASION_PROTO_DIR=${PROJECT_SOURCE_DIR}/proto;PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 240
   LABELS e2e)
