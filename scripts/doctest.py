@@ -40,7 +40,7 @@ scratch directory that has the repository's folders linked in (docs/ copied, so 
 that write figures do not touch the tree), build/bin first on PATH, one evasion-server
 started by the runner on free loopback ports. The docs' ports 50051, 8080 and 9464 are
 rewritten to that server's; a block that starts evasion-server itself gets its own free
-ports instead. Paths under /tmp/ are rewritten into the scratch directory. Each block has
+ports instead (and a serve block's evasion-server without port flags gets them as flags). Paths under /tmp/ are rewritten into the scratch directory. Each block has
 a 30 s timeout, the whole run 170 s. A failure names the file, line and command.
 """
 
@@ -336,6 +336,16 @@ class Runner:
             text = re.sub(rf"\b{doc}\b", real, text)
         return re.sub(r"(?<![\w.])/tmp/", self.scratch + "/tmp/", text)
 
+    def default_ports(self, text, ports):
+        """evasion-server without a port flag would bind the default port: give it ports[...]."""
+        m = re.match(r"\s*(\S*/)?evasion-server\b", text)
+        if not m:
+            return text
+        flags = "".join(f" --{name}-port {ports[doc]}" for name, doc in
+                        (("grpc", "50051"), ("http", "8080"), ("metrics", "9464"))
+                        if f"--{name}-port" not in text)
+        return text[:m.end()] + flags + text[m.end():]
+
     def block_ports(self, block):
         text = "\n".join(block.body)
         if re.search(r"(^|[\s;&|(/])evasion-server\b", text):
@@ -415,7 +425,8 @@ class Runner:
             self.stats["commands"] += 1
             logp = os.path.join(self.scratch, "tmp", f"serve-{c.line}.log")
             with open(logp, "w") as log:
-                p = subprocess.Popen(["bash", "-c", "exec " + self.rewrite(c.text, ports)],
+                cmd = self.default_ports(self.rewrite(c.text, ports), ports)
+                p = subprocess.Popen(["bash", "-c", "exec " + cmd],
                                      cwd=REPO, env=self.env, stdout=log,
                                      stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
             expected = [self.rewrite(e, ports) for e in c.expected]
