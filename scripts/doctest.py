@@ -40,7 +40,10 @@ scratch directory that has the repository's folders linked in (docs/ copied, so 
 that write figures do not touch the tree), build/bin first on PATH, one evasion-server
 started by the runner on free loopback ports. The docs' ports 50051, 8080 and 9464 are
 rewritten to that server's; a block that starts evasion-server itself gets its own free
-ports instead (and a serve block's evasion-server without port flags gets them as flags). Paths under /tmp/ are rewritten into the scratch directory. Each block has
+ports instead (and a serve block's evasion-server without port flags gets them as flags).
+Blocks see EVASION_GIT_REVISION set to the revision the server reports, so the build that
+scripts/run.sh runs is a no-op when the binaries are up to date (not a recompile because
+HEAD moved since the build). Paths under /tmp/ are rewritten into the scratch directory. Each block has
 a 30 s timeout, the whole run 170 s. A failure names the file, line and command.
 """
 
@@ -314,6 +317,11 @@ class Runner:
                           r'.*?"metrics_port":"?(\d+)"?', text)
             if m:
                 self.ports = dict(zip(DOC_PORTS, m.groups()))
+                # run.sh reconfigures the build; with the binaries' own revision it has
+                # nothing to rebuild (a new HEAD would recompile the server: over 60 s).
+                rev = re.search(r'"event":"started".*?"revision":"([^"]*)"', text)
+                if rev:
+                    self.env["EVASION_GIT_REVISION"] = rev.group(1)
                 return
             if self.server.poll() is not None:
                 raise SystemExit(f"doctest: evasion-server exited {self.server.returncode}:\n{text}")
