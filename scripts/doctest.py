@@ -7,9 +7,10 @@ Usage: scripts/doctest.py [--build-dir DIR] [--keep] [--list] [FILE.md ...]
 Which blocks are commands:
   * fenced blocks tagged sh, bash, shell or console, and untagged fenced blocks whose first
     line starts with "$ " (a transcript);
-  * 4-space-indented blocks (after a blank line, outside fences) whose first command word
-    is a program: build/bin/..., scripts/..., ./..., a command on PATH (build/bin first),
-    or a known tool (docker, podman, kubectl, ...). Formulas and pseudo-code are not;
+  * 4-space-indented blocks (after a blank line, outside fences) in which a line starts
+    (after VAR=... assignments) with a program: build/bin/..., scripts/..., ./..., a
+    command on PATH (build/bin first), or a known tool (docker, podman, kubectl, ...).
+    Formulas, pseudo-code and indented prose are not;
   * fenced python blocks run with /usr/bin/python3.
 
 Shown output, one convention per kind of block:
@@ -43,8 +44,9 @@ rewritten to that server's; a block that starts evasion-server itself gets its o
 ports instead (and a serve block's evasion-server without port flags gets them as flags).
 Blocks see EVASION_GIT_REVISION set to the revision the server reports, so the build that
 scripts/run.sh runs is a no-op when the binaries are up to date (not a recompile because
-HEAD moved since the build). Paths under /tmp/ are rewritten into the scratch directory. Each block has
-a 30 s timeout, the whole run 170 s. A failure names the file, line and command.
+HEAD moved since the build). Paths under /tmp/ are rewritten into the scratch directory.
+Each block has a 30 s timeout, the whole run 170 s. A failure names the file, line and
+command, and shows the doc's output beside the one it got.
 """
 
 import argparse
