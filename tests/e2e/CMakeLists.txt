@@ -33,3 +33,19 @@ set_tests_properties(e2e_soak PROPERTIES
   TIMEOUT 420
   RUN_SERIAL TRUE
   LABELS "e2e;soak")
+
+# The schema stands alone (plain protoc with proto/ and proto/third_party/, the README's
+# Python recipe against the server), and the docs' commands run as shown
+# (scripts/doctest.py: every shell block of README.md and docs/*.md, docs/service.md).
+add_test(NAME e2e_schema_standalone
+  COMMAND ${EVASION_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/schema_test.py)
+add_test(NAME e2e_docs_commands
+  COMMAND ${EVASION_SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/doctest.py
+    --build-dir ${CMAKE_BINARY_DIR})
+# ... and fails when a doc drifts (changed output, exit status, unparsable block, marker).
+add_test(NAME e2e_doctest_selftest
+  COMMAND ${EVASION_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/doctest_selftest.py)
+set_tests_properties(e2e_schema_standalone e2e_docs_commands e2e_doctest_selftest PROPERTIES
+  ENVIRONMENT "EVASION_SERVER=$<TARGET_FILE:evasion-server>;EVASION_PROTO_DIR=${PROJECT_SOURCE_DIR}/proto;PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 240
+  LABELS e2e)
