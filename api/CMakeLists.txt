@@ -8,6 +8,7 @@ add_library(evasion_api
   budget.cc
   handlers_plan.cc
   json.cc
+  shorten.cc
   wire.cc)
 target_include_directories(evasion_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evasion_api PUBLIC evasion_proto evasion_core PRIVATE absl::str_format evasion_warnings)
@@ -20,4 +21,5 @@ if(EVASION_BUILD_TESTS)
   evasion_test(api_robustness_test robustness_test.cc evasion_api)
   evasion_test(api_budget_test budget_test.cc evasion_api)
   evasion_test(api_wire_test wire_test.cc evasion_api)
+  evasion_test(api_shorten_test shorten_test.cc evasion_api)
 endif()

@@ -26,6 +26,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "google/protobuf/descriptor.h"
+#include "api/shorten.h"
 #include "google/protobuf/util/json_util.h"
 
 namespace evasion::api {
@@ -340,13 +341,15 @@ class Reader {
       if (absl::Status s = String(&key); !s.ok()) return s;
       const FieldPlan* field = plan.Find(std::string_view(key.data(), key.size()));
       if (field == nullptr) {
+        const std::string shown_key = Shortened(std::string_view(key.data(), key.size()));
         return absl::InvalidArgumentError(
-            path_.empty() ? absl::StrCat(key, ": Cannot find field.")
-                          : absl::StrCat("(", Path(), ") ", key, ": Cannot find field."));
+            path_.empty() ? absl::StrCat(shown_key, ": Cannot find field.")
+                          : absl::StrCat("(", Path(), ") ", shown_key, ": Cannot find field."));
       }
       const int number = field->field->number();
       if (std::find(seen.begin(), seen.end(), number) != seen.end()) {
-        return Error(absl::StrCat("duplicate key '", key, "'"));
+        return Error(absl::StrCat("duplicate key '",
+                                  Shortened(std::string_view(key.data(), key.size())), "'"));
       }
       seen.push_back(number);
       SkipSpace();
@@ -458,7 +461,8 @@ class Reader {
     }
     // The value as protobuf shows it in an error, built only for one.
     const auto shown = [&] {
-      return quoted ? JsonQuote(std::string_view(text.data(), text.size())) : std::string(text);
+      const std::string cut = Shortened(std::string_view(text.data(), text.size()));
+      return quoted ? JsonQuote(cut) : cut;
     };
     switch (field->cpp_type()) {
       case FieldDescriptor::CPPTYPE_DOUBLE:
@@ -553,11 +557,14 @@ class Reader {
     const std::size_t begin = pos_;
     absl::string_view text;
     if (Peek() == '"') {
-      if (String(&text).ok()) return JsonQuote(std::string_view(text.data(), text.size()));
+      if (String(&text).ok()) {
+        return JsonQuote(Shortened(std::string_view(text.data(), text.size())));
+      }
     } else if (Peek() == '[') {
       return "[...]";
     } else if (Number().ok() || Literal("true") || Literal("false")) {
-      return std::string(text_.substr(begin, pos_ - begin));
+      const absl::string_view shown = text_.substr(begin, pos_ - begin);
+      return Shortened(std::string_view(shown.data(), shown.size()));
     }
     return "?";
   }
