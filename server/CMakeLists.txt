@@ -30,6 +30,7 @@ add_library(evasion_server_lib
   grpc_service.cc
   http_service.cc
   interrupt.cc
+  memory_release.cc
   metrics.cc
   options.cc
   request_log.cc

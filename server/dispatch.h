@@ -18,6 +18,7 @@
 #include "evasion/v1/evasion.pb.h"
 #include "server/compute_pool.h"
 #include "server/interrupt.h"
+#include "server/memory_release.h"
 #include "server/metrics.h"
 
 namespace evasion::server {
@@ -182,7 +183,12 @@ void Dispatcher::Submit(Transport transport, const Request* request, Out* respon
     Finish(m, Traits::kName, transport, n, Traits::Algorithm(*request, status, *response),
            status, started);
     in_flight->Decrement();
+    // The HTTP path releases its bodies itself (HttpService); a large gRPC message is
+    // freed once `done` has finished the call.
+    const std::size_t grpc_bytes =
+        transport == Transport::kGrpc ? request->ByteSizeLong() : std::size_t{0};
     done(status);
+    ReleaseMemoryAfter(grpc_bytes);
   };
   if (Traits::Inline(*request) && pool_.TryTakeSlot()) {
     job(control, CheckCall(control));
