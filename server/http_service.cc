@@ -2,11 +2,13 @@
 
 #include <poll.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <charconv>
 #include <condition_variable>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -17,12 +19,14 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "api/json.h"
+#include "api/shorten.h"
 #include "boost/asio/ip/tcp.hpp"
 #include "boost/asio/ssl.hpp"
 #include "boost/asio/strand.hpp"
 #include "boost/beast/core.hpp"
 #include "boost/beast/http.hpp"
 #include "boost/beast/ssl.hpp"
+#include "server/memory_release.h"
 #include "server/openapi.h"
 #include "server/request_log.h"
 #include "server/status_mapping.h"
@@ -45,7 +49,6 @@ using StrandSocket = tcp::socket::rebind_executor<Strand>::other;
 using PlainStream = beast::basic_stream<tcp, Strand>;
 using TlsStream = beast::ssl_stream<PlainStream>;
 
-absl::string_view A(std::string_view s) { return absl::string_view(s.data(), s.size()); }
 std::string_view S(beast::string_view s) { return std::string_view(s.data(), s.size()); }
 
 HttpResponse ErrorResponse(const absl::Status& status) {
@@ -59,6 +62,43 @@ HttpResponse ErrorResponse(const absl::Status& status) {
 
 // The /healthz and /readyz body, {"status": "SERVING"}.
 std::string ServingBody() { return api::JsonObject().Add("status", "SERVING").Finish(); }
+
+constexpr char kTls12Ciphers[] =
+    "ECDHE-ECDSA-AES128-GCM-SHA256:ECDHE-RSA-AES128-GCM-SHA256:"
+    "ECDHE-ECDSA-AES256-GCM-SHA384:ECDHE-RSA-AES256-GCM-SHA384:"
+    "ECDHE-ECDSA-CHACHA20-POLY1305:ECDHE-RSA-CHACHA20-POLY1305";
+
+// Everything of one request that is not body: request line and header, and for a chunked
+// body its chunk-size lines, chunk extensions and trailers.
+constexpr std::size_t kFramingBudget = 64 * 1024;
+// The most one socket read asks for (as Beast's own reads).
+constexpr std::size_t kReadBytes = 64 * 1024;
+// A read buffer larger than this is freed when its connection goes idle.
+constexpr std::size_t kIdleBufferBytes = 4096;
+
+// --http-max-body-bytes-in-flight, or for 0 min(memory / 8, 256 MiB), where memory is
+// MemTotal or the cgroup's memory.max when lower; never below --max-message-bytes.
+std::uint64_t BodyBudget(const ServerOptions& o) {
+  const auto max_message = static_cast<std::uint64_t>(o.max_message_bytes);
+  if (o.http_max_body_bytes_in_flight > 0) {
+    return static_cast<std::uint64_t>(o.http_max_body_bytes_in_flight);
+  }
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page_size = sysconf(_SC_PAGESIZE);
+  std::uint64_t memory = pages > 0 && page_size > 0
+                             ? static_cast<std::uint64_t>(pages) *
+                                   static_cast<std::uint64_t>(page_size)
+                             : std::uint64_t{2} << 30;
+  if (std::FILE* f = std::fopen("/sys/fs/cgroup/memory.max", "r")) {
+    unsigned long long limit = 0;
+    // "max" (no limit) does not scan.
+    if (std::fscanf(f, "%llu", &limit) == 1 && limit > 0) {
+      memory = std::min<std::uint64_t>(memory, limit);
+    }
+    std::fclose(f);
+  }
+  return std::max(std::min<std::uint64_t>(memory / 8, std::uint64_t{256} << 20), max_message);
+}
 
 HttpResponse JsonResponse(std::string body) {
   HttpResponse r;
@@ -83,6 +123,10 @@ struct HttpService::Impl {
 
   Dispatcher* dispatcher;
   const ServerOptions& options;
+  // --http-max-body-bytes-in-flight, resolved (BodyBudget()), and the bytes reserved
+  // against it by the connections' bodies.
+  std::uint64_t body_budget = 0;
+  std::atomic<std::uint64_t> body_bytes{0};
   std::vector<HttpRoute> routes;
   std::string endpoint_list;  // for the 404 message
   // Declared before `ioc`: connections still queued in it unregister while it is destroyed.
@@ -111,6 +155,14 @@ struct HttpService::Impl {
     connections.erase(id);
     if (connections.empty()) cv.notify_all();
   }
+  bool ReserveBody(std::uint64_t n) {
+    std::uint64_t held = body_bytes.load();
+    do {
+      if (n > body_budget - held) return false;
+    } while (!body_bytes.compare_exchange_weak(held, held + n));
+    return true;
+  }
+  void ReleaseBody(std::uint64_t n) { body_bytes.fetch_sub(n); }
   std::size_t Live() {
     std::lock_guard<std::mutex> lock(mu);
     return connections.size();
@@ -156,7 +208,10 @@ class Connection final : public HttpService::Impl::ConnectionBase,
   Connection(Impl* impl, StrandSocket socket, Args&&... args)
       : impl_(impl), stream_(std::move(socket), std::forward<Args>(args)...) {}
 
-  ~Connection() override { impl_->Unregister(id_); }
+  ~Connection() override {
+    ReleaseRequest();
+    impl_->Unregister(id_);
+  }
 
   void Run(uint64_t id) {
     id_ = id;
@@ -185,60 +240,170 @@ class Connection final : public HttpService::Impl::ConnectionBase,
   // header timeout from then on (a client that dribbles a header is dropped).
   void ReadRequest() {
     state_ = State::kReading;
+    ReleaseRequest();
     if (impl_->draining.load()) return Close();
     parser_.emplace();
-    parser_->header_limit(64 * 1024);
+    parser_->header_limit(static_cast<std::uint32_t>(kFramingBudget));
     // No body limit while the header is read: OnHeader refuses a declared length over
     // --max-message-bytes itself (naming it), then sets the limit for chunked bodies.
     // Not boost::none: Boost 1.74 (Debian 12) compares `len_ > body_limit_` with an empty
     // optional as true, so every request with a Content-Length failed with body_limit.
     parser_->body_limit(std::numeric_limits<std::uint64_t>::max());
     header_deadline_set_ = false;
-    ReadHeaderSome();
+    consumed_ = 0;
+    route_ = nullptr;
+    started_ = Clock::now();
+    Parse();
   }
 
-  void ReadHeaderSome() {
+  // Reads what the socket has into buffer_; Parse() feeds the parser. The connection reads
+  // and parses itself rather than through http::async_read_some, which completes only
+  // once the parser has consumed something: Beast consumes nothing of a line (request
+  // line, header field, chunk-size line, trailer) until the line is complete, so neither
+  // the header timer (armed here at the first byte) nor a bound on the bytes held could
+  // run while an endless line dribbles in.
+  void ReadMore() {
     auto& tcp_layer = beast::get_lowest_layer(stream_);
-    if (buffer_.size() > 0 && !header_deadline_set_) {
-      header_deadline_set_ = true;
-      tcp_layer.expires_after(Millis(impl_->options.http_header_timeout_ms));
-    } else if (!header_deadline_set_) {
-      tcp_layer.expires_after(Millis(impl_->options.http_idle_timeout_ms));
+    if (!parser_->is_header_done() && !header_deadline_set_) {
+      if (buffer_.size() > 0 || parser_->got_some()) {
+        header_deadline_set_ = true;
+        tcp_layer.expires_after(Millis(impl_->options.http_header_timeout_ms));
+      } else {
+        tcp_layer.expires_after(Millis(impl_->options.http_idle_timeout_ms));
+      }
     }
-    http::async_read_some(stream_, buffer_, *parser_,
-                          [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
-                            self->OnHeaderSome(ec);
-                          });
+    // The body's timer was armed once in OnHeader and runs on. Until the header is in,
+    // reads fill what the buffer has (512 bytes at first, as Beast's own reads); a body
+    // is read kReadBytes at a time (the buffer is shrunk again in ReleaseRequest).
+    const std::size_t ask = parser_->is_header_done()
+                                ? kReadBytes
+                                : beast::read_size(buffer_, kReadBytes);
+    stream_.async_read_some(buffer_.prepare(ask),
+                            [self = this->shared_from_this()](beast::error_code ec,
+                                                              std::size_t n) {
+                              if (ec) return self->Close();  // timeout, reset, end of stream
+                              self->buffer_.commit(n);
+                              self->Parse();
+                            });
   }
 
-  void OnHeaderSome(beast::error_code ec) {
+  // Bytes of this request that are not body: consumed framing plus what waits in buffer_
+  // for the end of a line (a header, a chunk-size line and its extensions, trailers).
+  std::size_t Framing(bool with_buffered) const {
+    const std::size_t body = parser_->is_header_done() ? parser_->get().body().size() : 0;
+    return consumed_ - body + (with_buffered ? buffer_.size() : 0);
+  }
+
+  void Parse() {
+    beast::error_code ec;
+    while (buffer_.size() > 0 && !parser_->is_done()) {
+      const bool header_was_done = parser_->is_header_done();
+      if (header_was_done && !AdmitBody()) return;
+      const std::size_t used = parser_->put(buffer_.data(), ec);
+      buffer_.consume(used);
+      consumed_ += used;
+      if (ec == http::error::need_more) {
+        ec = {};
+        break;
+      }
+      if (ec) break;
+      if (!header_was_done && parser_->is_header_done()) {
+        if (Framing(false) > kFramingBudget) return FramingTooLarge();
+        return OnHeader();
+      }
+      if (used == 0) break;
+    }
+    if (ec) return OnParseError(ec);
+    const bool done = parser_->is_done();
+    if (Framing(!done) > kFramingBudget) return FramingTooLarge();
+    if (done) return Serve();
+    ReadMore();
+  }
+
+  void OnParseError(beast::error_code ec) {
     if (ec == http::error::header_limit) {
-      return Respond(ErrorResponse(absl::InvalidArgumentError(
-                         "request header must be at most 65536 bytes")),
+      return Respond(ErrorResponse(absl::InvalidArgumentError(absl::StrCat(
+                         "request header must be at most ", kFramingBudget, " bytes"))),
                      false);
     }
-    if (ec) {
-      const bool malformed = ec.category() == beast::http::make_error_code(
-                                                  http::error::bad_target).category() &&
-                             ec != http::error::end_of_stream &&
-                             ec != http::error::partial_message;
-      if (malformed) {
-        // A malformed request line or header: answer 400 and close.
-        return Respond(ErrorResponse(absl::InvalidArgumentError(
-                           absl::StrCat("malformed HTTP request: ", ec.message()))),
-                       false);
-      }
-      return Close();
-    }
+    if (ec == http::error::body_limit) return TooLarge("");
     if (!parser_->is_header_done()) {
-      if (!header_deadline_set_) {
-        header_deadline_set_ = true;
-        beast::get_lowest_layer(stream_).expires_after(
-            Millis(impl_->options.http_header_timeout_ms));
-      }
-      return ReadHeaderSome();
+      // A malformed request line or header: answer 400 and close.
+      return Respond(ErrorResponse(absl::InvalidArgumentError(
+                         absl::StrCat("malformed HTTP request: ", ec.message()))),
+                     false);
     }
-    OnHeader();
+    Close();  // malformed chunking
+  }
+
+  void FramingTooLarge() {
+    const bool header = !parser_->is_header_done();
+    const absl::Status bad = absl::InvalidArgumentError(
+        header ? absl::StrCat("request header must be at most ", kFramingBudget, " bytes")
+               : absl::StrCat("request header, chunk-size lines, chunk extensions and trailers "
+                              "must be at most ",
+                              kFramingBudget, " bytes together"));
+    if (route_ != nullptr && !route_->api_method.empty()) {
+      impl_->dispatcher->RecordRejected(route_->api_method, Transport::kHttp, bad, started_);
+    }
+    Respond(ErrorResponse(bad), false);
+  }
+
+  // Counts this request's body against --http-max-body-bytes-in-flight before its memory
+  // is taken: the Content-Length once the header is in; for a chunked body, the string's
+  // next capacity, grown here (doubling, at most --max-message-bytes) before the parser
+  // appends what buffer_ holds. False once it has answered 503.
+  bool AdmitBody() {
+    std::uint64_t need = 0;
+    if (const auto length = parser_->content_length()) {
+      need = *length;
+    } else if (parser_->chunked()) {
+      std::string& body = parser_->get().body();
+      const std::size_t want = body.size() + buffer_.size();
+      const auto max = static_cast<std::size_t>(impl_->options.max_message_bytes);
+      if (want <= body.capacity() || body.capacity() >= max) return true;
+      need = std::min(std::max(want, 2 * body.capacity()), max);
+      if (!Reserve(need)) return false;
+      body.reserve(static_cast<std::size_t>(need));
+      return true;
+    }
+    return Reserve(need);
+  }
+
+  bool Reserve(std::uint64_t need) {
+    if (need <= reserved_) return true;
+    if (!impl_->ReserveBody(need - reserved_)) {
+      const absl::Status busy = absl::UnavailableError(absl::StrCat(
+          "request bodies in flight would exceed --http-max-body-bytes-in-flight = ",
+          impl_->body_budget, " bytes; retry later"));
+      if (route_ != nullptr && !route_->api_method.empty()) {
+        impl_->dispatcher->RecordRejected(route_->api_method, Transport::kHttp, busy,
+                                          started_);
+      }
+      Respond(ErrorResponse(busy), false);
+      return false;
+    }
+    reserved_ = need;
+    return true;
+  }
+
+  // Frees the last request's parser (and its body) and returns its share of the body
+  // budget; a large one also gives its heap pages back to the kernel.
+  void ReleaseRequest() {
+    std::size_t held = 0;
+    if (parser_.has_value()) {
+      held = parser_->get().body().capacity();
+      parser_.reset();
+    }
+    if (reserved_ > 0) {
+      impl_->ReleaseBody(reserved_);
+      held = std::max<std::size_t>(held, reserved_);
+      reserved_ = 0;
+    }
+    // A body, a header or a chunk line has grown the read buffer (up to kFramingBudget
+    // plus a read): an idle connection keeps none of it.
+    if (buffer_.size() == 0 && buffer_.capacity() > kIdleBufferBytes) buffer_.shrink_to_fit();
+    ReleaseMemoryAfter(held);
   }
 
   void OnHeader() {
@@ -250,6 +415,11 @@ class Connection final : public HttpService::Impl::ConnectionBase,
     keep_alive_ = req.keep_alive();
     const bool has_body =
         parser_->chunked() || (parser_->content_length() && *parser_->content_length() > 0);
+    if (absl::Status framing = CheckTransferEncoding(); !framing.ok()) {
+      // RFC 9112 6.3: a request whose last transfer coding is not chunked has no
+      // knowable length; what follows cannot be read as a next request.
+      return Respond(ErrorResponse(framing), false);
+    }
 
     std::string allowed;
     route_ = impl_->Find(path_, method_, &allowed);
@@ -258,13 +428,15 @@ class Connection final : public HttpService::Impl::ConnectionBase,
         // As grpc-gateway answers a wrong method: 405 with code UNIMPLEMENTED (which
         // ToHttpStatus maps to 501 when a handler returns it).
         HttpResponse r = ErrorResponse(absl::UnimplementedError(absl::StrCat(
-            "method ", method_, " is not allowed on ", path_, "; use ", allowed)));
+            "method ", api::Shortened(method_), " is not allowed on ", api::Shortened(path_),
+            "; use ", allowed)));
         r.status = 405;
         r.headers.emplace_back("Allow", allowed);
         return Respond(std::move(r), !has_body);
       }
       return Respond(ErrorResponse(absl::NotFoundError(absl::StrCat(
-                         "no endpoint at ", path_, "; see ", impl_->endpoint_list))),
+                         "no endpoint at ", api::Shortened(path_), "; see ",
+                         impl_->endpoint_list))),
                      !has_body);
     }
     const auto& authorize = impl_->options.http_security.authorize;
@@ -303,14 +475,42 @@ class Connection final : public HttpService::Impl::ConnectionBase,
     ReadBody();
   }
 
+  // The body (and, chunked, its framing) must arrive within the body timeout.
   void ReadBody() {
     beast::get_lowest_layer(stream_).expires_after(Millis(impl_->options.http_body_timeout_ms));
-    http::async_read(stream_, buffer_, *parser_,
-                     [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
-                       if (ec == http::error::body_limit) return self->TooLarge("");
-                       if (ec) return self->Close();  // timeout, reset, malformed chunking
-                       self->Serve();
-                     });
+    parser_->eager(true);
+    if (!AdmitBody()) return;
+    Parse();
+  }
+
+  // Transfer-Encoding, if present, must be exactly "chunked" (over one or more fields).
+  absl::Status CheckTransferEncoding() const {
+    std::string codings;
+    bool present = false;
+    const auto fields = parser_->get().equal_range(http::field::transfer_encoding);
+    for (auto f = fields.first; f != fields.second; ++f) {
+      present = true;
+      if (!codings.empty()) codings += ", ";
+      codings.append(f->value().data(), f->value().size());
+    }
+    if (!present) return absl::OkStatus();
+    if (!parser_->chunked()) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "Transfer-Encoding must end with chunked (got \"", api::Shortened(codings),
+          "\"); the request cannot be framed"));
+    }
+    int count = 0;
+    bool only_chunked = true;
+    for (const auto& coding : http::token_list(codings)) {
+      ++count;
+      only_chunked = only_chunked && beast::iequals(coding, "chunked");
+    }
+    if (count != 1 || !only_chunked) {
+      return absl::UnimplementedError(absl::StrCat(
+          "Transfer-Encoding must be chunked alone (got \"", api::Shortened(codings),
+          "\"); this server decodes no other transfer coding"));
+    }
+    return absl::OkStatus();
   }
 
   void TooLarge(const std::string& got) {
@@ -411,6 +611,7 @@ class Connection final : public HttpService::Impl::ConnectionBase,
   // moment, then close.
   void LingeringClose() {
     state_ = State::kClosed;
+    ReleaseRequest();
     if constexpr (kIsTls<Stream>) {
       return Close();
     } else {
@@ -442,6 +643,8 @@ class Connection final : public HttpService::Impl::ConnectionBase,
   uint64_t id_ = 0;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
+  std::size_t consumed_ = 0;     // bytes of this request the parser has consumed
+  std::uint64_t reserved_ = 0;   // this request's share of the body budget
   State state_ = State::kReading;
   bool header_deadline_set_ = false;
   bool keep_alive_ = true;
@@ -524,7 +727,7 @@ void HttpService::HandleApi(const HttpRequest& req, HttpReply reply) {
     if (ec != std::errc() || end != v.data() + v.size() || ms < 1) {
       const absl::Status bad = absl::InvalidArgumentError(absl::StrCat(
           "header X-Request-Timeout-Ms must be a positive integer of milliseconds (got \"",
-          A(v), "\")"));
+          api::Shortened(v), "\")"));
       dispatcher_->RecordRejected(Traits::kName, Transport::kHttp, bad, started);
       return reply(ErrorResponse(bad));
     }
@@ -612,6 +815,7 @@ HttpService::~HttpService() {
 absl::StatusOr<int> HttpService::Start(const std::string& address, int port) {
   impl_ = std::make_unique<Impl>(dispatcher_, options_);
   Impl& impl = *impl_;
+  impl.body_budget = BodyBudget(options_);
   impl.routes = Routes();
   std::vector<std::string> paths;
   for (const HttpRoute& r : impl.routes) {
@@ -627,6 +831,14 @@ absl::StatusOr<int> HttpService::Start(const std::string& address, int port) {
       impl.tls->set_options(ssl::context::default_workarounds | ssl::context::no_sslv2 |
                             ssl::context::no_sslv3 | ssl::context::no_tlsv1 |
                             ssl::context::no_tlsv1_1 | ssl::context::single_dh_use);
+      // TLS 1.2: forward-secret AEAD suites only, as the gRPC port (no static RSA key
+      // exchange, no CBC); TLS 1.3's suites are all AEAD and stay as OpenSSL sets them.
+      // No renegotiation: a client could ask for handshakes (CPU) without limit.
+      SSL_CTX* ctx = impl.tls->native_handle();
+      SSL_CTX_set_options(ctx, SSL_OP_NO_RENEGOTIATION | SSL_OP_CIPHER_SERVER_PREFERENCE);
+      if (SSL_CTX_set_cipher_list(ctx, kTls12Ciphers) != 1) {
+        return absl::InternalError("HTTP TLS: OpenSSL accepts none of the TLS 1.2 suites");
+      }
       impl.tls->use_certificate_chain(asio::buffer(tls->cert_chain_pem));
       impl.tls->use_private_key(asio::buffer(tls->private_key_pem), ssl::context::pem);
       if (!tls->client_ca_pem.empty()) {

@@ -62,6 +62,13 @@ absl::Status ServerOptions::Validate() const {
     return absl::InvalidArgumentError(absl::StrCat(
         "--max-message-bytes must be in [1024, 2^30] (got ", max_message_bytes, ")"));
   }
+  if (http_max_body_bytes_in_flight != 0 &&
+      (http_max_body_bytes_in_flight < max_message_bytes ||
+       http_max_body_bytes_in_flight > (int64_t{1} << 40))) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--http-max-body-bytes-in-flight must be 0 (auto) or in [--max-message-bytes = ",
+        max_message_bytes, ", 2^40] (got ", http_max_body_bytes_in_flight, ")"));
+  }
   if (http_deadline_ms < 1) {
     return absl::InvalidArgumentError(
         absl::StrCat("--http-deadline-ms must be >= 1 (got ", http_deadline_ms, ")"));
@@ -141,6 +148,11 @@ void AddFlags(CLI::App& app, ServerOptions* o) {
       ->capture_default_str();
   app.add_option("--max-message-bytes", o->max_message_bytes,
                  "Largest gRPC message or HTTP body in bytes")
+      ->capture_default_str();
+  app.add_option("--http-max-body-bytes-in-flight", o->http_max_body_bytes_in_flight,
+                 "HTTP request bodies held at once, in bytes, server-wide (past it: 503); "
+                 "0 means min(memory / 8, 256 MiB), memory = MemTotal or the cgroup's "
+                 "memory.max")
       ->capture_default_str();
   app.add_option("--http-deadline-ms", o->http_deadline_ms,
                  "HTTP deadline when the request has no X-Request-Timeout-Ms header")

@@ -47,6 +47,12 @@ struct ServerOptions {
 
   // Largest request message (gRPC) or body (HTTP). Default: 4 MiB.
   int64_t max_message_bytes = 4 * 1024 * 1024;
+  // Bytes of HTTP request bodies held at once, server-wide (being received, or waiting
+  // for and in computation); past it a request is answered 503 + Retry-After. 0 means
+  // min(memory / 8, 256 MiB) (MemTotal, or the cgroup's memory.max when lower), at least
+  // max_message_bytes. Default: 0.
+  // REQUIRES: 0, or max_message_bytes <= it <= 2^40.
+  int64_t http_max_body_bytes_in_flight = 0;
   // Deadline of an HTTP request without an X-Request-Timeout-Ms header. Default: 30 s.
   int64_t http_deadline_ms = 30'000;
   // Cap on any deadline (gRPC or HTTP header); longer ones are shortened. Default: 10 min.

@@ -5,6 +5,7 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
@@ -55,8 +56,12 @@ absl::Status EvasionServer::Start() {
                                            : options_.metrics_bind_address;
   if (options_.metrics_port >= 0) {
     try {
-      exposer_ = std::make_unique<prometheus::Exposer>(
-          absl::StrCat(metrics_address, ":", options_.metrics_port), 1);
+      // civetweb gives each connection a thread until its request is read: with one
+      // thread, one silent connection held every scrape for civetweb's 30 s default.
+      // Four threads and a 5 s read/write timeout bound what silent connections cost.
+      exposer_ = std::make_unique<prometheus::Exposer>(std::vector<std::string>{
+          "listening_ports", absl::StrCat(metrics_address, ":", options_.metrics_port),
+          "num_threads", "4", "request_timeout_ms", "5000"});
     } catch (const std::exception& e) {
       return absl::UnavailableError(absl::StrCat("--metrics-port: cannot bind ",
                                                  metrics_address, ":",

@@ -13,8 +13,10 @@ find_program(EVASION_OPENSSL openssl)
 set(EVASION_E2E_TESTS grpc_interop http shutdown edge keepalive plan limits openapi)
 if(EVASION_OPENSSL)
   list(APPEND EVASION_E2E_TESTS security)
+  # issue 17's HTTP rows (D1-D5, L1, L2, L4): bounded attacks, about 30 s.
+  list(APPEND EVASION_E2E_TESTS hardening_http)
 else()
-  message(WARNING "tests/e2e: openssl not found; e2e_security not registered")
+  message(WARNING "tests/e2e: openssl not found; e2e_security, e2e_hardening_http not registered")
 endif()
 foreach(test IN LISTS EVASION_E2E_TESTS)
   add_test(NAME e2e_${test}

@@ -65,6 +65,9 @@ TEST(ServerOptions, ValidateNamesTheFlag) {
            {{"--drain-seconds", "-1"}, "--drain-seconds"},
            {{"--http-deadline-ms", "0"}, "--http-deadline-ms"},
            {{"--max-deadline-ms", "10", "--http-deadline-ms", "20"}, "--max-deadline-ms"},
+           {{"--http-max-body-bytes-in-flight", "1000"},
+            "--http-max-body-bytes-in-flight must be 0 (auto) or in [--max-message-bytes = "
+            "4194304, 2^40] (got 1000)"},
            {{"--max-exhaustive-n", "41"}, "max_exhaustive_n"}}) {
     const absl::Status s = Parse(c.args).Validate();
     EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(c.needle))) << c.needle;
