@@ -4,8 +4,10 @@
 // /v1/upper-bound, /v1/capture-tour, /v1/plan with proto3 JSON bodies (the google.api.http
 // annotations of evasion.proto), GET /healthz, /readyz, /v1/openapi.json and the playground.
 // Errors are {"code": ..., "message": ...} from status_mapping.h. Keep-alive with
-// TCP_NODELAY; header, body and idle timeouts; a connection limit; a client that closes
-// its connection cancels its computation (seen by the server's own event loop).
+// TCP_NODELAY; header, body and idle timeouts; a connection limit; a 64 KiB budget per
+// request for header and chunk framing; a server-wide budget for bodies in flight
+// (--http-max-body-bytes-in-flight); a client that closes its connection cancels its
+// computation (seen by the server's own event loop).
 // Optional TLS / mutual TLS and an authorization hook (http_security.h). Thread-safe.
 #ifndef EVASION_SERVER_HTTP_SERVICE_H_
 #define EVASION_SERVER_HTTP_SERVICE_H_
