@@ -278,6 +278,18 @@ class HardeningHttpTest(unittest.TestCase):
             b"POST /v1/strategy HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n",
             b"1\r\n \r\n" * 8192)
 
+    def test_d1_header_of_many_fields_counts_as_one_budget(self):
+        # Beast 1.74 consumes header fields one by one and applies its header_limit to what
+        # is left unconsumed; the server's own count covers the whole header.
+        fields = b"".join(b"X-F%05d: %s\r\n" % (i, b"v" * 50) for i in range(2000))
+        s = self.connect()
+        s.sendall(b"GET /healthz HTTP/1.1\r\nHost: x\r\n" + fields + b"\r\n")
+        status, headers, resp, _ = read_response(s, 10)
+        self.assertEqual(status, 400, resp)
+        self.assertIn("request header must be at most 65536 bytes", json.loads(resp)["message"])
+        self.assertIsNotNone(wait_closed(s, 5))
+        s.close()
+
     def test_d1_chunked_body_within_the_budget_is_served(self):
         body = json.dumps(harness.strategy_request(3)).encode()
         chunks = b"".join(b"%x;name=value\r\n%s\r\n" % (len(body[i:i + 7]), body[i:i + 7])
