@@ -17,6 +17,7 @@ EVASION_APT_PACKAGES=(
   libssl-dev openssl
   clang-14 libclang-rt-14-dev
   nghttp2-client
+  python3-h2 haproxy  # tests/e2e/front_test.py: HTTP/2 attacks through the hardened front
   # google/api/{annotations,http}.proto (the HTTP mapping in evasion.proto) and
   # protoc-gen-swagger (docs/openapi.json, GET /v1/openapi.json)
   golang-github-grpc-ecosystem-grpc-gateway-dev golang-grpc-gateway
