@@ -7,6 +7,7 @@ labels:
       app.kubernetes.io/part-of: evasion
 resources:
   - configmap.yaml
+  - front-configmap.yaml
   - deployment.yaml
   - service.yaml
   - service-headless.yaml
@@ -16,4 +17,7 @@ resources:
 images:
   - name: evasion
     newName: localhost/evasion
+    newTag: latest
+  - name: evasion-lb
+    newName: localhost/evasion-lb
     newTag: latest

@@ -25,6 +25,22 @@ foreach(test IN LISTS EVASION_E2E_TESTS)
     LABELS e2e)
 endforeach()
 
+# front: the hardened HAProxy front (deploy/lb/haproxy.cfg) against HTTP/2 rapid reset,
+# CONTINUATION floods and incomplete 4 MiB messages, through it and against the bare server
+# (about 60 s; needs Debian's haproxy and python3-h2).
+find_program(EVASION_HAPROXY haproxy PATHS /usr/sbin NO_DEFAULT_PATH)
+if(EVASION_HAPROXY)
+  add_test(NAME e2e_front
+    COMMAND ${EVASION_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/front_test.py)
+  set_tests_properties(e2e_front PROPERTIES
+    ENVIRONMENT "EVASION_SERVER=$<TARGET_FILE:evasion-server>;EVASION_PROTO_DIR=${PROJECT_SOURCE_DIR}/proto;EVASION_HAPROXY=${EVASION_HAPROXY};PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 180
+    RUN_SERIAL TRUE
+    LABELS e2e)
+else()
+  message(WARNING "tests/e2e: /usr/sbin/haproxy not found; e2e_front not registered")
+endif()
+
 # The soak (about 2 minutes of mixed traffic; tests/e2e/soak_test.py). Run it alone with
 # `ctest --test-dir build -L soak`.
 add_test(NAME e2e_soak COMMAND ${EVASION_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.py)

@@ -13,7 +13,7 @@ node validate.mjs "$here/.."
 if command -v kubectl >/dev/null 2>&1; then
   out="$(kubectl kustomize "$here/..")"
   kinds="$(grep -c '^kind:' <<<"$out")"
-  [[ "$kinds" == 7 ]] || { echo "kubectl kustomize rendered $kinds objects, want 7" >&2; exit 1; }
+  [[ "$kinds" == 8 ]] || { echo "kubectl kustomize rendered $kinds objects, want 8" >&2; exit 1; }
   echo "kubectl kustomize: $kinds objects rendered ($(kubectl version --client 2>/dev/null | head -1))"
 else
   echo "kubectl not installed: kustomization rendered by nobody (file list checked above)"
