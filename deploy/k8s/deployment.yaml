@@ -1,10 +1,16 @@
-# evasion-server: gRPC :50051, HTTP/JSON :8080, Prometheus /metrics :9464.
-# - Probes: native gRPC (grpc.health.v1) for liveness (service "") and readiness (service
-#   evasion.v1.EvasionService, NOT_SERVING while draining), so a stopping pod leaves the
-#   Service endpoints before its listeners close.
+# evasion-server behind a HAProxy sidecar per pod (the hardened front, container "front":
+# docs/security.md, "What the bare server does not defend"): the front owns the pod's gRPC
+# :50051 and HTTP/JSON :8080; the server listens on 127.0.0.1:50061 and :8081 only (not
+# reachable from outside the pod); Prometheus /metrics :9464 stays on the pod's address.
+# The front's haproxy.cfg is deploy/lb/haproxy.cfg rendered (front-configmap.yaml).
+# - Probes: the server's with `evasion health` (exec) on its loopback port: liveness on
+#   service "", readiness on evasion.v1.EvasionService (NOT_SERVING while draining), so a
+#   stopping pod leaves the Service endpoints before its listeners close; the front's
+#   readiness is a native gRPC probe through it, its liveness HAProxy's /lb-healthz.
 # - Shutdown: SIGTERM -> the server drains for --drain-seconds (ConfigMap DRAIN_SECONDS=10);
 #   the preStop sleep (5 s) lets endpoint removal reach kube-proxy and clients first;
-#   terminationGracePeriodSeconds 30 > 5 + 10 + ~1 s to close the metrics listener.
+#   terminationGracePeriodSeconds 30 > 5 + 10 + ~1 s to close the metrics listener. The
+#   front's preStop sleeps 16 s (SIGTERM stops HAProxy at once), past the server's drain.
 # - File descriptors: the server needs one per connection (HTTP keep-alive, gRPC) plus a
 #   few dozen of its own; the edge work sizes it at a few thousand per server. Kubernetes has
 #   no per-pod rlimit field: the container inherits the runtime's default (containerd and
@@ -66,8 +72,12 @@ spec:
           image: evasion
           imagePullPolicy: IfNotPresent
           args:
-            - --grpc-port=50051
-            - --http-port=8080
+            # The API ports on the pod's loopback only: clients reach them through the
+            # front (container "front" below); /metrics stays on the pod's address.
+            - --bind-address=127.0.0.1
+            - --metrics-bind-address=0.0.0.0
+            - --grpc-port=50061
+            - --http-port=8081
             - --metrics-port=9464
             - --drain-seconds=$(DRAIN_SECONDS)
             - --workers=$(WORKERS)
@@ -85,31 +95,30 @@ spec:
             - configMapRef:
                 name: evasion-flags
           ports:
-            - name: grpc
-              containerPort: 50051
-              protocol: TCP
-            - name: http
-              containerPort: 8080
-              protocol: TCP
             - name: metrics
               containerPort: 9464
               protocol: TCP
+          # Probes on the server's own loopback port (exec: the kubelet's gRPC probe would
+          # dial the pod's address): liveness restarts the server, not the front, when the
+          # server stops answering (with the listener self-check, also when its gRPC
+          # listener stops accepting, issue 17 D12).
           startupProbe:
-            grpc:
-              port: 50051
+            exec:
+              command: ["evasion", "health", "--server", "127.0.0.1:50061", "--timeout", "1"]
             periodSeconds: 1
+            timeoutSeconds: 2
             failureThreshold: 30
           readinessProbe:
-            grpc:
-              port: 50051
-              service: evasion.v1.EvasionService
+            exec:
+              command: ["evasion", "health", "--server", "127.0.0.1:50061", "--timeout", "1",
+                        "--service", "evasion.v1.EvasionService"]
             periodSeconds: 2
             timeoutSeconds: 2
             failureThreshold: 1
             successThreshold: 1
           livenessProbe:
-            grpc:
-              port: 50051
+            exec:
+              command: ["evasion", "health", "--server", "127.0.0.1:50061", "--timeout", "2"]
             periodSeconds: 10
             timeoutSeconds: 3
             failureThreshold: 3
@@ -137,6 +146,62 @@ spec:
             - name: tls
               mountPath: /etc/evasion/tls
               readOnly: true
+        # The hardened front (deploy/lb/haproxy.cfg rendered into front-configmap.yaml):
+        # HTTP/2 terminated here, with per-connection stream and request-rate limits and a
+        # cap on requests in flight to the server, for the attacks grpc 1.51 cannot defend
+        # (docs/security.md, "What the bare server does not defend"). It owns the pod's API
+        # ports; the Services and the NetworkPolicy name them (grpc, http).
+        - name: front
+          image: evasion-lb
+          imagePullPolicy: IfNotPresent
+          command: ["haproxy", "-W", "-db", "-f", "/etc/evasion-front/haproxy.cfg"]
+          ports:
+            - name: grpc
+              containerPort: 50051
+              protocol: TCP
+            - name: http
+              containerPort: 8080
+              protocol: TCP
+          # Ready when a health Check through the front reaches a serving server.
+          readinessProbe:
+            grpc:
+              port: 50051
+              service: evasion.v1.EvasionService
+            periodSeconds: 2
+            timeoutSeconds: 2
+            failureThreshold: 1
+            successThreshold: 1
+          livenessProbe:
+            httpGet:
+              path: /lb-healthz
+              port: 8080
+            periodSeconds: 10
+            timeoutSeconds: 2
+            failureThreshold: 3
+          # SIGTERM stops HAProxy at once (calls in flight are cut): it waits for the
+          # server's preStop (5 s) and drain (DRAIN_SECONDS=10) to end first.
+          lifecycle:
+            preStop:
+              exec:
+                command: ["sleep", "16"]
+          resources:
+            requests:
+              cpu: 100m
+              memory: 64Mi
+            limits:
+              cpu: "1"
+              memory: 256Mi
+          securityContext:
+            runAsNonRoot: true
+            readOnlyRootFilesystem: true
+            allowPrivilegeEscalation: false
+            privileged: false
+            capabilities:
+              drop: ["ALL"]
+          volumeMounts:
+            - name: front-config
+              mountPath: /etc/evasion-front
+              readOnly: true
       volumes:
         - name: tmp
           emptyDir:
@@ -146,3 +211,6 @@ spec:
             secretName: evasion-tls
             optional: true
             defaultMode: 0440
+        - name: front-config
+          configMap:
+            name: evasion-front
