@@ -45,7 +45,7 @@ MAX_FRONT_RSS_MB = 200
 # the bare server's probes time out at 5 s. The bound leaves room for that load.
 MAX_HEALTH_P99_MS = 1000
 MAX_CLIENT_ERRORS = 0
-MAX_CLOSE_SECONDS = {"d6": 5.0, "d7": 3.0}
+MAX_CLOSE_SECONDS = {"d6": 3.0, "d7": 2.0}
 
 
 def free_port():
@@ -184,11 +184,14 @@ def check_front(name, result, m, pid, front_rss, alive, front_alive, http_ok, fa
          f"well-behaved client: {m.calls_ok} ok, errors {m.call_errors}")
     want(result.streams > 0 and result.bytes_sent > 0, "the attack sent nothing")
     if name in MAX_CLOSE_SECONDS:
-        slowest = max(result.close_seconds) if result.close_seconds else None
-        want(result.closed + result.refused >= result.connections and slowest is not None
-             and slowest < MAX_CLOSE_SECONDS[name],
-             f"attack connections closed {result.closed} of {result.connections} "
-             f"(slowest {slowest} s), bound {MAX_CLOSE_SECONDS[name]} s")
+        # Every attack connection closed by the front within the bound: those still open
+        # when the attack stopped count with their age then (they were not closed yet).
+        ages = result.close_seconds + result.open_at_end
+        slowest = max(ages) if ages else None
+        want(result.connections > 0 and slowest is not None and slowest < MAX_CLOSE_SECONDS[name],
+             f"attack connections: {result.closed} of {result.connections} closed by the front, "
+             f"{len(result.open_at_end)} still open; slowest {slowest} s, bound "
+             f"{MAX_CLOSE_SECONDS[name]} s")
 
 
 def check_http_slow_header(failures):

@@ -59,6 +59,7 @@ class Result:
         self.closed = 0           # connections the peer closed (EOF, reset or GOAWAY)
         self.close_seconds = []   # per closed connection: seconds from its first frame
         self.stalled = 0          # writes that timed out: the peer stopped reading
+        self.open_at_end = []     # ages (s) of the connections still open when time was up
         self.errors = []          # how writes failed when the peer closed (exception names)
         self.seconds = 0.0
         self.lock = threading.Lock()
@@ -73,10 +74,13 @@ class Result:
 
     def summary(self):
         worst_close = max(self.close_seconds) if self.close_seconds else None
+        median_close = percentile(self.close_seconds, 0.5)
         return (f"{self.name}: {self.connections} connections ({self.refused} refused), "
                 f"{self.streams} streams, {self.bytes_sent / 1e6:.1f} MB sent in "
                 f"{self.seconds:.1f} s; peer closed {self.closed} (GOAWAY {self.goaway}, "
-                f"slowest close {worst_close if worst_close is None else round(worst_close, 2)} s), "
+                f"median close {median_close if median_close is None else round(median_close, 2)} s, "
+                f"slowest {worst_close if worst_close is None else round(worst_close, 2)} s), "
+                f"{len(self.open_at_end)} still open at the end, "
                 f"RST_STREAM received {self.rst_received}, writes stalled {self.stalled}, "
                 f"write errors {sorted(set(self.errors))}")
 
@@ -178,6 +182,8 @@ class _Conn:
                     self._closed()
 
     def close(self):
+        if not self.peer_closed:
+            self.result.add(open_at_end=time.monotonic() - self.started)
         try:
             self.sock.close()
         except OSError:
@@ -193,8 +199,9 @@ def _run_threads(target, connections):
 
 
 def rapid_reset(host, port, connections=4, seconds=10.0, max_streams=20_000_000,
-                batch=100, source=None, reconnect=True):
-    """HEADERS + RST_STREAM(CANCEL) pairs, `batch` per write, on each of `connections`.
+                batch=50, source=None, reconnect=True):
+    """`batch` HEADERS, then their `batch` RST_STREAM(CANCEL), again and again, on each of
+    `connections` (batch <= the peer's concurrent-stream limit, 100 for HAProxy).
 
     A connection the peer closes is opened again (if `reconnect`) until `seconds` are up;
     each connection stops at max_streams // connections streams.
@@ -218,11 +225,14 @@ def rapid_reset(host, port, connections=4, seconds=10.0, max_streams=20_000_000,
             result.add(connections=1)
             sid = 1
             while time.monotonic() < end and sent < per_conn and not conn.peer_closed:
-                burst = b"".join(
-                    frame(HEADERS, END_HEADERS, s, block) +
-                    frame(RST_STREAM, 0, s, struct.pack(">I", CANCEL))
-                    for s in range(sid, sid + 2 * batch, 2))
-                if not conn.send(burst):
+                # The batch's HEADERS in one write, then their RST_STREAMs in another, so
+                # that a proxy has read (and may have forwarded) each stream before its
+                # reset arrives: a pair in one read may be dropped before any rule sees it.
+                ids = range(sid, sid + 2 * batch, 2)
+                if not conn.send(b"".join(frame(HEADERS, END_HEADERS, s, block) for s in ids)):
+                    break
+                if not conn.send(b"".join(frame(RST_STREAM, 0, s, struct.pack(">I", CANCEL))
+                                          for s in ids)):
                     break
                 sid += 2 * batch
                 sent += batch
