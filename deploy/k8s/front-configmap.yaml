@@ -64,7 +64,8 @@ data:
       # D6, per connection: each connection gets a random id (sess.conn_id) and a request-
       # rate counter of its own (table grpc_conn); past 1,000 requests a second the
       # connection is closed (http-request reject closes an HTTP/2 connection, all its
-      # streams). A rapid reset sends 10,000 to 50,000 a second through HAProxy.
+      # streams). A rapid reset sent 10,000 to 25,000 a second per connection in front_test;
+      # a well-behaved client's calls, one at a time, stay far below.
       tcp-request session set-var(sess.conn_id) uuid
       http-request track-sc0 var(sess.conn_id) table grpc_conn
       http-request reject if { sc0_http_req_rate(grpc_conn) gt 1000 }
@@ -88,8 +89,8 @@ data:
       tcp-request connection reject if { sc1_http_req_rate(http_src) gt 5000 }
       default_backend http_replicas
 
-    # Stick tables: 100k entries each; an idle entry
-    # leaves after its expire time.
+    # Stick tables (the counters above): 100k entries each; an idle entry leaves after its
+    # expire time.
     backend grpc_conn
       stick-table type string len 40 size 100k expire 10s store http_req_rate(1s)
 

@@ -41,8 +41,9 @@ ATTACKER = "127.0.0.2"   # a source of its own: the per-source limits see it apa
 # The bounds asserted through the front (measured values in docs/security.md).
 MAX_SERVER_RSS_GROWTH_MB = {"d6": 100, "d7": 50, "d9": 400}
 MAX_FRONT_RSS_MB = 200
-# Measured through the front: 11-180 ms on a 2-core machine shared with builds (load 8-14);
-# the bare server's probes time out at 5 s. The bound leaves room for that load.
+# Measured through the front: 6-300 ms (740 ms once) on a 2-core machine shared with builds
+# (load 8-14), while the bare server's probes time out at 5 s. The bound leaves room for
+# that load; a probe that fails at all fails the test.
 MAX_HEALTH_P99_MS = 1000
 MAX_CLIENT_ERRORS = 0
 MAX_CLOSE_SECONDS = {"d6": 3.0, "d7": 2.0}
