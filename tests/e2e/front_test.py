@@ -14,7 +14,9 @@ asserted (it is the comparison docs/security.md quotes). The server is killed if
 passes 2 GB. Also: the committed Kubernetes ConfigMap is what render.py prints.
 Run with /usr/bin/python3; EVASION_SERVER and EVASION_PROTO_DIR as in harness.py.
 EVASION_FRONT_ONLY=d6,d7,d9 runs a subset; EVASION_FRONT_SKIP_BARE=1 skips the bare runs;
-EVASION_FRONT_CONFIG=FILE fronts with another haproxy.cfg (to measure a variant).
+EVASION_FRONT_CONFIG=FILE fronts with another haproxy.cfg (to measure a variant);
+EVASION_FRONT_D9_SOURCES=N runs D9 from N addresses at once (measuring; the asserted
+bound is for one).
 """
 
 import os
@@ -108,9 +110,34 @@ def attack(name, host, port, source, seconds):
         return h2_attacks.continuation_flood(host, port, connections=2, seconds=seconds,
                                              max_bytes=512 << 20, source=source)
     if name == "d9":
-        return h2_attacks.incomplete_messages(host, port, connections=4, streams=120,
-                                              seconds=seconds, max_bytes=1200 << 20,
-                                              source=source)
+        sources = int(os.environ.get("EVASION_FRONT_D9_SOURCES", "1"))
+        if sources == 1:
+            return h2_attacks.incomplete_messages(host, port, connections=4, streams=120,
+                                                  seconds=seconds, max_bytes=1200 << 20,
+                                                  source=source)
+        # Measuring mode: the same attack from several addresses at once (127.0.0.2...).
+        import threading
+        results = [None] * sources
+
+        def one(i):
+            results[i] = h2_attacks.incomplete_messages(
+                host, port, connections=4, streams=120, seconds=seconds,
+                max_bytes=(1200 << 20) // sources, source=f"127.0.0.{2 + i}")
+        threads = [threading.Thread(target=one, args=(i,)) for i in range(sources)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        total = results[0]
+        for r in results[1:]:
+            for k in ("connections", "refused", "streams", "bytes_sent", "goaway",
+                      "rst_received", "closed", "stalled"):
+                setattr(total, k, getattr(total, k) + getattr(r, k))
+            total.close_seconds += r.close_seconds
+            total.open_at_end += r.open_at_end
+            total.errors += r.errors
+        total.name += f" from {sources} sources"
+        return total
     raise ValueError(name)
 
 
