@@ -629,6 +629,12 @@ absl::StatusOr<int> HttpService::Start(const std::string& address, int port) {
                             ssl::context::no_tlsv1_1 | ssl::context::single_dh_use);
       impl.tls->use_certificate_chain(asio::buffer(tls->cert_chain_pem));
       impl.tls->use_private_key(asio::buffer(tls->private_key_pem), ssl::context::pem);
+      // Session resumption: OpenSSL refuses to resume (alert 80, internal error) a
+      // session of a context that verifies client certificates but has no session id
+      // context, so every client that offers a cached session fails its handshake.
+      static constexpr unsigned char kSessionIdContext[] = "evasion-https";
+      SSL_CTX_set_session_id_context(impl.tls->native_handle(), kSessionIdContext,
+                                     sizeof(kSessionIdContext) - 1);
       if (!tls->client_ca_pem.empty()) {
         impl.tls->add_certificate_authority(asio::buffer(tls->client_ca_pem));
         impl.tls->set_verify_mode(ssl::verify_peer | ssl::verify_fail_if_no_peer_cert);
