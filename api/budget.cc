@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "api/handlers.h"
+#include "evasion/field_error.h"
 
 namespace evasion::api {
 namespace {
@@ -91,16 +92,17 @@ uint64_t PlanExactFrontierCap(const v1::PlanCaptureRequest& request, const Limit
 }
 
 absl::Status CheckBudget(const CallBudget& budget, const Limits& limits,
-                         absl::string_view field, absl::string_view remedy) {
+                         absl::string_view field, absl::string_view what,
+                         absl::string_view remedy) {
   if (budget.response_bytes > limits.max_response_bytes) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        field, ": the response would be up to ", budget.response_bytes,
+    return FieldError(absl::StatusCode::kResourceExhausted, field, absl::StrCat(
+        what, ": the response would be up to ", budget.response_bytes,
         " bytes, over the limit of ", limits.max_response_bytes,
         " bytes (--max-message-bytes); ", remedy));
   }
   if (budget.memory_bytes > limits.max_call_memory_bytes) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        field, ": the call would need about ", budget.memory_bytes,
+    return FieldError(absl::StatusCode::kResourceExhausted, field, absl::StrCat(
+        what, ": the call would need about ", budget.memory_bytes,
         " bytes of memory, over the limit of ", limits.max_call_memory_bytes,
         " bytes (--max-call-memory-bytes); ", remedy));
   }

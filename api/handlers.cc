@@ -101,7 +101,7 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
   if (!pursuit.ok()) return pursuit.status();
   if (absl::Status s = CheckEvaderLimit(request.evaders_size(), limits); !s.ok()) return s;
   const bool with_intercepts = WantsIntercepts(request);
-  if (absl::Status s = CheckBudget(BudgetOf(request), limits,
+  if (absl::Status s = CheckBudget(BudgetOf(request), limits, "evaders",
                                    absl::StrCat("evaders (", request.evaders_size(), ")"),
                                    with_intercepts ? kNoInterceptsRemedy : kFewerRemedy);
       !s.ok()) {
@@ -168,7 +168,8 @@ absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits
   const int n = request.evaders_size();
   if (absl::Status s = CheckEvaderLimit(n, limits); !s.ok()) return s;
   const bool with_intercepts = WantsIntercepts(request);
-  if (absl::Status s = CheckBudget(BudgetOf(request), limits, absl::StrCat("evaders (", n, ")"),
+  if (absl::Status s = CheckBudget(BudgetOf(request), limits, "evaders",
+                                   absl::StrCat("evaders (", n, ")"),
                                    with_intercepts ? kNoInterceptsRemedy : kFewerRemedy);
       !s.ok()) {
     return s;

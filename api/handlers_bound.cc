@@ -59,13 +59,13 @@ absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& r
         "area", absl::StrCat("area must be finite and > 0 (got ", request.area(), ")"));
   }
   if (request.curve_points() != 0 && !request.include_curve()) {
-    return absl::InvalidArgumentError(absl::StrCat(
+    return InvalidFieldError("curve_points", absl::StrCat(
         "curve_points needs include_curve: true (got curve_points ", request.curve_points(),
         " without it)"));
   }
   if (request.curve_points() == 1) {
-    return absl::InvalidArgumentError(
-        "curve_points must be 0 (every n_max) or >= 2 (got 1)");
+    return InvalidFieldError("curve_points",
+                             "curve_points must be 0 (every n_max) or >= 2 (got 1)");
   }
   {
     const uint64_t rows = CurveRows(request);
@@ -73,7 +73,9 @@ absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& r
         request.curve_points() == 0
             ? absl::StrCat("include_curve (n + 1 = ", rows, " rows)")
             : absl::StrCat("curve_points (", rows, " rows)");
-    if (absl::Status s = CheckBudget(BudgetOf(request), limits, field,
+    if (absl::Status s = CheckBudget(BudgetOf(request), limits,
+                                     request.curve_points() == 0 ? "include_curve" : "curve_points",
+                                     field,
                                      "set curve_points to sample fewer rows");
         !s.ok()) {
       return s;
@@ -130,7 +132,7 @@ absl::StatusOr<v1::CaptureTourResponse> CaptureTour(const v1::CaptureTourRequest
   }
   const bool with_intercepts = WantsIntercepts(request);
   if (absl::Status s = CheckBudget(
-          BudgetOf(request), limits, absl::StrCat("evaders (", n, ")"),
+          BudgetOf(request), limits, "evaders", absl::StrCat("evaders (", n, ")"),
           with_intercepts
               ? "set include_intercepts: false, send fewer evaders or raise the limit"
               : "send fewer evaders or raise the limit");

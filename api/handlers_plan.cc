@@ -27,7 +27,10 @@ absl::StatusOr<PlanMethod> PlanMethodFromProto(int value) {
     case v1::PLAN_METHOD_HEURISTIC:
       return PlanMethod::kHeuristic;
     default:
-      return absl::InvalidArgumentError(absl::StrCat("method: unknown PlanMethod ", value));
+      return InvalidFieldError(
+          "method", absl::StrCat("method must be one of PLAN_METHOD_UNSPECIFIED..",
+                                 "PLAN_METHOD_HEURISTIC (0..", static_cast<int>(v1::PlanMethod_MAX),
+                                 ", got ", value, ")"));
   }
 }
 
@@ -61,7 +64,8 @@ absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(const v1::PlanCaptureRequest
       !s.ok()) {
     return s;
   }
-  if (absl::Status s = CheckBudget(BudgetOf(request), limits, absl::StrCat("evaders (", n, ")"),
+  if (absl::Status s = CheckBudget(BudgetOf(request), limits, "evaders",
+                                   absl::StrCat("evaders (", n, ")"),
                                    "split the evaders across several calls");
       !s.ok()) {
     return s;

@@ -25,6 +25,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "evasion/field_error.h"
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/util/json_util.h"
 
@@ -288,8 +289,13 @@ class Reader {
   }
   // protobuf's wording for a value of the wrong type, which callers already know.
   absl::Status BadValue(absl::string_view shown, absl::string_view type) const {
-    return absl::InvalidArgumentError(
-        absl::StrCat("(", Path(), "): invalid value ", shown, " for type ", type));
+    return AtField(absl::StrCat("invalid value ", shown, " for type ", type));
+  }
+  // An error about the field being read: "(evaders[3].x): <what>", carrying that path
+  // as its FieldError field.
+  absl::Status AtField(absl::string_view what) const {
+    const std::string path = Path();
+    return InvalidFieldError(path, absl::StrCat("(", path, "): ", what));
   }
   // The field being read, e.g. "evaders[3].x", built only for an error message.
   std::string Path() const {
@@ -375,17 +381,16 @@ class Reader {
   // character.
   absl::Status Member(Message* message, const Reflection* r, const FieldPlan& plan, int depth) {
     if (plan.kind == Kind::kMap) {
-      return absl::InvalidArgumentError(absl::StrCat("(", Path(), "): map fields are not supported"));
+      return AtField("map fields are not supported");
     }
     if (!plan.well_known_name.empty()) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "(", Path(), "): well-known type ", plan.well_known_name, " is not supported"));
+      return AtField(
+          absl::StrCat("well-known type ", plan.well_known_name, " is not supported"));
     }
     if (Literal("null")) return absl::OkStatus();  // not set; for a repeated field, empty
     if (const google::protobuf::OneofDescriptor* oneof = plan.real_oneof;
         oneof != nullptr && r->HasOneof(*message, oneof)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("(", Path(), "): oneof ", oneof->name(), " already has a value"));
+      return AtField(absl::StrCat("oneof ", oneof->name(), " already has a value"));
     }
     if (!plan.repeated) return Single(message, r, plan, depth);
     if (Peek() != '[') return Error("a repeated field needs a JSON array");
@@ -866,9 +871,10 @@ absl::Status ParseJson(std::string_view json, google::protobuf::Message* message
   });
   if (!s.ok()) {
     message->Clear();
-    return absl::InvalidArgumentError(absl::StrCat("request body is not valid JSON for ",
-                                                   message->GetDescriptor()->full_name(),
-                                                   ": ", s.message()));
+    // Keeps the field an error names (AtField), for the body's "field" and BadRequest.
+    return InvalidFieldError(ErrorField(s), absl::StrCat("request body is not valid JSON for ",
+                                                         message->GetDescriptor()->full_name(),
+                                                         ": ", s.message()));
   }
   return absl::OkStatus();
 }

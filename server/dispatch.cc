@@ -1,6 +1,5 @@
 #include "server/dispatch.h"
 
-
 #include "server/request_log.h"
 #include "server/status_mapping.h"
 
@@ -10,16 +9,32 @@ std::string_view TransportName(Transport t) {
   return t == Transport::kGrpc ? "grpc" : "http";
 }
 
+namespace {
+
+// A valid enum value's name without `prefix`. `name` must outlive the label (a cached
+// metric series): the *_Name functions return strings the descriptor pool keeps for the
+// life of the process.
+std::string_view WithoutPrefix(std::string_view name, std::string_view prefix) {
+  if (name.substr(0, prefix.size()) == prefix) name.remove_prefix(prefix.size());
+  return name.empty() ? std::string_view("INVALID") : name;
+}
+
+}  // namespace
+
 std::string_view MethodTraits<v1::ComputeStrategyRequest>::Algorithm(
     const v1::ComputeStrategyRequest& r, const absl::Status& status, const Response& response) {
   v1::Algorithm a = status.ok() ? response.algorithm_used() : r.algorithm();
   if (a == v1::ALGORITHM_UNSPECIFIED) a = v1::ALGORITHM_EXACT;
-  // Algorithm_Name returns a reference to a string the descriptor pool keeps for the
-  // life of the process, so the view stays valid (it labels a cached metric series).
-  std::string_view name = v1::Algorithm_Name(a);
-  constexpr std::string_view kPrefix = "ALGORITHM_";
-  if (name.substr(0, kPrefix.size()) == kPrefix) name.remove_prefix(kPrefix.size());
-  return name.empty() ? "UNKNOWN" : name;
+  if (!v1::Algorithm_IsValid(a)) return "INVALID";
+  return WithoutPrefix(v1::Algorithm_Name(a), "ALGORITHM_");
+}
+
+std::string_view MethodTraits<v1::PlanCaptureRequest>::Algorithm(
+    const v1::PlanCaptureRequest& r, const absl::Status& status, const Response& response) {
+  const v1::PlanMethod m = status.ok() ? response.method_used() : r.method();
+  if (m == v1::PLAN_METHOD_UNSPECIFIED) return "AUTO";
+  if (!v1::PlanMethod_IsValid(m)) return "INVALID";
+  return WithoutPrefix(v1::PlanMethod_Name(m), "PLAN_METHOD_");
 }
 
 void Dispatcher::RecordRejected(std::string_view method, Transport transport,

@@ -68,7 +68,8 @@ struct MethodTraits<v1::ComputeStrategyRequest>
     return r.evaders_size() <= 64 && (a == v1::ALGORITHM_UNSPECIFIED ||
                                         a == v1::ALGORITHM_EXACT || a == v1::ALGORITHM_GREEDY);
   }
-  // The algorithm used when known, else the one asked for (UNSPECIFIED means EXACT).
+  // The algorithm used when known, else the one asked for, without the enum's prefix
+  // (UNSPECIFIED means EXACT; INVALID for a number the enum does not define).
   static std::string_view Algorithm(const v1::ComputeStrategyRequest& r,
                                     const absl::Status& status, const Response& response);
 };
@@ -116,12 +117,11 @@ struct MethodTraits<v1::PlanCaptureRequest>
     : MethodTraitsBase<v1::PlanCaptureRequest, v1::PlanCaptureResponse, &api::PlanCapture> {
   static constexpr std::string_view kName = "PlanCapture";
   static constexpr std::string_view kHttpPath = "/v1/plan";
-  // The plan method used when known, else the one asked for. PlanMethod_Name returns a
-  // string the descriptor pool keeps for the life of the process.
+  // The plan method used when known (EXACT, HEURISTIC), else the one asked for, without
+  // the enum's prefix as ComputeStrategy's label: AUTO for PLAN_METHOD_UNSPECIFIED,
+  // INVALID for a number the enum does not define.
   static std::string_view Algorithm(const v1::PlanCaptureRequest& r,
-                                    const absl::Status& status, const Response& response) {
-    return v1::PlanMethod_Name(status.ok() ? response.method_used() : r.method());
-  }
+                                    const absl::Status& status, const Response& response);
 };
 
 class Dispatcher final {

@@ -3,7 +3,10 @@
 #include <chrono>
 #include <memory>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 
+#include "absl/strings/str_cat.h"
 #include "api/wire.h"
 #include "grpc/slice.h"
 #include "grpcpp/support/slice.h"
@@ -43,37 +46,11 @@ absl::Status EvasionGrpcService::Authorize(grpc::CallbackServerContext* context,
   return s;
 }
 
-template <class Request, class Response>
-grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext* context,
-                                                    const Request* request,
-                                                    Response* response) {
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  if (absl::Status s = Authorize(context, MethodTraits<Request>::kName); !s.ok()) {
-    reactor->Finish(ToGrpcStatus(s));
-    return reactor;
-  }
-  // `request` and `response` live until Finish; Finish may be called from any thread.
-  dispatcher_->Submit(Transport::kGrpc, request, response, ControlFor(context),
-                      [reactor](const absl::Status& status) {
-                        reactor->Finish(status.ok() ? grpc::Status::OK : ToGrpcStatus(status));
-                      });
-  return reactor;
-}
-
 namespace {
 
-// One raw InterceptTime call, alive from the parse to Finish: its request and the
-// handler's result.
-struct RawInterceptCall {
-  // User-provided, so that make_unique's value-initialization does not first zero the
-  // whole object, the request's 8 KiB block included (+8 k instructions a call).
-  RawInterceptCall() {}  // NOLINT(modernize-use-equals-default)
-  ArenaRequest<v1::InterceptTimeRequest> request;
-  api::InterceptTimeResult result;
-};
-
 // Parses the call's bytes as protobuf's own deserializer would, from one contiguous slice.
-absl::Status ParseRequest(const grpc::ByteBuffer& bytes, v1::InterceptTimeRequest* request) {
+template <class Request>
+absl::Status ParseRequest(const grpc::ByteBuffer& bytes, Request* request) {
   if (!bytes.Valid() || bytes.Length() == 0) return absl::OkStatus();  // all defaults
   grpc::Slice slice;
   if (!bytes.TrySingleSlice(&slice).ok() && !bytes.DumpToSingleSlice(&slice).ok()) {
@@ -81,44 +58,75 @@ absl::Status ParseRequest(const grpc::ByteBuffer& bytes, v1::InterceptTimeReques
   }
   if (!request->ParseFromArray(slice.begin(), static_cast<int>(slice.size()))) {
     return absl::InvalidArgumentError(
-        "request message is not a valid evasion.v1.InterceptTimeRequest (protobuf wire "
-        "format)");
+        absl::StrCat("request message is not a valid ", Request::descriptor()->full_name(),
+                     " (protobuf wire format, ", slice.size(), " bytes)"));
   }
   return absl::OkStatus();
 }
 
-// The response's bytes in one slice, written by api::WriteWire.
-grpc::ByteBuffer EncodeResponse(const api::InterceptTimeResult& result) {
-  grpc_slice bytes = grpc_slice_malloc(api::WireSize(result));
-  api::WriteWire(result, GRPC_SLICE_START_PTR(bytes));
+// A message's bytes in one slice.
+grpc::ByteBuffer EncodeMessage(const google::protobuf::MessageLite& message) {
+  const std::size_t size = message.ByteSizeLong();
+  grpc_slice bytes = grpc_slice_malloc(size);
+  message.SerializeWithCachedSizesToArray(GRPC_SLICE_START_PTR(bytes));
   grpc::Slice slice(bytes, grpc::Slice::STEAL_REF);
   return grpc::ByteBuffer(&slice, 1);
 }
 
+// One call of a method answered with its generated response message, alive from the
+// parse to Finish.
+template <class Request>
+struct MessageCall {
+  using Result = typename MethodTraits<Request>::Response;
+  // User-provided, so that make_unique's value-initialization does not first zero the
+  // whole object, the request's 8 KiB block included (+8 k instructions a call).
+  MessageCall() {}  // NOLINT(modernize-use-equals-default)
+  static grpc::ByteBuffer Encode(const Result& result) { return EncodeMessage(result); }
+  ArenaRequest<Request> request;
+  Result result;
+};
+
+// One raw InterceptTime call: the handler's result before it becomes a message, encoded
+// by api::WriteWire into the response's one slice.
+struct InterceptCall {
+  using Result = api::InterceptTimeResult;
+  InterceptCall() {}  // NOLINT(modernize-use-equals-default)
+  static grpc::ByteBuffer Encode(const Result& result) {
+    grpc_slice bytes = grpc_slice_malloc(api::WireSize(result));
+    api::WriteWire(result, GRPC_SLICE_START_PTR(bytes));
+    grpc::Slice slice(bytes, grpc::Slice::STEAL_REF);
+    return grpc::ByteBuffer(&slice, 1);
+  }
+  ArenaRequest<v1::InterceptTimeRequest> request;
+  Result result;
+};
+
 }  // namespace
 
-grpc::ServerUnaryReactor* EvasionGrpcService::InterceptTime(grpc::CallbackServerContext* context,
-                                                            const grpc::ByteBuffer* request,
-                                                            grpc::ByteBuffer* response) {
-  using Traits = MethodTraits<v1::InterceptTimeRequest>;
+template <class Call>
+grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext* context,
+                                                    const grpc::ByteBuffer* request,
+                                                    grpc::ByteBuffer* response) {
+  using Request = std::remove_pointer_t<decltype(std::declval<Call&>().request.get())>;
+  using Traits = MethodTraits<Request>;
   const Clock::time_point started = Clock::now();
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  if (absl::Status s = Authorize(context, Traits::kName); !s.ok()) {
+  const auto refuse = [&](const absl::Status& s) {
     reactor->Finish(ToGrpcStatus(s));
     return reactor;
-  }
-  auto call = std::make_unique<RawInterceptCall>();
+  };
+  if (absl::Status s = Authorize(context, Traits::kName); !s.ok()) return refuse(s);
+  auto call = std::make_unique<Call>();
   if (absl::Status s = ParseRequest(*request, call->request.get()); !s.ok()) {
     dispatcher_->RecordRejected(Traits::kName, Transport::kGrpc, s, started);
-    reactor->Finish(ToGrpcStatus(s));
-    return reactor;
+    return refuse(s);
   }
   // `call` and `response` live until `done`; Finish may be called from any thread.
-  RawInterceptCall* c = call.release();
+  Call* c = call.release();
   dispatcher_->Submit(Transport::kGrpc, c->request.get(), &c->result, ControlFor(context),
                       [reactor, c, response](const absl::Status& status) {
                         if (status.ok()) {
-                          grpc::ByteBuffer bytes = EncodeResponse(c->result);
+                          grpc::ByteBuffer bytes = Call::Encode(c->result);
                           response->Swap(&bytes);
                         }
                         delete c;
@@ -128,27 +136,33 @@ grpc::ServerUnaryReactor* EvasionGrpcService::InterceptTime(grpc::CallbackServer
 }
 
 grpc::ServerUnaryReactor* EvasionGrpcService::ComputeStrategy(
-    grpc::CallbackServerContext* context, const v1::ComputeStrategyRequest* request,
-    v1::ComputeStrategyResponse* response) {
-  return Serve(context, request, response);
+    grpc::CallbackServerContext* context, const grpc::ByteBuffer* request,
+    grpc::ByteBuffer* response) {
+  return Serve<MessageCall<v1::ComputeStrategyRequest>>(context, request, response);
+}
+
+grpc::ServerUnaryReactor* EvasionGrpcService::InterceptTime(grpc::CallbackServerContext* context,
+                                                            const grpc::ByteBuffer* request,
+                                                            grpc::ByteBuffer* response) {
+  return Serve<InterceptCall>(context, request, response);
 }
 
 grpc::ServerUnaryReactor* EvasionGrpcService::UpperBound(grpc::CallbackServerContext* context,
-                                                         const v1::UpperBoundRequest* request,
-                                                         v1::UpperBoundResponse* response) {
-  return Serve(context, request, response);
+                                                         const grpc::ByteBuffer* request,
+                                                         grpc::ByteBuffer* response) {
+  return Serve<MessageCall<v1::UpperBoundRequest>>(context, request, response);
 }
 
-grpc::ServerUnaryReactor* EvasionGrpcService::CaptureTour(
-    grpc::CallbackServerContext* context, const v1::CaptureTourRequest* request,
-    v1::CaptureTourResponse* response) {
-  return Serve(context, request, response);
+grpc::ServerUnaryReactor* EvasionGrpcService::CaptureTour(grpc::CallbackServerContext* context,
+                                                          const grpc::ByteBuffer* request,
+                                                          grpc::ByteBuffer* response) {
+  return Serve<MessageCall<v1::CaptureTourRequest>>(context, request, response);
 }
 
-grpc::ServerUnaryReactor* EvasionGrpcService::PlanCapture(
-    grpc::CallbackServerContext* context, const v1::PlanCaptureRequest* request,
-    v1::PlanCaptureResponse* response) {
-  return Serve(context, request, response);
+grpc::ServerUnaryReactor* EvasionGrpcService::PlanCapture(grpc::CallbackServerContext* context,
+                                                          const grpc::ByteBuffer* request,
+                                                          grpc::ByteBuffer* response) {
+  return Serve<MessageCall<v1::PlanCaptureRequest>>(context, request, response);
 }
 
 }  // namespace evasion::server

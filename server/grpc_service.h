@@ -1,8 +1,9 @@
 // evasion.v1.EvasionService over gRPC (callback API): each RPC builds a CallControl from
 // its CallbackServerContext (deadline, IsCancelled), submits the request to the
 // Dispatcher's compute queue and returns; the worker that computes it finishes the call.
-// No gRPC thread waits for a computation. InterceptTime is served raw: its response is
-// encoded by api/wire.h from the core's result. Thread-safe; holds only pointers.
+// No gRPC thread waits for a computation. Every method is served raw (the service parses
+// the request's bytes and encodes the response's); InterceptTime's response is encoded
+// by api/wire.h from the core's result. Thread-safe; holds only pointers.
 #ifndef EVASION_SERVER_GRPC_SERVICE_H_
 #define EVASION_SERVER_GRPC_SERVICE_H_
 
@@ -13,7 +14,6 @@
 #include "evasion/v1/evasion.grpc.pb.h"
 #include "google/protobuf/arena.h"
 #include "grpcpp/support/byte_buffer.h"
-#include "grpcpp/support/message_allocator.h"
 #include "server/auth.h"
 #include "server/dispatch.h"
 
@@ -45,38 +45,18 @@ class ArenaRequest {
   Request* request_;
 };
 
-// Gives each call's request an ArenaRequest. The response stays on the heap, so that the
-// handler's heap result is swapped in (an Arena message would turn the swap into a deep
-// copy). Thread-safe (stateless).
-template <class Request, class Response>
-class ArenaRequestAllocator final : public grpc::MessageAllocator<Request, Response> {
- public:
-  grpc::MessageHolder<Request, Response>* AllocateMessages() override { return new Holder; }
-
- private:
-  class Holder final : public grpc::MessageHolder<Request, Response> {
-   public:
-    Holder() {
-      this->set_request(request_.get());
-      this->set_response(&response_);
-    }
-    void Release() override { delete this; }
-
-   private:
-    ArenaRequest<Request> request_;
-    Response response_;
-  };
-};
-
-// The service: every method through the generated callback API, but InterceptTime raw
-// (its request and response as bytes), so that its answer is encoded straight from the
+// The service: every method registered raw (its request and response as bytes), so
+// that the service parses each request itself and a malformed one is answered
+// INVALID_ARGUMENT naming its message type, counted and logged like any other refusal
+// (through the generated path it was UNIMPLEMENTED with an empty message). The request
+// is parsed onto an ArenaRequest. InterceptTime's answer is encoded straight from the
 // core's result (api/wire.h) rather than built as a message of 2n sub-messages and then
 // serialized: that took about a third of a call's instructions at n = 100.
-using EvasionServiceBase = v1::EvasionService::WithCallbackMethod_ComputeStrategy<
+using EvasionServiceBase = v1::EvasionService::WithRawCallbackMethod_ComputeStrategy<
     v1::EvasionService::WithRawCallbackMethod_InterceptTime<
-        v1::EvasionService::WithCallbackMethod_UpperBound<
-            v1::EvasionService::WithCallbackMethod_CaptureTour<
-                v1::EvasionService::WithCallbackMethod_PlanCapture<
+        v1::EvasionService::WithRawCallbackMethod_UpperBound<
+            v1::EvasionService::WithRawCallbackMethod_CaptureTour<
+                v1::EvasionService::WithRawCallbackMethod_PlanCapture<
                     v1::EvasionService::Service>>>>>;
 
 class EvasionGrpcService final : public EvasionServiceBase {
@@ -90,35 +70,34 @@ class EvasionGrpcService final : public EvasionServiceBase {
       : dispatcher_(dispatcher),
         abort_(abort),
         max_deadline_ms_(max_deadline_ms),
-        tokens_(tokens) {
-    SetMessageAllocatorFor_ComputeStrategy(&strategy_allocator_);
-    SetMessageAllocatorFor_UpperBound(&bound_allocator_);
-    SetMessageAllocatorFor_CaptureTour(&tour_allocator_);
-    SetMessageAllocatorFor_PlanCapture(&plan_allocator_);
-  }
+        tokens_(tokens) {}
 
+  // Each parses its bytes (INVALID_ARGUMENT when they are no valid request message of the
+  // method's type) and answers with its response's bytes.
   grpc::ServerUnaryReactor* ComputeStrategy(grpc::CallbackServerContext* context,
-                                            const v1::ComputeStrategyRequest* request,
-                                            v1::ComputeStrategyResponse* response) override;
-  // Raw: parses the request itself (INVALID_ARGUMENT when the bytes are no
-  // InterceptTimeRequest) and answers with api::WriteWire's bytes.
+                                            const grpc::ByteBuffer* request,
+                                            grpc::ByteBuffer* response) override;
+  // The answer is api::WriteWire's bytes.
   grpc::ServerUnaryReactor* InterceptTime(grpc::CallbackServerContext* context,
                                           const grpc::ByteBuffer* request,
                                           grpc::ByteBuffer* response) override;
   grpc::ServerUnaryReactor* UpperBound(grpc::CallbackServerContext* context,
-                                       const v1::UpperBoundRequest* request,
-                                       v1::UpperBoundResponse* response) override;
+                                       const grpc::ByteBuffer* request,
+                                       grpc::ByteBuffer* response) override;
   grpc::ServerUnaryReactor* CaptureTour(grpc::CallbackServerContext* context,
-                                        const v1::CaptureTourRequest* request,
-                                        v1::CaptureTourResponse* response) override;
+                                        const grpc::ByteBuffer* request,
+                                        grpc::ByteBuffer* response) override;
   grpc::ServerUnaryReactor* PlanCapture(grpc::CallbackServerContext* context,
-                                        const v1::PlanCaptureRequest* request,
-                                        v1::PlanCaptureResponse* response) override;
+                                        const grpc::ByteBuffer* request,
+                                        grpc::ByteBuffer* response) override;
 
  private:
-  template <class Request, class Response>
+  // Authorizes, parses and submits one call. `Call` holds the parsed request (`request`,
+  // an ArenaRequest) and what the handler fills (`result`); `Call::Encode(result)` makes
+  // the response's bytes.
+  template <class Call>
   grpc::ServerUnaryReactor* Serve(grpc::CallbackServerContext* context,
-                                  const Request* request, Response* response);
+                                  const grpc::ByteBuffer* request, grpc::ByteBuffer* response);
   CallControl ControlFor(grpc::CallbackServerContext* context) const;
   // With tokens set, checks the call's `authorization` metadata; a refusal is recorded
   // against `method` and the status returned.
@@ -128,11 +107,6 @@ class EvasionGrpcService final : public EvasionServiceBase {
   const std::atomic<bool>* abort_;
   int64_t max_deadline_ms_;
   const TokenSet* tokens_;
-  ArenaRequestAllocator<v1::ComputeStrategyRequest, v1::ComputeStrategyResponse>
-      strategy_allocator_;
-  ArenaRequestAllocator<v1::UpperBoundRequest, v1::UpperBoundResponse> bound_allocator_;
-  ArenaRequestAllocator<v1::CaptureTourRequest, v1::CaptureTourResponse> tour_allocator_;
-  ArenaRequestAllocator<v1::PlanCaptureRequest, v1::PlanCaptureResponse> plan_allocator_;
 };
 
 }  // namespace evasion::server

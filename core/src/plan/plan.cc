@@ -252,8 +252,9 @@ absl::StatusOr<PlanResult> PlanCapture(const PlanProblem& problem, const PlanOpt
   const std::size_t n = problem.evaders.size();
   const std::size_t k = problem.pursuers.size();
   if (k > options.max_pursuers) {
-    return absl::ResourceExhaustedError(absl::StrCat("pursuers: at most ", options.max_pursuers,
-                                                     " are allowed (got ", k, ")"));
+    return FieldError(absl::StatusCode::kResourceExhausted, "pursuers",
+                      absl::StrCat("pursuers: at most ", options.max_pursuers,
+                                   " are allowed (got ", k, ")"));
   }
   const std::size_t exact_limit =
       k == 1 ? options.max_exact_evaders : options.max_exact_evaders_multi;
@@ -262,15 +263,15 @@ absl::StatusOr<PlanResult> PlanCapture(const PlanProblem& problem, const PlanOpt
     method = n <= exact_limit ? PlanMethod::kExact : PlanMethod::kHeuristic;
   }
   if (method == PlanMethod::kExact && n > exact_limit) {
-    return absl::ResourceExhaustedError(absl::StrCat(
+    return FieldError(absl::StatusCode::kResourceExhausted, "evaders", absl::StrCat(
         "evaders: EXACT planning allows at most ", exact_limit, " evaders with ",
         k == 1 ? "one pursuer" : "several pursuers", " (got ", n,
         "); use PLAN_METHOD_HEURISTIC"));
   }
   if (n > options.max_heuristic_evaders) {
-    return absl::ResourceExhaustedError(absl::StrCat("evaders: planning allows at most ",
-                                                     options.max_heuristic_evaders,
-                                                     " evaders (got ", n, ")"));
+    return FieldError(absl::StatusCode::kResourceExhausted, "evaders",
+                      absl::StrCat("evaders: planning allows at most ",
+                                   options.max_heuristic_evaders, " evaders (got ", n, ")"));
   }
   const Instance inst = plan_internal::MakeInstance(problem);
   internal::InterruptPoller poller(options.interrupt, 1024);

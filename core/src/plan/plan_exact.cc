@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "evasion/field_error.h"
 #include "plan/plan_internal.h"
 
 namespace evasion::plan_internal {
@@ -154,7 +155,7 @@ absl::Status SubsetDp(const Instance& inst, Point start, const SubsetDpOptions& 
           if (c.dropped) continue;
           const uint32_t gid = static_cast<uint32_t>(out->back.size());
           if (out->back.size() >= opt.max_frontiers) {
-            return absl::ResourceExhaustedError(absl::StrCat(
+            return FieldError(absl::StatusCode::kResourceExhausted, "evaders", absl::StrCat(
                 "evaders: EXACT planning kept more than ", opt.max_frontiers,
                 " frontiers (the max_exact_frontiers limit) at ", m + 1, " of ", n,
                 " evaders; use PLAN_METHOD_HEURISTIC"));
