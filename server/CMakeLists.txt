@@ -28,6 +28,7 @@ add_library(evasion_server_lib
   compute_pool.cc
   dispatch.cc
   grpc_service.cc
+  health_service.cc
   http_service.cc
   interrupt.cc
   metrics.cc

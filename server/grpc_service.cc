@@ -111,10 +111,20 @@ grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext*
   using Traits = MethodTraits<Request>;
   const Clock::time_point started = Clock::now();
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  // Counted before the check, so that Shutdown, which stops accepting and then waits for
+  // the count to reach 0, never misses a call that passed it.
+  calls_.fetch_add(1);
   const auto refuse = [&](const absl::Status& s) {
     reactor->Finish(ToGrpcStatus(s));
+    calls_.fetch_sub(1);
     return reactor;
   };
+  if (!accepting_.load()) {
+    absl::Status s = absl::UnavailableError(
+        "server shutting down: it takes no new calls; retry on another replica");
+    dispatcher_->RecordRejected(Traits::kName, Transport::kGrpc, s, started);
+    return refuse(s);
+  }
   if (absl::Status s = Authorize(context, Traits::kName); !s.ok()) return refuse(s);
   auto call = std::make_unique<Call>();
   if (absl::Status s = ParseRequest(*request, call->request.get()); !s.ok()) {
@@ -124,13 +134,14 @@ grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext*
   // `call` and `response` live until `done`; Finish may be called from any thread.
   Call* c = call.release();
   dispatcher_->Submit(Transport::kGrpc, c->request.get(), &c->result, ControlFor(context),
-                      [reactor, c, response](const absl::Status& status) {
+                      [this, reactor, c, response](const absl::Status& status) {
                         if (status.ok()) {
                           grpc::ByteBuffer bytes = Call::Encode(c->result);
                           response->Swap(&bytes);
                         }
                         delete c;
                         reactor->Finish(status.ok() ? grpc::Status::OK : ToGrpcStatus(status));
+                        calls_.fetch_sub(1);
                       });
   return reactor;
 }

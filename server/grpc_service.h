@@ -91,6 +91,11 @@ class EvasionGrpcService final : public EvasionServiceBase {
                                         const grpc::ByteBuffer* request,
                                         grpc::ByteBuffer* response) override;
 
+  // Shutdown: every later call is refused with UNAVAILABLE (counted and logged), and
+  // CallsInFlight() counts down to 0 as the accepted ones call Finish.
+  void StopAccepting() { accepting_.store(false); }
+  int CallsInFlight() const { return calls_.load(); }
+
  private:
   // Authorizes, parses and submits one call. `Call` holds the parsed request (`request`,
   // an ArenaRequest) and what the handler fills (`result`); `Call::Encode(result)` makes
@@ -107,6 +112,8 @@ class EvasionGrpcService final : public EvasionServiceBase {
   const std::atomic<bool>* abort_;
   int64_t max_deadline_ms_;
   const TokenSet* tokens_;
+  std::atomic<bool> accepting_{true};
+  std::atomic<int> calls_{0};  // accepted calls that have not called Finish yet
 };
 
 }  // namespace evasion::server

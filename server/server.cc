@@ -9,11 +9,10 @@
 #include "absl/strings/str_cat.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
-#include "grpcpp/health_check_service_interface.h"
-#include "grpc/health/v1/health.pb.h"
 #include "prometheus/exposer.h"
 #include "server/dispatch.h"
 #include "server/grpc_service.h"
+#include "server/health_service.h"
 #include "server/http_service.h"
 #include "server/metrics.h"
 #include "server/request_log.h"
@@ -67,12 +66,12 @@ absl::Status EvasionServer::Start() {
     metrics_port_ = ports.empty() ? options_.metrics_port : ports.front();
   }
 
-  grpc::EnableDefaultHealthCheckService(true);
+  // The project's own Health service (server/health_service.h), not gRPC's default one:
+  // that one cannot end its Watch streams, so an open Watch held shutdown for the whole
+  // drain and never saw NOT_SERVING.
+  grpc::EnableDefaultHealthCheckService(false);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
-  // grpc++'s health service does not register grpc/health/v1/health.proto with the
-  // generated pool; touching one of its generated messages links that file in (from
-  // evasion_third_party_proto), so reflection resolves the Health service it lists.
-  (void)grpc::health::v1::HealthCheckRequest::descriptor();
+  health_ = std::make_unique<HealthService>();
   grpc_service_ = std::make_unique<EvasionGrpcService>(dispatcher_.get(), &abort_,
                                                        options_.max_deadline_ms, tokens);
   grpc::ServerBuilder builder;
@@ -98,6 +97,7 @@ absl::Status EvasionServer::Start() {
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MIN_POLLERS, 1);
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, 2);
   builder.RegisterService(grpc_service_.get());
+  builder.RegisterService(health_.get());
   grpc_server_ = builder.BuildAndStart();
   if (grpc_server_ == nullptr || grpc_port_ <= 0) {
     grpc_server_.reset();
@@ -105,9 +105,8 @@ absl::Status EvasionServer::Start() {
                                                options_.bind_address, ":",
                                                options_.grpc_port, " (in use?)"));
   }
-  grpc::HealthCheckServiceInterface* health = grpc_server_->GetHealthCheckService();
-  health->SetServingStatus(kServiceName, true);
-  health->SetServingStatus(true);
+  health_->SetServingStatus(kServiceName, true);
+  health_->SetServingStatus("", true);
 
   if (options_.http_port >= 0) {
     // TLS and tokens on the HTTP port through its security hook (server/http_security.h).
@@ -176,13 +175,23 @@ void EvasionServer::Shutdown() {
   };
   std::thread grpc_thread, http_thread;
   if (grpc_server_) {
-    grpc_server_->GetHealthCheckService()->SetServingStatus(kServiceName, false);
+    // NOT_SERVING to every Watch stream, which then ends: an idle Watch must not hold
+    // the drain below.
+    health_->Shutdown();
+    grpc_service_->StopAccepting();
     ++running;
     grpc_thread = std::thread([&] {
-      // Refuses new calls now; cancels calls still running at the deadline.
-      grpc_server_->Shutdown(std::chrono::system_clock::now() +
-                             std::chrono::duration_cast<std::chrono::system_clock::duration>(
-                                 drain));
+      // The calls in flight get the drain. Only then grpc's Shutdown, with a short
+      // grace for the last answers to leave: with the drain's deadline it would also
+      // wait, after its GOAWAY, for every idle client to close its connection (seconds
+      // for grpcio; the whole drain for a client that never acknowledges the GOAWAY's
+      // ping), then cancel. Past its deadline it cancels what is left and disconnects.
+      constexpr auto kGrace = std::chrono::milliseconds(250);
+      while (grpc_service_->CallsInFlight() > 0 &&
+             std::chrono::steady_clock::now() < drain_deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      grpc_server_->Shutdown(std::chrono::system_clock::now() + kGrace);
       done();
     });
   }

@@ -24,6 +24,7 @@ namespace evasion::server {
 
 class Dispatcher;
 class EvasionGrpcService;
+class HealthService;
 class HttpService;
 class Metrics;
 
@@ -67,6 +68,7 @@ class EvasionServer final {
   std::unique_ptr<Metrics> metrics_;
   std::unique_ptr<Dispatcher> dispatcher_;
   std::unique_ptr<EvasionGrpcService> grpc_service_;
+  std::unique_ptr<HealthService> health_;
   std::unique_ptr<grpc::Server> grpc_server_;
   std::unique_ptr<HttpService> http_;
   std::unique_ptr<prometheus::Exposer> exposer_;

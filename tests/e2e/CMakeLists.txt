@@ -11,8 +11,9 @@ endif()
 # security: TLS, mutual TLS, tokens (needs openssl); limits: bounded work per request.
 find_program(EVASION_OPENSSL openssl)
 set(EVASION_E2E_TESTS grpc_interop http shutdown edge keepalive plan limits openapi)
-# issue 18's protocol cases: malformed bytes, field errors and metric labels.
-list(APPEND EVASION_E2E_TESTS protocol)
+# issue 18's protocol cases: Watch at shutdown, malformed bytes, field errors and metric
+# labels, TLS resumption.
+list(APPEND EVASION_E2E_TESTS health_watch protocol)
 if(EVASION_OPENSSL)
   list(APPEND EVASION_E2E_TESTS security tls_resume)
 else()
