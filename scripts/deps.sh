@@ -11,6 +11,7 @@ EVASION_APT_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libboost-dev libssl-dev openssl libnanoflann-dev
   python3 python3-grpcio python3-grpc-tools
+  python3-h2  # tests/e2e/one_connection_test.py reads the server's HTTP/2 SETTINGS
   grpc-proto golang-go golang-google-grpc-dev
   chromium chromium-driver python3-selenium  # tests/web: the playground in a real browser
   curl jq ca-certificates

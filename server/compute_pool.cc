@@ -5,6 +5,12 @@
 #include "absl/strings/str_cat.h"
 
 namespace evasion::server {
+namespace {
+
+// The pool whose compute slot this thread holds, if any (see ReleaseSlot).
+thread_local const ComputePool* t_slot_of = nullptr;
+
+}  // namespace
 
 ComputePool::ComputePool(int workers, int max_queued)
     : max_queued_(max_queued), free_slots_(workers) {
@@ -45,10 +51,13 @@ bool ComputePool::TryTakeSlot() {
   std::lock_guard<std::mutex> lock(mu_);
   if (stop_ || free_slots_ == 0 || !queue_.empty()) return false;
   --free_slots_;
+  t_slot_of = this;
   return true;
 }
 
 void ComputePool::ReleaseSlot() {
+  if (t_slot_of != this) return;
+  t_slot_of = nullptr;
   bool waiting;
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -69,12 +78,16 @@ void ComputePool::WorkerLoop() {
     Entry e = std::move(queue_.front());
     queue_.pop_front();
     lock.unlock();
+    t_slot_of = this;
     // A call that expired or lost its client while queued ends here without computing.
     const absl::Status s = CheckCall(e.control);
-    e.job(e.control, s);
+    e.job(e.control, s);  // may free the slot itself (ReleaseSlot) before it answers
     e = Entry{};  // destroy the job (and what it holds) outside the lock
     lock.lock();
-    ++free_slots_;
+    if (t_slot_of == this) {
+      t_slot_of = nullptr;
+      ++free_slots_;
+    }
   }
 }
 

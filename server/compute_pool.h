@@ -42,6 +42,10 @@ class ComputePool final {
   // For calls whose cost is bounded small (see MethodTraits::kInline), so a transport
   // thread is held for microseconds only.
   bool TryTakeSlot();
+  // Frees the compute slot the calling thread holds (a worker running its job, or an
+  // inline caller after TryTakeSlot); a no-op when it holds none (the watcher, or a second
+  // call). A job calls it before it answers its client, so that a client which sends its
+  // next call on receiving an answer never finds the answered call's slot still taken.
   void ReleaseSlot();
 
   int workers() const { return static_cast<int>(threads_.size()); }

@@ -182,6 +182,7 @@ void Dispatcher::Submit(Transport transport, const Request* request, Out* respon
     Finish(m, Traits::kName, transport, n, Traits::Algorithm(*request, status, *response),
            status, started);
     in_flight->Decrement();
+    pool_.ReleaseSlot();  // before the answer: the client may send its next call at once
     done(status);
   };
   if (Traits::Inline(*request) && pool_.TryTakeSlot()) {

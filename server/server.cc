@@ -83,9 +83,12 @@ absl::Status EvasionServer::Start() {
   builder.SetMaxSendMessageSize(static_cast<int>(options_.max_message_bytes));
   // The service uses the callback API: no gRPC thread waits for a computation, the
   // dispatcher queues up to --max-queued calls and sheds the rest with UNAVAILABLE.
-  // Advertising workers + max_queued streams per connection lets a client on one
-  // connection hold itself back before the server would shed its calls.
-  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, workers + options_.max_queued);
+  // Advertising workers + max_queued streams per connection, plus kHealthStreamHeadroom
+  // for health checks and reflection, lets a client on one connection hold itself back
+  // before the server would shed its calls, and leaves a health check on a connection
+  // full of computing calls a stream of its own (docs/service.md, "Sizing a client").
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS,
+                             workers + options_.max_queued + kHealthStreamHeadroom);
   // Keepalive: clients may ping every 10 s (Kubernetes' common advice), with or without
   // calls in flight; 5 s leaves room for timer jitter. A client pinging faster still gets
   // GOAWAY after GRPC_ARG_HTTP2_MAX_PING_STRIKES bad pings.

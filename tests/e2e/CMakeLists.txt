@@ -11,9 +11,9 @@ endif()
 # security: TLS, mutual TLS, tokens (needs openssl); limits: bounded work per request.
 find_program(EVASION_OPENSSL openssl)
 set(EVASION_E2E_TESTS grpc_interop http shutdown edge keepalive plan limits openapi)
-# issue 18's protocol cases: Watch at shutdown, malformed bytes, field errors and metric
-# labels, TLS resumption.
-list(APPEND EVASION_E2E_TESTS health_watch protocol)
+# issue 18's protocol cases: Watch at shutdown, malformed bytes and field errors, one
+# connection at the advertised width (python3-h2 reads the SETTINGS), TLS resumption.
+list(APPEND EVASION_E2E_TESTS health_watch protocol one_connection)
 if(EVASION_OPENSSL)
   list(APPEND EVASION_E2E_TESTS security tls_resume)
 else()

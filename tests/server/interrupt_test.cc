@@ -212,5 +212,32 @@ TEST(ComputePool, PastMaxQueuedIsRefusedAtOnceWithUnavailable) {
   for (const auto& s : statuses) EXPECT_TRUE(s.ok()) << s;
 }
 
+// A job frees its slot before it answers its client (Dispatcher::Submit), so a client that
+// sends its next call on the answer finds room although the worker has not returned yet.
+TEST(ComputePool, SlotReleasedByItsJobAdmitsTheNextCallBeforeTheJobReturns) {
+  ComputePool pool(1, 0);
+  std::promise<void> answered;
+  std::promise<void> finish;
+  std::shared_future<void> finish_f = finish.get_future().share();
+  ASSERT_TRUE(pool.Submit(CallControl{}, [&](const CallControl&, const absl::Status&) {
+                    pool.ReleaseSlot();
+                    pool.ReleaseSlot();  // a second release frees nothing more
+                    answered.set_value();
+                    finish_f.wait();
+                  }).ok());
+  answered.get_future().wait();
+  Probe p;
+  EXPECT_TRUE(pool.Submit(CallControl{}, p.Recording()).ok());
+  CallControl c;
+  ComputePool::Job refused = p.Recording();
+  EXPECT_EQ(pool.Submit(std::move(c), std::move(refused)).code(),
+            absl::StatusCode::kUnavailable);  // the one slot, not two
+  finish.set_value();
+  const auto statuses = p.WaitFor(1);
+  ASSERT_EQ(statuses.size(), 1u);
+  EXPECT_TRUE(statuses[0].ok()) << statuses[0];
+  EXPECT_TRUE(SlotBecomesFree(pool));
+}
+
 }  // namespace
 }  // namespace evasion::server
