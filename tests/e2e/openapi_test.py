@@ -3,7 +3,8 @@
 docs/openapi.json; every path and method in it answers 200 to a small valid request whose
 body uses only the schema's property names (with the schema's types and enum values), and
 whose response uses only the response schema's names; the server advertises no /v1 route
-the schema lacks; the description needs no token while the API does."""
+the schema lacks; the description needs no token while the API does, and it declares
+bearer security on exactly the operations that need a token."""
 
 import json
 import os
@@ -159,6 +160,30 @@ class OpenApiE2eTest(unittest.TestCase):
                 {"Authorization": "Bearer tok-openapi-0123456789",
                  "Content-Type": "application/json"})
             self.assertEqual(status, 200, text)
+
+    def test_bearer_security_is_declared_on_every_operation_that_needs_a_token(self):
+        doc = json.loads(self.fetch())
+        self.assertEqual(doc["securityDefinitions"],
+                         {"bearer": {"type": "apiKey", "in": "header", "name": "Authorization",
+                                     "description": doc["securityDefinitions"]["bearer"]
+                                     .get("description", "")}})
+        self.assertIn("Bearer", doc["securityDefinitions"]["bearer"]["description"])
+        # No document-wide requirement: a route that needs no token declares none.
+        self.assertNotIn("security", doc)
+        with harness.Server("--auth-token-file", self.token_file) as secured:
+            for path, item in doc["paths"].items():
+                for method, op in item.items():
+                    with self.subTest(path=path, method=method):
+                        # The declaration says what the server does: no token, 401.
+                        status, text, _ = harness.http(method.upper(), secured.url(path),
+                                                       json.dumps(SAMPLES[op["operationId"]]))
+                        self.assertEqual(status, 401, text)
+                        self.assertEqual(op.get("security"), [{"bearer": []}], op)
+            # The routes outside the description need none.
+            for path in ("/healthz", "/readyz", "/v1/openapi.json", "/"):
+                status, text, _ = harness.http("GET", secured.url(path))
+                self.assertEqual(status, 200, f"{path}: {text[:200]}")
+                self.assertNotIn(path, doc["paths"])
 
 
 if __name__ == "__main__":
