@@ -133,6 +133,20 @@ TEST(Handlers, BoundAndTourErrorsCarryTheirField) {
   Limits limits;
   limits.max_tour_points = 4;
   EXPECT_THAT(CaptureTour(TourRequest(5), limits), HasErrorField("evaders"));
+  // curve_points, and the response-size refusal of the curve (issue 18).
+  b = BoundRequest();
+  b.set_include_curve(true);
+  b.set_curve_points(1);
+  EXPECT_THAT(UpperBound(b, Limits{}), HasErrorField("curve_points"));
+  b = BoundRequest();
+  b.set_curve_points(10);
+  EXPECT_THAT(UpperBound(b, Limits{}), HasErrorField("curve_points"));
+  b = BoundRequest();
+  b.set_n(10'000'000);
+  b.set_include_curve(true);
+  EXPECT_THAT(UpperBound(b, Limits{}), StatusIs(absl::StatusCode::kResourceExhausted,
+                                                HasSubstr("include_curve")));
+  EXPECT_THAT(UpperBound(b, Limits{}), HasErrorField("include_curve"));
 }
 
 TEST(UpperBoundHandler, StopsWhenInterrupted) {

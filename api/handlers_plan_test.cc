@@ -121,7 +121,8 @@ TEST(PlanCaptureHandler, BadInputNamesTheField) {
   EXPECT_THAT(PlanCapture(umax, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("u_max")));
   v1::PlanCaptureRequest method = r;
   method.set_method(static_cast<v1::PlanMethod>(9));
-  EXPECT_THAT(PlanCapture(method, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("method")));
+  EXPECT_THAT(PlanCapture(method, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("method must be one of PLAN_METHOD_UNSPECIFIED..PLAN_METHOD_HEURISTIC (0..2, got 9)")));
+  EXPECT_THAT(PlanCapture(method, Limits{}), ::evasion::testing::HasErrorField("method"));
   v1::PlanCaptureRequest nan = r;
   nan.mutable_evaders(2)->set_x(std::nan(""));
   EXPECT_THAT(PlanCapture(nan, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("evaders[2].x")));
@@ -135,6 +136,7 @@ TEST(PlanCaptureHandler, LimitsGiveResourceExhausted) {
   v1::PlanCaptureRequest exact = PlanRequest(6, 1);
   exact.set_method(v1::PLAN_METHOD_EXACT);
   EXPECT_THAT(PlanCapture(exact, limits), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("EXACT planning allows at most 5 evaders")));
+  EXPECT_THAT(PlanCapture(exact, limits), ::evasion::testing::HasErrorField("evaders"));
   v1::PlanCaptureRequest automatic = PlanRequest(6, 1);
   absl::StatusOr<v1::PlanCaptureResponse> got = PlanCapture(automatic, limits);
   ASSERT_TRUE(got.ok());

@@ -15,6 +15,7 @@
 
 #include "api/handlers.h"
 #include "api/test_util.h"
+#include "evasion/field_error.h"
 #include "evasion/v1/evasion.pb.h"
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/descriptor.pb.h"
@@ -103,6 +104,15 @@ TEST(ParseJson, RejectsUnknownEnumNames) {
   // Lower case is not the proto3 mapping either.
   EXPECT_EQ(ParseJson(R"({"algorithm":"algorithm_exact"})", &r).code(),
             absl::StatusCode::kInvalidArgument);
+}
+
+TEST(ParseJson, AValueOfTheWrongTypeCarriesItsFieldPath) {
+  v1::ComputeStrategyRequest r;
+  const absl::Status s = ParseJson(R"({"evaders":[{"x":1},{"x":2,"y":"north"}]})", &r);
+  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("(evaders[1].y)")));
+  EXPECT_EQ(ErrorField(s), "evaders[1].y");
+  // A syntax error is about no field.
+  EXPECT_EQ(ErrorField(ParseJson(R"({"evaders": [})", &r)), "");
 }
 
 TEST(ParseJson, UnknownEnumNumbersNeverReachTheCore) {

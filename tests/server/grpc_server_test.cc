@@ -122,7 +122,7 @@ TEST_F(GrpcServerTest, InterceptTimeMatchesTheHandlerOverSeededRequests) {
 }
 
 // Bytes that are no InterceptTimeRequest: INVALID_ARGUMENT naming the message, counted and
-// logged like every refusal (gRPC's own parser would have answered INTERNAL, uncounted).
+// logged like every refusal (every method parses its own bytes: server/grpc_service.h).
 TEST_F(GrpcServerTest, UnparsableInterceptTimeBytesAreInvalidArgumentAndCounted) {
   grpc::GenericStub generic(channel_);
   const char garbage[] = {'\x12', '\x7f', '\x01'};  // field 2, length 127, one byte left
