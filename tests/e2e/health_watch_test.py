@@ -14,6 +14,7 @@ import unittest
 import grpc
 
 import harness
+from rss_guard import RssGuard
 
 STUBS = harness.load_stubs()
 health_pb = STUBS["health_pb2"]
@@ -43,7 +44,8 @@ def take(q, timeout=5):
 
 class HealthWatchTest(unittest.TestCase):
     def test_sigterm_sends_not_serving_to_every_watch_then_ends_it_and_exits_fast(self):
-        with harness.Server("--drain-seconds", "10") as server:
+        with harness.Server("--drain-seconds", "10") as server, \
+                RssGuard(server.proc, 1 << 30) as guard:
             channel = grpc.insecure_channel(server.grpc_target())
             stub = health_grpc.HealthStub(channel)
             streams = {name: queue.Queue() for name in ("", SERVICE, "no.such.Service")}
@@ -71,9 +73,10 @@ class HealthWatchTest(unittest.TestCase):
             stopped = server.find_event("stopped")
             self.assertIsNotNone(stopped, server.read_log())
             self.assertIsNone(server.find_event("drain_deadline_passed"), server.read_log())
+        self.assertIsNone(guard.tripped, guard.tripped)
 
     def test_check_answers_and_unknown_names_are_not_found(self):
-        with harness.Server() as server:
+        with harness.Server() as server, RssGuard(server.proc, 1 << 30) as guard:
             with grpc.insecure_channel(server.grpc_target()) as channel:
                 stub = health_grpc.HealthStub(channel)
                 for name in ("", SERVICE):
@@ -83,6 +86,7 @@ class HealthWatchTest(unittest.TestCase):
                     stub.Check(health_pb.HealthCheckRequest(service="no.such.Service"), timeout=5)
                 self.assertEqual(e.exception.code(), grpc.StatusCode.NOT_FOUND)
                 self.assertIn("no.such.Service", e.exception.details())
+        self.assertIsNone(guard.tripped, guard.tripped)
 
 
 if __name__ == "__main__":

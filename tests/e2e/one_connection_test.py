@@ -8,7 +8,7 @@ grpcio and python3-h2 (raw HTTP/2) as clients:
   in under 100 ms (p99 of 50 probes on that same channel);
 - a client that keeps exactly workers + max_queued calls in flight, sending the next one as
   soon as an answer arrives, is never shed (no UNAVAILABLE, evasion_requests_shed_total 0),
-  with --workers=1 --max-queued=2 and with --workers=2 --max-queued=16.
+  with --workers=1 --max-queued=2 (heavy calls) and --workers=2 --max-queued=16 (a mix).
 """
 
 import socket
@@ -157,10 +157,14 @@ class OneConnectionTest(unittest.TestCase):
         self.assertEqual(set(codes), {grpc.StatusCode.OK}, codes)
 
     def test_a_client_at_the_advertised_width_is_never_shed(self):
-        codes, shed, lat = self.run_case(2, 16, 4000, light_request, 10)
-        print(f"workers=2 max_queued=16: 4000 calls 18 in flight: codes {codes}; shed {shed}")
+        # A mix: every fourth call computes for tens of milliseconds, the others for less
+        # than one. Before a job freed its slot ahead of its answer, 209 of these 1,200
+        # calls were shed.
+        mix = lambda i: heavy_request() if i % 4 == 0 else light_request(i)
+        codes, shed, lat = self.run_case(2, 16, 1200, mix, 10)
+        print(f"workers=2 max_queued=16: 1200 calls 18 in flight: codes {codes}; shed {shed}")
         self.assertEqual(shed, 0)
-        self.assertEqual(codes, {grpc.StatusCode.OK: 4000})
+        self.assertEqual(codes, {grpc.StatusCode.OK: 1200})
 
 
 if __name__ == "__main__":
