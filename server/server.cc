@@ -1,5 +1,10 @@
 #include "server/server.h"
 
+#include <netdb.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <exception>
@@ -25,6 +30,27 @@
 #endif
 
 namespace evasion::server {
+namespace {
+
+// Opens and closes one TCP connection to address:port (the wildcard addresses mean
+// loopback); errors are ignored. Used to wake a listener blocked in poll.
+void Knock(const std::string& address, int port) {
+  const std::string host =
+      address == "0.0.0.0" ? "127.0.0.1" : address == "::" ? "::1" : address;
+  addrinfo hints{};
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_NUMERICHOST | AI_NUMERICSERV;
+  addrinfo* found = nullptr;
+  if (getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &found) != 0) return;
+  const int fd = socket(found->ai_family, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd >= 0) {
+    (void)connect(fd, found->ai_addr, found->ai_addrlen);
+    close(fd);
+  }
+  freeaddrinfo(found);
+}
+
+}  // namespace
 
 EvasionServer::EvasionServer(ServerOptions options) : options_(std::move(options)) {}
 
@@ -218,7 +244,23 @@ void EvasionServer::Shutdown() {
   if (grpc_thread.joinable()) grpc_thread.join();
   if (http_thread.joinable()) http_thread.join();
   if (grpc_server_) grpc_server_->Wait();
-  exposer_.reset();
+  if (exposer_) {
+    // civetweb's listener polls its socket with a 2 s timeout and sees the stop flag only
+    // when that poll returns, so closing took 0-2 s; a connection wakes it at once.
+    const std::string& address = options_.metrics_bind_address.empty()
+                                     ? options_.bind_address
+                                     : options_.metrics_bind_address;
+    std::atomic<bool> closed{false};
+    std::thread knocker([&] {
+      while (!closed.load()) {
+        Knock(address, metrics_port_);
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    });
+    exposer_.reset();
+    closed.store(true);
+    knocker.join();
+  }
   LogEvent(spdlog::level::info, "stopped", {});
 }
 
