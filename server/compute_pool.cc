@@ -1,5 +1,6 @@
 #include "server/compute_pool.h"
 
+#include <string>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -34,10 +35,14 @@ absl::Status ComputePool::Submit(CallControl&& control, Job&& job) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     // Free slots take entries at once, so only the excess over them waits.
-    if (stop_ || static_cast<int>(queue_.size()) >= max_queued_ + free_slots_) {
+    if (stop_ ||
+        static_cast<int>(queue_.size()) >= max_queued_ + control.extra_queued + free_slots_) {
       return absl::UnavailableError(absl::StrCat(
           "server overloaded: all --workers = ", threads_.size(),
           " compute slots are busy and --max-queued = ", max_queued_,
+          control.extra_queued > 0
+              ? absl::StrCat(" (+", control.extra_queued, " for gRPC)")
+              : std::string(),
           " calls already wait; retry later or on another replica"));
     }
     queue_.push_back(Entry{std::move(control), std::move(job)});

@@ -34,7 +34,7 @@ class ComputePool final {
 
   // Accepts the call (OK; `control` and `job` are moved from) or refuses it at once with
   // UNAVAILABLE naming both limits, leaving `control` and `job` untouched for the caller,
-  // when every worker is busy and `max_queued` calls already wait.
+  // when every worker is busy and `max_queued` + `control.extra_queued` calls already wait.
   absl::Status Submit(CallControl&& control, Job&& job);
 
   // Takes a compute slot for the calling thread when one is free and nobody waits (true):

@@ -133,7 +133,9 @@ grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext*
   }
   // `call` and `response` live until `done`; Finish may be called from any thread.
   Call* c = call.release();
-  dispatcher_->Submit(Transport::kGrpc, c->request.get(), &c->result, ControlFor(context),
+  CallControl control = ControlFor(context);
+  control.extra_queued = kHealthStreamHeadroom;
+  dispatcher_->Submit(Transport::kGrpc, c->request.get(), &c->result, std::move(control),
                       [this, reactor, c, response](const absl::Status& status) {
                         if (status.ok()) {
                           grpc::ByteBuffer bytes = Call::Encode(c->result);

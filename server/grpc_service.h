@@ -19,6 +19,12 @@
 
 namespace evasion::server {
 
+// Streams per gRPC connection advertised beyond workers + max_queued, for calls that
+// never take a compute slot (health checks, reflection). gRPC calls may also queue this
+// many beyond --max-queued (CallControl::extra_queued), so that a client on one
+// connection, which can never have more calls open than advertised, is never shed.
+inline constexpr int kHealthStreamHeadroom = 8;
+
 // A request on a protobuf Arena whose first block lives in this object: one heap
 // allocation per call instead of one per repeated Point. 8 KiB hold a request of about
 // 200 evaders; larger ones continue on the heap. Not copyable or movable (the Arena

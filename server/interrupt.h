@@ -28,6 +28,10 @@ struct CallControl {
   Clock::duration deadline_slack = std::chrono::milliseconds(50);
   // Set by the server when the drain period of a shutdown has run out. May be null.
   const std::atomic<bool>* abort = nullptr;
+  // Calls of this transport that may wait beyond --max-queued (ComputePool::Submit):
+  // gRPC's kHealthStreamHeadroom, so that one connection's advertised streams never
+  // overflow the queue. 0 for HTTP.
+  int extra_queued = 0;
 };
 
 // Polled order: abort (UNAVAILABLE), deadline (DEADLINE_EXCEEDED), client gone

@@ -30,9 +30,6 @@ class Metrics;
 
 // The service name registered with grpc.health.v1.
 inline constexpr char kServiceName[] = "evasion.v1.EvasionService";
-// Streams per gRPC connection advertised beyond workers + max_queued, for calls that
-// never take a compute slot (health checks, reflection).
-inline constexpr int kHealthStreamHeadroom = 8;
 
 class EvasionServer final {
  public:

@@ -6,8 +6,8 @@ grpcio and python3-h2 (raw HTTP/2) as clients:
   health and reflection);
 - a Health.Check on a connection that carries workers + max_queued computing calls answers
   in under 100 ms (p99 of 50 probes on that same channel);
-- a client that keeps exactly workers + max_queued calls in flight, sending the next one as
-  soon as an answer arrives, is never shed (no UNAVAILABLE, evasion_requests_shed_total 0),
+- a client that keeps exactly workers + max_queued calls in flight (or all the advertised
+  streams), sending the next one as soon as an answer arrives, is never shed (no UNAVAILABLE, evasion_requests_shed_total 0),
   with --workers=1 --max-queued=2 (heavy calls) and --workers=2 --max-queued=16 (a mix).
 """
 
@@ -116,7 +116,7 @@ class Window:
 
 class OneConnectionTest(unittest.TestCase):
     def run_case(self, workers, max_queued, count, make_request, probes,
-                 stop_after_probes=False):
+                 stop_after_probes=False, width=None):
         with harness.Server("--workers", str(workers), "--max-queued", str(max_queued)) as server:
             with RssGuard(server.proc, RSS_BOUND) as guard:
                 self.assertEqual(advertised_streams(server.grpc_port),
@@ -125,14 +125,15 @@ class OneConnectionTest(unittest.TestCase):
                 stub = pb_grpc.EvasionServiceStub(channel)
                 health = health_grpc.HealthStub(channel)
                 health.Check(health_pb.HealthCheckRequest(), timeout=5)  # connected
-                window = Window(stub, workers + max_queued, count, make_request).start()
+                window = Window(stub, width or workers + max_queued, count,
+                                make_request).start()
                 latencies = []
                 time.sleep(0.2)  # the window is full
                 for _ in range(probes):
                     if window.done.is_set():
                         break
                     t = time.perf_counter()
-                    r = health.Check(health_pb.HealthCheckRequest(service=""), timeout=5)
+                    r = health.Check(health_pb.HealthCheckRequest(service=""), timeout=30)
                     latencies.append(time.perf_counter() - t)
                     self.assertEqual(r.status, health_pb.HealthCheckResponse.SERVING)
                     time.sleep(0.02)
@@ -165,6 +166,16 @@ class OneConnectionTest(unittest.TestCase):
         print(f"workers=2 max_queued=16: 1200 calls 18 in flight: codes {codes}; shed {shed}")
         self.assertEqual(shed, 0)
         self.assertEqual(codes, {grpc.StatusCode.OK: 1200})
+
+    def test_a_client_at_the_whole_advertised_width_is_never_shed(self):
+        # All workers + max_queued + 8 streams computing: gRPC calls may queue 8 beyond
+        # --max-queued, so one connection cannot overflow the queue (health then waits for
+        # a stream in the client, as the docs say).
+        mix = lambda i: heavy_request() if i % 4 == 0 else light_request(i)
+        codes, shed, _ = self.run_case(1, 2, 300, mix, 0, width=1 + 2 + HEADROOM)
+        print(f"workers=1 max_queued=2: 300 calls 11 in flight: codes {codes}; shed {shed}")
+        self.assertEqual(shed, 0)
+        self.assertEqual(codes, {grpc.StatusCode.OK: 300})
 
 
 if __name__ == "__main__":

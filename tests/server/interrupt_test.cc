@@ -239,5 +239,32 @@ TEST(ComputePool, SlotReleasedByItsJobAdmitsTheNextCallBeforeTheJobReturns) {
   EXPECT_TRUE(SlotBecomesFree(pool));
 }
 
+// gRPC calls may queue CallControl::extra_queued beyond max_queued (a connection's
+// health headroom); HTTP calls (0) may not.
+TEST(ComputePool, ExtraQueuedAdmitsThatManyMoreCallsOfItsTransport) {
+  Probe p;
+  ComputePool pool(1, 1);
+  ASSERT_TRUE(pool.Submit(CallControl{}, p.Blocking()).ok());
+  ASSERT_EQ(p.WaitFor(1).size(), 1u);
+  ASSERT_TRUE(pool.Submit(CallControl{}, p.Recording()).ok());  // the one queued
+  CallControl http;
+  ComputePool::Job refused = p.Recording();
+  EXPECT_EQ(pool.Submit(std::move(http), std::move(refused)).code(),
+            absl::StatusCode::kUnavailable);
+  for (int i = 0; i < 2; ++i) {
+    CallControl grpc;
+    grpc.extra_queued = 2;
+    EXPECT_TRUE(pool.Submit(std::move(grpc), p.Recording()).ok()) << i;
+  }
+  CallControl third;
+  third.extra_queued = 2;
+  ComputePool::Job over = p.Recording();
+  const absl::Status s = pool.Submit(std::move(third), std::move(over));
+  EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable);
+  EXPECT_THAT(s.message(), HasSubstr("--max-queued = 1 (+2 for gRPC)"));
+  p.Release();
+  EXPECT_EQ(p.WaitFor(4).size(), 4u);
+}
+
 }  // namespace
 }  // namespace evasion::server
