@@ -1,5 +1,10 @@
 #include "server/server.h"
 
+#include <netdb.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <exception>
@@ -10,11 +15,10 @@
 #include "absl/strings/str_cat.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
-#include "grpcpp/health_check_service_interface.h"
-#include "grpc/health/v1/health.pb.h"
 #include "prometheus/exposer.h"
 #include "server/dispatch.h"
 #include "server/grpc_service.h"
+#include "server/health_service.h"
 #include "server/http_service.h"
 #include "server/metrics.h"
 #include "server/request_log.h"
@@ -27,6 +31,27 @@
 #endif
 
 namespace evasion::server {
+namespace {
+
+// Opens and closes one TCP connection to address:port (the wildcard addresses mean
+// loopback); errors are ignored. Used to wake a listener blocked in poll.
+void Knock(const std::string& address, int port) {
+  const std::string host =
+      address == "0.0.0.0" ? "127.0.0.1" : address == "::" ? "::1" : address;
+  addrinfo hints{};
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_NUMERICHOST | AI_NUMERICSERV;
+  addrinfo* found = nullptr;
+  if (getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &found) != 0) return;
+  const int fd = socket(found->ai_family, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd >= 0) {
+    (void)connect(fd, found->ai_addr, found->ai_addrlen);
+    close(fd);
+  }
+  freeaddrinfo(found);
+}
+
+}  // namespace
 
 EvasionServer::EvasionServer(ServerOptions options) : options_(std::move(options)) {}
 
@@ -72,12 +97,12 @@ absl::Status EvasionServer::Start() {
     metrics_port_ = ports.empty() ? options_.metrics_port : ports.front();
   }
 
-  grpc::EnableDefaultHealthCheckService(true);
+  // The project's own Health service (server/health_service.h), not gRPC's default one:
+  // that one cannot end its Watch streams, so an open Watch held shutdown for the whole
+  // drain and never saw NOT_SERVING.
+  grpc::EnableDefaultHealthCheckService(false);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
-  // grpc++'s health service does not register grpc/health/v1/health.proto with the
-  // generated pool; touching one of its generated messages links that file in (from
-  // evasion_third_party_proto), so reflection resolves the Health service it lists.
-  (void)grpc::health::v1::HealthCheckRequest::descriptor();
+  health_ = std::make_unique<HealthService>();
   grpc_service_ = std::make_unique<EvasionGrpcService>(dispatcher_.get(), &abort_,
                                                        options_.max_deadline_ms, tokens);
   grpc::ServerBuilder builder;
@@ -89,9 +114,12 @@ absl::Status EvasionServer::Start() {
   builder.SetMaxSendMessageSize(static_cast<int>(options_.max_message_bytes));
   // The service uses the callback API: no gRPC thread waits for a computation, the
   // dispatcher queues up to --max-queued calls and sheds the rest with UNAVAILABLE.
-  // Advertising workers + max_queued streams per connection lets a client on one
-  // connection hold itself back before the server would shed its calls.
-  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, workers + options_.max_queued);
+  // Advertising workers + max_queued streams per connection, plus kHealthStreamHeadroom
+  // for health checks and reflection, lets a client on one connection hold itself back
+  // before the server would shed its calls, and leaves a health check on a connection
+  // full of computing calls a stream of its own (docs/service.md, "Sizing a client").
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS,
+                             workers + options_.max_queued + kHealthStreamHeadroom);
   // Keepalive: clients may ping every 10 s (Kubernetes' common advice), with or without
   // calls in flight; 5 s leaves room for timer jitter. A client pinging faster still gets
   // GOAWAY after GRPC_ARG_HTTP2_MAX_PING_STRIKES bad pings.
@@ -103,6 +131,7 @@ absl::Status EvasionServer::Start() {
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MIN_POLLERS, 1);
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, 2);
   builder.RegisterService(grpc_service_.get());
+  builder.RegisterService(health_.get());
   grpc_server_ = builder.BuildAndStart();
   if (grpc_server_ == nullptr || grpc_port_ <= 0) {
     grpc_server_.reset();
@@ -110,9 +139,8 @@ absl::Status EvasionServer::Start() {
                                                options_.bind_address, ":",
                                                options_.grpc_port, " (in use?)"));
   }
-  grpc::HealthCheckServiceInterface* health = grpc_server_->GetHealthCheckService();
-  health->SetServingStatus(kServiceName, true);
-  health->SetServingStatus(true);
+  health_->SetServingStatus(kServiceName, true);
+  health_->SetServingStatus("", true);
 
   if (options_.http_port >= 0) {
     // TLS and tokens on the HTTP port through its security hook (server/http_security.h).
@@ -181,13 +209,23 @@ void EvasionServer::Shutdown() {
   };
   std::thread grpc_thread, http_thread;
   if (grpc_server_) {
-    grpc_server_->GetHealthCheckService()->SetServingStatus(kServiceName, false);
+    // NOT_SERVING to every Watch stream, which then ends: an idle Watch must not hold
+    // the drain below.
+    health_->Shutdown();
+    grpc_service_->StopAccepting();
     ++running;
     grpc_thread = std::thread([&] {
-      // Refuses new calls now; cancels calls still running at the deadline.
-      grpc_server_->Shutdown(std::chrono::system_clock::now() +
-                             std::chrono::duration_cast<std::chrono::system_clock::duration>(
-                                 drain));
+      // The calls in flight get the drain. Only then grpc's Shutdown, with a short
+      // grace for the last answers to leave: with the drain's deadline it would also
+      // wait, after its GOAWAY, for every idle client to close its connection (seconds
+      // for grpcio; the whole drain for a client that never acknowledges the GOAWAY's
+      // ping), then cancel. Past its deadline it cancels what is left and disconnects.
+      constexpr auto kGrace = std::chrono::milliseconds(250);
+      while (grpc_service_->CallsInFlight() > 0 &&
+             std::chrono::steady_clock::now() < drain_deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      grpc_server_->Shutdown(std::chrono::system_clock::now() + kGrace);
       done();
     });
   }
@@ -211,7 +249,23 @@ void EvasionServer::Shutdown() {
   if (grpc_thread.joinable()) grpc_thread.join();
   if (http_thread.joinable()) http_thread.join();
   if (grpc_server_) grpc_server_->Wait();
-  exposer_.reset();
+  if (exposer_) {
+    // civetweb's listener polls its socket with a 2 s timeout and sees the stop flag only
+    // when that poll returns, so closing took 0-2 s; a connection wakes it at once.
+    const std::string& address = options_.metrics_bind_address.empty()
+                                     ? options_.bind_address
+                                     : options_.metrics_bind_address;
+    std::atomic<bool> closed{false};
+    std::thread knocker([&] {
+      while (!closed.load()) {
+        Knock(address, metrics_port_);
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    });
+    exposer_.reset();
+    closed.store(true);
+    knocker.join();
+  }
   LogEvent(spdlog::level::info, "stopped", {});
 }
 

@@ -11,12 +11,15 @@ endif()
 # security: TLS, mutual TLS, tokens (needs openssl); limits: bounded work per request.
 find_program(EVASION_OPENSSL openssl)
 set(EVASION_E2E_TESTS grpc_interop http shutdown edge keepalive plan limits openapi)
+# issue 18's protocol cases: Watch at shutdown, malformed bytes and field errors, one
+# connection at the advertised width (python3-h2 reads the SETTINGS), TLS resumption.
+list(APPEND EVASION_E2E_TESTS health_watch protocol one_connection)
 if(EVASION_OPENSSL)
-  list(APPEND EVASION_E2E_TESTS security)
+  list(APPEND EVASION_E2E_TESTS security tls_resume)
   # issue 17's HTTP rows (D1-D5, L1, L2, L4): bounded attacks, about 30 s.
   list(APPEND EVASION_E2E_TESTS hardening_http)
 else()
-  message(WARNING "tests/e2e: openssl not found; e2e_security, e2e_hardening_http not registered")
+  message(WARNING "tests/e2e: openssl not found; e2e_security, e2e_tls_resume, e2e_hardening_http not registered")
 endif()
 foreach(test IN LISTS EVASION_E2E_TESTS)
   add_test(NAME e2e_${test}
