@@ -5,6 +5,7 @@ add_library(evasion_api
   convert.cc
   handlers.cc
   handlers_bound.cc
+  admission.cc
   budget.cc
   handlers_plan.cc
   json.cc
@@ -19,5 +20,6 @@ if(EVASION_BUILD_TESTS)
   evasion_test(api_json_test json_test.cc evasion_api)
   evasion_test(api_robustness_test robustness_test.cc evasion_api)
   evasion_test(api_budget_test budget_test.cc evasion_api)
+  evasion_test(api_admission_test admission_test.cc evasion_api)
   evasion_test(api_wire_test wire_test.cc evasion_api)
 endif()

@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
+#include "api/admission.h"
 #include "api/budget.h"
 #include "api/convert.h"
 #include "evasion/field_error.h"
@@ -15,16 +16,8 @@
 namespace evasion::api {
 namespace {
 
-constexpr char kNoInterceptsRemedy[] =
-    "set include_intercepts: false, send fewer evaders or raise the limit";
-constexpr char kFewerRemedy[] = "send fewer evaders or raise the limit";
-
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-absl::Status CheckEvaderLimit(int n, const Limits& limits) {
-  return CheckLimit("evaders", static_cast<uint64_t>(n), limits.max_evaders, " per request");
 }
 
 }  // namespace
@@ -99,20 +92,10 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
   if (!algorithm.ok()) return algorithm.status();
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
-  if (absl::Status s = CheckEvaderLimit(request.evaders_size(), limits); !s.ok()) return s;
+  // The server ran these when the call arrived (api/admission.h); the CLI has not.
+  if (absl::Status s = Admit(request, limits); !s.ok()) return s;
   const bool with_intercepts = WantsIntercepts(request);
-  if (absl::Status s = CheckBudget(BudgetOf(request), limits,
-                                   absl::StrCat("evaders (", request.evaders_size(), ")"),
-                                   with_intercepts ? kNoInterceptsRemedy : kFewerRemedy);
-      !s.ok()) {
-    return s;
-  }
   if (request.seq_grec_max_passes() != 0) {
-    if (absl::Status s = CheckLimit("seq_grec_max_passes", request.seq_grec_max_passes(),
-                                    limits.max_seq_grec_passes);
-        !s.ok()) {
-      return s;
-    }
     options.seq_grec_max_passes = static_cast<int>(request.seq_grec_max_passes());
   }
   options.algorithm = *algorithm;
@@ -165,14 +148,8 @@ absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
-  const int n = request.evaders_size();
-  if (absl::Status s = CheckEvaderLimit(n, limits); !s.ok()) return s;
+  if (absl::Status s = Admit(request, limits); !s.ok()) return s;
   const bool with_intercepts = WantsIntercepts(request);
-  if (absl::Status s = CheckBudget(BudgetOf(request), limits, absl::StrCat("evaders (", n, ")"),
-                                   with_intercepts ? kNoInterceptsRemedy : kFewerRemedy);
-      !s.ok()) {
-    return s;
-  }
   absl::StatusOr<std::optional<SpeedRange>> range = SpeedRangeFromProto(request);
   if (!range.ok()) return range.status();
 

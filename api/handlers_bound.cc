@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "api/admission.h"
 #include "api/budget.h"
 #include "api/convert.h"
 #include "api/handlers.h"
@@ -67,18 +68,8 @@ absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& r
     return absl::InvalidArgumentError(
         "curve_points must be 0 (every n_max) or >= 2 (got 1)");
   }
-  {
-    const uint64_t rows = CurveRows(request);
-    const std::string field =
-        request.curve_points() == 0
-            ? absl::StrCat("include_curve (n + 1 = ", rows, " rows)")
-            : absl::StrCat("curve_points (", rows, " rows)");
-    if (absl::Status s = CheckBudget(BudgetOf(request), limits, field,
-                                     "set curve_points to sample fewer rows");
-        !s.ok()) {
-      return s;
-    }
-  }
+  // The response budget; the server ran this when the call arrived (api/admission.h).
+  if (absl::Status s = Admit(request, limits); !s.ok()) return s;
   UpperBoundParams params;
   params.n = request.n();
   params.u_min = request.u_min();
@@ -123,20 +114,9 @@ absl::StatusOr<v1::CaptureTourResponse> CaptureTour(const v1::CaptureTourRequest
                                                     const Interrupt& interrupt) {
   const auto start = std::chrono::steady_clock::now();
   const int n = request.evaders_size();
-  if (absl::Status s = CheckLimit("evaders", static_cast<uint64_t>(n), limits.max_tour_points,
-                                  " for CaptureTour");
-      !s.ok()) {
-    return s;
-  }
+  // The server ran these when the call arrived (api/admission.h); the CLI has not.
+  if (absl::Status s = Admit(request, limits); !s.ok()) return s;
   const bool with_intercepts = WantsIntercepts(request);
-  if (absl::Status s = CheckBudget(
-          BudgetOf(request), limits, absl::StrCat("evaders (", n, ")"),
-          with_intercepts
-              ? "set include_intercepts: false, send fewer evaders or raise the limit"
-              : "send fewer evaders or raise the limit");
-      !s.ok()) {
-    return s;
-  }
   if (request.max_passes() > kMaxKicksPerPoint) {
     return InvalidFieldError("max_passes", absl::StrCat("max_passes must be <= ", kMaxKicksPerPoint,
                                                         " (got ", request.max_passes(), ")"));

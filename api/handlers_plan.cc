@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "api/admission.h"
 #include "api/budget.h"
 #include "api/convert.h"
 #include "api/handlers.h"
@@ -50,22 +51,8 @@ absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(const v1::PlanCaptureRequest
                                                     const Interrupt& interrupt) {
   const auto start = std::chrono::steady_clock::now();
   // Empty pursuers or evaders are refused by PlanProblem::Validate, the one check.
-  const int n = request.evaders_size();
-  if (absl::Status s = CheckLimit("evaders", static_cast<uint64_t>(n), limits.max_plan_evaders,
-                                  " for PlanCapture");
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s = CheckLimit("pursuers", static_cast<uint64_t>(request.pursuers_size()),
-                                  limits.max_plan_pursuers, " for PlanCapture");
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s = CheckBudget(BudgetOf(request), limits, absl::StrCat("evaders (", n, ")"),
-                                   "split the evaders across several calls");
-      !s.ok()) {
-    return s;
-  }
+  // The server ran these when the call arrived (api/admission.h); the CLI has not.
+  if (absl::Status s = Admit(request, limits); !s.ok()) return s;
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
   absl::StatusOr<PlanMethod> method = PlanMethodFromProto(request.method());

@@ -1,0 +1,162 @@
+// Admission (api/admission.h): each request type is refused past each of its count and
+// size limits with the handler's own status (the same code and message, compared with the
+// handler's answer to the same request), admitted just inside them, and never refused for
+// a field only the handler validates.
+#include "api/admission.h"
+
+#include <cstdint>
+
+#include "absl/status/status.h"
+#include "api/budget.h"
+#include "api/handlers.h"
+#include "evasion/testing/status_matchers.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace evasion::api {
+namespace {
+
+using ::evasion::testing::StatusIs;
+using ::testing::HasSubstr;
+
+template <class Request>
+void AddEvaders(Request* r, int n) {
+  for (int i = 0; i < n; ++i) {
+    v1::Point* e = r->add_evaders();
+    e->set_x(1.0 + i);
+    e->set_y(2.0);
+  }
+}
+
+// Admit's refusal is the handler's: same code, same message.
+template <class Request, class Handler>
+void ExpectSameAsHandler(const Request& r, const Limits& l, Handler handler) {
+  const absl::Status admitted = Admit(r, l);
+  ASSERT_FALSE(admitted.ok());
+  const absl::Status handled = handler(r, l).status();
+  EXPECT_EQ(admitted.code(), handled.code());
+  EXPECT_EQ(admitted.message(), handled.message());
+}
+
+TEST(Admit, ComputeStrategyPastMaxEvadersIsTheHandlersRefusal) {
+  Limits l;
+  l.max_evaders = 3;
+  v1::ComputeStrategyRequest r;
+  AddEvaders(&r, 3);
+  EXPECT_TRUE(Admit(r, l).ok());
+  AddEvaders(&r, 1);
+  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
+                                    HasSubstr("exceeds the limit of 3")));
+  ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return ComputeStrategy(q, m); });
+}
+
+TEST(Admit, ComputeStrategyPastTheResponseBudgetNamesTheFlag) {
+  Limits l;
+  v1::ComputeStrategyRequest r;
+  AddEvaders(&r, 100);
+  l.max_response_bytes = BudgetOf(r).response_bytes;
+  EXPECT_TRUE(Admit(r, l).ok());
+  l.max_response_bytes -= 1;
+  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
+                                    HasSubstr("--max-message-bytes")));
+  ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return ComputeStrategy(q, m); });
+}
+
+TEST(Admit, ComputeStrategyPastMaxSeqGrecPassesIsRefused) {
+  Limits l;
+  v1::ComputeStrategyRequest r;
+  AddEvaders(&r, 2);
+  r.set_seq_grec_max_passes(l.max_seq_grec_passes);
+  EXPECT_TRUE(Admit(r, l).ok());
+  r.set_seq_grec_max_passes(l.max_seq_grec_passes + 1);
+  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
+                                    HasSubstr("seq_grec_max_passes")));
+  ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return ComputeStrategy(q, m); });
+}
+
+TEST(Admit, InterceptTimePastTheMemoryBudgetNamesTheFlag) {
+  Limits l;
+  v1::InterceptTimeRequest r;
+  AddEvaders(&r, 50);
+  l.max_call_memory_bytes = BudgetOf(r).memory_bytes;
+  EXPECT_TRUE(Admit(r, l).ok());
+  l.max_call_memory_bytes -= 1;
+  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
+                                    HasSubstr("--max-call-memory-bytes")));
+  ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return InterceptTime(q, m); });
+}
+
+TEST(Admit, UpperBoundPastMaxBoundNAndTheCurveBudget) {
+  Limits l;
+  l.max_bound_n = 1000;
+  v1::UpperBoundRequest r;
+  r.set_area(1.0);
+  r.set_n(1001);
+  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
+                                    HasSubstr("n: 1001 exceeds the limit of 1000")));
+  ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return UpperBound(q, m); });
+  r.set_n(1000);
+  r.set_include_curve(true);
+  l.max_response_bytes = BudgetOf(r).response_bytes - 1;
+  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
+                                    HasSubstr("include_curve (n + 1 = 1001 rows)")));
+  ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return UpperBound(q, m); });
+  r.set_curve_points(10);
+  EXPECT_TRUE(Admit(r, l).ok());
+}
+
+TEST(Admit, UpperBoundLeavesAnInvalidCurvePointsToTheHandler) {
+  Limits l;
+  l.max_response_bytes = 1;  // every budget is over it
+  v1::UpperBoundRequest r;
+  r.set_area(1.0);
+  r.set_n(100);
+  r.set_include_curve(true);
+  r.set_curve_points(1);
+  EXPECT_TRUE(Admit(r, l).ok());
+  EXPECT_THAT(UpperBound(r, l).status(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                                  HasSubstr("curve_points")));
+}
+
+TEST(Admit, CaptureTourPastMaxTourPointsIsTheHandlersRefusal) {
+  Limits l;
+  l.max_tour_points = 5;
+  v1::CaptureTourRequest r;
+  AddEvaders(&r, 5);
+  EXPECT_TRUE(Admit(r, l).ok());
+  AddEvaders(&r, 1);
+  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
+                                    HasSubstr("for CaptureTour")));
+  ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return CaptureTour(q, m); });
+}
+
+TEST(Admit, PlanCapturePastMaxPlanEvadersAndPursuers) {
+  Limits l;
+  l.max_plan_evaders = 4;
+  l.max_plan_pursuers = 2;
+  v1::PlanCaptureRequest r;
+  AddEvaders(&r, 4);
+  r.add_pursuers();
+  r.add_pursuers();
+  EXPECT_TRUE(Admit(r, l).ok());
+  r.add_pursuers();
+  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
+                                    HasSubstr("pursuers: 3 exceeds the limit of 2")));
+  ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return PlanCapture(q, m); });
+  r.mutable_pursuers()->RemoveLast();
+  AddEvaders(&r, 1);
+  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
+                                    HasSubstr("evaders: 5 exceeds the limit of 4")));
+  ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return PlanCapture(q, m); });
+}
+
+TEST(Admit, EmptyEvadersPastTheDefaultLimitAreRefused) {
+  Limits l;  // max_evaders = 100000
+  v1::ComputeStrategyRequest r;
+  for (int i = 0; i < 100'001; ++i) r.add_evaders();
+  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
+                                    HasSubstr("evaders: 100001 exceeds the limit of 100000")));
+}
+
+}  // namespace
+}  // namespace evasion::api
