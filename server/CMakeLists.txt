@@ -30,6 +30,7 @@ add_library(evasion_server_lib
   grpc_service.cc
   http_service.cc
   interrupt.cc
+  listener_check.cc
   metrics.cc
   options.cc
   request_log.cc

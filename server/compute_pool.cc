@@ -6,8 +6,8 @@
 
 namespace evasion::server {
 
-ComputePool::ComputePool(int workers, int max_queued)
-    : max_queued_(max_queued), free_slots_(workers) {
+ComputePool::ComputePool(int workers, int max_queued, int64_t max_queued_bytes)
+    : max_queued_(max_queued), max_queued_bytes_(max_queued_bytes), free_slots_(workers) {
   threads_.reserve(static_cast<std::size_t>(workers));
   for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { WorkerLoop(); });
   watcher_ = std::thread([this] { WatcherLoop(); });
@@ -24,7 +24,7 @@ ComputePool::~ComputePool() {
   watcher_.join();
 }
 
-absl::Status ComputePool::Submit(CallControl&& control, Job&& job) {
+absl::Status ComputePool::Submit(CallControl&& control, Job&& job, int64_t bytes) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     // Free slots take entries at once, so only the excess over them waits.
@@ -34,11 +34,25 @@ absl::Status ComputePool::Submit(CallControl&& control, Job&& job) {
           " compute slots are busy and --max-queued = ", max_queued_,
           " calls already wait; retry later or on another replica"));
     }
-    queue_.push_back(Entry{std::move(control), std::move(job)});
+    // An entry a free slot takes at once counts too: it is held in memory all the same.
+    if (bytes > max_queued_bytes_ - queued_bytes_) {
+      return absl::UnavailableError(absl::StrCat(
+          "server overloaded: the calls waiting for a compute slot already hold ",
+          queued_bytes_, " bytes of requests; this one (", bytes,
+          " bytes) would pass --max-queued-bytes = ", max_queued_bytes_,
+          "; retry later or on another replica"));
+    }
+    queued_bytes_ += bytes;
+    queue_.push_back(Entry{std::move(control), std::move(job), bytes});
   }
   work_cv_.notify_one();
   watch_cv_.notify_one();
   return absl::OkStatus();
+}
+
+int64_t ComputePool::queued_bytes() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return queued_bytes_;
 }
 
 bool ComputePool::TryTakeSlot() {
@@ -68,6 +82,7 @@ void ComputePool::WorkerLoop() {
     --free_slots_;
     Entry e = std::move(queue_.front());
     queue_.pop_front();
+    queued_bytes_ -= e.bytes;
     lock.unlock();
     // A call that expired or lost its client while queued ends here without computing.
     const absl::Status s = CheckCall(e.control);
@@ -95,6 +110,7 @@ void ComputePool::WatcherLoop() {
       if (s.ok()) {
         ++it;
       } else {
+        queued_bytes_ -= it->bytes;
         ended.emplace_back(std::move(*it), std::move(s));
         it = queue_.erase(it);
       }

@@ -1,7 +1,8 @@
 // ComputePool: the compute slots of the server as `workers` threads and a bounded queue.
 // Transports submit a call and return at once; a worker runs it, or the queue's watcher
 // ends it with its deadline, cancellation or shutdown status while it waits, or Submit
-// refuses it with UNAVAILABLE when `max_queued` calls already wait. Thread-safe.
+// refuses it with UNAVAILABLE when `max_queued` calls, or `max_queued_bytes` bytes of
+// requests, already wait. Thread-safe.
 #ifndef EVASION_SERVER_COMPUTE_POOL_H_
 #define EVASION_SERVER_COMPUTE_POOL_H_
 
@@ -25,17 +26,18 @@ class ComputePool final {
   // client gone, drain over) when it ended while queued, on the watcher or a worker.
   using Job = absl::AnyInvocable<void(const CallControl&, const absl::Status&)>;
 
-  // REQUIRES: workers >= 1, max_queued >= 0.
-  ComputePool(int workers, int max_queued);
+  // REQUIRES: workers >= 1, max_queued >= 0, max_queued_bytes >= 0.
+  ComputePool(int workers, int max_queued, int64_t max_queued_bytes = INT64_MAX);
   // Runs what is still queued (their checks fail fast once the server aborts), then joins.
   ~ComputePool();
   ComputePool(const ComputePool&) = delete;
   ComputePool& operator=(const ComputePool&) = delete;
 
   // Accepts the call (OK; `control` and `job` are moved from) or refuses it at once with
-  // UNAVAILABLE naming both limits, leaving `control` and `job` untouched for the caller,
-  // when every worker is busy and `max_queued` calls already wait.
-  absl::Status Submit(CallControl&& control, Job&& job);
+  // UNAVAILABLE naming the limits, leaving `control` and `job` untouched for the caller,
+  // when every worker is busy and `max_queued` calls already wait, or when `bytes` (the
+  // request's size) would take the bytes of the waiting calls past `max_queued_bytes`.
+  absl::Status Submit(CallControl&& control, Job&& job, int64_t bytes = 0);
 
   // Takes a compute slot for the calling thread when one is free and nobody waits (true):
   // the caller then computes at once, without a hand-off, and must call ReleaseSlot().
@@ -46,20 +48,26 @@ class ComputePool final {
 
   int workers() const { return static_cast<int>(threads_.size()); }
   int max_queued() const { return max_queued_; }
+  int64_t max_queued_bytes() const { return max_queued_bytes_; }
+  // Bytes of the calls waiting now (a snapshot, for tests and metrics).
+  int64_t queued_bytes() const;
 
  private:
   struct Entry {
     CallControl control;
     Job job;
+    int64_t bytes = 0;
   };
   void WorkerLoop();
   void WatcherLoop();
 
   const int max_queued_;
-  std::mutex mu_;
+  const int64_t max_queued_bytes_;
+  mutable std::mutex mu_;
   std::condition_variable work_cv_;     // workers: an entry arrived, or stop
   std::condition_variable watch_cv_;    // watcher: the queue became non-empty, or stop
   std::deque<Entry> queue_;
+  int64_t queued_bytes_ = 0;  // sum of queue_'s Entry::bytes
   int free_slots_;  // compute slots not held by a worker or an inline caller
   bool stop_ = false;
   std::vector<std::thread> threads_;

@@ -1,6 +1,7 @@
-// The per-request pipeline shared by the gRPC and HTTP transports: queue the call for a
-// compute slot (ComputePool: `workers` threads, at most `max_queued` waiting, the rest shed
-// with UNAVAILABLE), run the api handler with the call's Interrupt, then record metrics,
+// The per-request pipeline shared by the gRPC and HTTP transports: admit the call (every
+// count and size limit, api/admission.h, checked before it waits), queue it for a compute
+// slot (ComputePool: `workers` threads, at most `max_queued` calls and `max_queued_bytes`
+// bytes of requests waiting, the rest shed with UNAVAILABLE), run the api handler with the call's Interrupt, then record metrics,
 // write the one log line and hand the result back to the transport. Holds no mathematics;
 // thread-safe.
 #ifndef EVASION_SERVER_DISPATCH_H_
@@ -8,12 +9,14 @@
 
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <utility>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "api/admission.h"
 #include "api/handlers.h"
 #include "evasion/v1/evasion.pb.h"
 #include "server/compute_pool.h"
@@ -48,6 +51,9 @@ struct MethodTraitsBase {
     return absl::OkStatus();
   }
   static std::size_t Evaders(const Request& r) { return static_cast<std::size_t>(r.evaders_size()); }
+  // What a waiting call counts against --max-queued-bytes: its encoded size, which is
+  // close to its wire size (walks the message once; only for calls that are queued).
+  static int64_t QueuedBytes(const Request& r) { return static_cast<int64_t>(r.ByteSizeLong()); }
   static bool Inline(const Request&) { return false; }
   // The algorithm label of the call's metrics and log line (`Out`: what CallInto filled).
   template <class Out>
@@ -126,23 +132,28 @@ struct MethodTraits<v1::PlanCaptureRequest>
 
 class Dispatcher final {
  public:
-  // `metrics` must outlive the dispatcher. REQUIRES: workers >= 1, max_queued >= 0.
-  Dispatcher(const api::Limits& limits, int workers, int max_queued, Metrics* metrics)
-      : limits_(limits), pool_(workers, max_queued), metrics_(metrics) {}
+  // `metrics` must outlive the dispatcher. REQUIRES: workers >= 1, max_queued >= 0,
+  // max_queued_bytes >= 0.
+  Dispatcher(const api::Limits& limits, int workers, int max_queued, Metrics* metrics,
+             int64_t max_queued_bytes = INT64_MAX)
+      : limits_(limits), pool_(workers, max_queued, max_queued_bytes), metrics_(metrics) {}
   Dispatcher(const Dispatcher&) = delete;
   Dispatcher& operator=(const Dispatcher&) = delete;
 
-  // Queues `request` for a compute slot and returns at once. The handler writes its
+  // Admits `request` (api::Admit: a call over a count or size limit ends at once with
+  // RESOURCE_EXHAUSTED, the handler's own message), queues it for a compute slot and
+  // returns at once. The handler writes its
   // answer into `*response` (the method's Response, or another type its
   // MethodTraits::CallInto accepts), then `done(absl::Status)` is called exactly once: on
   // a worker thread with the handler's status, on the queue's watcher when the call ends
   // while it waits, or before Submit returns when the call is shed (UNAVAILABLE) or was
   // cheap (Inline) and a slot was free, so it ran on the caller's thread. `*response` is
   // meaningful only when the status is OK. `request` and `response` must stay valid until
-  // `done` has been called.
+  // `done` has been called. `request_bytes` is what the call counts against
+  // --max-queued-bytes while it waits; < 0 means MethodTraits::QueuedBytes(*request).
   template <class Request, class Out, class Done>
   void Submit(Transport transport, const Request* request, Out* response, CallControl control,
-              Done done);
+              Done done, int64_t request_bytes = -1);
 
   // Counts and logs a request on `method` that never reached its handler (unparsable
   // body, body over the size limit, bad deadline header, refused authorization).
@@ -152,6 +163,7 @@ class Dispatcher final {
   const Metrics& metrics() const { return *metrics_; }
   int workers() const { return pool_.workers(); }
   int max_queued() const { return pool_.max_queued(); }
+  int64_t max_queued_bytes() const { return pool_.max_queued_bytes(); }
 
  private:
   void Finish(Metrics::Method* m, std::string_view method, Transport transport,
@@ -165,7 +177,7 @@ class Dispatcher final {
 
 template <class Request, class Out, class Done>
 void Dispatcher::Submit(Transport transport, const Request* request, Out* response,
-                        CallControl control, Done done) {
+                        CallControl control, Done done, int64_t request_bytes) {
   using Traits = MethodTraits<Request>;
   const Clock::time_point started = Clock::now();
   Metrics::Method* m = metrics_->ForMethod(Traits::kName);
@@ -184,13 +196,21 @@ void Dispatcher::Submit(Transport transport, const Request* request, Out* respon
     in_flight->Decrement();
     done(status);
   };
+  // Before the call waits: an over-limit request would otherwise hold its memory in the
+  // queue until a worker refused it.
+  if (absl::Status admitted = api::Admit(*request, limits_); !admitted.ok()) {
+    job(control, admitted);
+    return;
+  }
   if (Traits::Inline(*request) && pool_.TryTakeSlot()) {
     job(control, CheckCall(control));
     pool_.ReleaseSlot();
     return;
   }
   ComputePool::Job pooled(std::move(job));
-  const absl::Status accepted = pool_.Submit(std::move(control), std::move(pooled));
+  const absl::Status accepted =
+      pool_.Submit(std::move(control), std::move(pooled),
+                   request_bytes >= 0 ? request_bytes : Traits::QueuedBytes(*request));
   if (!accepted.ok()) {
     // Refused: Submit left `control` and `pooled` untouched; end the call here.
     m->RecordShed(static_cast<int>(transport), accepted.code());

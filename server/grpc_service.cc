@@ -1,29 +1,44 @@
 #include "server/grpc_service.h"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <string_view>
 
 #include "api/wire.h"
 #include "grpc/slice.h"
+#include "grpc/support/time.h"
 #include "grpcpp/support/slice.h"
 #include "server/status_mapping.h"
 
 namespace evasion::server {
 
+namespace {
+
+// Milliseconds from now to `deadline`, at least 0 and at most `cap_ms`; -1 when the call
+// has none. Works on gRPC's own gpr_timespec: ServerContext::deadline() converts it to a
+// system_clock::time_point in nanoseconds, which overflows past the year 2262, so that
+// `grpc-timeout: 2600000H` (297 years) came back as a time in the past.
+int64_t MillisLeft(gpr_timespec deadline, int64_t cap_ms) {
+  if (gpr_time_cmp(deadline, gpr_inf_future(deadline.clock_type)) == 0) return -1;
+  const gpr_timespec now = gpr_now(deadline.clock_type);
+  if (gpr_time_cmp(deadline, now) <= 0) return 0;
+  const gpr_timespec left = gpr_time_sub(deadline, now);
+  // tv_sec is at least 0 here; compare before multiplying so nothing overflows.
+  if (left.tv_sec >= cap_ms / 1000 + 1) return cap_ms;
+  return std::min<int64_t>(cap_ms, left.tv_sec * 1000 + left.tv_nsec / 1'000'000);
+}
+
+}  // namespace
+
 CallControl EvasionGrpcService::ControlFor(grpc::CallbackServerContext* context) const {
   CallControl control;
   control.abort = abort_;
-  const auto system_deadline = context->deadline();
-  if (system_deadline != std::chrono::system_clock::time_point::max()) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        system_deadline - std::chrono::system_clock::now());
-    control.deadline_ms = std::max<int64_t>(0, left.count());
-  } else {
-    control.deadline_ms = max_deadline_ms_;
-  }
+  const int64_t left = MillisLeft(context->raw_deadline(), max_deadline_ms_);
+  // No grpc-timeout: --grpc-default-deadline-ms, so that a call nobody bounded cannot hold
+  // a compute slot up to --max-deadline-ms.
+  control.deadline_ms = left < 0 ? default_deadline_ms_ : left;
   control.deadline = DeadlineAfter(control.deadline_ms, max_deadline_ms_);
-  control.deadline_ms = std::min(control.deadline_ms, max_deadline_ms_);
   // gRPC also marks a call cancelled when its deadline passes (here or, a little
   // earlier, at the client); CheckCall reports that as DEADLINE_EXCEEDED.
   control.client_gone = [context]() { return context->IsCancelled(); };

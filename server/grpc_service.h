@@ -6,6 +6,7 @@
 #ifndef EVASION_SERVER_GRPC_SERVICE_H_
 #define EVASION_SERVER_GRPC_SERVICE_H_
 
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -82,14 +83,17 @@ using EvasionServiceBase = v1::EvasionService::WithCallbackMethod_ComputeStrateg
 class EvasionGrpcService final : public EvasionServiceBase {
  public:
   // `dispatcher` and `abort` must outlive the service. Deadlines beyond
-  // `max_deadline_ms` are shortened to it. With `tokens` (which must outlive the service)
+  // `max_deadline_ms` are shortened to it (however large the grpc-timeout); a call without
+  // a deadline gets `default_deadline_ms`. With `tokens` (which must outlive the service)
   // every call needs metadata `authorization: Bearer <token>` (health and reflection are
   // other services and stay open).
   EvasionGrpcService(Dispatcher* dispatcher, const std::atomic<bool>* abort,
-                     int64_t max_deadline_ms, const TokenSet* tokens = nullptr)
+                     int64_t max_deadline_ms, int64_t default_deadline_ms,
+                     const TokenSet* tokens = nullptr)
       : dispatcher_(dispatcher),
         abort_(abort),
         max_deadline_ms_(max_deadline_ms),
+        default_deadline_ms_(std::min(default_deadline_ms, max_deadline_ms)),
         tokens_(tokens) {
     SetMessageAllocatorFor_ComputeStrategy(&strategy_allocator_);
     SetMessageAllocatorFor_UpperBound(&bound_allocator_);
@@ -127,6 +131,7 @@ class EvasionGrpcService final : public EvasionServiceBase {
   Dispatcher* dispatcher_;
   const std::atomic<bool>* abort_;
   int64_t max_deadline_ms_;
+  int64_t default_deadline_ms_;
   const TokenSet* tokens_;
   ArenaRequestAllocator<v1::ComputeStrategyRequest, v1::ComputeStrategyResponse>
       strategy_allocator_;

@@ -570,6 +570,15 @@ std::function<void(const HttpRequest&, HttpReply)> HttpService::Fixed(std::strin
   };
 }
 
+// The gRPC listener's self-check failed (server/listener_check.h).
+constexpr char kListenerDown[] =
+    "the gRPC port no longer accepts connections (--listener-check-failures probes in a "
+    "row failed); restart the process";
+
+bool HttpService::GrpcListenerOk() const {
+  return options_.grpc_listener_ok == nullptr || options_.grpc_listener_ok->load();
+}
+
 std::vector<HttpRoute> HttpService::Routes() {
   std::vector<HttpRoute> routes = {
       ApiRoute<v1::ComputeStrategyRequest>(),
@@ -577,11 +586,16 @@ std::vector<HttpRoute> HttpService::Routes() {
       ApiRoute<v1::UpperBoundRequest>(),
       ApiRoute<v1::CaptureTourRequest>(),
       ApiRoute<v1::PlanCaptureRequest>(),
-      {"GET", "/healthz", "", Fixed("application/json", ServingBody())},
+      {"GET", "/healthz", "",
+       [this](const HttpRequest&, HttpReply r) {
+         if (GrpcListenerOk()) return r(JsonResponse(ServingBody()));
+         r(ErrorResponse(absl::UnavailableError(kListenerDown)));
+       }},
       // The OpenAPI description generated from evasion.proto's google.api.http annotations.
       {"GET", kOpenApiPath, "", Fixed("application/json", std::string(OpenApiJson()))},
       {"GET", "/readyz", "",
        [this](const HttpRequest&, HttpReply r) {
+         if (!GrpcListenerOk()) return r(ErrorResponse(absl::UnavailableError(kListenerDown)));
          if (ready_->load() && !abort_->load()) return r(JsonResponse(ServingBody()));
          r(ErrorResponse(absl::UnavailableError("server is starting or shutting down")));
        }},

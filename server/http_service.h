@@ -89,6 +89,8 @@ class HttpService final {
   template <class Request>
   void HandleApi(const HttpRequest& req, HttpReply reply);
 
+  // False once the gRPC listener's self-check has failed (ServerOptions::grpc_listener_ok).
+  bool GrpcListenerOk() const;
   const ServerOptions options_;
   Dispatcher* dispatcher_;
   const std::atomic<bool>* abort_;

@@ -54,10 +54,17 @@ int main(int argc, char** argv) {
 
   // Every HTTP connection and gRPC connection is a descriptor: raise the soft limit to the
   // hard one, as servers do (docs/deploy.md says what to set the hard limit to).
+  // The gRPC listener's self-check (server/listener_check.h) catches what a low limit
+  // still does to grpc 1.51's accept loop (CVE-2023-4785).
   rlimit fds{};
   if (getrlimit(RLIMIT_NOFILE, &fds) == 0 && fds.rlim_cur < fds.rlim_max) {
+    const rlim_t soft = fds.rlim_cur;
     fds.rlim_cur = fds.rlim_max;
-    setrlimit(RLIMIT_NOFILE, &fds);
+    const bool raised = setrlimit(RLIMIT_NOFILE, &fds) == 0;
+    evasion::server::LogEvent(raised ? spdlog::level::info : spdlog::level::warn,
+                              raised ? "fd_limit_raised" : "fd_limit_not_raised",
+                              {{"from", static_cast<int64_t>(soft)},
+                               {"to", static_cast<int64_t>(fds.rlim_max)}});
   }
   if (getrlimit(RLIMIT_NOFILE, &fds) == 0 &&
       fds.rlim_cur < static_cast<rlim_t>(options.http_max_connections) + 64) {

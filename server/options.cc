@@ -1,6 +1,9 @@
 #include "server/options.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <fstream>
 #include <thread>
 #include <utility>
 
@@ -12,6 +15,36 @@ int ServerOptions::ResolvedWorkers() const {
   if (workers > 0) return workers;
   const int cores = static_cast<int>(std::thread::hardware_concurrency());
   return std::max(2, cores);
+}
+
+namespace {
+
+// Physical memory, or the cgroup v2 limit of the process when it is lower (a container's
+// memory limit is what the kernel enforces).
+int64_t MachineMemoryBytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page = sysconf(_SC_PAGESIZE);
+  int64_t bytes = pages > 0 && page > 0 ? int64_t{pages} * page : int64_t{4} << 30;
+  std::ifstream cgroup("/sys/fs/cgroup/memory.max");
+  int64_t limit = 0;
+  if (cgroup >> limit && limit > 0) bytes = std::min(bytes, limit);  // "max" fails to parse
+  return bytes;
+}
+
+}  // namespace
+
+int64_t ServerOptions::ResolvedGrpcDefaultDeadlineMs() const {
+  return grpc_default_deadline_ms > 0 ? grpc_default_deadline_ms : http_deadline_ms;
+}
+
+int64_t ServerOptions::ResolvedMaxQueuedBytes() const {
+  if (max_queued_bytes > 0) return max_queued_bytes;
+  return std::max<int64_t>(int64_t{64} << 20, MachineMemoryBytes() / 16);
+}
+
+int64_t ServerOptions::ResolvedGrpcMemoryBytes() const {
+  if (grpc_memory_bytes > 0) return grpc_memory_bytes;
+  return std::max<int64_t>(int64_t{256} << 20, MachineMemoryBytes() / 4);
 }
 
 api::Limits ServerOptions::HandlerLimits() const {
@@ -70,6 +103,30 @@ absl::Status ServerOptions::Validate() const {
     return absl::InvalidArgumentError(absl::StrCat(
         "--max-deadline-ms must be >= --http-deadline-ms (got ", max_deadline_ms, " < ",
         http_deadline_ms, ")"));
+  }
+  if (grpc_default_deadline_ms < 0 || grpc_default_deadline_ms > max_deadline_ms) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--grpc-default-deadline-ms must be in [0, --max-deadline-ms = ", max_deadline_ms,
+        "] (got ", grpc_default_deadline_ms, ")"));
+  }
+  if (max_queued_bytes != 0 && max_queued_bytes < max_message_bytes) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--max-queued-bytes must be 0 (auto) or >= --max-message-bytes = ", max_message_bytes,
+        " (got ", max_queued_bytes, ")"));
+  }
+  if (grpc_memory_bytes != 0 && grpc_memory_bytes < (int64_t{16} << 20)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--grpc-memory-bytes must be 0 (auto) or >= 16777216 (got ", grpc_memory_bytes, ")"));
+  }
+  if (listener_check_interval_ms != 0 &&
+      (listener_check_interval_ms < 100 || listener_check_interval_ms > 600'000)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--listener-check-interval-ms must be 0 (off) or in [100, 600000] (got ",
+        listener_check_interval_ms, ")"));
+  }
+  if (listener_check_failures < 1 || listener_check_failures > 1000) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--listener-check-failures must be in [1, 1000] (got ", listener_check_failures, ")"));
   }
   if (!(drain_seconds >= 0.0 && drain_seconds <= 3600.0)) {
     return absl::InvalidArgumentError(
@@ -147,6 +204,29 @@ void AddFlags(CLI::App& app, ServerOptions* o) {
       ->capture_default_str();
   app.add_option("--max-deadline-ms", o->max_deadline_ms,
                  "Longest deadline any call may run for (longer ones are shortened)")
+      ->capture_default_str();
+  app.add_option("--grpc-default-deadline-ms", o->grpc_default_deadline_ms,
+                 "Deadline of a gRPC call sent without one (0 = --http-deadline-ms); longer "
+                 "work sets its own, up to --max-deadline-ms")
+      ->capture_default_str();
+  app.add_option("--max-queued-bytes", o->max_queued_bytes,
+                 "Encoded bytes of all calls waiting for a compute slot; past it calls are "
+                 "refused with UNAVAILABLE (HTTP 503) (0 = 1/16 of memory, at least 64 MiB)")
+      ->capture_default_str();
+  app.add_option("--grpc-memory-bytes", o->grpc_memory_bytes,
+                 "gRPC transport memory (ResourceQuota); under its pressure new gRPC "
+                 "connections are dropped (0 = 1/4 of memory, at least 256 MiB)")
+      ->capture_default_str();
+  app.add_flag("--grpc-accept-compression", o->grpc_accept_compression,
+               "Accept gzip/deflate gRPC request messages (off: refused with UNIMPLEMENTED "
+               "before inflation; on, inflation is not bounded by --max-message-bytes)")
+      ->capture_default_str();
+  app.add_option("--listener-check-interval-ms", o->listener_check_interval_ms,
+                 "Period (and timeout) of the gRPC listener self-check on loopback (0 = off)")
+      ->capture_default_str();
+  app.add_option("--listener-check-failures", o->listener_check_failures,
+                 "Failed self-checks in a row after which /healthz, /readyz and gRPC "
+                 "health report not serving")
       ->capture_default_str();
   app.add_option("--drain-seconds", o->drain_seconds,
                  "On SIGTERM/SIGINT, time in-flight calls get before being cancelled")

@@ -4,6 +4,7 @@
 #ifndef EVASION_SERVER_OPTIONS_H_
 #define EVASION_SERVER_OPTIONS_H_
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -51,6 +52,31 @@ struct ServerOptions {
   int64_t http_deadline_ms = 30'000;
   // Cap on any deadline (gRPC or HTTP header); longer ones are shortened. Default: 10 min.
   int64_t max_deadline_ms = 600'000;
+  // Deadline of a gRPC call that carries none (no grpc-timeout); 0 means --http-deadline-ms.
+  // Longer work asks for its deadline explicitly, up to --max-deadline-ms. Default: 0.
+  // REQUIRES: 0 <= grpc_default_deadline_ms <= max_deadline_ms.
+  int64_t grpc_default_deadline_ms = 0;
+  // Encoded bytes (gRPC: the request's ByteSizeLong; HTTP: the same of the parsed body) of
+  // all calls waiting for a compute slot; past it a call is refused with UNAVAILABLE (HTTP
+  // 503 + Retry-After). 0 means 1/16 of physical memory, at least 64 MiB. Default: 0.
+  // REQUIRES: 0 or >= max_message_bytes.
+  int64_t max_queued_bytes = 0;
+  // gRPC transport memory (grpc::ResourceQuota: read buffers, frames, messages being
+  // received); under its pressure gRPC drops new connections. 0 means 1/4 of physical
+  // memory, at least 256 MiB. Default: 0. REQUIRES: 0 or >= 16 MiB.
+  int64_t grpc_memory_bytes = 0;
+  // Accept gzip/deflate-compressed gRPC request messages. Off, a compressed message is
+  // refused by gRPC before it is inflated (UNIMPLEMENTED; docs/security.md: with it on,
+  // a small message may inflate to far more than --max-message-bytes before it is
+  // refused). Default: false.
+  bool grpc_accept_compression = false;
+  // Every interval the gRPC listener must answer a fresh loopback connection's HTTP/2
+  // preface (or TLS ClientHello) within the interval; after this many failures in a row,
+  // /healthz, /readyz and gRPC health report not serving (a supervisor restarts the
+  // process). 0 disables the check. Default: 2000 ms and 3.
+  // REQUIRES: interval 0 or in [100, 600000]; failures in [1, 1000].
+  int64_t listener_check_interval_ms = 2'000;
+  int listener_check_failures = 3;
   // On SIGTERM/SIGINT, in-flight calls get this long to finish before being cancelled.
   // Default: 10 s.
   double drain_seconds = 10.0;
@@ -81,6 +107,14 @@ struct ServerOptions {
 
   // Resolved worker count (workers, or the number of cores, at least 2).
   int ResolvedWorkers() const;
+  // grpc_default_deadline_ms, max_queued_bytes and grpc_memory_bytes with 0 resolved.
+  int64_t ResolvedGrpcDefaultDeadlineMs() const;
+  int64_t ResolvedMaxQueuedBytes() const;
+  int64_t ResolvedGrpcMemoryBytes() const;
+
+  // Set by code: false once the gRPC listener's self-check has failed (the HTTP port's
+  // /healthz and /readyz then answer 503). May be null (no check).
+  const std::atomic<bool>* grpc_listener_ok = nullptr;
 
   absl::Status Validate() const;
 };

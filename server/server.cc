@@ -10,11 +10,14 @@
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/health_check_service_interface.h"
+#include "grpcpp/resource_quota.h"
+#include "grpc/compression.h"
 #include "grpc/health/v1/health.pb.h"
 #include "prometheus/exposer.h"
 #include "server/dispatch.h"
 #include "server/grpc_service.h"
 #include "server/http_service.h"
+#include "server/listener_check.h"
 #include "server/metrics.h"
 #include "server/request_log.h"
 
@@ -48,7 +51,8 @@ absl::Status EvasionServer::Start() {
   const int workers = options_.ResolvedWorkers();
   metrics_ = std::make_unique<Metrics>(EVASION_VERSION, EVASION_GIT_REVISION);
   dispatcher_ = std::make_unique<Dispatcher>(options_.HandlerLimits(), workers,
-                                             options_.max_queued, metrics_.get());
+                                             options_.max_queued, metrics_.get(),
+                                             options_.ResolvedMaxQueuedBytes());
 
   const std::string& metrics_address = options_.metrics_bind_address.empty()
                                            ? options_.bind_address
@@ -73,8 +77,9 @@ absl::Status EvasionServer::Start() {
   // generated pool; touching one of its generated messages links that file in (from
   // evasion_third_party_proto), so reflection resolves the Health service it lists.
   (void)grpc::health::v1::HealthCheckRequest::descriptor();
-  grpc_service_ = std::make_unique<EvasionGrpcService>(dispatcher_.get(), &abort_,
-                                                       options_.max_deadline_ms, tokens);
+  grpc_service_ = std::make_unique<EvasionGrpcService>(
+      dispatcher_.get(), &abort_, options_.max_deadline_ms,
+      options_.ResolvedGrpcDefaultDeadlineMs(), tokens);
   grpc::ServerBuilder builder;
   builder.AddListeningPort(absl::StrCat(options_.bind_address, ":", options_.grpc_port),
                            GrpcServerCredentials(tls_.get()), &grpc_port_);
@@ -93,6 +98,19 @@ absl::Status EvasionServer::Start() {
   builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS, 5000);
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
   builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PING_STRIKES, 2);
+  // Compression: grpc 1.51 inflates a whole message before it checks the size limit (a
+  // 1 MB gzip bomb cost 1 GB of RSS and 5.6 s of CPU), so by default only identity is
+  // enabled and a compressed message is refused, by its grpc-encoding header, before it
+  // is read (UNIMPLEMENTED "Compression algorithm 'gzip' is disabled.").
+  if (!options_.grpc_accept_compression) {
+    builder.AddChannelArgument(GRPC_COMPRESSION_CHANNEL_ENABLED_ALGORITHMS_BITSET,
+                               1 << GRPC_COMPRESS_NONE);
+  }
+  // Transport memory (read buffers, frames, messages in flight). grpc 1.51 has no cap on
+  // the number of connections; under this quota's pressure it drops new ones.
+  grpc::ResourceQuota quota("evasion-grpc");
+  quota.Resize(static_cast<std::size_t>(options_.ResolvedGrpcMemoryBytes()));
+  builder.SetResourceQuota(quota);
   // The reflection service is synchronous; it alone uses gRPC's sync thread pool.
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::NUM_CQS, 1);
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MIN_POLLERS, 1);
@@ -108,6 +126,19 @@ absl::Status EvasionServer::Start() {
   grpc::HealthCheckServiceInterface* health = grpc_server_->GetHealthCheckService();
   health->SetServingStatus(kServiceName, true);
   health->SetServingStatus(true);
+  if (options_.listener_check_interval_ms > 0) {
+    ListenerProbe probe;
+    probe.host = options_.bind_address;
+    probe.port = grpc_port_;
+    probe.tls = tls_ != nullptr;
+    probe.timeout_ms = options_.listener_check_interval_ms;
+    listener_check_ = std::make_unique<ListenerCheck>(
+        probe, options_.listener_check_interval_ms, options_.listener_check_failures,
+        [health] {
+          health->SetServingStatus(kServiceName, false);
+          health->SetServingStatus(false);
+        });
+  }
 
   if (options_.http_port >= 0) {
     // TLS and tokens on the HTTP port through its security hook (server/http_security.h).
@@ -124,12 +155,14 @@ absl::Status EvasionServer::Start() {
         return tokens->Check(header);
       };
     }
+    if (listener_check_) http_options.grpc_listener_ok = listener_check_->healthy_flag();
     http_ = std::make_unique<HttpService>(http_options, dispatcher_.get(), &abort_, &ready_);
     absl::StatusOr<int> port = http_->Start(options_.bind_address, options_.http_port);
     if (!port.ok()) return port.status();
     http_port_ = *port;
   }
   ready_.store(true);
+  if (listener_check_) listener_check_->Start();
   LogEvent(spdlog::level::info, "started",
            {{"version", EVASION_VERSION},
             {"revision", EVASION_GIT_REVISION},
@@ -138,6 +171,10 @@ absl::Status EvasionServer::Start() {
             {"metrics_port", static_cast<int64_t>(metrics_port_)},
             {"workers", static_cast<int64_t>(workers)},
             {"max_queued", static_cast<int64_t>(options_.max_queued)},
+            {"max_queued_bytes", options_.ResolvedMaxQueuedBytes()},
+            {"grpc_memory_bytes", options_.ResolvedGrpcMemoryBytes()},
+            {"grpc_default_deadline_ms", options_.ResolvedGrpcDefaultDeadlineMs()},
+            {"grpc_compression", options_.grpc_accept_compression ? "accepted" : "refused"},
             {"tls", tls_ == nullptr ? "off" : tls_->mutual() ? "mutual" : "on"},
             {"auth", tokens == nullptr ? "off" : "bearer"},
             {"bind_address", options_.bind_address}});
@@ -161,6 +198,7 @@ void EvasionServer::Shutdown() {
   if (!started_ || stopped_) return;
   stopped_ = true;
   ready_.store(false);
+  listener_check_.reset();  // joined before health changes below
   const auto drain = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(options_.drain_seconds));
   const auto drain_deadline = std::chrono::steady_clock::now() + drain;

@@ -25,6 +25,7 @@ namespace evasion::server {
 class Dispatcher;
 class EvasionGrpcService;
 class HttpService;
+class ListenerCheck;
 class Metrics;
 
 // The service name registered with grpc.health.v1.
@@ -70,6 +71,7 @@ class EvasionServer final {
   std::unique_ptr<grpc::Server> grpc_server_;
   std::unique_ptr<HttpService> http_;
   std::unique_ptr<prometheus::Exposer> exposer_;
+  std::unique_ptr<ListenerCheck> listener_check_;  // null with --listener-check-interval-ms 0
 };
 
 }  // namespace evasion::server

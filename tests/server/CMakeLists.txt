@@ -1,6 +1,7 @@
 # In-process tests of evasion-server (owned by the server engineer).
 evasion_test(status_mapping_test status_mapping_test.cc evasion_server_lib)
 evasion_test(interrupt_test interrupt_test.cc evasion_server_lib)
+evasion_test(listener_check_test listener_check_test.cc evasion_server_lib)
 evasion_test(grpc_server_test grpc_server_test.cc evasion_server_lib)
 evasion_test(http_server_test http_server_test.cc evasion_server_lib OpenSSL::SSL)
 evasion_test(options_test options_test.cc evasion_server_lib)

@@ -212,5 +212,50 @@ TEST(ComputePool, PastMaxQueuedIsRefusedAtOnceWithUnavailable) {
   for (const auto& s : statuses) EXPECT_TRUE(s.ok()) << s;
 }
 
+TEST(ComputePool, PastMaxQueuedBytesIsRefusedNamingTheFlagAndFreedAsCallsLeave) {
+  Probe p;
+  ComputePool pool(1, 100, 1000);
+  ASSERT_TRUE(pool.Submit(CallControl{}, p.Blocking(), 10).ok());
+  ASSERT_EQ(p.WaitFor(1).size(), 1u);  // taken by the worker: no longer waiting
+  EXPECT_EQ(pool.queued_bytes(), 0);
+  ASSERT_TRUE(pool.Submit(CallControl{}, p.Recording(), 600).ok());
+  ASSERT_TRUE(pool.Submit(CallControl{}, p.Recording(), 400).ok());  // exactly the budget
+  EXPECT_EQ(pool.queued_bytes(), 1000);
+  ComputePool::Job refused = p.Recording();
+  const absl::Status s = pool.Submit(CallControl{}, std::move(refused), 1);
+  EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable);
+  EXPECT_THAT(s.message(), HasSubstr("--max-queued-bytes = 1000"));
+  EXPECT_THAT(s.message(), HasSubstr("already hold 1000 bytes"));
+  ASSERT_TRUE(static_cast<bool>(refused));  // handed back, never run
+  // The calls that ran gave their bytes back: a call of the whole budget fits again.
+  p.Release();
+  EXPECT_EQ(p.WaitFor(3).size(), 3u);
+  for (int i = 0; i < 1000 && pool.queued_bytes() != 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(pool.queued_bytes(), 0);
+  EXPECT_TRUE(pool.Submit(CallControl{}, p.Recording(), 1000).ok());
+  EXPECT_EQ(p.WaitFor(4).size(), 4u);
+}
+
+TEST(ComputePool, QueuedCallEndedByTheWatcherReturnsItsBytes) {
+  Probe p;
+  ComputePool pool(1, 100, 100);
+  ASSERT_TRUE(pool.Submit(CallControl{}, p.Blocking(), 0).ok());
+  ASSERT_EQ(p.WaitFor(1).size(), 1u);
+  CallControl c;
+  c.deadline = DeadlineAfter(20, 1000);
+  c.deadline_ms = 20;
+  ASSERT_TRUE(pool.Submit(std::move(c), p.Recording(), 100).ok());
+  EXPECT_EQ(pool.queued_bytes(), 100);
+  const auto statuses = p.WaitFor(2);  // the watcher ends it while the worker is busy
+  ASSERT_EQ(statuses.size(), 2u);
+  EXPECT_EQ(statuses[1].code(), absl::StatusCode::kDeadlineExceeded);
+  EXPECT_EQ(pool.queued_bytes(), 0);
+  EXPECT_TRUE(pool.Submit(CallControl{}, p.Recording(), 100).ok());
+  p.Release();
+  EXPECT_EQ(p.WaitFor(3).size(), 3u);
+}
+
 }  // namespace
 }  // namespace evasion::server

@@ -51,6 +51,21 @@ TEST(ServerOptions, LimitFlagsReachTheHandlerLimits) {
   EXPECT_TRUE(o.Validate().ok());
 }
 
+TEST(ServerOptions, ZeroResolvesToTheMachineAndTheHttpDeadline) {
+  ServerOptions o;
+  EXPECT_EQ(o.ResolvedGrpcDefaultDeadlineMs(), o.http_deadline_ms);
+  EXPECT_GE(o.ResolvedMaxQueuedBytes(), int64_t{64} << 20);
+  EXPECT_GE(o.ResolvedGrpcMemoryBytes(), int64_t{256} << 20);
+  o = Parse({"--grpc-default-deadline-ms", "1234", "--max-queued-bytes", "8388608",
+             "--grpc-memory-bytes", "33554432"});
+  EXPECT_TRUE(o.Validate().ok());
+  EXPECT_EQ(o.ResolvedGrpcDefaultDeadlineMs(), 1234);
+  EXPECT_EQ(o.ResolvedMaxQueuedBytes(), 8388608);
+  EXPECT_EQ(o.ResolvedGrpcMemoryBytes(), 33554432);
+  EXPECT_FALSE(Parse({}).grpc_accept_compression);
+  EXPECT_TRUE(Parse({"--grpc-accept-compression"}).grpc_accept_compression);
+}
+
 TEST(ServerOptions, ValidateNamesTheFlag) {
   struct Case {
     std::vector<std::string> args;
@@ -65,7 +80,14 @@ TEST(ServerOptions, ValidateNamesTheFlag) {
            {{"--drain-seconds", "-1"}, "--drain-seconds"},
            {{"--http-deadline-ms", "0"}, "--http-deadline-ms"},
            {{"--max-deadline-ms", "10", "--http-deadline-ms", "20"}, "--max-deadline-ms"},
-           {{"--max-exhaustive-n", "41"}, "max_exhaustive_n"}}) {
+           {{"--max-exhaustive-n", "41"}, "max_exhaustive_n"},
+           {{"--grpc-default-deadline-ms", "700000"},
+            "--grpc-default-deadline-ms must be in [0, --max-deadline-ms = 600000] (got 700000)"},
+           {{"--max-queued-bytes", "1000"},
+            "--max-queued-bytes must be 0 (auto) or >= --max-message-bytes = 4194304"},
+           {{"--grpc-memory-bytes", "1000"}, "--grpc-memory-bytes must be 0 (auto) or >= 16777216"},
+           {{"--listener-check-interval-ms", "50"}, "--listener-check-interval-ms"},
+           {{"--listener-check-failures", "0"}, "--listener-check-failures must be in [1, 1000]"}}) {
     const absl::Status s = Parse(c.args).Validate();
     EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(c.needle))) << c.needle;
   }
