@@ -17,6 +17,7 @@ EVASION_APT_PACKAGES=(
   libssl-dev openssl
   clang-14 libclang-rt-14-dev
   nghttp2-client
+  python3-h2  # tests/e2e/hardening_grpc_test.py: HTTP/2 frames grpcio cannot send
   # google/api/{annotations,http}.proto (the HTTP mapping in evasion.proto) and
   # protoc-gen-swagger (docs/openapi.json, GET /v1/openapi.json)
   golang-github-grpc-ecosystem-grpc-gateway-dev golang-grpc-gateway

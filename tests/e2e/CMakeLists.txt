@@ -11,6 +11,8 @@ endif()
 # security: TLS, mutual TLS, tokens (needs openssl); limits: bounded work per request.
 find_program(EVASION_OPENSSL openssl)
 set(EVASION_E2E_TESTS grpc_interop http shutdown edge keepalive plan limits openapi)
+# hardening_grpc: issue 17, rows D8 D10 D11 D12 L3 (needs python3-h2).
+list(APPEND EVASION_E2E_TESTS hardening_grpc)
 if(EVASION_OPENSSL)
   list(APPEND EVASION_E2E_TESTS security)
 else()
