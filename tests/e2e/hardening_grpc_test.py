@@ -106,6 +106,45 @@ class LimitedServer(harness.Server):
             subprocess.Popen = real_popen
 
 
+class HealthProber:
+    """grpc.health.v1 Check every 50 ms on a connection of its own, while an attack runs;
+    p99() is the 99th percentile latency in seconds (a failed or timed-out probe counts
+    as its 5 s timeout)."""
+
+    def __init__(self, target):
+        self.channel = grpc.insecure_channel(target)
+        self.stub = health_grpc.HealthStub(self.channel)
+        self.latencies, self.failures = [], 0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    def _run(self):
+        while not self._stop.is_set():
+            start = time.monotonic()
+            try:
+                self.stub.Check(health_pb.HealthCheckRequest(), timeout=5)
+                self.latencies.append(time.monotonic() - start)
+            except grpc.RpcError:
+                self.failures += 1
+                self.latencies.append(5.0)
+            self._stop.wait(0.05)
+
+    def __enter__(self):
+        self.stub.Check(health_pb.HealthCheckRequest(), timeout=5)  # connected first
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        self._thread.join()
+        self.channel.close()
+        return False
+
+    def p99(self):
+        ordered = sorted(self.latencies)
+        return ordered[min(len(ordered) - 1, int(0.99 * len(ordered)))] if ordered else 0.0
+
+
 def grpc_frame(payload, compressed=False):
     return bytes([1 if compressed else 0]) + len(payload).to_bytes(4, "big") + payload
 
@@ -253,13 +292,15 @@ class CompressionBomb(unittest.TestCase):
             rss0, _ = proc_status(pid)
             cpu0 = cpu_seconds(pid)
             results = []
-            threads = [threading.Thread(target=lambda: results.append(h2_call(
-                server.grpc_port, "ComputeStrategy", grpc_frame(bomb, compressed=True),
-                [("grpc-encoding", "gzip")]))) for _ in range(3)]
-            for t in threads:
-                t.start()
-            for t in threads:
-                t.join(30)
+            with HealthProber(server.grpc_target()) as health:
+                threads = [threading.Thread(target=lambda: results.append(h2_call(
+                    server.grpc_port, "ComputeStrategy", grpc_frame(bomb, compressed=True),
+                    [("grpc-encoding", "gzip")]))) for _ in range(3)]
+                for t in threads:
+                    t.start()
+                for t in threads:
+                    t.join(30)
+                time.sleep(0.5)  # a few probes after the bombs too
             _, hwm = proc_status(pid)
             cpu = cpu_seconds(pid) - cpu0
             self.assertFalse(dog.killed)
@@ -271,7 +312,11 @@ class CompressionBomb(unittest.TestCase):
             # Before: +1,032 MB and 5.6 s of CPU for one bomb (issue 17).
             print(f"D8: 3 bombs of {len(bomb)} bytes: VmHWM {(hwm - rss0) / MIB:+.1f} MiB, "
                   f"server CPU {cpu:.3f} s, answers in "
-                  f"{max(r[2] for r in results):.3f} s", file=sys.stderr)
+                  f"{max(r[2] for r in results):.3f} s; health p99 {health.p99() * 1e3:.1f} ms "
+                  f"({len(health.latencies)} probes, {health.failures} failed)",
+                  file=sys.stderr)
+            self.assertEqual(health.failures, 0)
+            self.assertLess(health.p99(), 1.0)
             self.assertLess(hwm - rss0, 64 * MIB)
             self.assertLess(cpu, 1.0)
             with grpc.insecure_channel(server.grpc_target()) as ch:
@@ -308,6 +353,7 @@ class AdmissionBeforeTheQueue(unittest.TestCase):
                 time.sleep(0.3)
                 rss0, _ = proc_status(pid)
                 refused = []
+                health = HealthProber(server.grpc_target()).__enter__()
                 attack = time.monotonic()
                 # 8 rounds of 2 at once. Queued, as before admission, 16 of them held
                 # about 1.1 GB (each parses to ~70 MB of messages); refused on arrival,
@@ -320,6 +366,7 @@ class AdmissionBeforeTheQueue(unittest.TestCase):
                             f.result()
                         refused.append((e.exception, time.monotonic() - start))
                 attack = time.monotonic() - attack
+                health.__exit__()
                 self.assertFalse(dog.killed, f"RSS passed {RSS_KILL >> 20} MiB")
                 _, hwm = proc_status(pid)
                 self.assertFalse(busy[0].done(), "the slot was not busy during the attack")
@@ -332,8 +379,17 @@ class AdmissionBeforeTheQueue(unittest.TestCase):
             # Before: 44 queued took RSS 845 -> 5,121 MB (issue 17).
             print(f"D10: 16 junk requests while the slot was busy: VmHWM "
                   f"{(hwm - rss0) / MIB:+.0f} MiB, all refused in {attack:.2f} s, slowest "
-                  f"{max(t for _, t in refused):.2f} s", file=sys.stderr)
+                  f"{max(t for _, t in refused):.2f} s; health p99 {health.p99() * 1e3:.1f} ms "
+                  f"({len(health.latencies)} probes, {health.failures} failed)",
+                  file=sys.stderr)
             self.assertLess(hwm - rss0, 512 * MIB)
+            # gRPC parses each junk message (2,097,000 sub-messages, ~0.5 s of CPU) on its
+            # own threads before admission can refuse it, which delays health on other
+            # connections too (p99 1.7-3.3 s measured on a loaded 2-core machine; not
+            # fixed here: docs/security.md, "Attack table"); the bound asserted is that
+            # no probe fails (5 s).
+            self.assertEqual(health.failures, 0)
+            self.assertLess(health.p99(), 5.0)
 
     def test_queue_is_bounded_in_bytes_naming_the_flag(self):
         # 8 MiB of waiting requests; each InterceptTime below is about 1.2 MB encoded.
@@ -368,6 +424,33 @@ class AdmissionBeforeTheQueue(unittest.TestCase):
                     f.cancel()
                 for f in waiting:  # they were admitted and run once the slot frees
                     self.assertEqual(len(f.result().intercepts), 0)
+
+
+class TransportQuota(unittest.TestCase):
+    """--grpc-memory-bytes at its smallest allowed value (16 MiB) still serves 2.8 MB
+    requests, three at once on three connections."""
+
+    def test_smallest_quota_serves_large_messages(self):
+        with harness.Server("--grpc-memory-bytes", str(16 * MIB)) as server:
+            self.assertIn(f'"grpc_memory_bytes":{16 * MIB}',
+                          server.read_log().replace(" ", ""))
+            d = harness.strategy_request(100_000)
+            big = pb.InterceptTimeRequest(
+                pursuer=pb.Point(x=0, y=0),
+                evaders=[pb.Point(x=e["x"], y=e["y"]) for e in d["evaders"]],
+                speeds=[0.5] * 100_000, include_intercepts=False)
+            self.assertGreater(big.ByteSize(), 2 * MIB)
+            channels = [grpc.insecure_channel(server.grpc_target(),
+                                              options=[("grpc.use_local_subchannel_pool", 1)])
+                        for _ in range(3)]
+            try:
+                futures = [pb_grpc.EvasionServiceStub(ch).InterceptTime.future(big, timeout=30)
+                           for ch in channels]
+                for f in futures:
+                    self.assertGreater(f.result().total_time, 0)
+            finally:
+                for ch in channels:
+                    ch.close()
 
 
 class DefaultDeadline(unittest.TestCase):
