@@ -7,6 +7,7 @@
 #define EVASION_API_ADMISSION_H_
 
 #include "absl/status/status.h"
+#include "absl/strings/string_view.h"
 #include "api/handlers.h"
 #include "evasion/v1/evasion.pb.h"
 
@@ -22,6 +23,24 @@ absl::Status Admit(const v1::InterceptTimeRequest& request, const Limits& limits
 absl::Status Admit(const v1::UpperBoundRequest& request, const Limits& limits);
 absl::Status Admit(const v1::CaptureTourRequest& request, const Limits& limits);
 absl::Status Admit(const v1::PlanCaptureRequest& request, const Limits& limits);
+
+// The count limits of Admit (evaders, pursuers) from a request's encoded bytes, before
+// they are parsed: a message of empty sub-messages parses to ~17 times its wire size and
+// ~0.5 s of CPU for 4 MB (issue 17, D10), so a transport that parses its own bytes calls
+// this first. Walks the top-level tags once (no allocation); OK when the bytes are not
+// valid protobuf (the parse then refuses them). Defined for the five request types.
+template <class Request>
+absl::Status AdmitWire(absl::string_view wire, const Limits& limits);
+template <>
+absl::Status AdmitWire<v1::ComputeStrategyRequest>(absl::string_view wire, const Limits& limits);
+template <>
+absl::Status AdmitWire<v1::InterceptTimeRequest>(absl::string_view wire, const Limits& limits);
+template <>
+absl::Status AdmitWire<v1::UpperBoundRequest>(absl::string_view wire, const Limits& limits);
+template <>
+absl::Status AdmitWire<v1::CaptureTourRequest>(absl::string_view wire, const Limits& limits);
+template <>
+absl::Status AdmitWire<v1::PlanCaptureRequest>(absl::string_view wire, const Limits& limits);
 
 }  // namespace evasion::api
 

@@ -5,6 +5,7 @@
 #include "api/admission.h"
 
 #include <cstdint>
+#include <string>
 
 #include "absl/status/status.h"
 #include "api/budget.h"
@@ -156,6 +157,75 @@ TEST(Admit, EmptyEvadersPastTheDefaultLimitAreRefused) {
   for (int i = 0; i < 100'001; ++i) r.add_evaders();
   EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
                                     HasSubstr("evaders: 100001 exceeds the limit of 100000")));
+}
+
+TEST(AdmitWire, EmptyEvadersPastTheLimitAreRefusedFromTheBytesWithAdmitsMessage) {
+  Limits l;
+  l.max_evaders = 1000;
+  v1::ComputeStrategyRequest r;
+  for (int i = 0; i < 1001; ++i) r.add_evaders();
+  const std::string wire = r.SerializeAsString();
+  EXPECT_EQ(wire.size(), 2u * 1001);  // tag and length 0 per evader
+  const absl::Status from_bytes = AdmitWire<v1::ComputeStrategyRequest>(wire, l);
+  EXPECT_THAT(from_bytes, StatusIs(absl::StatusCode::kResourceExhausted,
+                                   HasSubstr("evaders: 1001 exceeds the limit of 1000")));
+  EXPECT_EQ(from_bytes.message(), Admit(r, l).message());
+  r.mutable_evaders()->RemoveLast();
+  EXPECT_TRUE(AdmitWire<v1::ComputeStrategyRequest>(r.SerializeAsString(), l).ok());
+}
+
+// Seeded requests of every shape: the count from the bytes is the parsed count, so
+// AdmitWire refuses exactly when the count limits of Admit do.
+TEST(AdmitWire, AgreesWithTheParsedCountsOverSeededRequests) {
+  Limits l;
+  l.max_evaders = 40;
+  l.max_tour_points = 30;
+  l.max_plan_evaders = 20;
+  l.max_plan_pursuers = 3;
+  uint64_t seed = 12345;
+  auto next = [&seed] {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<int>((seed >> 33) % 60);
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = next();
+    v1::InterceptTimeRequest it;
+    AddEvaders(&it, n);
+    for (int i = 0; i < n; ++i) it.add_speeds(0.5);
+    it.set_u_min(0.1);
+    it.set_include_intercepts(trial % 2 == 0);
+    EXPECT_EQ(AdmitWire<v1::InterceptTimeRequest>(it.SerializeAsString(), l).ok(), n <= 40);
+    v1::CaptureTourRequest tour;
+    AddEvaders(&tour, n);
+    for (int i = 0; i < n; ++i) tour.add_fast(i % 3 == 0);
+    tour.mutable_pursuer()->set_x(1.0);
+    EXPECT_EQ(AdmitWire<v1::CaptureTourRequest>(tour.SerializeAsString(), l).ok(), n <= 30);
+    v1::PlanCaptureRequest plan;
+    AddEvaders(&plan, n % 25);
+    const int m = next() % 6;
+    for (int i = 0; i < m; ++i) plan.add_pursuers()->set_x(i);
+    const absl::Status s = AdmitWire<v1::PlanCaptureRequest>(plan.SerializeAsString(), l);
+    EXPECT_EQ(s.ok(), n % 25 <= 20 && m <= 3) << n % 25 << " evaders, " << m << " pursuers";
+    if (!s.ok()) {
+      EXPECT_EQ(s.message(), Admit(plan, l).message());
+    }
+  }
+}
+
+TEST(AdmitWire, BytesThatAreNotWireFormatAreLeftToTheParser) {
+  Limits l;
+  l.max_evaders = 0;  // any evader would be refused
+  const std::string cases[] = {
+      std::string("\x12\x05" "ab", 4),      // a length past the end
+      std::string("\x12\x00\x13", 3),      // an evader, then a group
+      std::string(11, '\xff'),               // a varint longer than 10 bytes
+  };
+  for (const std::string& junk : cases) {
+    EXPECT_TRUE(AdmitWire<v1::ComputeStrategyRequest>(junk, l).ok());
+  }
+  // The same evader alone is valid wire format, and refused.
+  EXPECT_FALSE(AdmitWire<v1::ComputeStrategyRequest>(std::string("\x12\x00", 2), l).ok());
+  EXPECT_TRUE(AdmitWire<v1::UpperBoundRequest>(std::string("\x12\x00", 2), l).ok());
 }
 
 }  // namespace

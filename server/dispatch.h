@@ -164,6 +164,7 @@ class Dispatcher final {
   int workers() const { return pool_.workers(); }
   int max_queued() const { return pool_.max_queued(); }
   int64_t max_queued_bytes() const { return pool_.max_queued_bytes(); }
+  const api::Limits& limits() const { return limits_; }
 
  private:
   void Finish(Metrics::Method* m, std::string_view method, Transport transport,

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string_view>
 
+#include "api/admission.h"
 #include "api/wire.h"
 #include "grpc/slice.h"
 #include "grpc/support/time.h"
@@ -87,12 +88,20 @@ struct RawInterceptCall {
   api::InterceptTimeResult result;
 };
 
-// Parses the call's bytes as protobuf's own deserializer would, from one contiguous slice.
-absl::Status ParseRequest(const grpc::ByteBuffer& bytes, v1::InterceptTimeRequest* request) {
+// Parses the call's bytes as protobuf's own deserializer would, from one contiguous slice,
+// after the count limits have been checked on the bytes themselves (api::AdmitWire), so
+// that junk of empty evaders is refused without being parsed.
+absl::Status ParseRequest(const grpc::ByteBuffer& bytes, const api::Limits& limits,
+                          v1::InterceptTimeRequest* request) {
   if (!bytes.Valid() || bytes.Length() == 0) return absl::OkStatus();  // all defaults
   grpc::Slice slice;
   if (!bytes.TrySingleSlice(&slice).ok() && !bytes.DumpToSingleSlice(&slice).ok()) {
     return absl::InternalError("request message: its bytes could not be read");
+  }
+  if (absl::Status s = api::AdmitWire<v1::InterceptTimeRequest>(
+          absl::string_view(reinterpret_cast<const char*>(slice.begin()), slice.size()), limits);
+      !s.ok()) {
+    return s;
   }
   if (!request->ParseFromArray(slice.begin(), static_cast<int>(slice.size()))) {
     return absl::InvalidArgumentError(
@@ -123,7 +132,8 @@ grpc::ServerUnaryReactor* EvasionGrpcService::InterceptTime(grpc::CallbackServer
     return reactor;
   }
   auto call = std::make_unique<RawInterceptCall>();
-  if (absl::Status s = ParseRequest(*request, call->request.get()); !s.ok()) {
+  if (absl::Status s = ParseRequest(*request, dispatcher_->limits(), call->request.get());
+      !s.ok()) {
     dispatcher_->RecordRejected(Traits::kName, Transport::kGrpc, s, started);
     reactor->Finish(ToGrpcStatus(s));
     return reactor;

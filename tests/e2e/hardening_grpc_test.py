@@ -391,6 +391,39 @@ class AdmissionBeforeTheQueue(unittest.TestCase):
             self.assertEqual(health.failures, 0)
             self.assertLess(health.p99(), 5.0)
 
+    def test_junk_is_refused_from_its_bytes_where_the_method_parses_them(self):
+        # InterceptTime takes its bytes raw: the evaders are counted on the wire
+        # (api::AdmitWire) before any parse, so the junk costs neither memory nor CPU.
+        junk = b"\x12\x00" * 2_097_000
+        with harness.Server("--workers", "1") as server, Watchdog(server.proc) as dog:
+            pid = server.proc.pid
+            with grpc.insecure_channel(server.grpc_target()) as ch:
+                raw = ch.unary_unary("/evasion.v1.EvasionService/InterceptTime")
+                rss0, _ = proc_status(pid)
+                cpu0 = cpu_seconds(pid)
+                refused = []
+                with HealthProber(server.grpc_target()) as health:
+                    for _ in range(8):
+                        futures = [raw.future(junk, timeout=20) for _ in range(2)]
+                        for f in futures:
+                            with self.assertRaises(grpc.RpcError) as e:
+                                f.result()
+                            refused.append(e.exception)
+                    time.sleep(0.3)
+                _, hwm = proc_status(pid)
+                cpu = cpu_seconds(pid) - cpu0
+            self.assertFalse(dog.killed)
+            for e in refused:
+                self.assertEqual(e.code(), grpc.StatusCode.RESOURCE_EXHAUSTED)
+                self.assertIn("evaders: 2097000 exceeds the limit of 100000", e.details())
+            print(f"D10 (InterceptTime, counted on the wire): 16 junk requests: VmHWM "
+                  f"{(hwm - rss0) / MIB:+.0f} MiB, server CPU {cpu:.2f} s; health p99 "
+                  f"{health.p99() * 1e3:.1f} ms ({len(health.latencies)} probes, "
+                  f"{health.failures} failed)", file=sys.stderr)
+            self.assertLess(hwm - rss0, 128 * MIB)
+            self.assertEqual(health.failures, 0)
+            self.assertLess(health.p99(), 1.0)
+
     def test_queue_is_bounded_in_bytes_naming_the_flag(self):
         # 8 MiB of waiting requests; each InterceptTime below is about 1.2 MB encoded.
         with harness.Server("--workers", "1", "--max-queued-bytes", str(8 * MIB)) as server:
