@@ -11,14 +11,15 @@ EVASION_APT_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libboost-dev libssl-dev openssl libnanoflann-dev
   python3 python3-grpcio python3-grpc-tools
-  python3-h2  # tests/e2e/one_connection_test.py reads the server's HTTP/2 SETTINGS
   grpc-proto golang-go golang-google-grpc-dev
   chromium chromium-driver python3-selenium  # tests/web: the playground in a real browser
   curl jq ca-certificates
   libssl-dev openssl
   clang-14 libclang-rt-14-dev
   nghttp2-client
-  python3-h2 haproxy  # tests/e2e/front_test.py: HTTP/2 attacks through the hardened front
+  # python3-h2: HTTP/2 frames grpcio cannot send (tests/e2e/front_test.py through the
+  # hardened front, hardening_grpc_test.py, one_connection_test.py reads SETTINGS)
+  python3-h2 haproxy
   # protoc-gen-swagger (docs/openapi.json, GET /v1/openapi.json); the protos evasion.proto
   # imports are vendored in proto/third_party/
   golang-grpc-gateway

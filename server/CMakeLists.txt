@@ -31,6 +31,7 @@ add_library(evasion_server_lib
   health_service.cc
   http_service.cc
   interrupt.cc
+  listener_check.cc
   memory_release.cc
   metrics.cc
   options.cc

@@ -1,5 +1,6 @@
 #include "server/grpc_service.h"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <string_view>
@@ -7,26 +8,41 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "api/admission.h"
 #include "api/wire.h"
 #include "grpc/slice.h"
+#include "grpc/support/time.h"
 #include "grpcpp/support/slice.h"
 #include "server/status_mapping.h"
 
 namespace evasion::server {
 
+namespace {
+
+// Milliseconds from now to `deadline`, at least 0 and at most `cap_ms`; -1 when the call
+// has none. Works on gRPC's own gpr_timespec: ServerContext::deadline() converts it to a
+// system_clock::time_point in nanoseconds, which overflows past the year 2262, so that
+// `grpc-timeout: 2600000H` (297 years) came back as a time in the past.
+int64_t MillisLeft(gpr_timespec deadline, int64_t cap_ms) {
+  if (gpr_time_cmp(deadline, gpr_inf_future(deadline.clock_type)) == 0) return -1;
+  const gpr_timespec now = gpr_now(deadline.clock_type);
+  if (gpr_time_cmp(deadline, now) <= 0) return 0;
+  const gpr_timespec left = gpr_time_sub(deadline, now);
+  // tv_sec is at least 0 here; compare before multiplying so nothing overflows.
+  if (left.tv_sec >= cap_ms / 1000 + 1) return cap_ms;
+  return std::min<int64_t>(cap_ms, left.tv_sec * 1000 + left.tv_nsec / 1'000'000);
+}
+
+}  // namespace
+
 CallControl EvasionGrpcService::ControlFor(grpc::CallbackServerContext* context) const {
   CallControl control;
   control.abort = abort_;
-  const auto system_deadline = context->deadline();
-  if (system_deadline != std::chrono::system_clock::time_point::max()) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        system_deadline - std::chrono::system_clock::now());
-    control.deadline_ms = std::max<int64_t>(0, left.count());
-  } else {
-    control.deadline_ms = max_deadline_ms_;
-  }
+  const int64_t left = MillisLeft(context->raw_deadline(), max_deadline_ms_);
+  // No grpc-timeout: --grpc-default-deadline-ms, so that a call nobody bounded cannot hold
+  // a compute slot up to --max-deadline-ms.
+  control.deadline_ms = left < 0 ? default_deadline_ms_ : left;
   control.deadline = DeadlineAfter(control.deadline_ms, max_deadline_ms_);
-  control.deadline_ms = std::min(control.deadline_ms, max_deadline_ms_);
   // gRPC also marks a call cancelled when its deadline passes (here or, a little
   // earlier, at the client); CheckCall reports that as DEADLINE_EXCEEDED.
   control.client_gone = [context]() { return context->IsCancelled(); };
@@ -48,13 +64,21 @@ absl::Status EvasionGrpcService::Authorize(grpc::CallbackServerContext* context,
 
 namespace {
 
-// Parses the call's bytes as protobuf's own deserializer would, from one contiguous slice.
+// Parses the call's bytes as protobuf's own deserializer would, from one contiguous slice,
+// after the count limits have been checked on the bytes themselves (api::AdmitWire), so
+// that junk of empty evaders is refused without being parsed.
 template <class Request>
-absl::Status ParseRequest(const grpc::ByteBuffer& bytes, Request* request) {
+absl::Status ParseRequest(const grpc::ByteBuffer& bytes, const api::Limits& limits,
+                          Request* request) {
   if (!bytes.Valid() || bytes.Length() == 0) return absl::OkStatus();  // all defaults
   grpc::Slice slice;
   if (!bytes.TrySingleSlice(&slice).ok() && !bytes.DumpToSingleSlice(&slice).ok()) {
     return absl::InternalError("request message: its bytes could not be read");
+  }
+  if (absl::Status s = api::AdmitWire<Request>(
+          absl::string_view(reinterpret_cast<const char*>(slice.begin()), slice.size()), limits);
+      !s.ok()) {
+    return s;
   }
   if (!request->ParseFromArray(slice.begin(), static_cast<int>(slice.size()))) {
     return absl::InvalidArgumentError(
@@ -127,7 +151,8 @@ grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext*
   }
   if (absl::Status s = Authorize(context, Traits::kName); !s.ok()) return refuse(s);
   auto call = std::make_unique<Call>();
-  if (absl::Status s = ParseRequest(*request, call->request.get()); !s.ok()) {
+  if (absl::Status s = ParseRequest(*request, dispatcher_->limits(), call->request.get());
+      !s.ok()) {
     dispatcher_->RecordRejected(Traits::kName, Transport::kGrpc, s, started);
     return refuse(s);
   }

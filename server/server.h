@@ -26,6 +26,7 @@ class Dispatcher;
 class EvasionGrpcService;
 class HealthService;
 class HttpService;
+class ListenerCheck;
 class Metrics;
 
 // The service name registered with grpc.health.v1.
@@ -72,6 +73,7 @@ class EvasionServer final {
   std::unique_ptr<grpc::Server> grpc_server_;
   std::unique_ptr<HttpService> http_;
   std::unique_ptr<prometheus::Exposer> exposer_;
+  std::unique_ptr<ListenerCheck> listener_check_;  // null with --listener-check-interval-ms 0
 };
 
 }  // namespace evasion::server
