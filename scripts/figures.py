@@ -60,6 +60,36 @@ def upperbound_table(evasion, out, timeout):
         f.write("\n".join(lines) + "\n")
 
 
+# docs/experiments.md's range of n per speed range: the first evader at which EXACT's total
+# leaves the range of double (the OUT_OF_RANGE error names it), on seeded instances of
+# RANGE_N evaders uniform in [0, 10]^2. evaders[K] overflows, so n <= K evaders are answered.
+RANGE_U = ((0.01, 0.99), (0.1, 0.9), (0.2, 0.8), (0.5, 0.9), (0.1, 0.5), (0.4, 0.6),
+           (0.2, 0.3), (0.05, 0.1))
+RANGE_N = 20000
+RANGE_SEEDS = (1, 2, 3)
+
+
+def range_table(evasion, out, timeout, seeds=RANGE_SEEDS):
+    lines = ["u_min,u_max,side,seed,overflow_at_evader"]
+    for u_min, u_max in RANGE_U:
+        for seed in seeds:
+            request = json.loads(evasion_cli(evasion, [
+                "generate", "--n", str(RANGE_N), "--seed", str(seed), "--side", "10",
+                "--u-min", str(u_min), "--u-max", str(u_max), "--algorithm", "exact",
+                "--out", "-"], timeout, "range_table"))
+            request["include_intercepts"] = False
+            r = subprocess.run([evasion, "strategy", "--input", "-"], capture_output=True,
+                               text=True, timeout=timeout, input=json.dumps(request))
+            m = re.search(r"at evader (\d+) \(evaders\[", r.stderr)
+            if r.returncode == 0 or not m:
+                raise Failure(f"range_table: u in [{u_min}, {u_max}] seed {seed}: want "
+                              f"OUT_OF_RANGE naming the evader below n = {RANGE_N}, got exit "
+                              f"{r.returncode}: {r.stderr.strip()[:200]}")
+            lines.append(f"{u_min},{u_max},10,{seed},{m.group(1)}")
+    with open(os.path.join(out, "range.csv"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
 # ---- What produces each committed file ------------------------------------------------
 # argv lists: "{out}" is the output directory, "{tmp}" a scratch directory, "{fig}" the
 # committed docs/figures (inputs only). `quick` replaces `cmds` under --quick (CI): a
@@ -70,10 +100,14 @@ SKIP = []
 
 
 class Job:
-    def __init__(self, name, cmds, files, quick=None, rename=None, py=None):
+    def __init__(self, name, cmds, files, quick=None, rename=None, py=None, py_quick=None):
         self.name, self.cmds, self.files = name, cmds, files
         self.quick, self.rename = quick, rename or {}
         self.py = py  # a function (evasion, out_dir, timeout) run after cmds
+        self.py_quick = py_quick  # replaces py under --quick (a subset of the rows)
+
+    def subset(self, quick):
+        return quick and bool(self.quick or self.py_quick)
 
 
 JOBS = [
@@ -98,6 +132,8 @@ JOBS = [
         quick=[["experiment", "plan", "--n", "5", "10", "--quality-n", "9",
                 "--out-dir", "{out}"]]),
     Job("upperbound_table", [], ["upperbound_table.csv"], py=upperbound_table),
+    Job("range", [], ["range.csv"], py=range_table,
+        py_quick=lambda e, o, t: range_table(e, o, t, seeds=(1,))),
     # docs/cli.md's render examples; cli-render-plan.json is a hand-written input.
     Job("render",
         [["generate", "--n", "12", "--seed", "7", "--side", "20", "--u-min", "0.1", "--u-max",
@@ -114,7 +150,8 @@ COUNTS_FILE = "closed_form_counts.txt"
 KEYS = {"sims.csv": ("n",), "upperbound.csv": ("n",), "tsp.csv": ("m",),
         "tsp_kicks10.csv": ("m",), "plan.csv": ("n", "u_max"),
         "plan_quality.csv": ("n", "pursuers"),
-        "upperbound_table.csv": ("u_min", "u_max", "n")}
+        "upperbound_table.csv": ("u_min", "u_max", "n"),
+        "range.csv": ("u_min", "u_max", "seed")}
 TIMING = {"tsp.csv": ("seconds",), "tsp_kicks10.csv": ("seconds",), "plan.csv": ("mean_seconds",)}
 
 
@@ -131,8 +168,9 @@ def run_jobs(evasion, closed_form_test, out, quick, timeout, selected):
             for argv in cmds:
                 argv = [a.format(out=jobdir, tmp=tmp, fig=FIG) for a in argv]
                 evasion_cli(evasion, argv, timeout, job.name)
-            if job.py:
-                job.py(evasion, jobdir, timeout)
+            py = job.py_quick if (quick and job.py_quick) else job.py
+            if py:
+                py(evasion, jobdir, timeout)
             for name in os.listdir(jobdir):
                 dest = job.rename.get(name, name)
                 if dest in job.files:
@@ -199,7 +237,7 @@ def compare_all(out, full, selected):
     for job in JOBS:
         if job.name not in selected or (not full and job.quick is SKIP):
             continue
-        if not full and job.quick:
+        if job.subset(not full):
             names = [f for f in job.files if f.endswith(".csv")]
         else:
             names = job.files
@@ -208,7 +246,7 @@ def compare_all(out, full, selected):
             if not os.path.exists(committed):
                 errors.append(f"docs/figures/{name}: missing (the code writes it)")
             elif name.endswith(".csv"):
-                errors.extend(compare_csv(name, fresh, committed, full or not job.quick))
+                errors.extend(compare_csv(name, fresh, committed, not job.subset(not full)))
             elif open(fresh, "rb").read() != open(committed, "rb").read():
                 errors.append(f"docs/figures/{name}: differs from what the code draws "
                               f"(regenerate with scripts/figures.sh)")
@@ -456,6 +494,18 @@ def ub_table_row(u_min, u_max, n):
 
 
 CLAIMS += [ub_table_row(u_min, u_max, n) for u_min, u_max in UB_TABLE_U for n in UB_TABLE_N]
+
+# docs/experiments.md: the range of n per speed range (range.csv, min and max over the seeds).
+def range_row(u_min, u_max):
+    def over(fn):
+        return lambda d: fn(int(r["overflow_at_evader"]) for r in d.csv["range.csv"]
+                            if r["u_min"] == str(u_min) and r["u_max"] == str(u_max))
+    src = f"range.csv: overflow_at_evader for u in [{u_min}, {u_max}]"
+    return (EXP, f"| {u_min} | {u_max} | {{a}} | {{b}} |",
+            {"a": V(over(min), thousands, "min " + src), "b": V(over(max), thousands, "max " + src)})
+
+
+CLAIMS += [range_row(u_min, u_max) for u_min, u_max in RANGE_U]
 
 # docs/plan.md: the savings table (plan.csv) and HEURISTIC against EXACT (plan_quality.csv).
 PLAN = "docs/plan.md"

@@ -1,7 +1,7 @@
 // The paper's Monte Carlo experiments (Sec. V): "sims" (SEQ_GREC vs RANDOM_SAMPLING, plus
-// GREEDY and EXACT, Fig. "sims") and "upperbound" (capture-tour time with n_max uniform at
-// random vs the theorem's bound, Fig. "upperbound"). Their CSV and SVG output is the CLI's
-// (client/render.h).
+// GREEDY and EXACT, the paper's Fig. 3) and "upperbound" (capture-tour time with n_max
+// uniform at random vs the theorem's bound, the paper's Fig. 4). Their CSV and SVG output is
+// the CLI's (client/render.h).
 // Deterministic for a seed: every (n, trial) draws from its own generator seeded from
 // (seed, n, trial), so rows do not depend on the range or on other rows. Thread-safe.
 // A sweep can be split into shards (Shard: for Kubernetes Indexed Jobs and the like): each
