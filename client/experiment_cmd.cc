@@ -33,6 +33,7 @@ namespace {
 struct Flags {
   ExperimentOptions options;
   double area = 0.0;  // overrides side when > 0
+  std::string pursuit = "manhattan";  // sims: --pursuit
   std::string out_dir = ".";
   std::vector<std::size_t> tsp_m{1000, 10000, 100000};
   std::string shard;  // "I/N"; empty: the whole sweep
@@ -86,9 +87,12 @@ std::string HeaderLine(const std::string& kind, const Shard& shard, const Flags&
     for (auto [name, value] :
          {std::pair<const char*, double>{"u_min", o.u_min}, {"u_max", o.u_max},
           {"side", o.side}, {"delta", o.delta}, {"delta_x", o.delta_x},
-          {"delta_y", o.delta_y}, {"kicks", o.kicks_per_point}}) {
+          {"delta_y", o.delta_y}, {"kicks", o.kicks_per_point}, {"area_max", o.area_max},
+          {"area_min", o.area_min}}) {
       fields.push_back(absl::StrCat(name, "=", Exact(value)));
     }
+    fields.push_back(absl::StrCat("seq_grec_passes=", o.seq_grec_max_passes));
+    fields.push_back(absl::StrCat("pursuit=", f.pursuit));
   }
   return absl::StrCat("# evasion-shard ", absl::StrJoin(fields, " "), "\n");
 }
@@ -152,8 +156,19 @@ absl::Status OptionsFromHeader(const Header& h, const std::string& file, Flags& 
   for (auto [key, out] :
        {std::pair<const char*, double*>{"u_min", &o.u_min}, {"u_max", &o.u_max},
         {"side", &o.side}, {"delta", &o.delta}, {"delta_x", &o.delta_x},
-        {"delta_y", &o.delta_y}, {"kicks", &o.kicks_per_point}}) {
+        {"delta_y", &o.delta_y}, {"kicks", &o.kicks_per_point}, {"area_max", &o.area_max},
+        {"area_min", &o.area_min}}) {
     if (s.ok()) s = ParseField(h, key, file, out);
+  }
+  if (s.ok()) s = ParseField(h, "seq_grec_passes", file, &o.seq_grec_max_passes);
+  if (s.ok()) {
+    auto it = h.find("pursuit");
+    if (it == h.end() || (it->second != "manhattan" && it->second != "euclidean")) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(file, ": header field pursuit is missing or bad"));
+    }
+    f.pursuit = it->second;
+    o.pursuit = f.pursuit == "manhattan" ? Pursuit::kManhattan : Pursuit::kEuclidean;
   }
   return s;
 }
@@ -185,6 +200,14 @@ Progress MakeProgress(const char* label) {
 }
 
 absl::Status Prepare(Flags& f) {
+  if (f.pursuit == "manhattan") {
+    f.options.pursuit = Pursuit::kManhattan;
+  } else if (f.pursuit == "euclidean") {
+    f.options.pursuit = Pursuit::kEuclidean;
+  } else {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--pursuit must be one of manhattan, euclidean (got '", f.pursuit, "')"));
+  }
   if (f.area != 0.0) {
     if (!std::isfinite(f.area) || !(f.area > 0.0)) {
       return absl::InvalidArgumentError(
@@ -226,13 +249,13 @@ void AddCommon(CLI::App* cmd, Flags& f) {
 }
 
 void WriteSims(const Flags& f, const std::vector<SimsRow>& rows) {
-  ThrowIfError(Write(f, "sims.csv", SimsCsv(rows)));
+  ThrowIfError(Write(f, "sims.csv", SimsCsv(rows, f.options)));
   ThrowIfError(Write(f, "sims.svg", RenderSvg(SimsPlot(rows, f.options))));
   ThrowIfError(Write(f, "sims_ratio.svg", RenderSvg(SimsRatioPlot(rows, f.options))));
 }
 
 void WriteUpperBound(const Flags& f, const std::vector<UpperBoundRow>& rows) {
-  ThrowIfError(Write(f, "upperbound.csv", UpperBoundCsv(rows)));
+  ThrowIfError(Write(f, "upperbound.csv", UpperBoundCsv(rows, f.options)));
   ThrowIfError(Write(f, "upperbound.svg", RenderSvg(UpperBoundPlot(rows, f.options))));
 }
 
@@ -271,11 +294,12 @@ void RunUpperBound(Flags& f) {
   absl::StatusOr<std::vector<UpperBoundTrial>> trials = RunUpperBoundTrials(f.options, *shard);
   ThrowIfError(trials.status());
   if (!f.shard.empty()) {
-    std::string body = "n,trial,n_max_random,random_nmax,at_star,at_argmax,max_rel_sim_gap\n";
+    std::string body =
+        "n,trial,n_max_random,random_nmax,at_star,at_argmax,max_rel_sim_gap,instance_bound\n";
     for (const UpperBoundTrial& t : *trials) {
       absl::StrAppend(&body, t.n, ",", t.trial, ",", t.n_max_random, ",", Exact(t.random_nmax),
                       ",", Exact(t.at_star), ",", Exact(t.at_argmax), ",",
-                      Exact(t.max_rel_sim_gap), "\n");
+                      Exact(t.max_rel_sim_gap), ",", Exact(t.instance_bound), "\n");
     }
     ThrowIfError(WriteShard(f, "upperbound", *shard, body));
     return;
@@ -446,14 +470,15 @@ void RunMerge(Flags& f, const std::vector<std::string>& paths) {
     std::vector<UpperBoundTrial> trials;
     for (const ShardFile& file : files) {
       for (std::size_t l = 0; l < file.lines.size(); ++l) {
-        absl::StatusOr<std::vector<absl::string_view>> v = CsvFields(file.lines[l], 7, where(file, l));
+        absl::StatusOr<std::vector<absl::string_view>> v = CsvFields(file.lines[l], 8, where(file, l));
         ThrowIfError(v.status());
         UpperBoundTrial t;
         if (!absl::SimpleAtoi((*v)[0], &t.n) || !absl::SimpleAtoi((*v)[1], &t.trial) ||
             !absl::SimpleAtoi((*v)[2], &t.n_max_random) ||
             !absl::SimpleAtod((*v)[3], &t.random_nmax) ||
             !absl::SimpleAtod((*v)[4], &t.at_star) || !absl::SimpleAtod((*v)[5], &t.at_argmax) ||
-            !absl::SimpleAtod((*v)[6], &t.max_rel_sim_gap)) {
+            !absl::SimpleAtod((*v)[6], &t.max_rel_sim_gap) ||
+            !absl::SimpleAtod((*v)[7], &t.instance_bound)) {
           ThrowIfError(bad_number(file, l));
         }
         trials.push_back(t);
@@ -613,7 +638,15 @@ void RegisterExperimentCommands(CLI::App& app) {
   CLI::App* s = exp->add_subcommand(
       "sims", "mean total time of SEQ_GREC vs RANDOM_SAMPLING (+ GREEDY, EXACT) per n");
   AddCommon(s, sims);
-  s->add_option("--delta", sims.options.delta, "RANDOM_SAMPLING confidence parameter")
+  s->add_option("--delta", sims.options.delta,
+                "RANDOM_SAMPLING confidence parameter (samples: ceil(10 n ln(2/delta)))")
+      ->capture_default_str();
+  s->add_option("--pursuit", sims.pursuit,
+                "manhattan | euclidean (the paper's is manhattan; under euclidean EXACT is "
+                "the optimum over extreme speeds only)")
+      ->capture_default_str();
+  s->add_option("--seq-grec-passes", sims.options.seq_grec_max_passes,
+                "SEQ_GREC's maximum cooperation passes (the paper's two iterations)")
       ->capture_default_str();
   s->add_option("--shard", sims.shard,
                  "compute only shard I of N (I/N, 0-based) into sims.shard-I-of-N.csv; "
@@ -629,6 +662,12 @@ void RegisterExperimentCommands(CLI::App& app) {
   u->add_option("--delta-x", bound.options.delta_x, "the theorem's Delta x")
       ->capture_default_str();
   u->add_option("--delta-y", bound.options.delta_y, "the theorem's Delta y")
+      ->capture_default_str();
+  u->add_option("--area-max", bound.options.area_max,
+                "the theorem's A_max for the fixed-choice bound (0: side^2)")
+      ->capture_default_str();
+  u->add_option("--area-min", bound.options.area_min,
+                "the theorem's A_min for the fixed-choice bound (0: side^2)")
       ->capture_default_str();
   u->add_option("--kicks", bound.options.kicks_per_point, "EMHP kicks per point")
       ->capture_default_str();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <vector>
 
@@ -31,6 +32,15 @@ std::string G(double v, int digits = 6) {
   char buffer[40];
   std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
   return buffer;
+}
+
+// The shortest %g form (15 to 17 digits) that reads back as v: parameters in a CSV.
+std::string Roundtrip(double v) {
+  for (int digits = 15; digits < 17; ++digits) {
+    const std::string text = G(v, digits);
+    if (std::strtod(text.c_str(), nullptr) == v) return text;
+  }
+  return G(v, 17);
 }
 
 std::string Escape(const std::string& text) {
@@ -347,31 +357,45 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
 
 // ---- Experiment output (evasion/experiments.h rows): CSV tables and line plots. ----
 
-std::string SimsCsv(const std::vector<SimsRow>& rows) {
+std::string SimsCsv(const std::vector<SimsRow>& rows, const ExperimentOptions& o) {
   std::string out =
       "n,trials_seq_grec_optimal,trials_random_sampling_optimal,trials_greedy_optimal,"
       "samples,seq_grec_mean,seq_grec_sd,random_sampling_mean,random_sampling_sd,greedy_mean,"
-      "greedy_sd,exact_mean,exact_sd\n";
+      "greedy_sd,exact_mean,exact_sd,pursuit,u_min,u_max,side,delta,seq_grec_passes,trials,"
+      "seed\n";
+  const std::string params =
+      absl::StrCat(o.pursuit == Pursuit::kManhattan ? "manhattan" : "euclidean", ",",
+                   Roundtrip(o.u_min), ",", Roundtrip(o.u_max), ",", Roundtrip(o.side), ",",
+                   Roundtrip(o.delta), ",", o.seq_grec_max_passes, ",", o.trials, ",", o.seed);
   for (const SimsRow& r : rows) {
     absl::StrAppend(&out, r.n, ",", r.seq_grec_optimal, ",", r.random_sampling_optimal, ",",
                     r.greedy_optimal, ",", r.samples, ",", G(r.seq_grec.mean, 10), ",",
                     G(r.seq_grec.sd, 10), ",", G(r.random_sampling.mean, 10), ",",
                     G(r.random_sampling.sd, 10), ",", G(r.greedy.mean, 10), ",", G(r.greedy.sd, 10),
-                    ",", G(r.exact.mean, 10), ",", G(r.exact.sd, 10), "\n");
+                    ",", G(r.exact.mean, 10), ",", G(r.exact.sd, 10), ",", params, "\n");
   }
   return out;
 }
 
-std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows) {
+std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows, const ExperimentOptions& o) {
   std::string out =
       "n,mean_random_nmax,random_mean,random_sd,star_tour_mean,star_tour_sd,argmax_tour_mean,"
-      "argmax_tour_sd,n_max_star,bound_star,n_max_argmax,bound_argmax,max_rel_sim_gap\n";
+      "argmax_tour_sd,n_max_star,bound_star,n_max_argmax,bound_argmax,max_rel_sim_gap,"
+      "instance_bound_mean,instance_bound_sd,trials_over_instance_bound,u_min,u_max,side,"
+      "area_max,area_min,delta_x,delta_y,kicks,trials,seed\n";
+  const std::string params =
+      absl::StrCat(Roundtrip(o.u_min), ",", Roundtrip(o.u_max), ",", Roundtrip(o.side), ",",
+                   Roundtrip(o.AreaMax()), ",", Roundtrip(o.AreaMin()), ",", Roundtrip(o.delta_x), ",",
+                   Roundtrip(o.delta_y), ",", Roundtrip(o.kicks_per_point), ",", o.trials, ",",
+                   o.seed);
   for (const UpperBoundRow& r : rows) {
     absl::StrAppend(&out, r.n, ",", G(r.mean_nmax, 10), ",", G(r.random_nmax.mean, 10), ",",
                     G(r.random_nmax.sd, 10), ",", G(r.at_star.mean, 10), ",", G(r.at_star.sd, 10),
                     ",", G(r.at_argmax.mean, 10), ",", G(r.at_argmax.sd, 10), ",", r.n_max_star,
                     ",", G(r.bound_star, 10), ",", r.n_max_argmax, ",", G(r.bound_argmax, 10), ",",
-                    absl::StrFormat("%.3g", r.max_rel_sim_gap), "\n");
+                    absl::StrFormat("%.3g", r.max_rel_sim_gap), ",", G(r.instance_bound.mean, 10),
+                    ",", G(r.instance_bound.sd, 10), ",", r.over_instance_bound, ",", params,
+                    "\n");
   }
   return out;
 }

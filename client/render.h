@@ -32,8 +32,11 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
                                       const RenderOptions& options = {});
 
 
-std::string SimsCsv(const std::vector<SimsRow>& rows);
-std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows);
+// Every row ends with the sweep's parameters (the same in every row), so a CSV says how
+// it was made.
+std::string SimsCsv(const std::vector<SimsRow>& rows, const ExperimentOptions& options);
+std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows,
+                          const ExperimentOptions& options);
 
 // A minimal self-contained SVG line plot (no dependencies).
 struct PlotSeries {

@@ -454,6 +454,25 @@ CLAIMS = [
     (EXP, "to ≤ {g} relative, column\n`max_rel_sim_gap`",
      {"g": V(lambda d: max(float(r["max_rel_sim_gap"]) for r in d.csv["upperbound.csv"]),
              lambda x: f"{x:.1e}", "upperbound.csv: max max_rel_sim_gap")}),
+    (EXP, "moves the evaders' tour at n = 200 from {a} (random n_max)\n  to {b} (n_max*) or "
+          "{c} (argmax), while the bound is {d} to {e}",
+     {"a": cell("upperbound.csv", "random_mean", fixed(1), n=200),
+      "b": cell("upperbound.csv", "star_tour_mean", fixed(1), n=200),
+      "c": cell("upperbound.csv", "argmax_tour_mean", fixed(1), n=200),
+      "d": cell("upperbound.csv", "bound_star", fixed(1), n=200),
+      "e": cell("upperbound.csv", "bound_argmax", fixed(1), n=200)}),
+    (EXP, "{a} times the tour at n = 10 and {b} at n = 200 ({c} against\n  {d})",
+     {"a": ratio("upperbound.csv", "instance_bound_mean", "random_mean", fixed(2), n=10),
+      "b": ratio("upperbound.csv", "instance_bound_mean", "random_mean", fixed(2), n=200),
+      "c": cell("upperbound.csv", "instance_bound_mean", fixed(1), n=200),
+      "d": cell("upperbound.csv", "random_mean", fixed(1), n=200)}),
+    (EXP, "at n = 10, {a} of 50 tours took longer\n  than their own bound (none from n = {b} on)",
+     {"a": cell("upperbound.csv", "trials_over_instance_bound", fixed(0), n=10),
+      "b": V(lambda d: min(int(r["n"]) for r in d.csv["upperbound.csv"]
+                           if all(int(q["trials_over_instance_bound"]) == 0
+                                  for q in d.csv["upperbound.csv"]
+                                  if int(q["n"]) >= int(r["n"]))), text,
+             "upperbound.csv: smallest n from which trials_over_instance_bound = 0")}),
     # docs/experiments.md, tsp table ({t_...}: seconds, rewritten but never compared)
     (EXP, "| 1 000 | {g} | {f} | {t_s} | | |",
      {"g": cell("tsp.csv", "greedy_per_sqrt_mA", fixed(4), m=1000),

@@ -23,6 +23,11 @@ evasion_test(path_e2e_test path_e2e_test.cc protobuf::libprotobuf)
 target_compile_definitions(path_e2e_test PRIVATE EVASION_CLI_BIN="$<TARGET_FILE:evasion>")
 target_include_directories(path_e2e_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(path_e2e_test evasion)
+# `experiment sims|upperbound`: every model parameter is a flag and a CSV column.
+evasion_test(experiment_params_test experiment_params_test.cc absl::strings)
+target_compile_definitions(experiment_params_test PRIVATE EVASION_CLI_BIN="$<TARGET_FILE:evasion>")
+target_include_directories(experiment_params_test PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(experiment_params_test evasion)
 # docs/figures/ and the numbers the docs quote are what the code makes (scripts/figures.sh;
 # --quick regenerates a deterministic subset of the rows: docs/experiments.md, "Regenerating").
 add_test(NAME docs_figures

@@ -18,6 +18,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "evasion/interrupt.h"
+#include "evasion/model.h"
 
 namespace evasion {
 
@@ -39,9 +40,22 @@ struct ExperimentOptions {
   uint64_t seed = 1;
   // sims: RANDOM_SAMPLING's delta. REQUIRES: 0 < delta < 1. Default: 0.1 (the paper's).
   double delta = 0.1;
-  // upperbound: the theorem's Delta x, Delta y (not defined by the random instance).
+  // sims: the pursuit of every algorithm. Default: Manhattan (the paper's). Under
+  // Euclidean pursuit EXACT is the optimum over extreme speeds only (docs/exact.md).
+  Pursuit pursuit = Pursuit::kManhattan;
+  // sims: SEQ_GREC's cooperation passes. REQUIRES: >= 1. Default: 2 (the paper's).
+  int seq_grec_max_passes = 2;
+  // upperbound: the theorem's Delta x, Delta y for the fixed-choice bound (bound_star,
+  // bound_argmax; A_max = A_min = side^2). The instance bound takes them, and the areas,
+  // from each trial's own tour instead (UpperBoundTrial::instance_bound).
   double delta_x = 0.0;
   double delta_y = 0.0;
+  // upperbound: A_max and A_min of the fixed-choice bound; 0 means side^2 (the paper's
+  // worst case A_max = A_min = A). REQUIRES: finite and >= 0.
+  double area_max = 0.0;
+  double area_min = 0.0;
+  double AreaMax() const { return area_max > 0.0 ? area_max : side * side; }
+  double AreaMin() const { return area_min > 0.0 ? area_min : side * side; }
   // upperbound: EMHP kicks per point (evasion::TourOptions). Default: 1.
   double kicks_per_point = 1.0;
   Interrupt interrupt;
@@ -78,6 +92,8 @@ struct UpperBoundRow {
   uint32_t n_max_argmax = 0;
   double bound_argmax = 0.0;
   double max_rel_sim_gap = 0.0;  // max |formula - simulation| / simulation over all tours
+  Stat instance_bound;             // UpperBoundTrial::instance_bound over the trials
+  uint32_t over_instance_bound = 0;  // trials whose random-n_max tour exceeds it
 };
 
 absl::StatusOr<std::vector<UpperBoundRow>> RunUpperBoundExperiment(
@@ -116,6 +132,12 @@ struct UpperBoundTrial {
   uint32_t n_max_random = 0;  // the trial's uniform n_max in {0..n}
   double random_nmax = 0.0, at_star = 0.0, at_argmax = 0.0;
   double max_rel_sim_gap = 0.0;  // over the trial's three tours
+  // The theorem "for given initial locations" at the trial's own n_max_random: A_max and
+  // A_min the areas of the bounding boxes of its u_max and u_min evaders' initial
+  // positions, (Delta x, Delta y) = first u_min evader of its tour minus the last u_max
+  // one (minus the pursuer's start when n_max = 0). A group of fewer than two evaders or
+  // on one line has area 0; its term is then 0 (the area is taken as DBL_MIN).
+  double instance_bound = 0.0;
 };
 
 absl::StatusOr<std::vector<UpperBoundTrial>> RunUpperBoundTrials(

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <utility>
 #include <random>
 #include <string>
 #include <vector>
@@ -106,6 +108,17 @@ absl::Status ExperimentOptions::Validate() const {
   if (!std::isfinite(delta_y)) {
     return absl::InvalidArgumentError(absl::StrCat("delta_y must be finite (got ", delta_y, ")"));
   }
+  for (auto [name, value] : {std::pair<const char*, double>{"area_max", area_max},
+                             {"area_min", area_min}}) {
+    if (!std::isfinite(value) || value < 0.0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(name, " must be finite and >= 0 (0: side^2) (got ", value, ")"));
+    }
+  }
+  if (seq_grec_max_passes < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("seq_grec_max_passes must be >= 1 (got ", seq_grec_max_passes, ")"));
+  }
   if (!(kicks_per_point >= 0.0 && kicks_per_point <= 100.0)) {
     return absl::InvalidArgumentError(
         absl::StrCat("kicks_per_point must be in [0, 100] (got ", kicks_per_point, ")"));
@@ -192,6 +205,8 @@ absl::StatusOr<std::vector<SimsTrial>> RunSimsTrials(const ExperimentOptions& o,
         sc.u_max = o.u_max;
         StrategyOptions so;
         so.delta = o.delta;
+        so.pursuit = o.pursuit;
+        so.seq_grec_max_passes = o.seq_grec_max_passes;
         so.seed = rng();
         so.interrupt = o.interrupt;
         so.max_sampling_work = ~uint64_t{0} >> 1;
@@ -272,10 +287,45 @@ absl::StatusOr<UpperBoundResult> BoundFor(const ExperimentOptions& o, uint32_t n
   p.n = n;
   p.u_min = o.u_min;
   p.u_max = o.u_max;
-  p.area_max = p.area_min = o.side * o.side;
+  p.area_max = o.AreaMax();
+  p.area_min = o.AreaMin();
   p.delta_x = o.delta_x;
   p.delta_y = o.delta_y;
   return ComputeUpperBound(p, std::nullopt, false, o.interrupt);
+}
+
+double BoxArea(const std::vector<Point>& pts) {
+  if (pts.empty()) return 0.0;
+  double x0 = pts[0].x, x1 = x0, y0 = pts[0].y, y1 = y0;
+  for (const Point& q : pts) {
+    x0 = std::min(x0, q.x);
+    x1 = std::max(x1, q.x);
+    y0 = std::min(y0, q.y);
+    y1 = std::max(y1, q.y);
+  }
+  return (x1 - x0) * (y1 - y0);
+}
+
+// The theorem with the trial's own areas and offsets (UpperBoundTrial::instance_bound).
+double InstanceBound(const ExperimentOptions& o, const Instance& in,
+                     const std::vector<bool>& fast, const CaptureTourResult& tour) {
+  const uint32_t n = static_cast<uint32_t>(in.evaders.size());
+  std::vector<Point> fast_pts, slow_pts;
+  for (uint32_t i = 0; i < n; ++i) (fast[i] ? fast_pts : slow_pts).push_back(in.evaders[i]);
+  UpperBoundParams p;
+  p.n = n;
+  p.u_min = o.u_min;
+  p.u_max = o.u_max;
+  p.area_max = std::max(BoxArea(fast_pts), std::numeric_limits<double>::min());
+  p.area_min = std::max(BoxArea(slow_pts), std::numeric_limits<double>::min());
+  const std::size_t k = tour.n_fast;
+  if (k < n) {
+    const Point from = k == 0 ? in.pursuer : in.evaders[tour.order[k - 1]];
+    const Point to = in.evaders[tour.order[k]];
+    p.delta_x = to.x - from.x;
+    p.delta_y = to.y - from.y;
+  }
+  return EvaluateUpperBound(p, static_cast<uint32_t>(k)).total;
 }
 
 }  // namespace
@@ -313,6 +363,7 @@ absl::StatusOr<std::vector<UpperBoundTrial>> RunUpperBoundTrials(const Experimen
               ComputeCaptureTour(in.pursuer, in.evaders, fast, o.u_min, o.u_max, tour);
           if (!r.ok()) return r.status();
           *out_time[c] = r->simulated.total_time;
+          if (c == 0) trial.instance_bound = InstanceBound(o, in, fast, *r);
           trial.max_rel_sim_gap = std::max(
               trial.max_rel_sim_gap,
               std::abs(r->total_time - r->simulated.total_time) / r->simulated.total_time);
@@ -340,19 +391,22 @@ absl::StatusOr<std::vector<UpperBoundRow>> SummariseUpperBound(
     row.bound_star = bound->at_star.total;
     row.n_max_argmax = bound->at_argmax.n_max;
     row.bound_argmax = bound->at_argmax.total;
-    std::vector<double> rnd, star, argmax;
+    std::vector<double> rnd, star, argmax, inst;
     double sum_nmax = 0.0;
     for (uint32_t t = 0; t < o.trials; ++t, ++it) {
       sum_nmax += it->n_max_random;
       rnd.push_back(it->random_nmax);
       star.push_back(it->at_star);
       argmax.push_back(it->at_argmax);
+      inst.push_back(it->instance_bound);
+      row.over_instance_bound += it->random_nmax > it->instance_bound;
       row.max_rel_sim_gap = std::max(row.max_rel_sim_gap, it->max_rel_sim_gap);
     }
     row.random_nmax = Summarise(rnd);
     row.mean_nmax = sum_nmax / o.trials;
     row.at_star = Summarise(star);
     row.at_argmax = Summarise(argmax);
+    row.instance_bound = Summarise(inst);
     rows.push_back(row);
   }
   return rows;

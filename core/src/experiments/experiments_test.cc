@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "evasion/testing/status_matchers.h"
+#include "evasion/upper_bound.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -224,6 +225,44 @@ TEST(UpperBoundExperiment, IsReproducibleAndToursMatchSimulation) {
   }
 }
 
+// The fixed-choice bound is the theorem with the flags' values (checked against
+// ComputeUpperBound directly); the instance bound ignores them and is positive.
+TEST(UpperBoundExperiment, FixedBoundTakesTheOptionsAndInstanceBoundIgnoresThem) {
+  ExperimentOptions o = Small();
+  o.n_min = 10;
+  o.n_max = 20;
+  o.n_step = 10;
+  absl::StatusOr<std::vector<UpperBoundRow>> base = RunUpperBoundExperiment(o);
+  ASSERT_TRUE(base.ok()) << base.status();
+  o.area_max = 30.0;
+  o.area_min = 70.0;
+  o.delta_x = 2.0;
+  o.delta_y = -5.0;
+  absl::StatusOr<std::vector<UpperBoundRow>> moved = RunUpperBoundExperiment(o);
+  ASSERT_TRUE(moved.ok()) << moved.status();
+  ASSERT_EQ(base->size(), moved->size());
+  for (std::size_t i = 0; i < base->size(); ++i) {
+    const UpperBoundRow& r = (*moved)[i];
+    UpperBoundParams p;
+    p.n = r.n;
+    p.u_min = o.u_min;
+    p.u_max = o.u_max;
+    p.area_max = 30.0;
+    p.area_min = 70.0;
+    p.delta_x = 2.0;
+    p.delta_y = -5.0;
+    absl::StatusOr<UpperBoundResult> want = ComputeUpperBound(p, std::nullopt, false);
+    ASSERT_TRUE(want.ok()) << want.status();
+    EXPECT_EQ(r.n_max_argmax, want->at_argmax.n_max);
+    EXPECT_NEAR(r.bound_argmax, want->at_argmax.total, 1e-12 * want->at_argmax.total);
+    EXPECT_NE(r.bound_star, (*base)[i].bound_star);
+    EXPECT_EQ(r.instance_bound.mean, (*base)[i].instance_bound.mean);
+    EXPECT_EQ(r.random_nmax.mean, (*base)[i].random_nmax.mean);
+    EXPECT_GT(r.instance_bound.min, 0.0);
+    EXPECT_LE(r.over_instance_bound, o.trials);
+  }
+}
+
 TEST(Experiments, RejectBadOptionsNamingTheField) {
   ExperimentOptions o = Small();
   o.n_max = 1;
@@ -241,6 +280,14 @@ TEST(Experiments, RejectBadOptionsNamingTheField) {
   o.n_min = 1;
   EXPECT_THAT(RunUpperBoundExperiment(o).status().message(),
               HasSubstr("n_min must be >= 2 for the upper bound (got 1)"));
+  o = Small();
+  o.seq_grec_max_passes = 0;
+  EXPECT_THAT(RunSimsExperiment(o).status().message(),
+              HasSubstr("seq_grec_max_passes must be >= 1 (got 0)"));
+  o = Small();
+  o.area_min = -2;
+  EXPECT_THAT(RunUpperBoundExperiment(o).status().message(),
+              HasSubstr("area_min must be finite and >= 0 (0: side^2) (got -2)"));
   o = Small();
   o.interrupt = [] { return absl::CancelledError("stop"); };
   EXPECT_THAT(RunUpperBoundExperiment(o).status(),
