@@ -11,6 +11,7 @@
 #include <random>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -24,6 +25,7 @@
 #include "client/render.h"
 #include "client/util.h"
 #include "evasion/experiments.h"
+#include "evasion/model.h"
 #include "evasion/plan.h"
 #include "evasion/tour.h"
 
@@ -42,6 +44,10 @@ struct Flags {
   std::vector<double> plan_spreads{0.05, 0.1, 0.2, 0.4};
   std::vector<std::size_t> quality_n{9, 10, 11, 12};
   std::size_t plan_trials = 10;
+  // experiment crossover
+  std::vector<std::string> speeds{"0.01:0.99", "0.1:0.9", "0.2:0.8", "0.5:0.9",
+                                  "0.1:0.5",   "0.4:0.6", "0.2:0.3", "0.05:0.1"};
+  std::vector<double> sides{10.0};
 };
 
 // ---- Shards (`--shard I/N` and `experiment merge`) -------------------------------------
@@ -308,6 +314,51 @@ void RunUpperBound(Flags& f) {
       SummariseUpperBound(f.options, *std::move(trials));
   ThrowIfError(rows.status());
   WriteUpperBound(f, *rows);
+}
+
+// The sims sweep for every (side, speed range) of --sides x --speeds: where SEQ_GREC beats
+// RANDOM_SAMPLING and where GREEDY beats SEQ_GREC (docs/experiments.md, "Crossover").
+void RunCrossover(Flags& f) {
+  ThrowIfError(Prepare(f));
+  std::vector<std::pair<double, double>> ranges;
+  for (const std::string& text : f.speeds) {
+    std::vector<std::string> parts = absl::StrSplit(text, ':');
+    double lo = 0.0, hi = 0.0;
+    if (parts.size() != 2 || !absl::SimpleAtod(parts[0], &lo) || !absl::SimpleAtod(parts[1], &hi)) {
+      ThrowIfError(absl::InvalidArgumentError(absl::StrCat(
+          "--speeds values must look like U_MIN:U_MAX, e.g. 0.1:0.5 (got \"", text, "\")")));
+    }
+    if (absl::Status st = ValidateSpeedRange(lo, hi); !st.ok()) {
+      ThrowIfError(absl::InvalidArgumentError(absl::StrCat("--speeds ", text, ": ", st.message())));
+    }
+    ranges.emplace_back(lo, hi);
+  }
+  if (ranges.empty() || f.sides.empty()) {
+    ThrowIfError(absl::InvalidArgumentError("--speeds and --sides need at least one value"));
+  }
+  const Progress progress = MakeProgress("crossover");
+  const std::size_t total = ranges.size() * f.sides.size();
+  std::size_t done = 0;
+  std::vector<CrossoverCell> cells;
+  for (double side : f.sides) {
+    for (auto [lo, hi] : ranges) {
+      ExperimentOptions o = f.options;
+      o.side = side;
+      o.u_min = lo;
+      o.u_max = hi;
+      o.progress = nullptr;
+      absl::StatusOr<std::vector<SimsRow>> rows = RunSimsExperiment(o);
+      if (!rows.ok()) {
+        ThrowIfError(absl::Status(rows.status().code(),
+                                  absl::StrCat("side ", side, ", u in [", lo, ", ", hi, "]: ",
+                                               rows.status().message())));
+      }
+      for (const SimsRow& r : *rows) cells.push_back({side, lo, hi, r});
+      if (progress) progress(++done, total);
+    }
+  }
+  ThrowIfError(Write(f, "crossover.csv", CrossoverCsv(cells, f.options)));
+  ThrowIfError(Write(f, "crossover.svg", CrossoverSvg(cells, f.options)));
 }
 
 constexpr char kTspHeader[] =
@@ -630,7 +681,7 @@ void RunPlan(Flags& f) {
 }  // namespace
 
 void RegisterExperimentCommands(CLI::App& app) {
-  static Flags sims, bound, tsp, plan;
+  static Flags sims, bound, tsp, plan, crossover;
   CLI::App* exp = app.add_subcommand(
       "experiment", "the paper's Monte Carlo experiments, as CSV + SVG files");
   exp->require_subcommand(1);
@@ -652,6 +703,32 @@ void RegisterExperimentCommands(CLI::App& app) {
                  "compute only shard I of N (I/N, 0-based) into sims.shard-I-of-N.csv; "
                  "join the shards with `experiment merge`");
   s->callback([] { RunSims(sims); });
+
+  crossover.options.n_max = 40;
+  CLI::App* x = exp->add_subcommand(
+      "crossover", "the sims sweep over speed ranges and sides: where SEQ_GREC beats "
+                   "RANDOM_SAMPLING, where GREEDY beats SEQ_GREC (crossover.csv, .svg)");
+  x->add_option("--speeds", crossover.speeds, "speed ranges U_MIN:U_MAX")->capture_default_str();
+  x->add_option("--sides", crossover.sides,
+                "sides of the square (the model is scale-invariant: every side gives the same "
+                "cells)")
+      ->capture_default_str();
+  x->add_option("--trials", crossover.options.trials, "Monte Carlo trials per cell")
+      ->capture_default_str();
+  x->add_option("--n-min", crossover.options.n_min, "smallest n")->capture_default_str();
+  x->add_option("--n-max", crossover.options.n_max, "largest n")->capture_default_str();
+  x->add_option("--n-step", crossover.options.n_step, "step between values of n")
+      ->capture_default_str();
+  x->add_option("--delta", crossover.options.delta, "RANDOM_SAMPLING confidence parameter")
+      ->capture_default_str();
+  x->add_option("--pursuit", crossover.pursuit, "manhattan | euclidean")->capture_default_str();
+  x->add_option("--seq-grec-passes", crossover.options.seq_grec_max_passes,
+                "SEQ_GREC's maximum cooperation passes")
+      ->capture_default_str();
+  x->add_option("--seed", crossover.options.seed, "random seed")->capture_default_str();
+  x->add_option("--out-dir", crossover.out_dir, "directory for crossover.csv and .svg")
+      ->capture_default_str();
+  x->callback([] { RunCrossover(crossover); });
 
   bound.options.n_min = 10;
   bound.options.n_max = 100;

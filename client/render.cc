@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -398,6 +400,122 @@ std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows, const Experime
                     "\n");
   }
   return out;
+}
+
+std::string CrossoverWinner(double a, double b) {
+  const double tol = 1e-9 * std::max(std::abs(a), std::abs(b));
+  if (a > b + tol) return "a";
+  if (b > a + tol) return "b";
+  return "tie";
+}
+
+namespace {
+
+std::string SeqVsRandom(const SimsRow& r) {
+  const std::string w = CrossoverWinner(r.seq_grec.mean, r.random_sampling.mean);
+  return w == "a" ? "seq_grec" : w == "b" ? "random_sampling" : "tie";
+}
+
+std::string GreedyVsSeq(const SimsRow& r) {
+  const std::string w = CrossoverWinner(r.greedy.mean, r.seq_grec.mean);
+  return w == "a" ? "greedy" : w == "b" ? "seq_grec" : "tie";
+}
+
+}  // namespace
+
+std::string CrossoverCsv(const std::vector<CrossoverCell>& cells, const ExperimentOptions& o) {
+  std::string out =
+      "side,u_min,u_max,n,seq_grec_ratio,random_sampling_ratio,greedy_ratio,"
+      "trials_seq_grec_optimal,trials_random_sampling_optimal,trials_greedy_optimal,"
+      "seq_vs_random,greedy_vs_seq,pursuit,delta,seq_grec_passes,trials,seed\n";
+  const std::string params =
+      absl::StrCat(o.pursuit == Pursuit::kManhattan ? "manhattan" : "euclidean", ",",
+                   Roundtrip(o.delta), ",", o.seq_grec_max_passes, ",", o.trials, ",", o.seed);
+  for (const CrossoverCell& c : cells) {
+    const SimsRow& r = c.row;
+    const double e = r.exact.mean;
+    absl::StrAppend(&out, Roundtrip(c.side), ",", Roundtrip(c.u_min), ",", Roundtrip(c.u_max),
+                    ",", r.n, ",", absl::StrFormat("%.6f", r.seq_grec.mean / e), ",",
+                    absl::StrFormat("%.6f", r.random_sampling.mean / e), ",",
+                    absl::StrFormat("%.6f", r.greedy.mean / e), ",", r.seq_grec_optimal, ",",
+                    r.random_sampling_optimal, ",", r.greedy_optimal, ",", SeqVsRandom(r), ",",
+                    GreedyVsSeq(r), ",", params, "\n");
+  }
+  return out;
+}
+
+std::string CrossoverSvg(const std::vector<CrossoverCell>& cells, const ExperimentOptions& o) {
+  // Rows in first-appearance order of (side, u_min, u_max); columns: the sorted n.
+  std::vector<std::tuple<double, double, double>> rows;
+  std::vector<uint32_t> ns;
+  for (const CrossoverCell& c : cells) {
+    const auto key = std::make_tuple(c.side, c.u_min, c.u_max);
+    if (std::find(rows.begin(), rows.end(), key) == rows.end()) rows.push_back(key);
+    if (std::find(ns.begin(), ns.end(), c.row.n) == ns.end()) ns.push_back(c.row.n);
+  }
+  std::sort(ns.begin(), ns.end());
+  const double L = 190, T = 60, cw = 26, ch = 24;
+  const double W = L + cw * static_cast<double>(ns.size()) + 30;
+  const double H = T + ch * static_cast<double>(rows.size()) + 120;
+  const std::string title = absl::StrFormat(
+      "Where SEQ_GREC beats RANDOM_SAMPLING (mean total, %u trials, %s pursuit)", o.trials,
+      o.pursuit == Pursuit::kManhattan ? "Manhattan" : "Euclidean");
+  std::string svg = absl::StrCat(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 ", F(W), " ", F(H),
+      "\" width=\"", F(W), "\" height=\"", F(H),
+      "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\">\n<title>",
+      Escape(title), "</title>\n<rect x=\"0\" y=\"0\" width=\"", F(W), "\" height=\"", F(H),
+      "\" fill=\"white\"/>\n<text x=\"", F(W / 2), "\" y=\"22\" text-anchor=\"middle\" "
+      "font-size=\"14\">", Escape(title), "</text>\n");
+  for (std::size_t j = 0; j < ns.size(); ++j) {
+    absl::StrAppend(&svg, "<text x=\"", F(L + cw * (j + 0.5)), "\" y=\"", F(T - 6),
+                    "\" text-anchor=\"middle\">", ns[j], "</text>\n");
+  }
+  absl::StrAppend(&svg, "<text x=\"", F(L + cw * ns.size() / 2.0), "\" y=\"", F(T - 24),
+                  "\" text-anchor=\"middle\">n (evaders)</text>\n");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto [side, u_min, u_max] = rows[i];
+    absl::StrAppend(&svg, "<text x=\"", F(L - 8), "\" y=\"", F(T + ch * (i + 0.5) + 4),
+                    "\" text-anchor=\"end\">u in [", G(u_min), ", ", G(u_max), "], side ",
+                    G(side), "</text>\n");
+  }
+  for (const CrossoverCell& c : cells) {
+    const std::size_t i =
+        std::find(rows.begin(), rows.end(), std::make_tuple(c.side, c.u_min, c.u_max)) -
+        rows.begin();
+    const std::size_t j = std::find(ns.begin(), ns.end(), c.row.n) - ns.begin();
+    const std::string who = SeqVsRandom(c.row);
+    const char* fill = who == "seq_grec" ? "#1f77b4" : who == "random_sampling" ? "#ff7f0e"
+                                                                                : "#bbbbbb";
+    const double x = L + cw * j, y = T + ch * i, e = c.row.exact.mean;
+    absl::StrAppend(
+        &svg, "<rect class=\"cell ", who, "\" x=\"", F(x), "\" y=\"", F(y), "\" width=\"",
+        F(cw - 2), "\" height=\"", F(ch - 2), "\" fill=\"", fill, "\"><title>u in [", G(c.u_min),
+        ", ", G(c.u_max), "], side ", G(c.side), ", n = ", c.row.n,
+        absl::StrFormat(": SEQ_GREC %.1f%%, RANDOM_SAMPLING %.1f%%, GREEDY %.1f%% of EXACT",
+                        100 * c.row.seq_grec.mean / e, 100 * c.row.random_sampling.mean / e,
+                        100 * c.row.greedy.mean / e),
+        "</title></rect>\n");
+    if (GreedyVsSeq(c.row) == "greedy") {
+      absl::StrAppend(&svg, "<circle class=\"greedy-ahead\" cx=\"", F(x + (cw - 2) / 2),
+                      "\" cy=\"", F(y + (ch - 2) / 2), "\" r=\"4\" fill=\"black\"/>\n");
+    }
+  }
+  const double ly = T + ch * rows.size() + 30;
+  const std::pair<const char*, const char*> keys[] = {
+      {"#1f77b4", "SEQ_GREC's mean total is larger"},
+      {"#ff7f0e", "RANDOM_SAMPLING's mean total is larger"},
+      {"#bbbbbb", "equal (relative 1e-9)"}};
+  for (int k = 0; k < 3; ++k) {
+    absl::StrAppend(&svg, "<rect x=\"", F(L), "\" y=\"", F(ly + 20 * k - 11), "\" width=\"14\" "
+                    "height=\"14\" fill=\"", keys[k].first, "\"/><text x=\"", F(L + 22),
+                    "\" y=\"", F(ly + 20 * k), "\">", keys[k].second, "</text>\n");
+  }
+  absl::StrAppend(&svg, "<circle cx=\"", F(L + 7), "\" cy=\"", F(ly + 56), "\" r=\"4\" "
+                  "fill=\"black\"/><text x=\"", F(L + 22), "\" y=\"", F(ly + 60),
+                  "\">GREEDY's mean total is larger than SEQ_GREC's</text>\n</svg>\n");
+  return svg;
 }
 
 std::string RenderSvg(const Plot& plot) {

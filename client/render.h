@@ -38,6 +38,23 @@ std::string SimsCsv(const std::vector<SimsRow>& rows, const ExperimentOptions& o
 std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows,
                           const ExperimentOptions& options);
 
+// `evasion experiment crossover`: one cell per (side, speed range, n), from that sweep's
+// SimsRow (the same trials as `experiment sims` with these options).
+struct CrossoverCell {
+  double side = 0.0, u_min = 0.0, u_max = 0.0;
+  SimsRow row;
+};
+// Which of two mean totals is larger: "a", "b" or "tie" (relative 1e-9).
+std::string CrossoverWinner(double a, double b);
+// Columns: side,u_min,u_max,n, each heuristic's mean / EXACT's mean, the optimal-trial
+// counts, seq_vs_random (seq_grec | random_sampling | tie), greedy_vs_seq (greedy |
+// seq_grec | tie), then pursuit,delta,seq_grec_passes,trials,seed.
+std::string CrossoverCsv(const std::vector<CrossoverCell>& cells, const ExperimentOptions& o);
+// A grid: one row per (side, speed range), one column per n; the cell's colour says which
+// of SEQ_GREC and RANDOM_SAMPLING has the larger mean total, a black dot marks GREEDY
+// ahead of SEQ_GREC; a <title> per cell gives the numbers.
+std::string CrossoverSvg(const std::vector<CrossoverCell>& cells, const ExperimentOptions& o);
+
 // A minimal self-contained SVG line plot (no dependencies).
 struct PlotSeries {
   std::string name;

@@ -69,9 +69,9 @@ RANGE_N = 20000
 RANGE_SEEDS = (1, 2, 3)
 
 
-def range_table(evasion, out, timeout, seeds=RANGE_SEEDS):
+def range_table(evasion, out, timeout, seeds=RANGE_SEEDS, ranges=RANGE_U):
     lines = ["u_min,u_max,side,seed,overflow_at_evader"]
-    for u_min, u_max in RANGE_U:
+    for u_min, u_max in ranges:
         for seed in seeds:
             request = json.loads(evasion_cli(evasion, [
                 "generate", "--n", str(RANGE_N), "--seed", str(seed), "--side", "10",
@@ -131,9 +131,13 @@ JOBS = [
         ["plan.csv", "plan_quality.csv", "plan.svg"],
         quick=[["experiment", "plan", "--n", "5", "10", "--quality-n", "9",
                 "--out-dir", "{out}"]]),
+    Job("crossover", [["experiment", "crossover", "--out-dir", "{out}"]],
+        ["crossover.csv", "crossover.svg"],
+        quick=[["experiment", "crossover", "--speeds", "0.1:0.5", "0.4:0.6", "--n-max", "12",
+                "--out-dir", "{out}"]]),
     Job("upperbound_table", [], ["upperbound_table.csv"], py=upperbound_table),
     Job("range", [], ["range.csv"], py=range_table,
-        py_quick=lambda e, o, t: range_table(e, o, t, seeds=(1,))),
+        py_quick=lambda e, o, t: range_table(e, o, t, seeds=(1,), ranges=RANGE_U[:2])),
     # docs/cli.md's render examples; cli-render-plan.json is a hand-written input.
     Job("render",
         [["generate", "--n", "12", "--seed", "7", "--side", "20", "--u-min", "0.1", "--u-max",
@@ -151,7 +155,8 @@ KEYS = {"sims.csv": ("n",), "upperbound.csv": ("n",), "tsp.csv": ("m",),
         "tsp_kicks10.csv": ("m",), "plan.csv": ("n", "u_max"),
         "plan_quality.csv": ("n", "pursuers"),
         "upperbound_table.csv": ("u_min", "u_max", "n"),
-        "range.csv": ("u_min", "u_max", "seed")}
+        "range.csv": ("u_min", "u_max", "seed"),
+        "crossover.csv": ("side", "u_min", "u_max", "n")}
 TIMING = {"tsp.csv": ("seconds",), "tsp_kicks10.csv": ("seconds",), "plan.csv": ("mean_seconds",)}
 
 
@@ -520,11 +525,56 @@ def range_row(u_min, u_max):
         return lambda d: fn(int(r["overflow_at_evader"]) for r in d.csv["range.csv"]
                             if r["u_min"] == str(u_min) and r["u_max"] == str(u_max))
     src = f"range.csv: overflow_at_evader for u in [{u_min}, {u_max}]"
-    return (EXP, f"| {u_min} | {u_max} | {{a}} | {{b}} |",
+    return (EXP, f"| [{u_min}, {u_max}] | {{a}} | {{b}} |",
             {"a": V(over(min), thousands, "min " + src), "b": V(over(max), thousands, "max " + src)})
 
 
 CLAIMS += [range_row(u_min, u_max) for u_min, u_max in RANGE_U]
+
+# docs/experiments.md and paper-notes.md: the crossover map (crossover.csv, side 10).
+CROSS_U = ((0.01, 0.99), (0.1, 0.9), (0.2, 0.8), (0.5, 0.9), (0.1, 0.5), (0.4, 0.6),
+           (0.2, 0.3), (0.05, 0.1))
+
+
+def cross_rows(d, u_min, u_max):
+    return [r for r in d.csv["crossover.csv"]
+            if r["side"] == "10" and r["u_min"] == str(u_min) and r["u_max"] == str(u_max)]
+
+
+def seq_ahead_from(rows):
+    n = None
+    for r in reversed(rows):
+        if r["seq_vs_random"] != "seq_grec":
+            break
+        n = r["n"]
+    return n or "never"
+
+
+def n_list(rows, col, who):
+    return ", ".join(r["n"] for r in rows if r[col] == who) or "none"
+
+
+def crossover_row(u_min, u_max):
+    src = f"crossover.csv (side 10, u in [{u_min}, {u_max}])"
+    rows = lambda d: cross_rows(d, u_min, u_max)
+    return (EXP, f"| {u_min} | {u_max} | {{a}} | {{rs}} | {{gr}} |",
+            {"a": V(lambda d: seq_ahead_from(rows(d)), text,
+                    src + ": smallest n from which seq_vs_random = seq_grec"),
+             "rs": V(lambda d: n_list(rows(d), "seq_vs_random", "random_sampling"), text,
+                     src + ": the n with seq_vs_random = random_sampling"),
+             "gr": V(lambda d: n_list(rows(d), "greedy_vs_seq", "greedy"), text,
+                     src + ": the n with greedy_vs_seq = greedy")})
+
+
+CLAIMS += [crossover_row(u_min, u_max) for u_min, u_max in CROSS_U]
+CLAIMS += [(PN, "strict bound at small n ({a} of 50 tours\nabove it at n = 10)",
+            {"a": cell("upperbound.csv", "trials_over_instance_bound", fixed(0), n=10)})]
+CLAIMS += [(EXP, "its mean is at most {g}% of the optimum above SEQ_GREC's",
+            {"g": V(lambda d: max(float(r["greedy_ratio"]) - float(r["seq_grec_ratio"])
+                                  for r in d.csv["crossover.csv"]
+                                  if r["greedy_vs_seq"] == "greedy"), pct(1),
+                    "crossover.csv: max greedy_ratio - seq_grec_ratio where greedy_vs_seq = "
+                    "greedy")})]
 
 # docs/plan.md: the savings table (plan.csv) and HEURISTIC against EXACT (plan_quality.csv).
 PLAN = "docs/plan.md"
@@ -721,7 +771,7 @@ CLAIMS += [
 ]
 
 
-LIST_NAMES = ("ns", "pairs")  # placeholders that stand for a list ("8, 22, 40")
+LIST_NAMES = ("ns", "pairs", "rs", "gr")  # placeholders that stand for a list ("8, 22, 40")
 
 
 def template_regex(template):

@@ -161,5 +161,45 @@ TEST(ExperimentParams, UpperBoundFixedAndInstanceBounds) {
   }
 }
 
+// The crossover map: the winner columns follow from the ratio columns, the cells of each
+// range are `experiment sims`'s rows, and the side changes nothing (scale invariance).
+TEST(ExperimentParams, CrossoverIsScaleInvariant) {
+  TempDir dir;
+  const auto cells = RunExperiment(
+      dir, "crossover", "--speeds 0.2:0.8 0.4:0.6 --sides 10 100 --n-max 12 --trials 8");
+  ASSERT_EQ(cells.size(), 2u * 2u * 6u);
+  ExpectParams(cells, {{"pursuit", "manhattan"}, {"trials", "8"}, {"seed", "1"},
+                       {"delta", "0.1"}, {"seq_grec_passes", "2"}});
+  for (std::size_t i = 0; i < 12; ++i) {
+    const auto& a = cells[i];
+    const auto& b = cells[i + 12];
+    EXPECT_EQ(a.at("side"), "10");
+    EXPECT_EQ(b.at("side"), "100");
+    for (const char* col : {"u_min", "u_max", "n", "seq_grec_ratio", "random_sampling_ratio",
+                            "greedy_ratio", "seq_vs_random", "greedy_vs_seq"}) {
+      EXPECT_EQ(a.at(col), b.at(col)) << col << " at n=" << a.at("n");
+    }
+    const double seq = Num(a, "seq_grec_ratio"), rs = Num(a, "random_sampling_ratio");
+    if (std::abs(seq - rs) > 1e-5) {
+      EXPECT_EQ(a.at("seq_vs_random"), seq > rs ? "seq_grec" : "random_sampling");
+    }
+  }
+  const auto sims =
+      RunExperiment(dir, "sims", "--u-min 0.4 --u-max 0.6 --side 100 --n-max 12 --trials 8");
+  ASSERT_EQ(sims.size(), 6u);
+  for (std::size_t i = 0; i < sims.size(); ++i) {
+    const auto& cell = cells[18 + i];
+    ASSERT_EQ(cell.at("u_min"), "0.4");
+    EXPECT_EQ(cell.at("trials_seq_grec_optimal"), sims[i].at("trials_seq_grec_optimal"));
+    EXPECT_NEAR(Num(cell, "random_sampling_ratio"),
+                Num(sims[i], "random_sampling_mean") / Num(sims[i], "exact_mean"), 1e-6);
+  }
+  ExpectOneLineError(RunCli(dir, "experiment crossover --speeds 0.5 --out-dir " + dir.Path("o")),
+                     2, "--speeds values must look like U_MIN:U_MAX");
+  ExpectOneLineError(
+      RunCli(dir, "experiment crossover --speeds 0.6:0.2 --out-dir " + dir.Path("o")), 2,
+      "--speeds 0.6:0.2: ");
+}
+
 }  // namespace
 }  // namespace evasion::cli_test
