@@ -28,6 +28,7 @@
 #include "evasion/model.h"
 #include "evasion/plan.h"
 #include "evasion/tour.h"
+#include "evasion/upper_bound.h"
 
 namespace evasion::cli {
 namespace {
@@ -362,9 +363,11 @@ void RunCrossover(Flags& f) {
 }
 
 constexpr char kTspHeader[] =
-    "m,kicks_per_point,greedy_per_sqrt_mA,final_per_sqrt_mA,seconds,improving_moves,kicks\n";
+    "m,kicks_per_point,greedy_per_sqrt_mA,final_per_sqrt_mA,seconds,improving_moves,kicks,"
+    "lemma41_bound_per_sqrt_mA\n";
 
-// EMHP quality and time on uniform points in the unit square (A = 1), free end. A shard
+// EMHP quality and time on uniform points in the unit square (A = 1), free end, beside
+// Lemma 4.1's bound sqrt(2 l h m) + h + 2.5 l (l = h = 1; EmhpLengthBound). A shard
 // owns the entries of --m whose position i has shard.Owns(i); its file holds "i,<row>".
 void RunTsp(Flags& f) {
   ThrowIfError(Prepare(f));
@@ -397,13 +400,15 @@ void RunTsp(Flags& f) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ThrowIfError(path.status());
+    const absl::StatusOr<double> bound = EmhpLengthBound(1.0, 1.0, m);
+    ThrowIfError(bound.status());
     const double norm = std::sqrt(static_cast<double>(m));
     if (!f.shard.empty()) absl::StrAppend(&csv, i, ",");
     absl::StrAppend(&csv, m, ",", f.options.kicks_per_point, ",",
                     absl::StrFormat("%.5f", path->construction_length / norm), ",",
                     absl::StrFormat("%.5f", path->length / norm), ",",
                     absl::StrFormat("%.3f", seconds), ",", path->improving_moves, ",",
-                    path->kicks, "\n");
+                    path->kicks, ",", absl::StrFormat("%.5f", *bound / norm), "\n");
     if (progress) progress(++done, owned);
   }
   if (!f.shard.empty()) {

@@ -495,6 +495,14 @@ CLAIMS = [
       "t_s": cell("tsp.csv", "seconds", fixed(1), m=100000),
       "k": cell("tsp_kicks10.csv", "final_per_sqrt_mA", fixed(4), m=100000),
       "t_k": cell("tsp_kicks10.csv", "seconds", fixed(1), m=100000)}),
+    (EXP, "divided by √m: {a} at m = 1 000, {b} at\nm = 100 000, tending to √2. The measured "
+          "paths are at about half of it ({c} / {a2} and\n{d} / {b2})",
+     {"a": cell("tsp.csv", "lemma41_bound_per_sqrt_mA", fixed(5), m=1000),
+      "b": cell("tsp.csv", "lemma41_bound_per_sqrt_mA", fixed(5), m=100000),
+      "c": cell("tsp.csv", "final_per_sqrt_mA", fixed(4), m=1000),
+      "a2": cell("tsp.csv", "lemma41_bound_per_sqrt_mA", fixed(5), m=1000),
+      "d": cell("tsp.csv", "final_per_sqrt_mA", fixed(4), m=100000),
+      "b2": cell("tsp.csv", "lemma41_bound_per_sqrt_mA", fixed(5), m=100000)}),
     (EXP, "The 10-kick run at m = 10^5 is {p}% shorter than the 1-kick run",
      {"p": V(lambda d: 1 - d.cell("tsp_kicks10.csv", "final_per_sqrt_mA", m=100000)
              / d.cell("tsp.csv", "final_per_sqrt_mA", m=100000), pct(1),

@@ -201,5 +201,24 @@ TEST(ExperimentParams, CrossoverIsScaleInvariant) {
       "--speeds 0.6:0.2: ");
 }
 
+// The tsp CSV carries Lemma 4.1's bound (sqrt(2 m) + 3.5 in the unit square, per sqrt(m))
+// beside the measured path lengths, which stay below it.
+TEST(ExperimentParams, TspWritesLemma41BoundAboveTheMeasuredPaths) {
+  TempDir dir;
+  const auto rows = RunExperiment(dir, "tsp", "--m 2 50 2000");
+  ASSERT_EQ(rows.size(), 3u);
+  for (const auto& r : rows) {
+    const double m = Num(r, "m");
+    EXPECT_NEAR(Num(r, "lemma41_bound_per_sqrt_mA"), (std::sqrt(2 * m) + 3.5) / std::sqrt(m),
+                1e-5)
+        << "m=" << m;
+    EXPECT_LT(Num(r, "final_per_sqrt_mA"), Num(r, "lemma41_bound_per_sqrt_mA")) << "m=" << m;
+    if (m > 12) {  // the heuristic (Held-Karp below) improves on its construction
+      EXPECT_LE(Num(r, "final_per_sqrt_mA"), Num(r, "greedy_per_sqrt_mA")) << "m=" << m;
+    }
+  }
+  EXPECT_EQ(rows[0].at("lemma41_bound_per_sqrt_mA"), "3.88909");  // (2 + 3.5) / sqrt(2)
+}
+
 }  // namespace
 }  // namespace evasion::cli_test

@@ -1,7 +1,8 @@
 // The paper's Theorem "Upper bound on intercept time" (Sec. IV): T(n_max) = T_nmax +
 // T_transition + T_nmin, the closed-form n_max* (rounded to the nearest integer) and the
-// true integer argmax of the same T over 0..n, which can differ a lot (docs/upper-bound.md).
-// Pure functions on value types; thread-safe.
+// true integer argmax of the same T over 0..n, which can differ a lot (docs/upper-bound.md);
+// and Lemma "Length of EMHP tour" (Lemma 4.1) as a number. Pure functions on value types;
+// thread-safe.
 #ifndef EVASION_UPPER_BOUND_H_
 #define EVASION_UPPER_BOUND_H_
 
@@ -67,6 +68,14 @@ absl::StatusOr<UpperBoundResult> ComputeUpperBound(const UpperBoundParams& param
                                                    std::optional<uint32_t> n_max,
                                                    bool include_curve,
                                                    const Interrupt& interrupt = nullptr);
+
+// Lemma "Length of EMHP tour" (4.1): m points in an l x h rectangle have a path through
+// all of them, from one side of length l to the opposite one, of length at most
+// sqrt(2 l h m) + h + 2.5 l (the paper prints "+ 2.5", a unit-width leftover:
+// docs/upper-bound.md, erratum 1). Every Hamiltonian path through the points is then at
+// least as short when it is the shortest one, so it bounds the EMHP length.
+// InvalidArgument naming l, h or m unless l, h are finite and > 0 and m >= 1.
+absl::StatusOr<double> EmhpLengthBound(double l, double h, uint64_t m);
 
 }  // namespace evasion
 

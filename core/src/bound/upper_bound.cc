@@ -99,4 +99,11 @@ absl::StatusOr<UpperBoundResult> ComputeUpperBound(const UpperBoundParams& param
   return out;
 }
 
+absl::StatusOr<double> EmhpLengthBound(double l, double h, uint64_t m) {
+  if (absl::Status s = PositiveFinite(l, "l"); !s.ok()) return s;
+  if (absl::Status s = PositiveFinite(h, "h"); !s.ok()) return s;
+  if (m < 1) return InvalidFieldError("m", "m must be >= 1 (got 0)");
+  return std::sqrt(2.0 * l * h * static_cast<double>(m)) + h + 2.5 * l;
+}
+
 }  // namespace evasion

@@ -3,9 +3,11 @@
 #include <cmath>
 #include <optional>
 #include <random>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "evasion/testing/status_matchers.h"
+#include "evasion/tour.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -178,6 +180,47 @@ TEST(ComputeUpperBound, StopsWhenInterrupted) {
       ComputeUpperBound(p, std::nullopt, false, [] { return absl::CancelledError("stop"); })
           .status();
   EXPECT_THAT(s, StatusIs(absl::StatusCode::kCancelled, ::testing::_));
+}
+
+// Lemma 4.1 by hand: sqrt(2 l h m) + h + 2.5 l.
+TEST(EmhpLengthBound, MatchesTheFormulaByHand) {
+  EXPECT_NEAR(*EmhpLengthBound(1.0, 1.0, 2), 2.0 + 1.0 + 2.5, 1e-12);     // sqrt(4) = 2
+  EXPECT_NEAR(*EmhpLengthBound(2.0, 8.0, 50), 40.0 + 8.0 + 5.0, 1e-12);  // sqrt(1600) = 40
+  EXPECT_NEAR(*EmhpLengthBound(0.5, 2.0, 1), std::sqrt(2.0) + 2.0 + 1.25, 1e-12);
+  EXPECT_THAT(EmhpLengthBound(0.0, 1.0, 5).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("l must be finite and > 0")));
+  EXPECT_THAT(EmhpLengthBound(1.0, NAN, 5).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("h must be finite and > 0")));
+  EXPECT_THAT(EmhpLengthBound(1.0, 1.0, 0).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("m must be >= 1 (got 0)")));
+}
+
+// The second way: the EMHP solver's paths (Held-Karp for m <= 12, the heuristic above) on
+// seeded uniform points in l x h rectangles stay below the lemma's bound.
+TEST(EmhpLengthBound, MeasuredPathsStayBelowIt) {
+  std::mt19937_64 rng(4101);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int cases = 0;
+  for (double l : {0.5, 1.0, 3.0}) {
+    for (double h : {1.0, 4.0}) {
+      for (std::size_t m : {2, 5, 9, 12, 40, 200, 1000}) {
+        std::vector<Point> pts(m);
+        for (Point& p : pts) p = {l * u(rng), h * u(rng)};
+        EmhpOptions eo;
+        eo.seed = 7;
+        absl::StatusOr<EmhpPath> path = SolveEmhp(pts, eo);
+        ASSERT_TRUE(path.ok()) << path.status();
+        const double bound = *EmhpLengthBound(l, h, m);
+        EXPECT_LE(path->length, bound) << "l=" << l << " h=" << h << " m=" << m;
+        // Not trivially loose either: uniform points are within a factor 3 of it at m = 1000.
+        if (m == 1000) {
+          EXPECT_GT(path->length, bound / 3) << "l=" << l << " h=" << h;
+        }
+        ++cases;
+      }
+    }
+  }
+  EXPECT_EQ(cases, 42);
 }
 
 }  // namespace
