@@ -1,5 +1,7 @@
 // Unit tests for the CLI's pure pieces: generate determinism, tables, SVG structure.
 #include <algorithm>
+#include <cmath>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -9,6 +11,8 @@
 #include "client/render.h"
 #include "client/table.h"
 #include "client/util.h"
+#include "evasion/closed_form.h"
+#include "evasion/model.h"
 #include "evasion/testing/status_matchers.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -249,6 +253,84 @@ TEST(RenderSvg, DrawsEveryPlotSeriesWithItsLegend) {
   EXPECT_THAT(svg, HasSubstr("t &lt;x&gt;"));
   EXPECT_THAT(svg, HasSubstr("stroke-dasharray"));
   EXPECT_THAT(svg, HasSubstr("</svg>"));
+}
+
+// The paper's Fig. 2 map against brute force over speeds: on every cell, cooperation pays
+// (some (v1, v2) on a 21 x 21 grid of [u_min, u_max]^2 beats both greedy by > 1e-9
+// relative, scored by Evaluate) exactly where the closed forms say case 1 or case 2, and
+// the best pair is then the case's extreme pair. Cells within 1e-6 of a boundary of the
+// lemma are skipped (rounding decides there), and counted.
+TEST(CooperationFigure, RegionMatchesBruteForceOverSpeeds) {
+  for (auto [u_min, u_max] : {std::pair{0.2, 0.6}, std::pair{0.1, 0.5}, std::pair{0.05, 0.9}}) {
+    CooperationFigureOptions o;
+    o.u_min = u_min;
+    o.u_max = u_max;
+    o.grid = 40;
+    o.y1_min = -1.0;
+    o.y1_max = 0.2;
+    absl::StatusOr<std::vector<CooperationCell>> cells = CooperationGrid(o);
+    ASSERT_TRUE(cells.ok()) << cells.status();
+    ASSERT_EQ(cells->size(), 1600u);
+    int coop = 0, skipped = 0;
+    for (const CooperationCell& c : *cells) {
+      const Point p{0.0, 0.0}, e1{o.dx1, c.y1}, e2{o.dx1 + o.dx2, c.y2};
+      const paper::CooperationCheck check = paper::TwoEvaderCooperation(p, e1, e2, u_min, u_max);
+      ASSERT_EQ(check.decision, c.decision);
+      if (std::abs(check.slack) < 1e-6) {
+        ++skipped;
+        continue;
+      }
+      const Point evaders[2] = {e1, e2};
+      auto total = [&](double v1, double v2) {
+        const double speeds[2] = {v1, v2};
+        absl::StatusOr<Schedule> s = Evaluate(p, evaders, speeds, Pursuit::kManhattan);
+        EXPECT_TRUE(s.ok()) << s.status();
+        return s.ok() ? s->total_time : 0.0;
+      };
+      const double v1g = paper::SingleEvaderOptimalSpeed(p, e1, u_min, u_max);
+      const double t1 = paper::InterceptTimeE1(p, e1, v1g);
+      const double v2g = paper::E2GreedySpeed(e1, e2, v1g, t1, u_min, u_max);
+      const double greedy = total(v1g, v2g);
+      double best = greedy, best_v1 = v1g, best_v2 = v2g;
+      for (int a = 0; a <= 20; ++a) {
+        for (int b = 0; b <= 20; ++b) {
+          const double v1 = u_min + (u_max - u_min) * a / 20.0;
+          const double v2 = u_min + (u_max - u_min) * b / 20.0;
+          const double t = total(v1, v2);
+          if (t > best) best = t, best_v1 = v1, best_v2 = v2;
+        }
+      }
+      const bool pays = best > greedy * (1 + 1e-9);
+      SCOPED_TRACE(::testing::Message() << "u in [" << u_min << ", " << u_max << "], y1 = "
+                                        << c.y1 << ", y2 = " << c.y2);
+      EXPECT_EQ(pays, c.decision != paper::Cooperation::kNone)
+          << "best " << best << " at (" << best_v1 << ", " << best_v2 << "), greedy " << greedy;
+      if (pays && c.decision != paper::Cooperation::kNone) {
+        ++coop;
+        const auto [w1, w2] = paper::CooperativeSpeeds(c.decision, u_min, u_max);
+        EXPECT_NEAR(total(w1, w2), best, 1e-9 * best);
+      }
+    }
+    EXPECT_GT(coop, 40) << "the map must have a cooperation region to test";
+    EXPECT_LT(skipped, 40);
+  }
+}
+
+TEST(CooperationFigure, RejectsBadOptionsAndDrawsEveryCase) {
+  CooperationFigureOptions o;
+  o.grid = 1;
+  EXPECT_THAT(CooperationGrid(o).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("grid must be in [2, 400]")));
+  o = {};
+  o.u_max = 1.5;
+  EXPECT_THAT(CooperationGrid(o).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("u_max")));
+  absl::StatusOr<std::string> svg = RenderCooperationFigure(CooperationFigureOptions{});
+  ASSERT_TRUE(svg.ok()) << svg.status();
+  for (const char* cls : {"class=\"none\"", "class=\"case1\"", "class=\"case2\""}) {
+    EXPECT_THAT(*svg, HasSubstr(cls));
+  }
+  EXPECT_THAT(*svg, HasSubstr("The paper's Fig. 2"));
 }
 
 }  // namespace

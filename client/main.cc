@@ -237,18 +237,39 @@ int Main(int argc, char** argv) {
   generate->add_option("--out,-o", gen.out, "output file, or - for stdout")->capture_default_str();
   generate->callback([&] { action = [&] { return RunGenerate(flags, gen); }; });
 
-  std::string render_input, render_out, render_y_scale = "linear";
+  std::string render_input, render_out, render_y_scale = "linear", render_figure;
+  CooperationFigureOptions fig2;
   CLI::App* render = app.add_subcommand(
       "render",
       "compute a strategy (or, for a PlanCaptureRequest, a plan) and draw it as SVG (paths, "
       "tracks, intercepts; each pursuer of a plan in its own colour)");
-  render->add_option("--input,-i", render_input, "ComputeStrategyRequest JSON, or -")->required();
+  CLI::Option* render_in =
+      render->add_option("--input,-i", render_input, "ComputeStrategyRequest JSON, or -");
+  render->add_option("--figure", render_figure,
+                     "instead of --input: fig2, the paper's Fig. 2 (where two evaders "
+                     "cooperate, from the closed forms; --u-min, --u-max)")
+      ->check(CLI::IsMember({"fig2"}))
+      ->excludes(render_in);
+  render->add_option("--u-min", fig2.u_min, "with --figure fig2: minimum speed")
+      ->capture_default_str();
+  render->add_option("--u-max", fig2.u_max, "with --figure fig2: maximum speed")
+      ->capture_default_str();
   render->add_option("--out,-o", render_out, "SVG file to write, or - for stdout")->required();
   render->add_option("--y-scale", render_y_scale,
                      "linear, or symlog for captures that grow exponentially with n")
       ->check(CLI::IsMember({"linear", "symlog"}));
   render->callback([&] {
-    action = [&] { return RunRender(flags, render_input, render_out, render_y_scale); };
+    action = [&]() -> absl::Status {
+      if (!render_figure.empty()) {
+        absl::StatusOr<std::string> svg = RenderCooperationFigure(fig2);
+        if (!svg.ok()) return svg.status();
+        return WriteOutput(render_out, *svg);
+      }
+      if (render_input.empty()) {
+        return absl::InvalidArgumentError("render: --input is required (or --figure fig2)");
+      }
+      return RunRender(flags, render_input, render_out, render_y_scale);
+    };
   });
 
   std::string health_service;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "evasion/closed_form.h"
 #include "evasion/experiments.h"
 #include "evasion/v1/evasion.pb.h"
 
@@ -54,6 +55,27 @@ std::string CrossoverCsv(const std::vector<CrossoverCell>& cells, const Experime
 // of SEQ_GREC and RANDOM_SAMPLING has the larger mean total, a black dot marks GREEDY
 // ahead of SEQ_GREC; a <title> per cell gives the numbers.
 std::string CrossoverSvg(const std::vector<CrossoverCell>& cells, const ExperimentOptions& o);
+
+// `evasion render --figure fig2`: the paper's Fig. 2 ("Cases for cooperation") as a map.
+// Pursuer at (0, 0), E_1 at (dx1, y1), E_2 at (dx1 + dx2, y2); every cell of the (y1, y2)
+// grid is classified by the closed forms (paper::TwoEvaderCooperation, Lemma "Conditions
+// on cooperation"): no cooperation (both greedy; case (a) lies in it), case 1 (b) or
+// case 2 (c). REQUIRES: 0 < u_min < u_max < 1, dx1, dx2 > 0, y ranges non-empty,
+// 2 <= grid <= 400 (InvalidArgument naming the field otherwise).
+struct CooperationFigureOptions {
+  double u_min = 0.2, u_max = 0.6;
+  double dx1 = 1.0, dx2 = 1.0;
+  double y1_min = -0.8, y1_max = 0.0;
+  double y2_min = -3.0, y2_max = 3.0;
+  int grid = 120;  // cells per axis
+};
+struct CooperationCell {
+  double y1 = 0.0, y2 = 0.0;  // the cell's centre
+  paper::Cooperation decision = paper::Cooperation::kNone;
+};
+// Row-major: y2 outer (bottom to top), y1 inner (left to right).
+absl::StatusOr<std::vector<CooperationCell>> CooperationGrid(const CooperationFigureOptions& o);
+absl::StatusOr<std::string> RenderCooperationFigure(const CooperationFigureOptions& o);
 
 // A minimal self-contained SVG line plot (no dependencies).
 struct PlotSeries {

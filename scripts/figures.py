@@ -136,6 +136,8 @@ JOBS = [
         quick=[["experiment", "crossover", "--speeds", "0.1:0.5", "0.4:0.6", "--n-max", "12",
                 "--out-dir", "{out}"]]),
     Job("upperbound_table", [], ["upperbound_table.csv"], py=upperbound_table),
+    # The paper's Fig. 2 (docs/paper-notes.md, "Two-evader cooperation").
+    Job("fig2", [["render", "--figure", "fig2", "--out", "{out}/fig2.svg"]], ["fig2.svg"]),
     Job("range", [], ["range.csv"], py=range_table,
         py_quick=lambda e, o, t: range_table(e, o, t, seeds=(1,), ranges=RANGE_U[:2])),
     # docs/cli.md's render examples; cli-render-plan.json is a hand-written input.
