@@ -11,6 +11,7 @@
 #include <random>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -24,8 +25,10 @@
 #include "client/render.h"
 #include "client/util.h"
 #include "evasion/experiments.h"
+#include "evasion/model.h"
 #include "evasion/plan.h"
 #include "evasion/tour.h"
+#include "evasion/upper_bound.h"
 
 namespace evasion::cli {
 namespace {
@@ -33,6 +36,7 @@ namespace {
 struct Flags {
   ExperimentOptions options;
   double area = 0.0;  // overrides side when > 0
+  std::string pursuit = "manhattan";  // sims: --pursuit
   std::string out_dir = ".";
   std::vector<std::size_t> tsp_m{1000, 10000, 100000};
   std::string shard;  // "I/N"; empty: the whole sweep
@@ -41,6 +45,10 @@ struct Flags {
   std::vector<double> plan_spreads{0.05, 0.1, 0.2, 0.4};
   std::vector<std::size_t> quality_n{9, 10, 11, 12};
   std::size_t plan_trials = 10;
+  // experiment crossover
+  std::vector<std::string> speeds{"0.01:0.99", "0.1:0.9", "0.2:0.8", "0.5:0.9",
+                                  "0.1:0.5",   "0.4:0.6", "0.2:0.3", "0.05:0.1"};
+  std::vector<double> sides{10.0};
 };
 
 // ---- Shards (`--shard I/N` and `experiment merge`) -------------------------------------
@@ -86,9 +94,12 @@ std::string HeaderLine(const std::string& kind, const Shard& shard, const Flags&
     for (auto [name, value] :
          {std::pair<const char*, double>{"u_min", o.u_min}, {"u_max", o.u_max},
           {"side", o.side}, {"delta", o.delta}, {"delta_x", o.delta_x},
-          {"delta_y", o.delta_y}, {"kicks", o.kicks_per_point}}) {
+          {"delta_y", o.delta_y}, {"kicks", o.kicks_per_point}, {"area_max", o.area_max},
+          {"area_min", o.area_min}}) {
       fields.push_back(absl::StrCat(name, "=", Exact(value)));
     }
+    fields.push_back(absl::StrCat("seq_grec_passes=", o.seq_grec_max_passes));
+    fields.push_back(absl::StrCat("pursuit=", f.pursuit));
   }
   return absl::StrCat("# evasion-shard ", absl::StrJoin(fields, " "), "\n");
 }
@@ -152,8 +163,19 @@ absl::Status OptionsFromHeader(const Header& h, const std::string& file, Flags& 
   for (auto [key, out] :
        {std::pair<const char*, double*>{"u_min", &o.u_min}, {"u_max", &o.u_max},
         {"side", &o.side}, {"delta", &o.delta}, {"delta_x", &o.delta_x},
-        {"delta_y", &o.delta_y}, {"kicks", &o.kicks_per_point}}) {
+        {"delta_y", &o.delta_y}, {"kicks", &o.kicks_per_point}, {"area_max", &o.area_max},
+        {"area_min", &o.area_min}}) {
     if (s.ok()) s = ParseField(h, key, file, out);
+  }
+  if (s.ok()) s = ParseField(h, "seq_grec_passes", file, &o.seq_grec_max_passes);
+  if (s.ok()) {
+    auto it = h.find("pursuit");
+    if (it == h.end() || (it->second != "manhattan" && it->second != "euclidean")) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(file, ": header field pursuit is missing or bad"));
+    }
+    f.pursuit = it->second;
+    o.pursuit = f.pursuit == "manhattan" ? Pursuit::kManhattan : Pursuit::kEuclidean;
   }
   return s;
 }
@@ -185,6 +207,14 @@ Progress MakeProgress(const char* label) {
 }
 
 absl::Status Prepare(Flags& f) {
+  if (f.pursuit == "manhattan") {
+    f.options.pursuit = Pursuit::kManhattan;
+  } else if (f.pursuit == "euclidean") {
+    f.options.pursuit = Pursuit::kEuclidean;
+  } else {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--pursuit must be one of manhattan, euclidean (got '", f.pursuit, "')"));
+  }
   if (f.area != 0.0) {
     if (!std::isfinite(f.area) || !(f.area > 0.0)) {
       return absl::InvalidArgumentError(
@@ -226,13 +256,13 @@ void AddCommon(CLI::App* cmd, Flags& f) {
 }
 
 void WriteSims(const Flags& f, const std::vector<SimsRow>& rows) {
-  ThrowIfError(Write(f, "sims.csv", SimsCsv(rows)));
+  ThrowIfError(Write(f, "sims.csv", SimsCsv(rows, f.options)));
   ThrowIfError(Write(f, "sims.svg", RenderSvg(SimsPlot(rows, f.options))));
   ThrowIfError(Write(f, "sims_ratio.svg", RenderSvg(SimsRatioPlot(rows, f.options))));
 }
 
 void WriteUpperBound(const Flags& f, const std::vector<UpperBoundRow>& rows) {
-  ThrowIfError(Write(f, "upperbound.csv", UpperBoundCsv(rows)));
+  ThrowIfError(Write(f, "upperbound.csv", UpperBoundCsv(rows, f.options)));
   ThrowIfError(Write(f, "upperbound.svg", RenderSvg(UpperBoundPlot(rows, f.options))));
 }
 
@@ -271,11 +301,12 @@ void RunUpperBound(Flags& f) {
   absl::StatusOr<std::vector<UpperBoundTrial>> trials = RunUpperBoundTrials(f.options, *shard);
   ThrowIfError(trials.status());
   if (!f.shard.empty()) {
-    std::string body = "n,trial,n_max_random,random_nmax,at_star,at_argmax,max_rel_sim_gap\n";
+    std::string body =
+        "n,trial,n_max_random,random_nmax,at_star,at_argmax,max_rel_sim_gap,instance_bound\n";
     for (const UpperBoundTrial& t : *trials) {
       absl::StrAppend(&body, t.n, ",", t.trial, ",", t.n_max_random, ",", Exact(t.random_nmax),
                       ",", Exact(t.at_star), ",", Exact(t.at_argmax), ",",
-                      Exact(t.max_rel_sim_gap), "\n");
+                      Exact(t.max_rel_sim_gap), ",", Exact(t.instance_bound), "\n");
     }
     ThrowIfError(WriteShard(f, "upperbound", *shard, body));
     return;
@@ -286,10 +317,57 @@ void RunUpperBound(Flags& f) {
   WriteUpperBound(f, *rows);
 }
 
-constexpr char kTspHeader[] =
-    "m,kicks_per_point,greedy_per_sqrt_mA,final_per_sqrt_mA,seconds,improving_moves,kicks\n";
+// The sims sweep for every (side, speed range) of --sides x --speeds: where SEQ_GREC beats
+// RANDOM_SAMPLING and where GREEDY beats SEQ_GREC (docs/experiments.md, "Crossover").
+void RunCrossover(Flags& f) {
+  ThrowIfError(Prepare(f));
+  std::vector<std::pair<double, double>> ranges;
+  for (const std::string& text : f.speeds) {
+    std::vector<std::string> parts = absl::StrSplit(text, ':');
+    double lo = 0.0, hi = 0.0;
+    if (parts.size() != 2 || !absl::SimpleAtod(parts[0], &lo) || !absl::SimpleAtod(parts[1], &hi)) {
+      ThrowIfError(absl::InvalidArgumentError(absl::StrCat(
+          "--speeds values must look like U_MIN:U_MAX, e.g. 0.1:0.5 (got \"", text, "\")")));
+    }
+    if (absl::Status st = ValidateSpeedRange(lo, hi); !st.ok()) {
+      ThrowIfError(absl::InvalidArgumentError(absl::StrCat("--speeds ", text, ": ", st.message())));
+    }
+    ranges.emplace_back(lo, hi);
+  }
+  if (ranges.empty() || f.sides.empty()) {
+    ThrowIfError(absl::InvalidArgumentError("--speeds and --sides need at least one value"));
+  }
+  const Progress progress = MakeProgress("crossover");
+  const std::size_t total = ranges.size() * f.sides.size();
+  std::size_t done = 0;
+  std::vector<CrossoverCell> cells;
+  for (double side : f.sides) {
+    for (auto [lo, hi] : ranges) {
+      ExperimentOptions o = f.options;
+      o.side = side;
+      o.u_min = lo;
+      o.u_max = hi;
+      o.progress = nullptr;
+      absl::StatusOr<std::vector<SimsRow>> rows = RunSimsExperiment(o);
+      if (!rows.ok()) {
+        ThrowIfError(absl::Status(rows.status().code(),
+                                  absl::StrCat("side ", side, ", u in [", lo, ", ", hi, "]: ",
+                                               rows.status().message())));
+      }
+      for (const SimsRow& r : *rows) cells.push_back({side, lo, hi, r});
+      if (progress) progress(++done, total);
+    }
+  }
+  ThrowIfError(Write(f, "crossover.csv", CrossoverCsv(cells, f.options)));
+  ThrowIfError(Write(f, "crossover.svg", CrossoverSvg(cells, f.options)));
+}
 
-// EMHP quality and time on uniform points in the unit square (A = 1), free end. A shard
+constexpr char kTspHeader[] =
+    "m,kicks_per_point,greedy_per_sqrt_mA,final_per_sqrt_mA,seconds,improving_moves,kicks,"
+    "lemma41_bound_per_sqrt_mA\n";
+
+// EMHP quality and time on uniform points in the unit square (A = 1), free end, beside
+// Lemma 4.1's bound sqrt(2 l h m) + h + 2.5 l (l = h = 1; EmhpLengthBound). A shard
 // owns the entries of --m whose position i has shard.Owns(i); its file holds "i,<row>".
 void RunTsp(Flags& f) {
   ThrowIfError(Prepare(f));
@@ -322,13 +400,15 @@ void RunTsp(Flags& f) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ThrowIfError(path.status());
+    const absl::StatusOr<double> bound = EmhpLengthBound(1.0, 1.0, m);
+    ThrowIfError(bound.status());
     const double norm = std::sqrt(static_cast<double>(m));
     if (!f.shard.empty()) absl::StrAppend(&csv, i, ",");
     absl::StrAppend(&csv, m, ",", f.options.kicks_per_point, ",",
                     absl::StrFormat("%.5f", path->construction_length / norm), ",",
                     absl::StrFormat("%.5f", path->length / norm), ",",
                     absl::StrFormat("%.3f", seconds), ",", path->improving_moves, ",",
-                    path->kicks, "\n");
+                    path->kicks, ",", absl::StrFormat("%.5f", *bound / norm), "\n");
     if (progress) progress(++done, owned);
   }
   if (!f.shard.empty()) {
@@ -446,14 +526,15 @@ void RunMerge(Flags& f, const std::vector<std::string>& paths) {
     std::vector<UpperBoundTrial> trials;
     for (const ShardFile& file : files) {
       for (std::size_t l = 0; l < file.lines.size(); ++l) {
-        absl::StatusOr<std::vector<absl::string_view>> v = CsvFields(file.lines[l], 7, where(file, l));
+        absl::StatusOr<std::vector<absl::string_view>> v = CsvFields(file.lines[l], 8, where(file, l));
         ThrowIfError(v.status());
         UpperBoundTrial t;
         if (!absl::SimpleAtoi((*v)[0], &t.n) || !absl::SimpleAtoi((*v)[1], &t.trial) ||
             !absl::SimpleAtoi((*v)[2], &t.n_max_random) ||
             !absl::SimpleAtod((*v)[3], &t.random_nmax) ||
             !absl::SimpleAtod((*v)[4], &t.at_star) || !absl::SimpleAtod((*v)[5], &t.at_argmax) ||
-            !absl::SimpleAtod((*v)[6], &t.max_rel_sim_gap)) {
+            !absl::SimpleAtod((*v)[6], &t.max_rel_sim_gap) ||
+            !absl::SimpleAtod((*v)[7], &t.instance_bound)) {
           ThrowIfError(bad_number(file, l));
         }
         trials.push_back(t);
@@ -605,7 +686,7 @@ void RunPlan(Flags& f) {
 }  // namespace
 
 void RegisterExperimentCommands(CLI::App& app) {
-  static Flags sims, bound, tsp, plan;
+  static Flags sims, bound, tsp, plan, crossover;
   CLI::App* exp = app.add_subcommand(
       "experiment", "the paper's Monte Carlo experiments, as CSV + SVG files");
   exp->require_subcommand(1);
@@ -613,12 +694,46 @@ void RegisterExperimentCommands(CLI::App& app) {
   CLI::App* s = exp->add_subcommand(
       "sims", "mean total time of SEQ_GREC vs RANDOM_SAMPLING (+ GREEDY, EXACT) per n");
   AddCommon(s, sims);
-  s->add_option("--delta", sims.options.delta, "RANDOM_SAMPLING confidence parameter")
+  s->add_option("--delta", sims.options.delta,
+                "RANDOM_SAMPLING confidence parameter (samples: ceil(10 n ln(2/delta)))")
+      ->capture_default_str();
+  s->add_option("--pursuit", sims.pursuit,
+                "manhattan | euclidean (the paper's is manhattan; under euclidean EXACT is "
+                "the optimum over extreme speeds only)")
+      ->capture_default_str();
+  s->add_option("--seq-grec-passes", sims.options.seq_grec_max_passes,
+                "SEQ_GREC's maximum cooperation passes (the paper's two iterations)")
       ->capture_default_str();
   s->add_option("--shard", sims.shard,
                  "compute only shard I of N (I/N, 0-based) into sims.shard-I-of-N.csv; "
                  "join the shards with `experiment merge`");
   s->callback([] { RunSims(sims); });
+
+  crossover.options.n_max = 40;
+  CLI::App* x = exp->add_subcommand(
+      "crossover", "the sims sweep over speed ranges and sides: where SEQ_GREC beats "
+                   "RANDOM_SAMPLING, where GREEDY beats SEQ_GREC (crossover.csv, .svg)");
+  x->add_option("--speeds", crossover.speeds, "speed ranges U_MIN:U_MAX")->capture_default_str();
+  x->add_option("--sides", crossover.sides,
+                "sides of the square (the model is scale-invariant: every side gives the same "
+                "cells)")
+      ->capture_default_str();
+  x->add_option("--trials", crossover.options.trials, "Monte Carlo trials per cell")
+      ->capture_default_str();
+  x->add_option("--n-min", crossover.options.n_min, "smallest n")->capture_default_str();
+  x->add_option("--n-max", crossover.options.n_max, "largest n")->capture_default_str();
+  x->add_option("--n-step", crossover.options.n_step, "step between values of n")
+      ->capture_default_str();
+  x->add_option("--delta", crossover.options.delta, "RANDOM_SAMPLING confidence parameter")
+      ->capture_default_str();
+  x->add_option("--pursuit", crossover.pursuit, "manhattan | euclidean")->capture_default_str();
+  x->add_option("--seq-grec-passes", crossover.options.seq_grec_max_passes,
+                "SEQ_GREC's maximum cooperation passes")
+      ->capture_default_str();
+  x->add_option("--seed", crossover.options.seed, "random seed")->capture_default_str();
+  x->add_option("--out-dir", crossover.out_dir, "directory for crossover.csv and .svg")
+      ->capture_default_str();
+  x->callback([] { RunCrossover(crossover); });
 
   bound.options.n_min = 10;
   bound.options.n_max = 100;
@@ -629,6 +744,12 @@ void RegisterExperimentCommands(CLI::App& app) {
   u->add_option("--delta-x", bound.options.delta_x, "the theorem's Delta x")
       ->capture_default_str();
   u->add_option("--delta-y", bound.options.delta_y, "the theorem's Delta y")
+      ->capture_default_str();
+  u->add_option("--area-max", bound.options.area_max,
+                "the theorem's A_max for the fixed-choice bound (0: side^2)")
+      ->capture_default_str();
+  u->add_option("--area-min", bound.options.area_min,
+                "the theorem's A_min for the fixed-choice bound (0: side^2)")
       ->capture_default_str();
   u->add_option("--kicks", bound.options.kicks_per_point, "EMHP kicks per point")
       ->capture_default_str();

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -31,6 +34,15 @@ std::string G(double v, int digits = 6) {
   char buffer[40];
   std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
   return buffer;
+}
+
+// The shortest %g form (15 to 17 digits) that reads back as v: parameters in a CSV.
+std::string Roundtrip(double v) {
+  for (int digits = 15; digits < 17; ++digits) {
+    const std::string text = G(v, digits);
+    if (std::strtod(text.c_str(), nullptr) == v) return text;
+  }
+  return G(v, 17);
 }
 
 std::string Escape(const std::string& text) {
@@ -347,33 +359,280 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
 
 // ---- Experiment output (evasion/experiments.h rows): CSV tables and line plots. ----
 
-std::string SimsCsv(const std::vector<SimsRow>& rows) {
+std::string SimsCsv(const std::vector<SimsRow>& rows, const ExperimentOptions& o) {
   std::string out =
       "n,trials_seq_grec_optimal,trials_random_sampling_optimal,trials_greedy_optimal,"
       "samples,seq_grec_mean,seq_grec_sd,random_sampling_mean,random_sampling_sd,greedy_mean,"
-      "greedy_sd,exact_mean,exact_sd\n";
+      "greedy_sd,exact_mean,exact_sd,pursuit,u_min,u_max,side,delta,seq_grec_passes,trials,"
+      "seed\n";
+  const std::string params =
+      absl::StrCat(o.pursuit == Pursuit::kManhattan ? "manhattan" : "euclidean", ",",
+                   Roundtrip(o.u_min), ",", Roundtrip(o.u_max), ",", Roundtrip(o.side), ",",
+                   Roundtrip(o.delta), ",", o.seq_grec_max_passes, ",", o.trials, ",", o.seed);
   for (const SimsRow& r : rows) {
     absl::StrAppend(&out, r.n, ",", r.seq_grec_optimal, ",", r.random_sampling_optimal, ",",
                     r.greedy_optimal, ",", r.samples, ",", G(r.seq_grec.mean, 10), ",",
                     G(r.seq_grec.sd, 10), ",", G(r.random_sampling.mean, 10), ",",
                     G(r.random_sampling.sd, 10), ",", G(r.greedy.mean, 10), ",", G(r.greedy.sd, 10),
-                    ",", G(r.exact.mean, 10), ",", G(r.exact.sd, 10), "\n");
+                    ",", G(r.exact.mean, 10), ",", G(r.exact.sd, 10), ",", params, "\n");
   }
   return out;
 }
 
-std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows) {
+std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows, const ExperimentOptions& o) {
   std::string out =
       "n,mean_random_nmax,random_mean,random_sd,star_tour_mean,star_tour_sd,argmax_tour_mean,"
-      "argmax_tour_sd,n_max_star,bound_star,n_max_argmax,bound_argmax,max_rel_sim_gap\n";
+      "argmax_tour_sd,n_max_star,bound_star,n_max_argmax,bound_argmax,max_rel_sim_gap,"
+      "instance_bound_mean,instance_bound_sd,trials_over_instance_bound,u_min,u_max,side,"
+      "area_max,area_min,delta_x,delta_y,kicks,trials,seed\n";
+  const std::string params =
+      absl::StrCat(Roundtrip(o.u_min), ",", Roundtrip(o.u_max), ",", Roundtrip(o.side), ",",
+                   Roundtrip(o.AreaMax()), ",", Roundtrip(o.AreaMin()), ",", Roundtrip(o.delta_x), ",",
+                   Roundtrip(o.delta_y), ",", Roundtrip(o.kicks_per_point), ",", o.trials, ",",
+                   o.seed);
   for (const UpperBoundRow& r : rows) {
     absl::StrAppend(&out, r.n, ",", G(r.mean_nmax, 10), ",", G(r.random_nmax.mean, 10), ",",
                     G(r.random_nmax.sd, 10), ",", G(r.at_star.mean, 10), ",", G(r.at_star.sd, 10),
                     ",", G(r.at_argmax.mean, 10), ",", G(r.at_argmax.sd, 10), ",", r.n_max_star,
                     ",", G(r.bound_star, 10), ",", r.n_max_argmax, ",", G(r.bound_argmax, 10), ",",
-                    absl::StrFormat("%.3g", r.max_rel_sim_gap), "\n");
+                    absl::StrFormat("%.3g", r.max_rel_sim_gap), ",", G(r.instance_bound.mean, 10),
+                    ",", G(r.instance_bound.sd, 10), ",", r.over_instance_bound, ",", params,
+                    "\n");
   }
   return out;
+}
+
+std::string CrossoverWinner(double a, double b) {
+  const double tol = 1e-9 * std::max(std::abs(a), std::abs(b));
+  if (a > b + tol) return "a";
+  if (b > a + tol) return "b";
+  return "tie";
+}
+
+namespace {
+
+std::string SeqVsRandom(const SimsRow& r) {
+  const std::string w = CrossoverWinner(r.seq_grec.mean, r.random_sampling.mean);
+  return w == "a" ? "seq_grec" : w == "b" ? "random_sampling" : "tie";
+}
+
+std::string GreedyVsSeq(const SimsRow& r) {
+  const std::string w = CrossoverWinner(r.greedy.mean, r.seq_grec.mean);
+  return w == "a" ? "greedy" : w == "b" ? "seq_grec" : "tie";
+}
+
+}  // namespace
+
+std::string CrossoverCsv(const std::vector<CrossoverCell>& cells, const ExperimentOptions& o) {
+  std::string out =
+      "side,u_min,u_max,n,seq_grec_ratio,random_sampling_ratio,greedy_ratio,"
+      "trials_seq_grec_optimal,trials_random_sampling_optimal,trials_greedy_optimal,"
+      "seq_vs_random,greedy_vs_seq,pursuit,delta,seq_grec_passes,trials,seed\n";
+  const std::string params =
+      absl::StrCat(o.pursuit == Pursuit::kManhattan ? "manhattan" : "euclidean", ",",
+                   Roundtrip(o.delta), ",", o.seq_grec_max_passes, ",", o.trials, ",", o.seed);
+  for (const CrossoverCell& c : cells) {
+    const SimsRow& r = c.row;
+    const double e = r.exact.mean;
+    absl::StrAppend(&out, Roundtrip(c.side), ",", Roundtrip(c.u_min), ",", Roundtrip(c.u_max),
+                    ",", r.n, ",", absl::StrFormat("%.6f", r.seq_grec.mean / e), ",",
+                    absl::StrFormat("%.6f", r.random_sampling.mean / e), ",",
+                    absl::StrFormat("%.6f", r.greedy.mean / e), ",", r.seq_grec_optimal, ",",
+                    r.random_sampling_optimal, ",", r.greedy_optimal, ",", SeqVsRandom(r), ",",
+                    GreedyVsSeq(r), ",", params, "\n");
+  }
+  return out;
+}
+
+std::string CrossoverSvg(const std::vector<CrossoverCell>& cells, const ExperimentOptions& o) {
+  // Rows in first-appearance order of (side, u_min, u_max); columns: the sorted n.
+  std::vector<std::tuple<double, double, double>> rows;
+  std::vector<uint32_t> ns;
+  for (const CrossoverCell& c : cells) {
+    const auto key = std::make_tuple(c.side, c.u_min, c.u_max);
+    if (std::find(rows.begin(), rows.end(), key) == rows.end()) rows.push_back(key);
+    if (std::find(ns.begin(), ns.end(), c.row.n) == ns.end()) ns.push_back(c.row.n);
+  }
+  std::sort(ns.begin(), ns.end());
+  const double L = 190, T = 60, cw = 26, ch = 24;
+  const double W = L + cw * static_cast<double>(ns.size()) + 30;
+  const double H = T + ch * static_cast<double>(rows.size()) + 120;
+  const std::string title = absl::StrFormat(
+      "Where SEQ_GREC beats RANDOM_SAMPLING (mean total, %u trials, %s pursuit)", o.trials,
+      o.pursuit == Pursuit::kManhattan ? "Manhattan" : "Euclidean");
+  std::string svg = absl::StrCat(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 ", F(W), " ", F(H),
+      "\" width=\"", F(W), "\" height=\"", F(H),
+      "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\">\n<title>",
+      Escape(title), "</title>\n<rect x=\"0\" y=\"0\" width=\"", F(W), "\" height=\"", F(H),
+      "\" fill=\"white\"/>\n<text x=\"", F(W / 2), "\" y=\"22\" text-anchor=\"middle\" "
+      "font-size=\"14\">", Escape(title), "</text>\n");
+  for (std::size_t j = 0; j < ns.size(); ++j) {
+    absl::StrAppend(&svg, "<text x=\"", F(L + cw * (j + 0.5)), "\" y=\"", F(T - 6),
+                    "\" text-anchor=\"middle\">", ns[j], "</text>\n");
+  }
+  absl::StrAppend(&svg, "<text x=\"", F(L + cw * ns.size() / 2.0), "\" y=\"", F(T - 24),
+                  "\" text-anchor=\"middle\">n (evaders)</text>\n");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto [side, u_min, u_max] = rows[i];
+    absl::StrAppend(&svg, "<text x=\"", F(L - 8), "\" y=\"", F(T + ch * (i + 0.5) + 4),
+                    "\" text-anchor=\"end\">u in [", G(u_min), ", ", G(u_max), "], side ",
+                    G(side), "</text>\n");
+  }
+  for (const CrossoverCell& c : cells) {
+    const std::size_t i =
+        std::find(rows.begin(), rows.end(), std::make_tuple(c.side, c.u_min, c.u_max)) -
+        rows.begin();
+    const std::size_t j = std::find(ns.begin(), ns.end(), c.row.n) - ns.begin();
+    const std::string who = SeqVsRandom(c.row);
+    const char* fill = who == "seq_grec" ? "#1f77b4" : who == "random_sampling" ? "#ff7f0e"
+                                                                                : "#bbbbbb";
+    const double x = L + cw * j, y = T + ch * i, e = c.row.exact.mean;
+    absl::StrAppend(
+        &svg, "<rect class=\"cell ", who, "\" x=\"", F(x), "\" y=\"", F(y), "\" width=\"",
+        F(cw - 2), "\" height=\"", F(ch - 2), "\" fill=\"", fill, "\"><title>u in [", G(c.u_min),
+        ", ", G(c.u_max), "], side ", G(c.side), ", n = ", c.row.n,
+        absl::StrFormat(": SEQ_GREC %.1f%%, RANDOM_SAMPLING %.1f%%, GREEDY %.1f%% of EXACT",
+                        100 * c.row.seq_grec.mean / e, 100 * c.row.random_sampling.mean / e,
+                        100 * c.row.greedy.mean / e),
+        "</title></rect>\n");
+    if (GreedyVsSeq(c.row) == "greedy") {
+      absl::StrAppend(&svg, "<circle class=\"greedy-ahead\" cx=\"", F(x + (cw - 2) / 2),
+                      "\" cy=\"", F(y + (ch - 2) / 2), "\" r=\"4\" fill=\"black\"/>\n");
+    }
+  }
+  const double ly = T + ch * rows.size() + 30;
+  const std::pair<const char*, const char*> keys[] = {
+      {"#1f77b4", "SEQ_GREC's mean total is larger"},
+      {"#ff7f0e", "RANDOM_SAMPLING's mean total is larger"},
+      {"#bbbbbb", "equal (relative 1e-9)"}};
+  for (int k = 0; k < 3; ++k) {
+    absl::StrAppend(&svg, "<rect x=\"", F(L), "\" y=\"", F(ly + 20 * k - 11), "\" width=\"14\" "
+                    "height=\"14\" fill=\"", keys[k].first, "\"/><text x=\"", F(L + 22),
+                    "\" y=\"", F(ly + 20 * k), "\">", keys[k].second, "</text>\n");
+  }
+  absl::StrAppend(&svg, "<circle cx=\"", F(L + 7), "\" cy=\"", F(ly + 56), "\" r=\"4\" "
+                  "fill=\"black\"/><text x=\"", F(L + 22), "\" y=\"", F(ly + 60),
+                  "\">GREEDY's mean total is larger than SEQ_GREC's</text>\n</svg>\n");
+  return svg;
+}
+
+absl::StatusOr<std::vector<CooperationCell>> CooperationGrid(const CooperationFigureOptions& o) {
+  if (absl::Status st = ValidateSpeedRange(o.u_min, o.u_max); !st.ok()) return st;
+  if (!(o.dx1 > 0.0 && std::isfinite(o.dx1)) || !(o.dx2 > 0.0 && std::isfinite(o.dx2))) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("dx1 and dx2 must be finite and > 0 (got ", o.dx1, ", ", o.dx2, ")"));
+  }
+  if (!(o.y1_min < o.y1_max) || !(o.y2_min < o.y2_max) || !std::isfinite(o.y1_max - o.y1_min) ||
+      !std::isfinite(o.y2_max - o.y2_min)) {
+    return absl::InvalidArgumentError("the y1 and y2 ranges must be finite with min < max");
+  }
+  if (o.grid < 2 || o.grid > 400) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("grid must be in [2, 400] (got ", o.grid, ")"));
+  }
+  std::vector<CooperationCell> cells;
+  cells.reserve(static_cast<std::size_t>(o.grid) * o.grid);
+  for (int j = 0; j < o.grid; ++j) {
+    const double y2 = o.y2_min + (o.y2_max - o.y2_min) * (j + 0.5) / o.grid;
+    for (int i = 0; i < o.grid; ++i) {
+      const double y1 = o.y1_min + (o.y1_max - o.y1_min) * (i + 0.5) / o.grid;
+      CooperationCell c;
+      c.y1 = y1;
+      c.y2 = y2;
+      c.decision = paper::TwoEvaderCooperation({0.0, 0.0}, {o.dx1, y1}, {o.dx1 + o.dx2, y2},
+                                               o.u_min, o.u_max)
+                       .decision;
+      cells.push_back(c);
+    }
+  }
+  return cells;
+}
+
+absl::StatusOr<std::string> RenderCooperationFigure(const CooperationFigureOptions& o) {
+  absl::StatusOr<std::vector<CooperationCell>> cells = CooperationGrid(o);
+  if (!cells.ok()) return cells.status();
+  const double L = 70, T = 50, S = 480, W = L + S + 430, H = T + S + 60;
+  auto X = [&](double y1) { return L + S * (y1 - o.y1_min) / (o.y1_max - o.y1_min); };
+  auto Y = [&](double y2) { return T + S - S * (y2 - o.y2_min) / (o.y2_max - o.y2_min); };
+  const char* fills[3] = {"#eeeeee", "#1f77b4", "#ff7f0e"};
+  const char* names[3] = {"none", "case1", "case2"};
+  const std::string title = absl::StrFormat(
+      "The paper's Fig. 2: where two evaders cooperate (u in [%g, %g], dx1 = %g, dx2 = %g)",
+      o.u_min, o.u_max, o.dx1, o.dx2);
+  std::string svg = absl::StrCat(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 ", F(W), " ", F(H),
+      "\" width=\"", F(W), "\" height=\"", F(H),
+      "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\">\n<title>",
+      Escape(title), "</title>\n<rect x=\"0\" y=\"0\" width=\"", F(W), "\" height=\"", F(H),
+      "\" fill=\"white\"/>\n<text x=\"", F(W / 2), "\" y=\"24\" text-anchor=\"middle\" "
+      "font-size=\"14\">", Escape(title), "</text>\n");
+  // Runs of equal cells along y1 as one rect each (keeps the file small).
+  const double cw = S / o.grid;
+  for (int j = 0; j < o.grid; ++j) {
+    int i = 0;
+    while (i < o.grid) {
+      const int d = static_cast<int>((*cells)[j * o.grid + i].decision);
+      int k = i;
+      while (k < o.grid && static_cast<int>((*cells)[j * o.grid + k].decision) == d) ++k;
+      absl::StrAppend(&svg, "<rect class=\"", names[d], "\" x=\"", F(L + cw * i), "\" y=\"",
+                      F(T + S - cw * (j + 1)), "\" width=\"", F(cw * (k - i) + 0.3),
+                      "\" height=\"", F(cw + 0.3), "\" fill=\"", fills[d], "\"/>\n");
+      i = k;
+    }
+  }
+  // The lemma's bands in y1: Y - dx1 u_max, Y - dx1 V, Y - dx1 u_min.
+  const double v = paper::V(o.u_min, o.u_max);
+  const std::pair<double, const char*> bands[3] = {
+      {-o.dx1 * o.u_max, "y1 = Y - dx1 u_max"}, {-o.dx1 * v, "y1 = Y - dx1 V"},
+      {-o.dx1 * o.u_min, "y1 = Y - dx1 u_min"}};
+  for (int b = 0; b < 3; ++b) {
+    const double y1 = bands[b].first;
+    if (y1 <= o.y1_min || y1 >= o.y1_max) continue;
+    absl::StrAppend(&svg, "<line x1=\"", F(X(y1)), "\" y1=\"", F(T), "\" x2=\"", F(X(y1)),
+                    "\" y2=\"", F(T + S), "\" stroke=\"#333\" stroke-dasharray=\"4 3\"/>\n",
+                    "<text x=\"", F(X(y1) - 4), "\" y=\"", F(T + S - 8),
+                    "\" text-anchor=\"start\" font-size=\"11\" transform=\"rotate(-90 ",
+                    F(X(y1) - 4), " ", F(T + S - 8), ")\">", bands[b].second, "</text>\n");
+  }
+  absl::StrAppend(&svg, "<rect x=\"", F(L), "\" y=\"", F(T), "\" width=\"", F(S), "\" height=\"",
+                  F(S), "\" fill=\"none\" stroke=\"#333\"/>\n");
+  for (int t = 0; t <= 4; ++t) {
+    const double y1 = o.y1_min + (o.y1_max - o.y1_min) * t / 4;
+    const double y2 = o.y2_min + (o.y2_max - o.y2_min) * t / 4;
+    absl::StrAppend(&svg, "<text x=\"", F(X(y1)), "\" y=\"", F(T + S + 16),
+                    "\" text-anchor=\"middle\">", G(y1), "</text>\n<text x=\"", F(L - 6),
+                    "\" y=\"", F(Y(y2) + 4), "\" text-anchor=\"end\">", G(y2), "</text>\n");
+  }
+  absl::StrAppend(&svg, "<text x=\"", F(L + S / 2), "\" y=\"", F(T + S + 36),
+                  "\" text-anchor=\"middle\">y1 (E1 starts at (dx1, y1); pursuer at (0, 0))"
+                  "</text>\n<text x=\"", F(18), "\" y=\"", F(T + S / 2),
+                  "\" text-anchor=\"middle\" transform=\"rotate(-90 18 ", F(T + S / 2),
+                  ")\">y2 (E2 starts at (dx1 + dx2, y2))</text>\n");
+  const double lx = L + S + 20;
+  const char* keys[3] = {
+      "no cooperation: both greedy (Fig. 2 (a): the y legs add up to E2's alone)",
+      "case 1, Fig. 2 (b): E1 at u_min (caught below P), E2 at u_max",
+      "case 2, Fig. 2 (c): E1 at u_max, E2 at u_min (caught below E1)"};
+  for (int k = 0; k < 3; ++k) {
+    const double ly = T + 20 + 60 * k;
+    absl::StrAppend(&svg, "<rect x=\"", F(lx), "\" y=\"", F(ly - 11), "\" width=\"14\" "
+                    "height=\"14\" fill=\"", fills[k], "\" stroke=\"#999\"/>\n");
+    // Two lines of text per key.
+    const std::string text = keys[k];
+    const std::size_t cut = text.find(':') != std::string::npos && k == 0 ? text.find(':') + 1
+                                                                         : text.find(',') + 1;
+    absl::StrAppend(&svg, "<text x=\"", F(lx + 22), "\" y=\"", F(ly), "\">",
+                    Escape(text.substr(0, cut)), "</text>\n<text x=\"", F(lx + 22), "\" y=\"",
+                    F(ly + 16), "\">", Escape(text.substr(cut + 1)), "</text>\n");
+  }
+  absl::StrAppend(&svg, "<text x=\"", F(lx), "\" y=\"", F(T + 200),
+                  "\">Closed forms of Lemma \"Conditions on cooperation\";</text>\n<text x=\"",
+                  F(lx), "\" y=\"", F(T + 216),
+                  "\">exact evaluation agrees (docs/paper-notes.md).</text>\n</svg>\n");
+  return svg;
 }
 
 std::string RenderSvg(const Plot& plot) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "evasion/closed_form.h"
 #include "evasion/experiments.h"
 #include "evasion/v1/evasion.pb.h"
 
@@ -32,8 +33,49 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
                                       const RenderOptions& options = {});
 
 
-std::string SimsCsv(const std::vector<SimsRow>& rows);
-std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows);
+// Every row ends with the sweep's parameters (the same in every row), so a CSV says how
+// it was made.
+std::string SimsCsv(const std::vector<SimsRow>& rows, const ExperimentOptions& options);
+std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows,
+                          const ExperimentOptions& options);
+
+// `evasion experiment crossover`: one cell per (side, speed range, n), from that sweep's
+// SimsRow (the same trials as `experiment sims` with these options).
+struct CrossoverCell {
+  double side = 0.0, u_min = 0.0, u_max = 0.0;
+  SimsRow row;
+};
+// Which of two mean totals is larger: "a", "b" or "tie" (relative 1e-9).
+std::string CrossoverWinner(double a, double b);
+// Columns: side,u_min,u_max,n, each heuristic's mean / EXACT's mean, the optimal-trial
+// counts, seq_vs_random (seq_grec | random_sampling | tie), greedy_vs_seq (greedy |
+// seq_grec | tie), then pursuit,delta,seq_grec_passes,trials,seed.
+std::string CrossoverCsv(const std::vector<CrossoverCell>& cells, const ExperimentOptions& o);
+// A grid: one row per (side, speed range), one column per n; the cell's colour says which
+// of SEQ_GREC and RANDOM_SAMPLING has the larger mean total, a black dot marks GREEDY
+// ahead of SEQ_GREC; a <title> per cell gives the numbers.
+std::string CrossoverSvg(const std::vector<CrossoverCell>& cells, const ExperimentOptions& o);
+
+// `evasion render --figure fig2`: the paper's Fig. 2 ("Cases for cooperation") as a map.
+// Pursuer at (0, 0), E_1 at (dx1, y1), E_2 at (dx1 + dx2, y2); every cell of the (y1, y2)
+// grid is classified by the closed forms (paper::TwoEvaderCooperation, Lemma "Conditions
+// on cooperation"): no cooperation (both greedy; case (a) lies in it), case 1 (b) or
+// case 2 (c). REQUIRES: 0 < u_min < u_max < 1, dx1, dx2 > 0, y ranges non-empty,
+// 2 <= grid <= 400 (InvalidArgument naming the field otherwise).
+struct CooperationFigureOptions {
+  double u_min = 0.2, u_max = 0.6;
+  double dx1 = 1.0, dx2 = 1.0;
+  double y1_min = -0.8, y1_max = 0.0;
+  double y2_min = -3.0, y2_max = 3.0;
+  int grid = 120;  // cells per axis
+};
+struct CooperationCell {
+  double y1 = 0.0, y2 = 0.0;  // the cell's centre
+  paper::Cooperation decision = paper::Cooperation::kNone;
+};
+// Row-major: y2 outer (bottom to top), y1 inner (left to right).
+absl::StatusOr<std::vector<CooperationCell>> CooperationGrid(const CooperationFigureOptions& o);
+absl::StatusOr<std::string> RenderCooperationFigure(const CooperationFigureOptions& o);
 
 // A minimal self-contained SVG line plot (no dependencies).
 struct PlotSeries {

@@ -60,6 +60,36 @@ def upperbound_table(evasion, out, timeout):
         f.write("\n".join(lines) + "\n")
 
 
+# docs/experiments.md's range of n per speed range: the first evader at which EXACT's total
+# leaves the range of double (the OUT_OF_RANGE error names it), on seeded instances of
+# RANGE_N evaders uniform in [0, 10]^2. evaders[K] overflows, so n <= K evaders are answered.
+RANGE_U = ((0.01, 0.99), (0.1, 0.9), (0.2, 0.8), (0.5, 0.9), (0.1, 0.5), (0.4, 0.6),
+           (0.2, 0.3), (0.05, 0.1))
+RANGE_N = 20000
+RANGE_SEEDS = (1, 2, 3)
+
+
+def range_table(evasion, out, timeout, seeds=RANGE_SEEDS, ranges=RANGE_U):
+    lines = ["u_min,u_max,side,seed,overflow_at_evader"]
+    for u_min, u_max in ranges:
+        for seed in seeds:
+            request = json.loads(evasion_cli(evasion, [
+                "generate", "--n", str(RANGE_N), "--seed", str(seed), "--side", "10",
+                "--u-min", str(u_min), "--u-max", str(u_max), "--algorithm", "exact",
+                "--out", "-"], timeout, "range_table"))
+            request["include_intercepts"] = False
+            r = subprocess.run([evasion, "strategy", "--input", "-"], capture_output=True,
+                               text=True, timeout=timeout, input=json.dumps(request))
+            m = re.search(r"at evader (\d+) \(evaders\[", r.stderr)
+            if r.returncode == 0 or not m:
+                raise Failure(f"range_table: u in [{u_min}, {u_max}] seed {seed}: want "
+                              f"OUT_OF_RANGE naming the evader below n = {RANGE_N}, got exit "
+                              f"{r.returncode}: {r.stderr.strip()[:200]}")
+            lines.append(f"{u_min},{u_max},10,{seed},{m.group(1)}")
+    with open(os.path.join(out, "range.csv"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
 # ---- What produces each committed file ------------------------------------------------
 # argv lists: "{out}" is the output directory, "{tmp}" a scratch directory, "{fig}" the
 # committed docs/figures (inputs only). `quick` replaces `cmds` under --quick (CI): a
@@ -70,10 +100,14 @@ SKIP = []
 
 
 class Job:
-    def __init__(self, name, cmds, files, quick=None, rename=None, py=None):
+    def __init__(self, name, cmds, files, quick=None, rename=None, py=None, py_quick=None):
         self.name, self.cmds, self.files = name, cmds, files
         self.quick, self.rename = quick, rename or {}
         self.py = py  # a function (evasion, out_dir, timeout) run after cmds
+        self.py_quick = py_quick  # replaces py under --quick (a subset of the rows)
+
+    def subset(self, quick):
+        return quick and bool(self.quick or self.py_quick)
 
 
 JOBS = [
@@ -97,7 +131,15 @@ JOBS = [
         ["plan.csv", "plan_quality.csv", "plan.svg"],
         quick=[["experiment", "plan", "--n", "5", "10", "--quality-n", "9",
                 "--out-dir", "{out}"]]),
+    Job("crossover", [["experiment", "crossover", "--out-dir", "{out}"]],
+        ["crossover.csv", "crossover.svg"],
+        quick=[["experiment", "crossover", "--speeds", "0.1:0.5", "0.4:0.6", "--n-max", "12",
+                "--out-dir", "{out}"]]),
     Job("upperbound_table", [], ["upperbound_table.csv"], py=upperbound_table),
+    # The paper's Fig. 2 (docs/paper-notes.md, "Two-evader cooperation").
+    Job("fig2", [["render", "--figure", "fig2", "--out", "{out}/fig2.svg"]], ["fig2.svg"]),
+    Job("range", [], ["range.csv"], py=range_table,
+        py_quick=lambda e, o, t: range_table(e, o, t, seeds=(1,), ranges=RANGE_U[:2])),
     # docs/cli.md's render examples; cli-render-plan.json is a hand-written input.
     Job("render",
         [["generate", "--n", "12", "--seed", "7", "--side", "20", "--u-min", "0.1", "--u-max",
@@ -114,7 +156,9 @@ COUNTS_FILE = "closed_form_counts.txt"
 KEYS = {"sims.csv": ("n",), "upperbound.csv": ("n",), "tsp.csv": ("m",),
         "tsp_kicks10.csv": ("m",), "plan.csv": ("n", "u_max"),
         "plan_quality.csv": ("n", "pursuers"),
-        "upperbound_table.csv": ("u_min", "u_max", "n")}
+        "upperbound_table.csv": ("u_min", "u_max", "n"),
+        "range.csv": ("u_min", "u_max", "seed"),
+        "crossover.csv": ("side", "u_min", "u_max", "n")}
 TIMING = {"tsp.csv": ("seconds",), "tsp_kicks10.csv": ("seconds",), "plan.csv": ("mean_seconds",)}
 
 
@@ -131,8 +175,9 @@ def run_jobs(evasion, closed_form_test, out, quick, timeout, selected):
             for argv in cmds:
                 argv = [a.format(out=jobdir, tmp=tmp, fig=FIG) for a in argv]
                 evasion_cli(evasion, argv, timeout, job.name)
-            if job.py:
-                job.py(evasion, jobdir, timeout)
+            py = job.py_quick if (quick and job.py_quick) else job.py
+            if py:
+                py(evasion, jobdir, timeout)
             for name in os.listdir(jobdir):
                 dest = job.rename.get(name, name)
                 if dest in job.files:
@@ -199,7 +244,7 @@ def compare_all(out, full, selected):
     for job in JOBS:
         if job.name not in selected or (not full and job.quick is SKIP):
             continue
-        if not full and job.quick:
+        if job.subset(not full):
             names = [f for f in job.files if f.endswith(".csv")]
         else:
             names = job.files
@@ -208,7 +253,7 @@ def compare_all(out, full, selected):
             if not os.path.exists(committed):
                 errors.append(f"docs/figures/{name}: missing (the code writes it)")
             elif name.endswith(".csv"):
-                errors.extend(compare_csv(name, fresh, committed, full or not job.quick))
+                errors.extend(compare_csv(name, fresh, committed, not job.subset(not full)))
             elif open(fresh, "rb").read() != open(committed, "rb").read():
                 errors.append(f"docs/figures/{name}: differs from what the code draws "
                               f"(regenerate with scripts/figures.sh)")
@@ -416,6 +461,25 @@ CLAIMS = [
     (EXP, "to ≤ {g} relative, column\n`max_rel_sim_gap`",
      {"g": V(lambda d: max(float(r["max_rel_sim_gap"]) for r in d.csv["upperbound.csv"]),
              lambda x: f"{x:.1e}", "upperbound.csv: max max_rel_sim_gap")}),
+    (EXP, "moves the evaders' tour at n = 200 from {a} (random n_max)\n  to {b} (n_max*) or "
+          "{c} (argmax), while the bound is {d} to {e}",
+     {"a": cell("upperbound.csv", "random_mean", fixed(1), n=200),
+      "b": cell("upperbound.csv", "star_tour_mean", fixed(1), n=200),
+      "c": cell("upperbound.csv", "argmax_tour_mean", fixed(1), n=200),
+      "d": cell("upperbound.csv", "bound_star", fixed(1), n=200),
+      "e": cell("upperbound.csv", "bound_argmax", fixed(1), n=200)}),
+    (EXP, "{a} times the tour at n = 10 and {b} at n = 200 ({c} against\n  {d})",
+     {"a": ratio("upperbound.csv", "instance_bound_mean", "random_mean", fixed(2), n=10),
+      "b": ratio("upperbound.csv", "instance_bound_mean", "random_mean", fixed(2), n=200),
+      "c": cell("upperbound.csv", "instance_bound_mean", fixed(1), n=200),
+      "d": cell("upperbound.csv", "random_mean", fixed(1), n=200)}),
+    (EXP, "at n = 10, {a} of 50 tours took longer\n  than their own bound (none from n = {b} on)",
+     {"a": cell("upperbound.csv", "trials_over_instance_bound", fixed(0), n=10),
+      "b": V(lambda d: min(int(r["n"]) for r in d.csv["upperbound.csv"]
+                           if all(int(q["trials_over_instance_bound"]) == 0
+                                  for q in d.csv["upperbound.csv"]
+                                  if int(q["n"]) >= int(r["n"]))), text,
+             "upperbound.csv: smallest n from which trials_over_instance_bound = 0")}),
     # docs/experiments.md, tsp table ({t_...}: seconds, rewritten but never compared)
     (EXP, "| 1 000 | {g} | {f} | {t_s} | | |",
      {"g": cell("tsp.csv", "greedy_per_sqrt_mA", fixed(4), m=1000),
@@ -433,6 +497,14 @@ CLAIMS = [
       "t_s": cell("tsp.csv", "seconds", fixed(1), m=100000),
       "k": cell("tsp_kicks10.csv", "final_per_sqrt_mA", fixed(4), m=100000),
       "t_k": cell("tsp_kicks10.csv", "seconds", fixed(1), m=100000)}),
+    (EXP, "divided by √m: {a} at m = 1 000, {b} at\nm = 100 000, tending to √2. The measured "
+          "paths are at about half of it ({c} / {a2} and\n{d} / {b2})",
+     {"a": cell("tsp.csv", "lemma41_bound_per_sqrt_mA", fixed(5), m=1000),
+      "b": cell("tsp.csv", "lemma41_bound_per_sqrt_mA", fixed(5), m=100000),
+      "c": cell("tsp.csv", "final_per_sqrt_mA", fixed(4), m=1000),
+      "a2": cell("tsp.csv", "lemma41_bound_per_sqrt_mA", fixed(5), m=1000),
+      "d": cell("tsp.csv", "final_per_sqrt_mA", fixed(4), m=100000),
+      "b2": cell("tsp.csv", "lemma41_bound_per_sqrt_mA", fixed(5), m=100000)}),
     (EXP, "The 10-kick run at m = 10^5 is {p}% shorter than the 1-kick run",
      {"p": V(lambda d: 1 - d.cell("tsp_kicks10.csv", "final_per_sqrt_mA", m=100000)
              / d.cell("tsp.csv", "final_per_sqrt_mA", m=100000), pct(1),
@@ -456,6 +528,63 @@ def ub_table_row(u_min, u_max, n):
 
 
 CLAIMS += [ub_table_row(u_min, u_max, n) for u_min, u_max in UB_TABLE_U for n in UB_TABLE_N]
+
+# docs/experiments.md: the range of n per speed range (range.csv, min and max over the seeds).
+def range_row(u_min, u_max):
+    def over(fn):
+        return lambda d: fn(int(r["overflow_at_evader"]) for r in d.csv["range.csv"]
+                            if r["u_min"] == str(u_min) and r["u_max"] == str(u_max))
+    src = f"range.csv: overflow_at_evader for u in [{u_min}, {u_max}]"
+    return (EXP, f"| [{u_min}, {u_max}] | {{a}} | {{b}} |",
+            {"a": V(over(min), thousands, "min " + src), "b": V(over(max), thousands, "max " + src)})
+
+
+CLAIMS += [range_row(u_min, u_max) for u_min, u_max in RANGE_U]
+
+# docs/experiments.md and paper-notes.md: the crossover map (crossover.csv, side 10).
+CROSS_U = ((0.01, 0.99), (0.1, 0.9), (0.2, 0.8), (0.5, 0.9), (0.1, 0.5), (0.4, 0.6),
+           (0.2, 0.3), (0.05, 0.1))
+
+
+def cross_rows(d, u_min, u_max):
+    return [r for r in d.csv["crossover.csv"]
+            if r["side"] == "10" and r["u_min"] == str(u_min) and r["u_max"] == str(u_max)]
+
+
+def seq_ahead_from(rows):
+    n = None
+    for r in reversed(rows):
+        if r["seq_vs_random"] != "seq_grec":
+            break
+        n = r["n"]
+    return n or "never"
+
+
+def n_list(rows, col, who):
+    return ", ".join(r["n"] for r in rows if r[col] == who) or "none"
+
+
+def crossover_row(u_min, u_max):
+    src = f"crossover.csv (side 10, u in [{u_min}, {u_max}])"
+    rows = lambda d: cross_rows(d, u_min, u_max)
+    return (EXP, f"| {u_min} | {u_max} | {{a}} | {{rs}} | {{gr}} |",
+            {"a": V(lambda d: seq_ahead_from(rows(d)), text,
+                    src + ": smallest n from which seq_vs_random = seq_grec"),
+             "rs": V(lambda d: n_list(rows(d), "seq_vs_random", "random_sampling"), text,
+                     src + ": the n with seq_vs_random = random_sampling"),
+             "gr": V(lambda d: n_list(rows(d), "greedy_vs_seq", "greedy"), text,
+                     src + ": the n with greedy_vs_seq = greedy")})
+
+
+CLAIMS += [crossover_row(u_min, u_max) for u_min, u_max in CROSS_U]
+CLAIMS += [(PN, "strict bound at small n ({a} of 50 tours\nabove it at n = 10)",
+            {"a": cell("upperbound.csv", "trials_over_instance_bound", fixed(0), n=10)})]
+CLAIMS += [(EXP, "its mean is at most {g}% of the optimum above SEQ_GREC's",
+            {"g": V(lambda d: max(float(r["greedy_ratio"]) - float(r["seq_grec_ratio"])
+                                  for r in d.csv["crossover.csv"]
+                                  if r["greedy_vs_seq"] == "greedy"), pct(1),
+                    "crossover.csv: max greedy_ratio - seq_grec_ratio where greedy_vs_seq = "
+                    "greedy")})]
 
 # docs/plan.md: the savings table (plan.csv) and HEURISTIC against EXACT (plan_quality.csv).
 PLAN = "docs/plan.md"
@@ -652,7 +781,7 @@ CLAIMS += [
 ]
 
 
-LIST_NAMES = ("ns", "pairs")  # placeholders that stand for a list ("8, 22, 40")
+LIST_NAMES = ("ns", "pairs", "rs", "gr")  # placeholders that stand for a list ("8, 22, 40")
 
 
 def template_regex(template):
