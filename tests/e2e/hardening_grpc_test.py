@@ -356,8 +356,8 @@ class AdmissionBeforeTheQueue(unittest.TestCase):
                 health = HealthProber(server.grpc_target()).__enter__()
                 attack = time.monotonic()
                 # 8 rounds of 2 at once. Queued, as before admission, 16 of them held
-                # about 1.1 GB (each parses to ~70 MB of messages); refused on arrival,
-                # only those being parsed at once are held.
+                # about 1.1 GB (each parses to ~70 MB of messages); every method now counts
+                # the evaders on the wire first (api::AdmitWire), so none is parsed.
                 for _ in range(8):
                     futures = [raw.future(junk, timeout=20) for _ in range(2)]
                     for f in futures:
@@ -382,14 +382,11 @@ class AdmissionBeforeTheQueue(unittest.TestCase):
                   f"{max(t for _, t in refused):.2f} s; health p99 {health.p99() * 1e3:.1f} ms "
                   f"({len(health.latencies)} probes, {health.failures} failed)",
                   file=sys.stderr)
-            self.assertLess(hwm - rss0, 512 * MIB)
-            # gRPC parses each junk message (2,097,000 sub-messages, ~0.5 s of CPU) on its
-            # own threads before admission can refuse it, which delays health on other
-            # connections too (p99 1.7-3.3 s measured on a loaded 2-core machine; not
-            # fixed here: docs/security.md, "Attack table"); the bound asserted is that
-            # no probe fails (5 s).
+            # Counted on the wire before any parse: measured +37 MiB and health p99 24 ms
+            # (before every method took its bytes raw: +240-252 MiB, p99 1.7-3.3 s).
+            self.assertLess(hwm - rss0, 128 * MIB)
             self.assertEqual(health.failures, 0)
-            self.assertLess(health.p99(), 5.0)
+            self.assertLess(health.p99(), 1.0)
 
     def test_junk_is_refused_from_its_bytes_where_the_method_parses_them(self):
         # InterceptTime takes its bytes raw: the evaders are counted on the wire
