@@ -18,6 +18,7 @@
 #include "client/table.h"
 #include "client/util.h"
 #include "evasion/tour.h"
+#include "evasion/upper_bound.h"
 #include "google/protobuf/struct.pb.h"
 #include "google/protobuf/util/json_util.h"
 
@@ -195,6 +196,15 @@ absl::Status RunPath(const PathFlags& f, const std::string& format, bool pretty)
   const double area = (xmax - xmin) * (ymax - ymin);
   const double length = PathLength(*pts, path->order);
   const double ratio = area > 0.0 ? length / std::sqrt(static_cast<double>(m) * area) : NAN;
+  // Lemma 4.1 for the bounding box, its shorter side as l (the bound's 2.5 l term): every
+  // shortest path through the points is at most this long (NaN when the box is flat).
+  const double box_l = std::min(xmax - xmin, ymax - ymin);
+  const double box_h = std::max(xmax - xmin, ymax - ymin);
+  double lemma41 = NAN;
+  if (box_l > 0.0) {
+    absl::StatusOr<double> bound = EmhpLengthBound(box_l, box_h, m);
+    if (bound.ok()) lemma41 = *bound;
+  }
 
   std::string out;
   if (format == "table") {
@@ -204,6 +214,7 @@ absl::Status RunPath(const PathFlags& f, const std::string& format, bool pretty)
     rows.push_back({"end", f.end ? absl::StrCat(*f.end) : "free"});
     rows.push_back({"length", Num(length)});
     rows.push_back({"length/sqrt(mA)", std::isfinite(ratio) ? Num(ratio) : "n/a (A = 0)"});
+    rows.push_back({"lemma41_bound", std::isfinite(lemma41) ? Num(lemma41) : "n/a (flat box)"});
     rows.push_back({"seconds", Num(seconds)});
     rows.push_back({"kicks", absl::StrCat(path->kicks)});
     rows.push_back({"optimal", path->optimal ? "yes" : "no"});
@@ -220,6 +231,7 @@ absl::Status RunPath(const PathFlags& f, const std::string& format, bool pretty)
               .AddIntegers("order", path->order)
               .AddDouble("length", length)
               .AddDouble("length_over_sqrt_mA", ratio)
+              .AddDouble("lemma41_bound", lemma41)
               .AddDouble("seconds", seconds, 10)
               .Add("m", static_cast<int64_t>(m))
               .Add("kicks", static_cast<int64_t>(path->kicks))

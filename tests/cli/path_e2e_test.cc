@@ -81,7 +81,7 @@ std::string ToTsplib(const std::vector<Pt>& pts) {
 
 struct Answer {
   std::vector<std::size_t> order;
-  double length = 0, ratio = 0, seconds = 0, kicks = 0;
+  double length = 0, ratio = 0, seconds = 0, kicks = 0, lemma41 = 0;
 };
 
 Answer Parse(const std::string& out) {
@@ -96,6 +96,7 @@ Answer Parse(const std::string& out) {
   a.ratio = f.at("length_over_sqrt_mA").number_value();
   a.seconds = f.at("seconds").number_value();
   a.kicks = f.at("kicks").number_value();
+  a.lemma41 = f.at("lemma41_bound").number_value();
   return a;
 }
 
@@ -195,6 +196,31 @@ TEST(CliPath, GeneratorOutputWithATimeLimitAndKickCounts) {
   EXPECT_EQ(s.kicks, 6000);  // an explicit count is honoured, not capped
   // Kicks are undone unless they shorten the path.
   EXPECT_LE(s.length, n.length + 1e-9);
+}
+
+// Lemma 4.1 for the points' bounding box (l its shorter side), computed here from the
+// points themselves, and no path the CLI finds is longer.
+TEST(CliPath, ReportsLemma41BoundOfTheBoundingBoxAndStaysBelowIt) {
+  TempDir dir;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    const std::size_t m = 20 + 40 * seed;
+    std::vector<Pt> pts = RandomPoints(seed, m, 10.0);
+    for (Pt& p : pts) p.y *= 0.25 * static_cast<double>(seed);  // boxes of several shapes
+    double xmin = pts[0].x, xmax = xmin, ymin = pts[0].y, ymax = ymin;
+    for (const Pt& p : pts) {
+      xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x);
+      ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
+    }
+    const double l = std::min(xmax - xmin, ymax - ymin);
+    const double h = std::max(xmax - xmin, ymax - ymin);
+    const double expected = std::sqrt(2.0 * l * h * static_cast<double>(m)) + h + 2.5 * l;
+    const std::string file = dir.Write("p.json", ToJson(pts));
+    const Result r = RunCli(dir, "path --input " + file + " --kicks-per-point 1");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Answer a = Parse(r.out);
+    EXPECT_NEAR(a.lemma41, expected, 1e-9 * expected) << "seed " << seed;
+    EXPECT_LT(a.length, a.lemma41) << "seed " << seed;
+  }
 }
 
 TEST(CliPath, TableFormat) {
