@@ -26,6 +26,7 @@ import h2.connection
 import h2.events
 
 import harness
+from rss_guard import RssGuard
 
 STUBS = harness.load_stubs()
 pb = STUBS["evasion_pb2"]
@@ -55,32 +56,15 @@ def cpu_seconds(pid):
     return (int(rest[11]) + int(rest[12])) / CLK_TCK
 
 
-class Watchdog:
-    """Kills the server when its RSS passes `limit` (sampled every 50 ms)."""
+class Watchdog(RssGuard):
+    """rss_guard's RssGuard at RSS_KILL (sampled every 50 ms), with `killed` for asserts."""
 
     def __init__(self, proc, limit=RSS_KILL):
-        self.proc, self.limit, self.killed = proc, limit, False
-        self._stop = threading.Event()
-        self._thread = threading.Thread(target=self._run, daemon=True)
+        super().__init__(proc, limit)
 
-    def _run(self):
-        while not self._stop.wait(0.05):
-            try:
-                if proc_status(self.proc.pid)[0] > self.limit:
-                    self.killed = True
-                    self.proc.kill()
-                    return
-            except (FileNotFoundError, ProcessLookupError):
-                return
-
-    def __enter__(self):
-        self._thread.start()
-        return self
-
-    def __exit__(self, *exc):
-        self._stop.set()
-        self._thread.join()
-        return False
+    @property
+    def killed(self):
+        return self.tripped is not None
 
 
 class LimitedServer(harness.Server):
