@@ -168,16 +168,18 @@ class Frame {
   bool equal_ = false;
 };
 
-// The document's start: XML declaration, the <svg> element, its title, a white page.
-std::string SvgStart(const std::string& title) {
+// The document's start: XML declaration, the <svg> element of `w` x `h` with its font
+// size, its title (already escaped), a white page.
+std::string SvgStart(double w, double h, int font_size, const std::string& title) {
   return absl::StrCat(
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 ", F(kWidth), " ", F(kHeight),
-      "\" width=\"", F(kWidth), "\" height=\"", F(kHeight),
-      "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"13\">\n", "<title>", title,
-      "</title>\n", "<rect x=\"0\" y=\"0\" width=\"", F(kWidth), "\" height=\"", F(kHeight),
-      "\" fill=\"white\"/>\n");
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 ", F(w), " ", F(h),
+      "\" width=\"", F(w), "\" height=\"", F(h),
+      "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"", font_size, "\">\n",
+      "<title>", title, "</title>\n", "<rect x=\"0\" y=\"0\" width=\"", F(w),
+      "\" height=\"", F(h), "\" fill=\"white\"/>\n");
 }
+std::string SvgStart(const std::string& title) { return SvgStart(kWidth, kHeight, 13, title); }
 
 }  // namespace
 
@@ -460,14 +462,9 @@ std::string CrossoverSvg(const std::vector<CrossoverCell>& cells, const Experime
   const std::string title = absl::StrFormat(
       "Where SEQ_GREC beats RANDOM_SAMPLING (mean total, %u trials, %s pursuit)", o.trials,
       o.pursuit == Pursuit::kManhattan ? "Manhattan" : "Euclidean");
-  std::string svg = absl::StrCat(
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 ", F(W), " ", F(H),
-      "\" width=\"", F(W), "\" height=\"", F(H),
-      "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\">\n<title>",
-      Escape(title), "</title>\n<rect x=\"0\" y=\"0\" width=\"", F(W), "\" height=\"", F(H),
-      "\" fill=\"white\"/>\n<text x=\"", F(W / 2), "\" y=\"22\" text-anchor=\"middle\" "
-      "font-size=\"14\">", Escape(title), "</text>\n");
+  std::string svg = SvgStart(W, H, 12, Escape(title));
+  absl::StrAppend(&svg, "<text x=\"", F(W / 2), "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">",
+                  Escape(title), "</text>\n");
   for (std::size_t j = 0; j < ns.size(); ++j) {
     absl::StrAppend(&svg, "<text x=\"", F(L + cw * (j + 0.5)), "\" y=\"", F(T - 6),
                     "\" text-anchor=\"middle\">", ns[j], "</text>\n");
@@ -561,14 +558,9 @@ absl::StatusOr<std::string> RenderCooperationFigure(const CooperationFigureOptio
   const std::string title = absl::StrFormat(
       "The paper's Fig. 2: where two evaders cooperate (u in [%g, %g], dx1 = %g, dx2 = %g)",
       o.u_min, o.u_max, o.dx1, o.dx2);
-  std::string svg = absl::StrCat(
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 ", F(W), " ", F(H),
-      "\" width=\"", F(W), "\" height=\"", F(H),
-      "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\">\n<title>",
-      Escape(title), "</title>\n<rect x=\"0\" y=\"0\" width=\"", F(W), "\" height=\"", F(H),
-      "\" fill=\"white\"/>\n<text x=\"", F(W / 2), "\" y=\"24\" text-anchor=\"middle\" "
-      "font-size=\"14\">", Escape(title), "</text>\n");
+  std::string svg = SvgStart(W, H, 12, Escape(title));
+  absl::StrAppend(&svg, "<text x=\"", F(W / 2), "\" y=\"24\" text-anchor=\"middle\" font-size=\"14\">",
+                  Escape(title), "</text>\n");
   // Runs of equal cells along y1 as one rect each (keeps the file small).
   const double cw = S / o.grid;
   for (int j = 0; j < o.grid; ++j) {
