@@ -1,7 +1,6 @@
 #include "server/interrupt.h"
 
 #include <algorithm>
-#include <memory>
 
 #include "absl/strings/str_cat.h"
 
@@ -26,11 +25,6 @@ absl::Status CheckCall(const CallControl& c) {
     return absl::CancelledError("the client cancelled the call or disconnected");
   }
   return absl::OkStatus();
-}
-
-Interrupt MakeInterrupt(CallControl control) {
-  auto shared = std::make_shared<const CallControl>(std::move(control));
-  return [shared]() { return CheckCall(*shared); };
 }
 
 Clock::time_point DeadlineAfter(int64_t timeout_ms, int64_t max_ms) {

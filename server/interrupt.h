@@ -39,8 +39,6 @@ struct CallControl {
 // the deadline, e.g. "deadline of 50 ms exceeded".
 absl::Status CheckCall(const CallControl& control);
 
-Interrupt MakeInterrupt(CallControl control);
-
 // The deadline `timeout_ms` from now, capped at `max_ms`.
 Clock::time_point DeadlineAfter(int64_t timeout_ms, int64_t max_ms);
 

@@ -64,13 +64,6 @@ const Table& Assets() {
 
 }  // namespace
 
-const WebAsset* FindWebAsset(std::string_view path) {
-  for (const WebAsset& a : Assets().assets) {
-    if (a.path == path) return &a;
-  }
-  return nullptr;
-}
-
 std::span<const WebAsset> AllWebAssets() { return Assets().assets; }
 
 }  // namespace evasion::server

@@ -1,5 +1,5 @@
-// The web playground's static files (web/), compiled into the binary, looked up by
-// request path: the HTTP front serves a GET with one FindWebAsset call. Immutable data
+// The web playground's static files (web/), compiled into the binary: the HTTP front
+// registers one GET route per asset of AllWebAssets() at start. Immutable data
 // built at compile time; thread-safe. No mathematics: the page calls the /v1 JSON API.
 #ifndef EVASION_SERVER_WEB_ASSETS_H_
 #define EVASION_SERVER_WEB_ASSETS_H_
@@ -23,11 +23,8 @@ struct WebAsset {
   std::span<const WebHeader> headers;
 };
 
-// The asset served at `path` ("/", "/index.html", "/playground.js", ...), or nullptr.
-// Exact match only: no directories, no "..", no query string (strip it first).
-const WebAsset* FindWebAsset(std::string_view path);
-
-// Every served asset, "/" first; for tests and listings.
+// Every served asset, "/" first ("/", "/index.html", "/playground.js", ...); the HTTP
+// front routes each path exactly (no directories, no "..").
 std::span<const WebAsset> AllWebAssets();
 
 namespace web_internal {

@@ -60,16 +60,6 @@ TEST(CheckCall, AbortWinsOverDeadlineAndCancellation) {
   EXPECT_THAT(s, StatusIs(absl::StatusCode::kUnavailable, HasSubstr("shutting down")));
 }
 
-TEST(MakeInterrupt, SeesCancellationThatHappensLater) {
-  auto gone = std::make_shared<std::atomic<bool>>(false);
-  CallControl c;
-  c.client_gone = [gone] { return gone->load(); };
-  const Interrupt interrupt = MakeInterrupt(c);
-  EXPECT_TRUE(interrupt().ok());
-  gone->store(true);
-  EXPECT_THAT(interrupt(), StatusIs(absl::StatusCode::kCancelled, ::testing::_));
-}
-
 TEST(DeadlineAfter, IsCappedAtTheMaximum) {
   const auto before = Clock::now();
   const auto d = DeadlineAfter(1'000'000, 100);

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -31,6 +32,14 @@ std::string_view Header(const WebAsset& a, std::string_view name) {
     if (k == name) return v;
   }
   return {};
+}
+
+// The asset at `path` among those the server routes, or nullptr (exact match).
+const WebAsset* FindWebAsset(std::string_view path) {
+  for (const WebAsset& a : AllWebAssets()) {
+    if (a.path == path) return &a;
+  }
+  return nullptr;
 }
 
 TEST(WebAssets, RootServesIndexHtmlByteForByte) {
