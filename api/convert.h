@@ -5,6 +5,7 @@
 #ifndef EVASION_API_CONVERT_H_
 #define EVASION_API_CONVERT_H_
 
+#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,11 @@
 #include "google/protobuf/repeated_ptr_field.h"
 
 namespace evasion::api {
+
+// Seconds from `start` to now: a response's compute_seconds.
+inline double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 // ALGORITHM_UNSPECIFIED means EXACT. `field` names the request field in errors.
 absl::StatusOr<Algorithm> AlgorithmFromProto(int value, absl::string_view field = "algorithm");

@@ -14,14 +14,6 @@
 #include "evasion/field_error.h"
 
 namespace evasion::api {
-namespace {
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
-
 absl::Status CheckLimit(absl::string_view field, uint64_t value, uint64_t limit,
                         absl::string_view context) {
   if (value <= limit) return absl::OkStatus();

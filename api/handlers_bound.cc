@@ -31,10 +31,6 @@ std::vector<uint32_t> CurveAt(uint32_t n, uint32_t points) {
   return at;
 }
 
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 void ToProto(const BoundTerms& t, v1::BoundParts* out) {
   out->set_n_max(t.n_max);
   out->set_t_nmax(t.t_nmax);

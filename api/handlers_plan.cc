@@ -15,10 +15,6 @@
 namespace evasion::api {
 namespace {
 
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 absl::StatusOr<PlanMethod> PlanMethodFromProto(int value) {
   switch (value) {
     case v1::PLAN_METHOD_UNSPECIFIED:
