@@ -152,6 +152,8 @@ class Dispatcher final {
   // meaningful only when the status is OK. `request` and `response` must stay valid until
   // `done` has been called. `request_bytes` is what the call counts against
   // --max-queued-bytes while it waits; < 0 means MethodTraits::QueuedBytes(*request).
+  // gRPC passes the message's wire size, which also decides the memory release after a
+  // large call (server/memory_release.h).
   template <class Request, class Out, class Done>
   void Submit(Transport transport, const Request* request, Out* response, CallControl control,
               Done done, int64_t request_bytes = -1);
@@ -188,7 +190,7 @@ void Dispatcher::Submit(Transport transport, const Request* request, Out* respon
   const std::size_t n = Traits::Evaders(*request);
   m->RecordEvaders(n);
 
-  auto job = [this, m, in_flight, transport, request, response, n, started,
+  auto job = [this, m, in_flight, transport, request, response, n, started, request_bytes,
               done = std::move(done)](const CallControl& c, const absl::Status& ready) mutable {
     const absl::Status status =
         ready.ok() ? Traits::CallInto(*request, limits_, [&c] { return CheckCall(c); }, response)
@@ -196,10 +198,11 @@ void Dispatcher::Submit(Transport transport, const Request* request, Out* respon
     Finish(m, Traits::kName, transport, n, Traits::Algorithm(*request, status, *response),
            status, started);
     in_flight->Decrement();
-    // The HTTP path releases its bodies itself (HttpService); a large gRPC message is
-    // freed once `done` has finished the call.
-    const std::size_t grpc_bytes =
-        transport == Transport::kGrpc ? request->ByteSizeLong() : std::size_t{0};
+    // The HTTP path releases its bodies itself (HttpService); a large gRPC message (its
+    // wire size, `request_bytes`) is freed once `done` has finished the call.
+    const std::size_t grpc_bytes = transport == Transport::kGrpc && request_bytes > 0
+                                       ? static_cast<std::size_t>(request_bytes)
+                                       : std::size_t{0};
     pool_.ReleaseSlot();  // before the answer: the client may send its next call at once
     done(status);
     ReleaseMemoryAfter(grpc_bytes);

@@ -158,6 +158,9 @@ grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext*
   }
   // `call` and `response` live until `done`; Finish may be called from any thread.
   Call* c = call.release();
+  // The wire size: the queue's byte count and the memory release after a large call,
+  // without walking the parsed message again (ByteSizeLong).
+  const auto wire_bytes = static_cast<int64_t>(request->Length());
   CallControl control = ControlFor(context);
   control.extra_queued = kHealthStreamHeadroom;
   dispatcher_->Submit(Transport::kGrpc, c->request.get(), &c->result, std::move(control),
@@ -169,7 +172,8 @@ grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext*
                         delete c;
                         reactor->Finish(status.ok() ? grpc::Status::OK : ToGrpcStatus(status));
                         calls_.fetch_sub(1);
-                      });
+                      },
+                      wire_bytes);
   return reactor;
 }
 
