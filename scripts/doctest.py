@@ -341,10 +341,12 @@ class Runner:
             shutil.rmtree(self.scratch, ignore_errors=True)
 
     def rewrite(self, text, ports):
-        text = re.sub(r"(?<![\w./-])build/bin/", self.bin + "/", text)
+        # The doc's own text first: the absolute paths put in below (the build, the
+        # scratch directory) may themselves lie under /tmp/ or contain a port's digits.
+        text = re.sub(r"(?<![\w.])/tmp/", self.scratch + "/tmp/", text)
         for doc, real in ports.items():
             text = re.sub(rf"\b{doc}\b", real, text)
-        return re.sub(r"(?<![\w.])/tmp/", self.scratch + "/tmp/", text)
+        return re.sub(r"(?<![\w./-])build/bin/", self.bin + "/", text)
 
     def default_ports(self, text, ports):
         """evasion-server without a port flag would bind the default port: give it ports[...]."""
