@@ -100,8 +100,7 @@ Counts CountOf(absl::string_view wire, uint64_t evaders_field, uint64_t pursuers
 }  // namespace
 
 template <>
-absl::Status AdmitWire<v1::ComputeStrategyRequest>(absl::string_view wire,
-                                                   const Limits& limits) {
+absl::Status AdmitWire<v1::ComputeStrategyRequest>(absl::string_view wire, const Limits& limits) {
   const Counts c = CountOf(wire, v1::ComputeStrategyRequest::kEvadersFieldNumber);
   if (!c.valid) return absl::OkStatus();
   return CheckLimit("evaders", c.evaders, limits.max_evaders, " per request");
@@ -145,8 +144,9 @@ absl::Status Admit(const v1::ComputeStrategyRequest& request, const Limits& limi
       !s.ok()) {
     return s;
   }
-  if (absl::Status s = Budget(BudgetOf(request), limits, "evaders", [n] { return EvadersField(n); },
-                                   InterceptsRemedy(request));
+  if (absl::Status s = Budget(
+          BudgetOf(request), limits, "evaders", [n] { return EvadersField(n); },
+          InterceptsRemedy(request));
       !s.ok()) {
     return s;
   }
@@ -160,8 +160,9 @@ absl::Status Admit(const v1::InterceptTimeRequest& request, const Limits& limits
       !s.ok()) {
     return s;
   }
-  return Budget(BudgetOf(request), limits, "evaders", [n] { return EvadersField(n); },
-                     InterceptsRemedy(request));
+  return Budget(
+      BudgetOf(request), limits, "evaders", [n] { return EvadersField(n); },
+      InterceptsRemedy(request));
 }
 
 absl::Status Admit(const v1::UpperBoundRequest& request, const Limits& limits) {
@@ -184,19 +185,18 @@ absl::Status Admit(const v1::UpperBoundRequest& request, const Limits& limits) {
 
 absl::Status Admit(const v1::CaptureTourRequest& request, const Limits& limits) {
   const int n = request.evaders_size();
-  if (absl::Status s =
-          CheckLimit("evaders", Count(n), limits.max_tour_points, " for CaptureTour");
+  if (absl::Status s = CheckLimit("evaders", Count(n), limits.max_tour_points, " for CaptureTour");
       !s.ok()) {
     return s;
   }
-  return Budget(BudgetOf(request), limits, "evaders", [n] { return EvadersField(n); },
-                     InterceptsRemedy(request));
+  return Budget(
+      BudgetOf(request), limits, "evaders", [n] { return EvadersField(n); },
+      InterceptsRemedy(request));
 }
 
 absl::Status Admit(const v1::PlanCaptureRequest& request, const Limits& limits) {
   const int n = request.evaders_size();
-  if (absl::Status s =
-          CheckLimit("evaders", Count(n), limits.max_plan_evaders, " for PlanCapture");
+  if (absl::Status s = CheckLimit("evaders", Count(n), limits.max_plan_evaders, " for PlanCapture");
       !s.ok()) {
     return s;
   }
@@ -205,8 +205,9 @@ absl::Status Admit(const v1::PlanCaptureRequest& request, const Limits& limits) 
       !s.ok()) {
     return s;
   }
-  return Budget(BudgetOf(request), limits, "evaders", [n] { return EvadersField(n); },
-                     "split the evaders across several calls");
+  return Budget(
+      BudgetOf(request), limits, "evaders", [n] { return EvadersField(n); },
+      "split the evaders across several calls");
 }
 
 }  // namespace evasion::api

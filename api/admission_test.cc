@@ -46,8 +46,8 @@ TEST(Admit, ComputeStrategyPastMaxEvadersIsTheHandlersRefusal) {
   AddEvaders(&r, 3);
   EXPECT_TRUE(Admit(r, l).ok());
   AddEvaders(&r, 1);
-  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
-                                    HasSubstr("exceeds the limit of 3")));
+  EXPECT_THAT(Admit(r, l),
+              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("exceeds the limit of 3")));
   ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return ComputeStrategy(q, m); });
 }
 
@@ -58,8 +58,8 @@ TEST(Admit, ComputeStrategyPastTheResponseBudgetNamesTheFlag) {
   l.max_response_bytes = BudgetOf(r).response_bytes;
   EXPECT_TRUE(Admit(r, l).ok());
   l.max_response_bytes -= 1;
-  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
-                                    HasSubstr("--max-message-bytes")));
+  EXPECT_THAT(Admit(r, l),
+              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("--max-message-bytes")));
   ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return ComputeStrategy(q, m); });
 }
 
@@ -70,8 +70,8 @@ TEST(Admit, ComputeStrategyPastMaxSeqGrecPassesIsRefused) {
   r.set_seq_grec_max_passes(l.max_seq_grec_passes);
   EXPECT_TRUE(Admit(r, l).ok());
   r.set_seq_grec_max_passes(l.max_seq_grec_passes + 1);
-  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
-                                    HasSubstr("seq_grec_max_passes")));
+  EXPECT_THAT(Admit(r, l),
+              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("seq_grec_max_passes")));
   ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return ComputeStrategy(q, m); });
 }
 
@@ -82,8 +82,8 @@ TEST(Admit, InterceptTimePastTheMemoryBudgetNamesTheFlag) {
   l.max_call_memory_bytes = BudgetOf(r).memory_bytes;
   EXPECT_TRUE(Admit(r, l).ok());
   l.max_call_memory_bytes -= 1;
-  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
-                                    HasSubstr("--max-call-memory-bytes")));
+  EXPECT_THAT(Admit(r, l),
+              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("--max-call-memory-bytes")));
   ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return InterceptTime(q, m); });
 }
 
@@ -115,8 +115,8 @@ TEST(Admit, UpperBoundLeavesAnInvalidCurvePointsToTheHandler) {
   r.set_include_curve(true);
   r.set_curve_points(1);
   EXPECT_TRUE(Admit(r, l).ok());
-  EXPECT_THAT(UpperBound(r, l).status(), StatusIs(absl::StatusCode::kInvalidArgument,
-                                                  HasSubstr("curve_points")));
+  EXPECT_THAT(UpperBound(r, l).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("curve_points")));
 }
 
 TEST(Admit, CaptureTourPastMaxTourPointsIsTheHandlersRefusal) {
@@ -126,8 +126,8 @@ TEST(Admit, CaptureTourPastMaxTourPointsIsTheHandlersRefusal) {
   AddEvaders(&r, 5);
   EXPECT_TRUE(Admit(r, l).ok());
   AddEvaders(&r, 1);
-  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted,
-                                    HasSubstr("for CaptureTour")));
+  EXPECT_THAT(Admit(r, l),
+              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("for CaptureTour")));
   ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return CaptureTour(q, m); });
 }
 
@@ -216,9 +216,11 @@ TEST(AdmitWire, BytesThatAreNotWireFormatAreLeftToTheParser) {
   Limits l;
   l.max_evaders = 0;  // any evader would be refused
   const std::string cases[] = {
-      std::string("\x12\x05" "ab", 4),      // a length past the end
-      std::string("\x12\x00\x13", 3),      // an evader, then a group
-      std::string(11, '\xff'),               // a varint longer than 10 bytes
+      std::string("\x12\x05"
+                  "ab",
+                  4),                  // a length past the end
+      std::string("\x12\x00\x13", 3),  // an evader, then a group
+      std::string(11, '\xff'),         // a varint longer than 10 bytes
   };
   for (const std::string& junk : cases) {
     EXPECT_TRUE(AdmitWire<v1::ComputeStrategyRequest>(junk, l).ok());

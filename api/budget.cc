@@ -91,20 +91,20 @@ uint64_t PlanExactFrontierCap(const v1::PlanCaptureRequest& request, const Limit
   return std::max<uint64_t>(1, (limits.max_call_memory_bytes - used) / kPlanExactBytesPerFrontier);
 }
 
-absl::Status CheckBudget(const CallBudget& budget, const Limits& limits,
-                         absl::string_view field, absl::string_view what,
-                         absl::string_view remedy) {
+absl::Status CheckBudget(const CallBudget& budget, const Limits& limits, absl::string_view field,
+                         absl::string_view what, absl::string_view remedy) {
   if (budget.response_bytes > limits.max_response_bytes) {
-    return FieldError(absl::StatusCode::kResourceExhausted, field, absl::StrCat(
-        what, ": the response would be up to ", budget.response_bytes,
-        " bytes, over the limit of ", limits.max_response_bytes,
-        " bytes (--max-message-bytes); ", remedy));
+    return FieldError(absl::StatusCode::kResourceExhausted, field,
+                      absl::StrCat(what, ": the response would be up to ", budget.response_bytes,
+                                   " bytes, over the limit of ", limits.max_response_bytes,
+                                   " bytes (--max-message-bytes); ", remedy));
   }
   if (budget.memory_bytes > limits.max_call_memory_bytes) {
-    return FieldError(absl::StatusCode::kResourceExhausted, field, absl::StrCat(
-        what, ": the call would need about ", budget.memory_bytes,
-        " bytes of memory, over the limit of ", limits.max_call_memory_bytes,
-        " bytes (--max-call-memory-bytes); ", remedy));
+    return FieldError(
+        absl::StatusCode::kResourceExhausted, field,
+        absl::StrCat(what, ": the call would need about ", budget.memory_bytes,
+                     " bytes of memory, over the limit of ", limits.max_call_memory_bytes,
+                     " bytes (--max-call-memory-bytes); ", remedy));
   }
   return absl::OkStatus();
 }

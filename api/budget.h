@@ -46,9 +46,8 @@ CallBudget MakeBudget(uint64_t core_bytes, uint64_t response_bytes);
 // that makes the response large: "evaders", "curve_points") as its FieldError field. The
 // message starts with `what` (that field and its size), then names the limit and its
 // flag, and `remedy` (how to ask for less).
-absl::Status CheckBudget(const CallBudget& budget, const Limits& limits,
-                         absl::string_view field, absl::string_view what,
-                         absl::string_view remedy);
+absl::Status CheckBudget(const CallBudget& budget, const Limits& limits, absl::string_view field,
+                         absl::string_view what, absl::string_view remedy);
 
 // Encoded size of a varint holding `v`.
 uint64_t VarintBytes(uint64_t v);

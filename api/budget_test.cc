@@ -4,6 +4,8 @@
 // work with RESOURCE_EXHAUSTED naming the field and the flag, include_intercepts: false
 // changes nothing but the intercepts, and a sampled curve holds exactly the full curve's
 // rows at its n_max values.
+#include "api/budget.h"
+
 #include <algorithm>
 #include <cstdint>
 #include <limits>
@@ -11,7 +13,6 @@
 #include <string>
 
 #include "absl/status/status.h"
-#include "api/budget.h"
 #include "api/handlers.h"
 #include "evasion/testing/status_matchers.h"
 #include "gmock/gmock.h"
@@ -20,8 +21,8 @@
 namespace evasion::api {
 namespace {
 
-using ::testing::HasSubstr;
 using ::evasion::testing::StatusIs;
+using ::testing::HasSubstr;
 
 template <class Request>
 void FillEvaders(Request* r, int n, std::mt19937_64& rng, double side = 20.0) {
@@ -51,7 +52,10 @@ int LargestStrategyN(uint64_t bytes) {
     const int mid = lo + (hi - lo + 1) / 2;
     r.clear_evaders();
     for (int i = 0; i < mid; ++i) r.add_evaders();
-    if (BudgetOf(r).response_bytes <= bytes) lo = mid; else hi = mid - 1;
+    if (BudgetOf(r).response_bytes <= bytes)
+      lo = mid;
+    else
+      hi = mid - 1;
   }
   return lo;
 }
@@ -74,7 +78,8 @@ TEST(Budget, EveryResponseEncodesWithinItsBudget) {
     {
       v1::InterceptTimeRequest r;
       FillEvaders(&r, n, rng);
-      for (int i = 0; i < n; ++i) r.add_speeds(0.1 + 0.8 * static_cast<double>(rng() % 1000) / 1000);
+      for (int i = 0; i < n; ++i)
+        r.add_speeds(0.1 + 0.8 * static_cast<double>(rng() % 1000) / 1000);
       r.set_include_intercepts(intercepts);
       auto got = InterceptTime(r, limits);
       ASSERT_TRUE(got.ok()) << got.status();
@@ -130,8 +135,10 @@ TEST(Budget, StrategyAtTheResponseLimitIsAnsweredAndOneMoreIsRefused) {
   extra->set_y(2.0);
   auto refused = ComputeStrategy(r, limits);
   EXPECT_THAT(refused, StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("evaders (")));
-  EXPECT_THAT(refused, StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("--max-message-bytes")));
-  EXPECT_THAT(refused, StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("include_intercepts: false")));
+  EXPECT_THAT(refused,
+              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("--max-message-bytes")));
+  EXPECT_THAT(refused, StatusIs(absl::StatusCode::kResourceExhausted,
+                                HasSubstr("include_intercepts: false")));
   // Without intercepts the same request fits, and gives the same speeds and time.
   r.set_include_intercepts(false);
   auto lean = ComputeStrategy(r, limits);
@@ -146,7 +153,8 @@ TEST(Budget, MaxEvadersWithoutInterceptsFitsTheDefaultReceiveLimit) {
   v1::InterceptTimeRequest r;
   FillEvaders(&r, static_cast<int>(limits.max_evaders), rng);
   for (uint32_t i = 0; i < limits.max_evaders; ++i) r.add_speeds(0.4);
-  EXPECT_THAT(InterceptTime(r, limits), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("include_intercepts: false")));
+  EXPECT_THAT(InterceptTime(r, limits), StatusIs(absl::StatusCode::kResourceExhausted,
+                                                 HasSubstr("include_intercepts: false")));
   r.set_include_intercepts(false);
   auto got = InterceptTime(r, limits);
   ASSERT_TRUE(got.ok()) << got.status();
@@ -183,7 +191,8 @@ TEST(Budget, TheReportedDefectIsRefusedBeforeAnyWork) {
   v1::UpperBoundRequest r = Bound(10'000'000);
   r.set_include_curve(true);
   auto refused = UpperBound(r, Limits{});
-  EXPECT_THAT(refused, StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("include_curve (n + 1 = 10000001 rows)")));
+  EXPECT_THAT(refused, StatusIs(absl::StatusCode::kResourceExhausted,
+                                HasSubstr("include_curve (n + 1 = 10000001 rows)")));
   EXPECT_THAT(refused, StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("curve_points")));
   // Sampled, the same n is answered: 1000 rows from 0 to n.
   r.set_curve_points(1000);
@@ -196,7 +205,8 @@ TEST(Budget, TheReportedDefectIsRefusedBeforeAnyWork) {
   Limits big;
   big.max_response_bytes = uint64_t{1} << 30;
   r.set_curve_points(0);
-  EXPECT_THAT(UpperBound(r, big), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("--max-call-memory-bytes")));
+  EXPECT_THAT(UpperBound(r, big),
+              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("--max-call-memory-bytes")));
 }
 
 TEST(Budget, SampledCurveRowsAreTheFullCurvesRows) {
@@ -233,10 +243,12 @@ TEST(Budget, SampledCurveRowsAreTheFullCurvesRows) {
 TEST(Budget, CurvePointsNeedsIncludeCurveAndAtLeastTwo) {
   v1::UpperBoundRequest r = Bound(100);
   r.set_curve_points(10);
-  EXPECT_THAT(UpperBound(r, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("curve_points needs include_curve")));
+  EXPECT_THAT(UpperBound(r, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument,
+                                                HasSubstr("curve_points needs include_curve")));
   r.set_include_curve(true);
   r.set_curve_points(1);
-  EXPECT_THAT(UpperBound(r, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("curve_points must be 0")));
+  EXPECT_THAT(UpperBound(r, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("curve_points must be 0")));
 }
 
 TEST(Budget, TourAtMaxPointsIsRefusedWithInterceptsByTheResponseLimit) {
@@ -246,7 +258,9 @@ TEST(Budget, TourAtMaxPointsIsRefusedWithInterceptsByTheResponseLimit) {
     r.add_evaders();
     r.add_fast(i % 2 == 0);
   }
-  EXPECT_THAT(CaptureTour(r, limits), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("evaders (200000): the response would be up to")));
+  EXPECT_THAT(CaptureTour(r, limits),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       HasSubstr("evaders (200000): the response would be up to")));
   r.set_include_intercepts(false);
   EXPECT_LE(BudgetOf(r).response_bytes, limits.max_response_bytes);
   EXPECT_LE(BudgetOf(r).memory_bytes, limits.max_call_memory_bytes);
@@ -260,7 +274,8 @@ TEST(Budget, ASubnormalDeltaIsRefusedByTheSamplingLimit) {
   r.set_algorithm(v1::ALGORITHM_RANDOM_SAMPLING);
   for (double delta : {3.2e-312, std::numeric_limits<double>::denorm_min()}) {
     r.set_delta(delta);
-    EXPECT_THAT(ComputeStrategy(r, Limits{}), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("for RANDOM_SAMPLING")));
+    EXPECT_THAT(ComputeStrategy(r, Limits{}),
+                StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("for RANDOM_SAMPLING")));
   }
 }
 

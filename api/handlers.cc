@@ -52,8 +52,8 @@ absl::Status Limits::Validate() const {
         absl::StrCat("max_response_bytes must be >= 1024 (got ", max_response_bytes, ")"));
   }
   if (max_call_memory_bytes < (uint64_t{1} << 20)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "max_call_memory_bytes must be >= 1 MiB (got ", max_call_memory_bytes, ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_call_memory_bytes must be >= 1 MiB (got ", max_call_memory_bytes, ")"));
   }
   if (max_plan_exact_evaders < 1 || max_plan_exact_evaders > 24) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -76,8 +76,7 @@ absl::Status Limits::Validate() const {
 }
 
 absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
-    const v1::ComputeStrategyRequest& request, const Limits& limits,
-    const Interrupt& interrupt) {
+    const v1::ComputeStrategyRequest& request, const Limits& limits, const Interrupt& interrupt) {
   const auto start = std::chrono::steady_clock::now();
   StrategyOptions options;  // its defaults stand for the request's zeros
   absl::StatusOr<Algorithm> algorithm = AlgorithmFromProto(request.algorithm());

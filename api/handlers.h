@@ -59,9 +59,9 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
     const v1::ComputeStrategyRequest& request, const Limits& limits,
     const Interrupt& interrupt = nullptr);
 
-absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(
-    const v1::InterceptTimeRequest& request, const Limits& limits,
-    const Interrupt& interrupt = nullptr);
+absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeRequest& request,
+                                                        const Limits& limits,
+                                                        const Interrupt& interrupt = nullptr);
 // The same, written into `*response` (which may live on a protobuf Arena). On error
 // `*response` is left cleared. REQUIRES: response != nullptr.
 absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
@@ -82,17 +82,17 @@ absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits
                            const Interrupt& interrupt, InterceptTimeResult* result);
 void ToProto(const InterceptTimeResult& result, v1::InterceptTimeResponse* response);
 
-absl::StatusOr<v1::UpperBoundResponse> UpperBound(
-    const v1::UpperBoundRequest& request, const Limits& limits,
-    const Interrupt& interrupt = nullptr);
+absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& request,
+                                                  const Limits& limits,
+                                                  const Interrupt& interrupt = nullptr);
 
-absl::StatusOr<v1::CaptureTourResponse> CaptureTour(
-    const v1::CaptureTourRequest& request, const Limits& limits,
-    const Interrupt& interrupt = nullptr);
+absl::StatusOr<v1::CaptureTourResponse> CaptureTour(const v1::CaptureTourRequest& request,
+                                                    const Limits& limits,
+                                                    const Interrupt& interrupt = nullptr);
 
-absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(
-    const v1::PlanCaptureRequest& request, const Limits& limits,
-    const Interrupt& interrupt = nullptr);
+absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(const v1::PlanCaptureRequest& request,
+                                                    const Limits& limits,
+                                                    const Interrupt& interrupt = nullptr);
 
 }  // namespace evasion::api
 

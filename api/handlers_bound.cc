@@ -56,9 +56,9 @@ absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& r
         "area", absl::StrCat("area must be finite and > 0 (got ", request.area(), ")"));
   }
   if (request.curve_points() != 0 && !request.include_curve()) {
-    return InvalidFieldError("curve_points", absl::StrCat(
-        "curve_points needs include_curve: true (got curve_points ", request.curve_points(),
-        " without it)"));
+    return InvalidFieldError(
+        "curve_points", absl::StrCat("curve_points needs include_curve: true (got curve_points ",
+                                     request.curve_points(), " without it)"));
   }
   if (request.curve_points() == 1) {
     return InvalidFieldError("curve_points",

@@ -36,7 +36,8 @@ v1::UpperBoundRequest BoundRequest() {
 v1::CaptureTourRequest TourRequest(int n, uint64_t seed = 3) {
   std::mt19937_64 rng(seed);
   v1::CaptureTourRequest r;
-  ::evasion::api::testing::FillRandomPositions(rng, n, &r, [&](int) { r.add_fast(rng() % 2 == 0); });
+  ::evasion::api::testing::FillRandomPositions(rng, n, &r,
+                                               [&](int) { r.add_fast(rng() % 2 == 0); });
   r.set_u_min(0.2);
   r.set_u_max(0.6);
   return r;
@@ -144,8 +145,8 @@ TEST(Handlers, BoundAndTourErrorsCarryTheirField) {
   b = BoundRequest();
   b.set_n(10'000'000);
   b.set_include_curve(true);
-  EXPECT_THAT(UpperBound(b, Limits{}), StatusIs(absl::StatusCode::kResourceExhausted,
-                                                HasSubstr("include_curve")));
+  EXPECT_THAT(UpperBound(b, Limits{}),
+              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("include_curve")));
   EXPECT_THAT(UpperBound(b, Limits{}), HasErrorField("include_curve"));
 }
 

@@ -18,8 +18,8 @@
 namespace evasion::api {
 namespace {
 
-using ::testing::HasSubstr;
 using ::evasion::testing::StatusIs;
+using ::testing::HasSubstr;
 
 v1::PlanCaptureRequest PlanRequest(int n, int k, uint64_t seed = 3) {
   std::mt19937_64 rng(seed);
@@ -106,26 +106,38 @@ TEST(PlanCaptureHandler, BadInputNamesTheField) {
   v1::PlanCaptureRequest r = PlanRequest(4, 1);
   v1::PlanCaptureRequest none = r;
   none.clear_pursuers();
-  EXPECT_THAT(PlanCapture(none, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("pursuers")));
+  EXPECT_THAT(PlanCapture(none, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("pursuers")));
   v1::PlanCaptureRequest no_evaders = r;
   no_evaders.clear_evaders();
-  EXPECT_THAT(PlanCapture(no_evaders, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("evaders")));
+  EXPECT_THAT(PlanCapture(no_evaders, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("evaders")));
   v1::PlanCaptureRequest speeds = r;
   speeds.add_speeds(0.3);
-  EXPECT_THAT(PlanCapture(speeds, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speeds must be empty (worst case) or have one entry per evader (got 1 for 4")));
+  EXPECT_THAT(
+      PlanCapture(speeds, Limits{}),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr(
+                   "speeds must be empty (worst case) or have one entry per evader (got 1 for 4")));
   v1::PlanCaptureRequest slow = r;
   for (int i = 0; i < 4; ++i) slow.add_speeds(0.05);
-  EXPECT_THAT(PlanCapture(slow, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speeds[0]")));
+  EXPECT_THAT(PlanCapture(slow, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speeds[0]")));
   v1::PlanCaptureRequest umax = r;
   umax.set_u_max(1.5);
-  EXPECT_THAT(PlanCapture(umax, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("u_max")));
+  EXPECT_THAT(PlanCapture(umax, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("u_max")));
   v1::PlanCaptureRequest method = r;
   method.set_method(static_cast<v1::PlanMethod>(9));
-  EXPECT_THAT(PlanCapture(method, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("method must be one of PLAN_METHOD_UNSPECIFIED..PLAN_METHOD_HEURISTIC (0..2, got 9)")));
+  EXPECT_THAT(PlanCapture(method, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("method must be one of "
+                                 "PLAN_METHOD_UNSPECIFIED..PLAN_METHOD_HEURISTIC (0..2, got 9)")));
   EXPECT_THAT(PlanCapture(method, Limits{}), ::evasion::testing::HasErrorField("method"));
   v1::PlanCaptureRequest nan = r;
   nan.mutable_evaders(2)->set_x(std::nan(""));
-  EXPECT_THAT(PlanCapture(nan, Limits{}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("evaders[2].x")));
+  EXPECT_THAT(PlanCapture(nan, Limits{}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("evaders[2].x")));
 }
 
 TEST(PlanCaptureHandler, LimitsGiveResourceExhausted) {
@@ -135,17 +147,24 @@ TEST(PlanCaptureHandler, LimitsGiveResourceExhausted) {
   limits.max_plan_pursuers = 2;
   v1::PlanCaptureRequest exact = PlanRequest(6, 1);
   exact.set_method(v1::PLAN_METHOD_EXACT);
-  EXPECT_THAT(PlanCapture(exact, limits), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("EXACT planning allows at most 5 evaders")));
+  EXPECT_THAT(PlanCapture(exact, limits),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       HasSubstr("EXACT planning allows at most 5 evaders")));
   EXPECT_THAT(PlanCapture(exact, limits), ::evasion::testing::HasErrorField("evaders"));
   v1::PlanCaptureRequest automatic = PlanRequest(6, 1);
   absl::StatusOr<v1::PlanCaptureResponse> got = PlanCapture(automatic, limits);
   ASSERT_TRUE(got.ok());
   EXPECT_EQ(got->method_used(), v1::PLAN_METHOD_HEURISTIC);
-  EXPECT_THAT(PlanCapture(PlanRequest(9, 1), limits), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("evaders: 9 exceeds the limit of 8")));
-  EXPECT_THAT(PlanCapture(PlanRequest(4, 3), limits), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("pursuers: 3 exceeds the limit of 2")));
+  EXPECT_THAT(PlanCapture(PlanRequest(9, 1), limits),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       HasSubstr("evaders: 9 exceeds the limit of 8")));
+  EXPECT_THAT(PlanCapture(PlanRequest(4, 3), limits),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       HasSubstr("pursuers: 3 exceeds the limit of 2")));
   // The field travels as structure too, as in every other limit (CheckLimit).
   EXPECT_THAT(PlanCapture(PlanRequest(9, 1), limits), ::evasion::testing::HasErrorField("evaders"));
-  EXPECT_THAT(PlanCapture(PlanRequest(4, 3), limits), ::evasion::testing::HasErrorField("pursuers"));
+  EXPECT_THAT(PlanCapture(PlanRequest(4, 3), limits),
+              ::evasion::testing::HasErrorField("pursuers"));
   Limits bad;
   bad.max_plan_exact_evaders = 30;
   EXPECT_THAT(std::string(bad.Validate().message()), HasSubstr("max_plan_exact_evaders"));
@@ -153,7 +172,8 @@ TEST(PlanCaptureHandler, LimitsGiveResourceExhausted) {
 
 TEST(PlanCaptureHandler, InterruptIsHonoured) {
   const v1::PlanCaptureRequest r = PlanRequest(200, 2);
-  EXPECT_THAT(PlanCapture(r, Limits{}, [] { return absl::CancelledError("cancelled by test"); }), StatusIs(absl::StatusCode::kCancelled, HasSubstr("cancelled by test")));
+  EXPECT_THAT(PlanCapture(r, Limits{}, [] { return absl::CancelledError("cancelled by test"); }),
+              StatusIs(absl::StatusCode::kCancelled, HasSubstr("cancelled by test")));
 }
 
 // Bounded work (api/budget.h): every plan encodes within its budget, the response limit
@@ -191,12 +211,12 @@ TEST(PlanCaptureHandler, AtTheResponseLimitIsAnsweredAndOneMoreIsRefused) {
   EXPECT_LE(got->ByteSizeLong(), limits.max_response_bytes);
   r = PlanRequest(fits + 1, 2);
   r.set_method(v1::PLAN_METHOD_HEURISTIC);
+  EXPECT_THAT(
+      PlanCapture(r, limits),
+      StatusIs(absl::StatusCode::kResourceExhausted,
+               HasSubstr(absl::StrCat("evaders (", fits + 1, "): the response would be up to"))));
   EXPECT_THAT(PlanCapture(r, limits),
-              StatusIs(absl::StatusCode::kResourceExhausted,
-                       HasSubstr(absl::StrCat("evaders (", fits + 1,
-                                              "): the response would be up to"))));
-  EXPECT_THAT(PlanCapture(r, limits), StatusIs(absl::StatusCode::kResourceExhausted,
-                                               HasSubstr("--max-message-bytes")));
+              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("--max-message-bytes")));
 }
 
 TEST(PlanCaptureHandler, ExactFrontierMemoryFollowsTheCallMemoryLimit) {
@@ -213,9 +233,8 @@ TEST(PlanCaptureHandler, ExactFrontierMemoryFollowsTheCallMemoryLimit) {
   tight.max_call_memory_bytes =
       BudgetOf(r).memory_bytes + kPlanExactBytesPerFrontier * (full->frontiers_kept() / 2);
   EXPECT_EQ(PlanExactFrontierCap(r, tight), full->frontiers_kept() / 2);
-  EXPECT_THAT(PlanCapture(r, tight),
-              StatusIs(absl::StatusCode::kResourceExhausted,
-                       HasSubstr("follows --max-call-memory-bytes")));
+  EXPECT_THAT(PlanCapture(r, tight), StatusIs(absl::StatusCode::kResourceExhausted,
+                                              HasSubstr("follows --max-call-memory-bytes")));
   // Room for all of them: the same plan as without the tight limit.
   tight.max_call_memory_bytes =
       BudgetOf(r).memory_bytes + kPlanExactBytesPerFrontier * full->frontiers_kept();

@@ -1,12 +1,12 @@
 // The binding's validation, limits, defaults and conversion, against the core directly.
 #include "api/handlers.h"
-#include "api/test_util.h"
 
 #include <cmath>
 #include <limits>
 #include <random>
 
 #include "absl/status/status.h"
+#include "api/test_util.h"
 #include "evasion/model.h"
 #include "evasion/strategy.h"
 #include "evasion/testing/status_matchers.h"
@@ -190,14 +190,10 @@ TEST(ComputeStrategy, RejectsBadSpeedRangeWithTheCoreMessage) {
     double u_min, u_max;
     const char* message;
   } cases[] = {
-      {0.0, 0.5, "u_min must be > 0 (got 0)"},
-      {-0.1, 0.5, "u_min must be > 0 (got -0.1)"},
-      {0.2, 1.0, "u_max must be < 1 (got 1)"},
-      {0.2, 1.2, "u_max must be < 1 (got 1.2)"},
-      {0.5, 0.5, "u_min must be < u_max"},
-      {0.6, 0.5, "u_min must be < u_max"},
-      {kNaN, 0.5, "u_min must be finite (got nan)"},
-      {0.2, kInf, "u_max must be finite (got inf)"},
+      {0.0, 0.5, "u_min must be > 0 (got 0)"},       {-0.1, 0.5, "u_min must be > 0 (got -0.1)"},
+      {0.2, 1.0, "u_max must be < 1 (got 1)"},       {0.2, 1.2, "u_max must be < 1 (got 1.2)"},
+      {0.5, 0.5, "u_min must be < u_max"},           {0.6, 0.5, "u_min must be < u_max"},
+      {kNaN, 0.5, "u_min must be finite (got nan)"}, {0.2, kInf, "u_max must be finite (got inf)"},
   };
   for (const Case& c : cases) {
     v1::ComputeStrategyRequest req = Request(3);

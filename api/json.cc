@@ -11,11 +11,11 @@
 #include <cstring>
 #include <limits>
 #include <map>
-#include <mutex>
-#include <system_error>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -25,9 +25,9 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "api/shorten.h"
 #include "evasion/field_error.h"
 #include "google/protobuf/descriptor.h"
-#include "api/shorten.h"
 #include "google/protobuf/util/json_util.h"
 
 namespace evasion::api {
@@ -42,8 +42,18 @@ using google::protobuf::Reflection;
 // quoted for printing, the plan of its message type, enum names by number, and the
 // field names sorted for lookup. Built under a mutex; found without one (PlanCache).
 enum class Kind : uint8_t {
-  kDouble, kFloat, kInt32, kInt64, kUInt32, kUInt64, kBool, kEnum, kString, kBytes,
-  kMessage, kMap,
+  kDouble,
+  kFloat,
+  kInt32,
+  kInt64,
+  kUInt32,
+  kUInt64,
+  kBool,
+  kEnum,
+  kString,
+  kBytes,
+  kMessage,
+  kMap,
 };
 
 struct MessagePlan;
@@ -56,7 +66,7 @@ struct FieldPlan {
   // fields, by number, when set. (A message in a oneof keeps its place.)
   bool appended = false;
   const google::protobuf::OneofDescriptor* real_oneof = nullptr;
-  std::string key;  // "name": as printed
+  std::string key;                       // "name": as printed
   const MessagePlan* message = nullptr;  // kMessage: the plan of its type
   // kMessage of a google.protobuf.* type: that type's full name (the reader rejects it).
   std::string well_known_name;
@@ -68,7 +78,7 @@ struct FieldPlan {
 
 struct MessagePlan {
   const google::protobuf::Descriptor* descriptor = nullptr;
-  bool well_known = false;  // a google.protobuf well-known type: left to protobuf
+  bool well_known = false;        // a google.protobuf well-known type: left to protobuf
   std::vector<FieldPlan> fields;  // declaration order
   // protobuf's printing order: the fields in declaration order except the `appended`
   // ones, then (from first_oneof on) those by field number, printed when set.
@@ -110,8 +120,7 @@ class PlanSet {
     // Registered before its fields, so a type that contains itself finds its own plan.
     MessagePlan* p = (plans_[d] = std::make_unique<MessagePlan>()).get();
     p->descriptor = d;
-    p->well_known =
-        d->well_known_type() != google::protobuf::Descriptor::WELLKNOWNTYPE_UNSPECIFIED;
+    p->well_known = d->well_known_type() != google::protobuf::Descriptor::WELLKNOWNTYPE_UNSPECIFIED;
     p->fields.resize(static_cast<std::size_t>(d->field_count()));
     for (int i = 0; i < d->field_count(); ++i) {
       Fill(d->field(i), &p->fields[static_cast<std::size_t>(i)]);
@@ -142,18 +151,32 @@ class PlanSet {
   void Fill(const FieldDescriptor* f, FieldPlan* out) {
     out->field = f;
     out->repeated = f->is_repeated();
-    out->appended = f->containing_oneof() != nullptr &&
-                    f->cpp_type() != FieldDescriptor::CPPTYPE_MESSAGE;
+    out->appended =
+        f->containing_oneof() != nullptr && f->cpp_type() != FieldDescriptor::CPPTYPE_MESSAGE;
     out->real_oneof = f->real_containing_oneof();
     out->key = absl::StrCat("\"", f->name(), "\":");
     switch (f->cpp_type()) {
-      case FieldDescriptor::CPPTYPE_DOUBLE: out->kind = Kind::kDouble; break;
-      case FieldDescriptor::CPPTYPE_FLOAT: out->kind = Kind::kFloat; break;
-      case FieldDescriptor::CPPTYPE_INT32: out->kind = Kind::kInt32; break;
-      case FieldDescriptor::CPPTYPE_INT64: out->kind = Kind::kInt64; break;
-      case FieldDescriptor::CPPTYPE_UINT32: out->kind = Kind::kUInt32; break;
-      case FieldDescriptor::CPPTYPE_UINT64: out->kind = Kind::kUInt64; break;
-      case FieldDescriptor::CPPTYPE_BOOL: out->kind = Kind::kBool; break;
+      case FieldDescriptor::CPPTYPE_DOUBLE:
+        out->kind = Kind::kDouble;
+        break;
+      case FieldDescriptor::CPPTYPE_FLOAT:
+        out->kind = Kind::kFloat;
+        break;
+      case FieldDescriptor::CPPTYPE_INT32:
+        out->kind = Kind::kInt32;
+        break;
+      case FieldDescriptor::CPPTYPE_INT64:
+        out->kind = Kind::kInt64;
+        break;
+      case FieldDescriptor::CPPTYPE_UINT32:
+        out->kind = Kind::kUInt32;
+        break;
+      case FieldDescriptor::CPPTYPE_UINT64:
+        out->kind = Kind::kUInt64;
+        break;
+      case FieldDescriptor::CPPTYPE_BOOL:
+        out->kind = Kind::kBool;
+        break;
       case FieldDescriptor::CPPTYPE_STRING:
         out->kind = f->type() == FieldDescriptor::TYPE_BYTES ? Kind::kBytes : Kind::kString;
         break;
@@ -237,13 +260,13 @@ class PlanCache {
  private:
   static constexpr std::size_t kSlots = 256;
   static std::size_t Hash(const google::protobuf::Descriptor* d) {
-    return static_cast<std::size_t>((reinterpret_cast<std::uintptr_t>(d) >> 4) *
-                                    0x9E3779B97F4A7C15ull >> 56);
+    return static_cast<std::size_t>(
+        (reinterpret_cast<std::uintptr_t>(d) >> 4) * 0x9E3779B97F4A7C15ull >> 56);
   }
 
   std::atomic<const MessagePlan*> slots_[kSlots] = {};
   std::mutex mu_;
-  PlanSet set_;  // guarded by mu_
+  PlanSet set_;                // guarded by mu_
   std::size_t published_ = 0;  // guarded by mu_
 };
 
@@ -387,8 +410,7 @@ class Reader {
       return AtField("map fields are not supported");
     }
     if (!plan.well_known_name.empty()) {
-      return AtField(
-          absl::StrCat("well-known type ", plan.well_known_name, " is not supported"));
+      return AtField(absl::StrCat("well-known type ", plan.well_known_name, " is not supported"));
     }
     if (Literal("null")) return absl::OkStatus();  // not set; for a repeated field, empty
     if (const google::protobuf::OneofDescriptor* oneof = plan.real_oneof;
@@ -432,18 +454,17 @@ class Reader {
     const char c = Peek();
     if (plan.kind == Kind::kMessage) {
       if (c != '{') {
-        if (c != '[' && c != '"' && c != '-' && !(c >= '0' && c <= '9') && c != 't' &&
-            c != 'f') {
+        if (c != '[' && c != '"' && c != '-' && !(c >= '0' && c <= '9') && c != 't' && c != 'f') {
           return Error(AtEnd() ? "unexpected end of input" : "unexpected character");
         }
-        return BadValue(Shown(), absl::StrCat("type.googleapis.com/",
-                                              field->message_type()->full_name()));
+        return BadValue(Shown(),
+                        absl::StrCat("type.googleapis.com/", field->message_type()->full_name()));
       }
       return Object(rep ? r->AddMessage(message, field) : r->MutableMessage(message, field),
                     *plan.message, depth + 1);
     }
     // A scalar: a number, a string or a literal.
-    absl::string_view text;     // the number's text, or the string's content
+    absl::string_view text;  // the number's text, or the string's content
     bool quoted = false;
     const std::size_t begin = pos_;
     if (c == '"') {
@@ -513,7 +534,8 @@ class Reader {
           for (int i = 0; v == nullptr && i < e->value_count(); ++i) {
             if (e->value(i)->name() == text) v = e->value(i);
           }
-          if (v == nullptr) return BadValue(shown(), absl::StrCat("type.googleapis.com/", e->full_name()));
+          if (v == nullptr)
+            return BadValue(shown(), absl::StrCat("type.googleapis.com/", e->full_name()));
           number = v->number();
         } else {
           bool negative = false;
@@ -533,8 +555,10 @@ class Reader {
         return absl::OkStatus();
       }
       case FieldDescriptor::CPPTYPE_BOOL: {
-        if (!quoted || (text != "true" && text != "false")) return BadValue(shown(), TypeName(field));
-        rep ? r->AddBool(message, field, text == "true") : r->SetBool(message, field, text == "true");
+        if (!quoted || (text != "true" && text != "false"))
+          return BadValue(shown(), TypeName(field));
+        rep ? r->AddBool(message, field, text == "true")
+            : r->SetBool(message, field, text == "true");
         return absl::OkStatus();
       }
       case FieldDescriptor::CPPTYPE_STRING: {
@@ -619,7 +643,8 @@ class Reader {
     }
     if (quoted) return false;
     double v = 0.0;
-    if (ToDouble(text, false, &v) != Parsed::kOk || v != std::floor(v) || std::fabs(v) >= 0x1p64) return false;
+    if (ToDouble(text, false, &v) != Parsed::kOk || v != std::floor(v) || std::fabs(v) >= 0x1p64)
+      return false;
     *negative = v < 0;
     *magnitude = static_cast<uint64_t>(std::fabs(v));
     return true;
@@ -628,7 +653,8 @@ class Reader {
   static bool SetInteger(Message* m, const FieldDescriptor* f, bool negative, uint64_t mag) {
     const Reflection* r = m->GetReflection();
     const bool rep = f->is_repeated();
-    const int64_t signed_value = negative ? static_cast<int64_t>(0 - mag) : static_cast<int64_t>(mag);
+    const int64_t signed_value =
+        negative ? static_cast<int64_t>(0 - mag) : static_cast<int64_t>(mag);
     switch (f->cpp_type()) {
       case FieldDescriptor::CPPTYPE_INT32:
         if (mag > (negative ? uint64_t{1} << 31 : (uint64_t{1} << 31) - 1)) return false;
@@ -697,14 +723,30 @@ class Reader {
       const char e = text_[pos_];
       ++pos_;
       switch (e) {
-        case '"': buf.push_back('"'); break;
-        case '\\': buf.push_back('\\'); break;
-        case '/': buf.push_back('/'); break;
-        case 'b': buf.push_back('\b'); break;
-        case 'f': buf.push_back('\f'); break;
-        case 'n': buf.push_back('\n'); break;
-        case 'r': buf.push_back('\r'); break;
-        case 't': buf.push_back('\t'); break;
+        case '"':
+          buf.push_back('"');
+          break;
+        case '\\':
+          buf.push_back('\\');
+          break;
+        case '/':
+          buf.push_back('/');
+          break;
+        case 'b':
+          buf.push_back('\b');
+          break;
+        case 'f':
+          buf.push_back('\f');
+          break;
+        case 'n':
+          buf.push_back('\n');
+          break;
+        case 'r':
+          buf.push_back('\r');
+          break;
+        case 't':
+          buf.push_back('\t');
+          break;
         case 'u': {
           uint32_t cp = 0;
           if (!Hex4(&cp)) return Error("bad \\u escape");
@@ -849,7 +891,7 @@ class Reader {
     int index;  // the element of a repeated field being read, or -1
   };
   absl::InlinedVector<Frame, 16> path_;  // the field being read (see Path())
-  std::string scratch_[2];    // unescaped strings (a key and then its value)
+  std::string scratch_[2];               // unescaped strings (a key and then its value)
   unsigned scratch_next_ = 0;
 };
 
@@ -879,9 +921,9 @@ absl::Status ParseJson(std::string_view json, google::protobuf::Message* message
   if (!s.ok()) {
     message->Clear();
     // Keeps the field an error names (AtField), for the body's "field" and BadRequest.
-    return InvalidFieldError(ErrorField(s), absl::StrCat("request body is not valid JSON for ",
-                                                         message->GetDescriptor()->full_name(),
-                                                         ": ", s.message()));
+    return InvalidFieldError(
+        ErrorField(s), absl::StrCat("request body is not valid JSON for ",
+                                    message->GetDescriptor()->full_name(), ": ", s.message()));
   }
   return absl::OkStatus();
 }
@@ -997,18 +1039,21 @@ bool ScaleBy10(uint64_t m, int e, int p, U128* floor, Rest* rest) {
     *floor = n >> shift;
     const U128 r = n - (*floor << shift);
     const U128 one_half = U128{1} << (shift - 1);
-    *rest = r == 0 ? Rest::kZero
-                   : r < one_half ? Rest::kBelowHalf
-                                  : r == one_half ? Rest::kHalf : Rest::kAboveHalf;
+    *rest = r == 0          ? Rest::kZero
+            : r < one_half  ? Rest::kBelowHalf
+            : r == one_half ? Rest::kHalf
+                            : Rest::kAboveHalf;
     return true;
   }
   if (-p > 38 || e > 74 || e < -3) return false;  // |v| >= 10^15 here, so e >= -3
-  const U128 num = U128{m} << (e > 0 ? e : 0);  // < 2^127
+  const U128 num = U128{m} << (e > 0 ? e : 0);    // < 2^127
   const U128 den = kPow10[static_cast<std::size_t>(-p)] << (e < 0 ? -e : 0);
   *floor = num / den;
   const U128 r = num - *floor * den;
-  *rest = r == 0 ? Rest::kZero
-                 : 2 * r < den ? Rest::kBelowHalf : 2 * r == den ? Rest::kHalf : Rest::kAboveHalf;
+  *rest = r == 0         ? Rest::kZero
+          : 2 * r < den  ? Rest::kBelowHalf
+          : 2 * r == den ? Rest::kHalf
+                         : Rest::kAboveHalf;
   return true;
 }
 
@@ -1346,7 +1391,8 @@ bool ToJsonWithoutProtobuf(const google::protobuf::Message& message, std::string
     // One allocation for the usual answer: the longest text of this type so far.
     out->reserve(plan.size_hint.load(std::memory_order_relaxed));
     if (!AppendMessage(out, message, plan, 0)) return false;
-    if (out->size() > plan.size_hint.load(std::memory_order_relaxed) && out->size() <= kMaxSizeHint) {
+    if (out->size() > plan.size_hint.load(std::memory_order_relaxed) &&
+        out->size() <= kMaxSizeHint) {
       plan.size_hint.store(out->size(), std::memory_order_relaxed);
     }
     return true;

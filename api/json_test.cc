@@ -17,11 +17,11 @@
 #include "api/test_util.h"
 #include "evasion/field_error.h"
 #include "evasion/v1/evasion.pb.h"
+#include "gmock/gmock.h"
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/descriptor.pb.h"
 #include "google/protobuf/dynamic_message.h"
 #include "google/protobuf/message.h"
-#include "gmock/gmock.h"
 #include "google/protobuf/text_format.h"
 #include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
@@ -118,8 +118,8 @@ TEST(ParseJson, AValueOfTheWrongTypeCarriesItsFieldPath) {
 TEST(ParseJson, UnknownEnumNumbersNeverReachTheCore) {
   // proto3 enums are open: the parser may keep 17, and then the handler rejects it.
   v1::ComputeStrategyRequest r;
-  const absl::Status s = ParseJson(
-      R"({"evaders":[{"x":1,"y":1}],"u_min":0.1,"u_max":0.9,"algorithm":17})", &r);
+  const absl::Status s =
+      ParseJson(R"({"evaders":[{"x":1,"y":1}],"u_min":0.1,"u_max":0.9,"algorithm":17})", &r);
   if (s.ok()) {
     const absl::Status h = ComputeStrategy(r, Limits{}).status();
     EXPECT_THAT(
@@ -213,19 +213,26 @@ TEST(CheckAllFinite, NamesTheNonFiniteField) {
 // be exactly protobuf's, for every response type and for awkward doubles.
 double AwkwardDouble(std::mt19937_64& rng) {
   switch (rng() % 8) {
-    case 0: return 0.0;
-    case 1: return -0.0;
-    case 2: return 0.1 * static_cast<double>(rng() % 100);
-    case 3: return std::ldexp(1.0, static_cast<int>(rng() % 2000) - 1000);
-    case 4: return std::numeric_limits<double>::denorm_min() * static_cast<double>(rng() % 5 + 1);
-    case 5: return 1e15 + static_cast<double>(rng() % 100);
+    case 0:
+      return 0.0;
+    case 1:
+      return -0.0;
+    case 2:
+      return 0.1 * static_cast<double>(rng() % 100);
+    case 3:
+      return std::ldexp(1.0, static_cast<int>(rng() % 2000) - 1000);
+    case 4:
+      return std::numeric_limits<double>::denorm_min() * static_cast<double>(rng() % 5 + 1);
+    case 5:
+      return 1e15 + static_cast<double>(rng() % 100);
     case 6: {
       uint64_t bits = rng();
       double d;
       std::memcpy(&d, &bits, sizeof d);
       return std::isfinite(d) ? d : 1.5;
     }
-    default: return static_cast<double>(rng() >> 11) * 0x1.0p-53 * 100.0;
+    default:
+      return static_cast<double>(rng() >> 11) * 0x1.0p-53 * 100.0;
   }
 }
 
@@ -369,8 +376,7 @@ TEST(ToJson, AnInterceptWithoutAPointPrintsAsProtobufDoes) {
 // awkward values: doubles of every magnitude, 64-bit integers, enum names and unknown
 // enum numbers, plain strings and, with `escapes`, strings protobuf must escape; fields
 // with presence and sub-messages sometimes unset, repeated fields of 0 to 4 elements.
-void FillRandomly(google::protobuf::Message* m, std::mt19937_64& rng, bool escapes,
-                  int depth = 0) {
+void FillRandomly(google::protobuf::Message* m, std::mt19937_64& rng, bool escapes, int depth = 0) {
   const google::protobuf::Descriptor* d = m->GetDescriptor();
   const google::protobuf::Reflection* r = m->GetReflection();
   using F = google::protobuf::FieldDescriptor;
@@ -378,7 +384,7 @@ void FillRandomly(google::protobuf::Message* m, std::mt19937_64& rng, bool escap
     static const char* kPlain[] = {"", "EXACT", "proven optimal (n = 12)", "a-b_c.d/e",
                                    "x, y: [1, 2]"};
     static const char* kEscaped[] = {"quote \" inside", "back\\slash", "tag <b>", "a & b",
-                                     "line\nbreak", "caf\xc3\xa9", "it's"};
+                                     "line\nbreak",     "caf\xc3\xa9", "it's"};
     return escapes && rng() % 2 ? std::string(kEscaped[rng() % 7]) : std::string(kPlain[rng() % 5]);
   };
   for (int i = 0; i < d->field_count(); ++i) {
@@ -419,8 +425,9 @@ void FillRandomly(google::protobuf::Message* m, std::mt19937_64& rng, bool escap
         }
         case F::CPPTYPE_ENUM: {
           const google::protobuf::EnumDescriptor* e = f->enum_type();
-          const int v = rng() % 5 == 0 ? 1000 + static_cast<int>(rng() % 7)
-                                       : e->value(static_cast<int>(rng() % e->value_count()))->number();
+          const int v = rng() % 5 == 0
+                            ? 1000 + static_cast<int>(rng() % 7)
+                            : e->value(static_cast<int>(rng() % e->value_count()))->number();
           f->is_repeated() ? r->AddEnumValue(m, f, v) : r->SetEnumValue(m, f, v);
           break;
         }
@@ -448,8 +455,9 @@ TEST(ParseJson, ErrorsNameTheFieldPath) {
   EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument,
                           HasSubstr("(evaders[1]) w: Cannot find field.")));
   s = ParseJson(R"({"evaders":[{"x":1},{"x":"one"}]})", &r);
-  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument,
-                          HasSubstr(R"((evaders[1].x): invalid value "one" for type TYPE_DOUBLE)")));
+  EXPECT_THAT(s,
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr(R"((evaders[1].x): invalid value "one" for type TYPE_DOUBLE)")));
   s = ParseJson(R"({"evaders":[1]})", &r);
   EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument,
                           HasSubstr("(evaders[0]): invalid value 1 for type "
@@ -463,20 +471,22 @@ TEST(ParseJson, ReadsNumbersAsTheProto3MappingDoes) {
   v1::ComputeStrategyRequest r;
   // Numbers as strings; an integral number with an exponent for an integer field.
   ASSERT_TRUE(ParseJson(R"({"u_min":"0.1","seq_grec_max_passes":"3","seed":1e3,
-                            "include_intercepts":"true"})", &r).ok());
+                            "include_intercepts":"true"})",
+                        &r)
+                  .ok());
   EXPECT_EQ(r.u_min(), 0.1);
   EXPECT_EQ(r.seq_grec_max_passes(), 3u);
   EXPECT_EQ(r.seed(), 1000u);
   EXPECT_TRUE(r.include_intercepts());
   ASSERT_TRUE(ParseJson(R"({"evaders":[{"x":1e-400}]})", &r).ok());  // underflow reads as 0
   EXPECT_EQ(r.evaders(0).x(), 0.0);
-  for (const char* bad : {R"({"seed":1.5})", R"({"seed":-1})", R"({"seed":"1e3"})",
-                          R"({"seed":"0x10"})", R"({"seq_grec_max_passes":4294967296})",
-                          R"({"seq_grec_max_passes":-1})", R"({"delta":" 0.1"})",
-                          R"({"include_intercepts":1})", R"({"seed":18446744073709551616})",
-                          R"({"u_min":true})", R"({"u_min":[0.1]})", R"({"u_min":{}})"}) {
-    EXPECT_THAT(ParseJson(bad, &r), StatusIs(absl::StatusCode::kInvalidArgument,
-                                             HasSubstr("invalid value")))
+  for (const char* bad :
+       {R"({"seed":1.5})", R"({"seed":-1})", R"({"seed":"1e3"})", R"({"seed":"0x10"})",
+        R"({"seq_grec_max_passes":4294967296})", R"({"seq_grec_max_passes":-1})",
+        R"({"delta":" 0.1"})", R"({"include_intercepts":1})", R"({"seed":18446744073709551616})",
+        R"({"u_min":true})", R"({"u_min":[0.1]})", R"({"u_min":{}})"}) {
+    EXPECT_THAT(ParseJson(bad, &r),
+                StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("invalid value")))
         << bad;
   }
 }
@@ -484,7 +494,9 @@ TEST(ParseJson, ReadsNumbersAsTheProto3MappingDoes) {
 TEST(ParseJson, NullIsNotSetAndNullElementsAreSkipped) {
   v1::ComputeStrategyRequest r;
   ASSERT_TRUE(ParseJson(R"({"pursuer":null,"u_min":null,"algorithm":null,
-                            "evaders":[null,{"x":2},null]})", &r).ok());
+                            "evaders":[null,{"x":2},null]})",
+                        &r)
+                  .ok());
   EXPECT_FALSE(r.has_pursuer());
   EXPECT_EQ(r.u_min(), 0.0);
   ASSERT_EQ(r.evaders_size(), 1);
@@ -498,10 +510,10 @@ TEST(ParseJson, StringsAreUnescapedAndMustBeUtf8) {
   // An escaped key names the same field.
   ASSERT_TRUE(ParseJson(R"({"m\u0065ssage":"x"})", &e).ok());
   EXPECT_EQ(e.message(), "x");
-  for (const char* bad : {"{\"message\":\"\xff\"}", "{\"message\":\"\xc0\xaf\"}",
-                          R"({"message":"\ud83d"})", R"({"message":"\ude00x"})",
-                          R"({"message":"\x"})", R"({"message":"\u12"})",
-                          "{\"message\":\"a\nb\"}", R"({"message":1})"}) {
+  for (const char* bad :
+       {"{\"message\":\"\xff\"}", "{\"message\":\"\xc0\xaf\"}", R"({"message":"\ud83d"})",
+        R"({"message":"\ude00x"})", R"({"message":"\x"})", R"({"message":"\u12"})",
+        "{\"message\":\"a\nb\"}", R"({"message":1})"}) {
     EXPECT_THAT(ParseJson(bad, &e), StatusIs(absl::StatusCode::kInvalidArgument,
                                              HasSubstr("not valid JSON for evasion.v1.Error")))
         << bad;
@@ -523,7 +535,8 @@ void PositiveZeros(google::protobuf::Message* m) {
       }
     } else if (f->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE) {
       if (f->is_repeated()) {
-        for (int k = 0; k < r->FieldSize(*m, f); ++k) PositiveZeros(r->MutableRepeatedMessage(m, f, k));
+        for (int k = 0; k < r->FieldSize(*m, f); ++k)
+          PositiveZeros(r->MutableRepeatedMessage(m, f, k));
       } else if (r->HasField(*m, f)) {
         PositiveZeros(r->MutableMessage(m, f));
       }
@@ -582,9 +595,14 @@ TEST(ParseJson, AgreesWithProtobufOnEverythingItAccepts) {
     for (int m = static_cast<int>(rng() % 3); m > 0 && !body.empty(); --m) {
       const std::size_t at = rng() % body.size();
       switch (rng() % 3) {
-        case 0: body[at] = kChars[rng() % (sizeof kChars - 1)]; break;
-        case 1: body.erase(at, 1); break;
-        default: body.insert(at, 1, kChars[rng() % (sizeof kChars - 1)]);
+        case 0:
+          body[at] = kChars[rng() % (sizeof kChars - 1)];
+          break;
+        case 1:
+          body.erase(at, 1);
+          break;
+        default:
+          body.insert(at, 1, kChars[rng() % (sizeof kChars - 1)]);
       }
     }
     v1::ComputeStrategyResponse ours, theirs;
@@ -601,7 +619,6 @@ TEST(ParseJson, AgreesWithProtobufOnEverythingItAccepts) {
   EXPECT_GT(accepted, 1000);
   EXPECT_GT(rejected, 300);
 }
-
 
 // The doubles the printer formats in 128-bit integers (10^-11 <= |v| < 2^127), the
 // 16-digit ones (shortest form) counted apart, and the neighbours of that range, against
@@ -644,10 +661,16 @@ TEST(ToJson, DoublesOfTheIntegerRangePrintAsPrintf) {
 // know (and the kinds they leave to protobuf): the plans of such types are built for the
 // call, not cached, and must print exactly as protobuf does.
 constexpr char kEveryKindProto[] = R"pb(
-  name: "every_kind.proto" package: "jt" syntax: "proto3"
+  name: "every_kind.proto"
+  package: "jt"
+  syntax: "proto3"
   dependency: "google/protobuf/timestamp.proto"
-  enum_type { name: "Color" value { name: "COLOR_UNSPECIFIED" number: 0 }
-              value { name: "COLOR_RED" number: 1 } value { name: "COLOR_BLUE" number: 7 } }
+  enum_type {
+    name: "Color"
+    value { name: "COLOR_UNSPECIFIED" number: 0 }
+    value { name: "COLOR_RED" number: 1 }
+    value { name: "COLOR_BLUE" number: 7 }
+  }
   message_type {
     name: "Node"
     field { name: "d" number: 1 label: LABEL_OPTIONAL type: TYPE_DOUBLE }
@@ -664,7 +687,13 @@ constexpr char kEveryKindProto[] = R"pb(
     field { name: "flag" number: 12 label: LABEL_OPTIONAL type: TYPE_BOOL }
     field { name: "text" number: 13 label: LABEL_OPTIONAL type: TYPE_STRING }
     field { name: "color" number: 14 label: LABEL_OPTIONAL type: TYPE_ENUM type_name: ".jt.Color" }
-    field { name: "child" number: 15 label: LABEL_OPTIONAL type: TYPE_MESSAGE type_name: ".jt.Node" }
+    field {
+      name: "child"
+      number: 15
+      label: LABEL_OPTIONAL
+      type: TYPE_MESSAGE
+      type_name: ".jt.Node"
+    }
     field { name: "kids" number: 16 label: LABEL_REPEATED type: TYPE_MESSAGE type_name: ".jt.Node" }
     field { name: "ds" number: 17 label: LABEL_REPEATED type: TYPE_DOUBLE }
     field { name: "i64s" number: 18 label: LABEL_REPEATED type: TYPE_INT64 }
@@ -674,10 +703,25 @@ constexpr char kEveryKindProto[] = R"pb(
     field { name: "flags" number: 22 label: LABEL_REPEATED type: TYPE_BOOL }
     field { name: "o_str" number: 31 label: LABEL_OPTIONAL type: TYPE_STRING oneof_index: 0 }
     field { name: "o_int" number: 30 label: LABEL_OPTIONAL type: TYPE_INT32 oneof_index: 0 }
-    field { name: "o_node" number: 32 label: LABEL_OPTIONAL type: TYPE_MESSAGE type_name: ".jt.Node" oneof_index: 0 }
-    field { name: "opt" number: 23 label: LABEL_OPTIONAL type: TYPE_UINT64 oneof_index: 1 proto3_optional: true }
+    field {
+      name: "o_node"
+      number: 32
+      label: LABEL_OPTIONAL
+      type: TYPE_MESSAGE
+      type_name: ".jt.Node"
+      oneof_index: 0
+    }
+    field {
+      name: "opt"
+      number: 23
+      label: LABEL_OPTIONAL
+      type: TYPE_UINT64
+      oneof_index: 1
+      proto3_optional: true
+    }
     field { name: "camel_case_name" number: 24 label: LABEL_OPTIONAL type: TYPE_INT32 }
-    oneof_decl { name: "pick" } oneof_decl { name: "_opt" }
+    oneof_decl { name: "pick" }
+    oneof_decl { name: "_opt" }
   }
   message_type {
     name: "Other"
@@ -685,15 +729,30 @@ constexpr char kEveryKindProto[] = R"pb(
     field { name: "fs" number: 2 label: LABEL_REPEATED type: TYPE_FLOAT }
     field { name: "raw" number: 3 label: LABEL_OPTIONAL type: TYPE_BYTES }
     field { name: "raws" number: 4 label: LABEL_REPEATED type: TYPE_BYTES }
-    field { name: "when" number: 5 label: LABEL_OPTIONAL type: TYPE_MESSAGE type_name: ".google.protobuf.Timestamp" }
+    field {
+      name: "when"
+      number: 5
+      label: LABEL_OPTIONAL
+      type: TYPE_MESSAGE
+      type_name: ".google.protobuf.Timestamp"
+    }
     field { name: "kind" number: 6 label: LABEL_OPTIONAL type: TYPE_INT32 }
   }
   message_type {
     name: "WithMap"
-    field { name: "m" number: 1 label: LABEL_REPEATED type: TYPE_MESSAGE type_name: ".jt.WithMap.MEntry" }
-    nested_type { name: "MEntry" options { map_entry: true }
+    field {
+      name: "m"
+      number: 1
+      label: LABEL_REPEATED
+      type: TYPE_MESSAGE
+      type_name: ".jt.WithMap.MEntry"
+    }
+    nested_type {
+      name: "MEntry"
+      options { map_entry: true }
       field { name: "key" number: 1 label: LABEL_OPTIONAL type: TYPE_STRING }
-      field { name: "value" number: 2 label: LABEL_OPTIONAL type: TYPE_INT32 } }
+      field { name: "value" number: 2 label: LABEL_OPTIONAL type: TYPE_INT32 }
+    }
   }
 )pb";
 
@@ -712,7 +771,8 @@ void PlainStrings(google::protobuf::Message* m) {
       }
     } else if (f->cpp_type() == F::CPPTYPE_MESSAGE) {
       if (f->is_repeated()) {
-        for (int k = 0; k < r->FieldSize(*m, f); ++k) PlainStrings(r->MutableRepeatedMessage(m, f, k));
+        for (int k = 0; k < r->FieldSize(*m, f); ++k)
+          PlainStrings(r->MutableRepeatedMessage(m, f, k));
       } else if (r->HasField(*m, f)) {
         PlainStrings(r->MutableMessage(m, f));
       }
@@ -756,8 +816,8 @@ TEST_F(EveryKind, EveryFieldKindPrintsExactlyAsProtobufDoes) {
       std::size_t at = 0;
       while (at < mine.size() && at < theirs.size() && mine[at] == theirs[at]) ++at;
       ASSERT_EQ(mine, theirs) << "trial " << trial << " differs at " << at << ": "
-                              << mine.substr(at > 80 ? at - 80 : 0, 160) << " | protobuf: "
-                              << theirs.substr(at > 80 ? at - 80 : 0, 160);
+                              << mine.substr(at > 80 ? at - 80 : 0, 160)
+                              << " | protobuf: " << theirs.substr(at > 80 ? at - 80 : 0, 160);
     }
     ASSERT_EQ(ToJson(*m), theirs) << "trial " << trial;
     // And it reads back to the same message (when protobuf reads it too).
@@ -790,22 +850,23 @@ TEST_F(EveryKind, KindsLeftToProtobufStillPrintAsProtobufDoes) {
   EXPECT_EQ(ToJson(*other), ToJsonWithProtobuf(*other));
   EXPECT_THAT(ToJson(*other), HasSubstr("1970-01-02T00:00:00Z"));
   // The reader names the well-known type it does not read.
-  EXPECT_THAT(ParseJson(R"({"when":"1970-01-02T00:00:00Z"})", other.get()),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       HasSubstr("(when): well-known type google.protobuf.Timestamp is not supported")));
+  EXPECT_THAT(
+      ParseJson(R"({"when":"1970-01-02T00:00:00Z"})", other.get()),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("(when): well-known type google.protobuf.Timestamp is not supported")));
 
   auto with_map = New("WithMap");
   EXPECT_FALSE(ToJsonWithoutProtobuf(*with_map, &mine));  // even empty
   EXPECT_EQ(ToJson(*with_map), ToJsonWithProtobuf(*with_map));
-  EXPECT_THAT(ParseJson(R"({"m":{"a":1}})", with_map.get()),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       HasSubstr("(m): map fields are not supported")));
+  EXPECT_THAT(
+      ParseJson(R"({"m":{"a":1}})", with_map.get()),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("(m): map fields are not supported")));
 }
 
 TEST_F(EveryKind, TheReaderFindsFieldsByBothNamesAndRejectsASecondOneofMember) {
   auto m = New("Node");
-  ASSERT_TRUE(ParseJson(R"({"camelCaseName":5,"oStr":"x","opt":"7","kids":[{"i64":"-3"}]})",
-                        m.get()).ok());
+  ASSERT_TRUE(
+      ParseJson(R"({"camelCaseName":5,"oStr":"x","opt":"7","kids":[{"i64":"-3"}]})", m.get()).ok());
   EXPECT_EQ(ToJson(*m), ToJsonWithProtobuf(*m));
   EXPECT_THAT(ToJson(*m), HasSubstr(R"("camel_case_name":5)"));
   EXPECT_THAT(ParseJson(R"({"o_int":1,"o_str":"x"})", m.get()),
@@ -834,7 +895,8 @@ TEST(ToJson, PlansAreSharedSafelyByConcurrentCallers) {
   for (int round = 0; round < 3; ++round) {
     for (int t = 0; t < file->message_type_count(); ++t) {
       const google::protobuf::Message* prototype =
-          google::protobuf::MessageFactory::generated_factory()->GetPrototype(file->message_type(t));
+          google::protobuf::MessageFactory::generated_factory()->GetPrototype(
+              file->message_type(t));
       Case c{std::unique_ptr<google::protobuf::Message>(prototype->New()), ""};
       FillRandomly(c.message.get(), rng, /*escapes=*/false);
       c.json = ToJsonWithProtobuf(*c.message);

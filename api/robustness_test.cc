@@ -38,9 +38,15 @@ std::string Mutate(std::string s, std::mt19937_64& rng) {
     const std::size_t at = rng() % s.size();
     const char c = kAlphabet[rng() % (sizeof(kAlphabet) - 1)];
     switch (rng() % 3) {
-      case 0: s[at] = c; break;
-      case 1: s.insert(s.begin() + static_cast<std::ptrdiff_t>(at), c); break;
-      default: s.erase(at, 1 + rng() % 3); break;
+      case 0:
+        s[at] = c;
+        break;
+      case 1:
+        s.insert(s.begin() + static_cast<std::ptrdiff_t>(at), c);
+        break;
+      default:
+        s.erase(at, 1 + rng() % 3);
+        break;
     }
   }
   return s;
@@ -50,14 +56,17 @@ std::string Mutate(std::string s, std::mt19937_64& rng) {
 // NaN and infinity), so that the mutant still parses and reaches the handler's checks.
 std::string MutateNumber(std::string s, std::mt19937_64& rng) {
   static constexpr const char* kValues[] = {
-      "0", "-0", "1", "-1", "0.999999999", "1e-300", "1e308", "-1e308", "5e-324",
-      "\"NaN\"", "\"Infinity\"", "\"-Infinity\"", "2", "0.5", "123456789", "-7.25"};
+      "0",     "-0",     "1",         "-1",      "0.999999999",  "1e-300",
+      "1e308", "-1e308", "5e-324",    "\"NaN\"", "\"Infinity\"", "\"-Infinity\"",
+      "2",     "0.5",    "123456789", "-7.25"};
   std::vector<std::pair<std::size_t, std::size_t>> numbers;  // [begin, end)
   for (std::size_t i = 0; i < s.size();) {
     if ((s[i] == '-' || (s[i] >= '0' && s[i] <= '9')) && i > 0 &&
         (s[i - 1] == ':' || s[i - 1] == '[' || s[i - 1] == ',' || s[i - 1] == ' ')) {
       std::size_t j = i + 1;
-      while (j < s.size() && std::string_view("0123456789.eE+-").find(s[j]) != std::string_view::npos) ++j;
+      while (j < s.size() &&
+             std::string_view("0123456789.eE+-").find(s[j]) != std::string_view::npos)
+        ++j;
       numbers.emplace_back(i, j);
       i = j;
     } else {
@@ -133,8 +142,8 @@ TEST(Robustness, MutatedInterceptTimeRequestsGiveAnAnswerOrAFieldError) {
           "pursuit":"PURSUIT_MANHATTAN","u_min":0.1,"u_max":0.6})";
   int answered = 0;
   for (int trial = 0; trial < 10000; ++trial) {
-    const std::string body = trial % 2 ? MutateNumber(MutateNumber(seed, rng), rng)
-                                       : Mutate(seed, rng);
+    const std::string body =
+        trial % 2 ? MutateNumber(MutateNumber(seed, rng), rng) : Mutate(seed, rng);
     v1::InterceptTimeRequest request;
     if (!ParseJson(body, &request).ok()) continue;
     absl::StatusOr<v1::InterceptTimeResponse> r = InterceptTime(request, Limits{});

@@ -46,10 +46,9 @@ TEST(ParseJson, EchoesAHugeUnknownKeyOnlyAsAPrefix) {
 
 TEST(ParseJson, EchoesAHugeStringValueOnlyAsAPrefix) {
   v1::ComputeStrategyRequest r;
-  const absl::Status s =
-      ParseJson("{\"u_max\": \"" + std::string(1 << 20, '9') + "x\"}", &r);
-  EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument,
-                          HasSubstr("(u_max): invalid value \"999")));
+  const absl::Status s = ParseJson("{\"u_max\": \"" + std::string(1 << 20, '9') + "x\"}", &r);
+  EXPECT_THAT(
+      s, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("(u_max): invalid value \"999")));
   EXPECT_THAT(std::string(s.message()), HasSubstr("... (1048577 bytes)\""));
   EXPECT_LT(s.message().size(), 256u);
 }

@@ -6,8 +6,8 @@
 #include "api/wire.h"
 
 #include <cmath>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -15,9 +15,9 @@
 
 #include "api/handlers.h"
 #include "api/test_util.h"
-#include "gtest/gtest.h"
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/util/message_differencer.h"
+#include "gtest/gtest.h"
 
 namespace evasion::api {
 namespace {
@@ -26,25 +26,32 @@ std::string Encode(const InterceptTimeResult& result) {
   std::string bytes(WireSize(result), '\0');
   uint8_t* begin = reinterpret_cast<uint8_t*>(bytes.data());
   const uint8_t* end = WriteWire(result, begin);
-  EXPECT_EQ(static_cast<std::size_t>(end - begin), bytes.size()) << "WriteWire and WireSize disagree";
+  EXPECT_EQ(static_cast<std::size_t>(end - begin), bytes.size())
+      << "WriteWire and WireSize disagree";
   return bytes;
 }
 
 // Draws doubles of every class, with the edge cases far more often than chance would.
 double AnyDouble(std::mt19937_64& rng) {
   switch (rng() % 10) {
-    case 0: return 0.0;
-    case 1: return -0.0;
-    case 2: return std::numeric_limits<double>::denorm_min() * static_cast<double>(rng() % 1000 + 1);
-    case 3: return (rng() % 2 ? 1 : -1) * std::numeric_limits<double>::infinity();
-    case 4: return std::numeric_limits<double>::quiet_NaN();
+    case 0:
+      return 0.0;
+    case 1:
+      return -0.0;
+    case 2:
+      return std::numeric_limits<double>::denorm_min() * static_cast<double>(rng() % 1000 + 1);
+    case 3:
+      return (rng() % 2 ? 1 : -1) * std::numeric_limits<double>::infinity();
+    case 4:
+      return std::numeric_limits<double>::quiet_NaN();
     case 5: {
       uint64_t bits = rng();  // any bit pattern
       double d;
       std::memcpy(&d, &bits, sizeof d);
       return d;
     }
-    default: return std::uniform_real_distribution<double>(-1e3, 1e3)(rng);
+    default:
+      return std::uniform_real_distribution<double>(-1e3, 1e3)(rng);
   }
 }
 
@@ -103,8 +110,7 @@ TEST(Wire, HandlerResultsEncodeAsTheirResponses) {
     const int n = 1 + static_cast<int>(rng() % 150);
     v1::InterceptTimeRequest request;
     std::uniform_real_distribution<double> speed(0.05, 0.95);
-    testing::FillRandomPositions(rng, n, &request,
-                                 [&](int) { request.add_speeds(speed(rng)); });
+    testing::FillRandomPositions(rng, n, &request, [&](int) { request.add_speeds(speed(rng)); });
     request.set_pursuit(static_cast<v1::Pursuit>(rng() % 3));
     if (rng() % 4 == 0) request.set_include_intercepts(false);
     InterceptTimeResult result;
@@ -128,9 +134,9 @@ TEST(Wire, TheEncoderCoversEveryFieldOfItsMessages) {
     }
     return out;
   };
-  EXPECT_EQ(names(v1::InterceptTimeResponse::descriptor()),
-            (std::vector<std::string>{"total_time=1", "intercepts=2", "pursuit=3",
-                                      "compute_seconds=4"}))
+  EXPECT_EQ(
+      names(v1::InterceptTimeResponse::descriptor()),
+      (std::vector<std::string>{"total_time=1", "intercepts=2", "pursuit=3", "compute_seconds=4"}))
       << "InterceptTimeResponse changed: api/wire.cc must encode the change";
   EXPECT_EQ(names(v1::Intercept::descriptor()),
             (std::vector<std::string>{"time=1", "stage_time=2", "point=3", "speed=4",

@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-
 #include "benchmark/benchmark.h"
 #include "evasion/model.h"
 #include "evasion/plan.h"
@@ -107,9 +106,7 @@ void RunSmall(benchmark::State& state, Algorithm algorithm) {
 void BM_Small_Exact(benchmark::State& state) { RunSmall(state, Algorithm::kExact); }
 void BM_Small_Greedy(benchmark::State& state) { RunSmall(state, Algorithm::kGreedy); }
 void BM_Small_SeqGrec(benchmark::State& state) { RunSmall(state, Algorithm::kSeqGreC); }
-void BM_Small_Exhaustive(benchmark::State& state) {
-  RunSmall(state, Algorithm::kExhaustive);
-}
+void BM_Small_Exhaustive(benchmark::State& state) { RunSmall(state, Algorithm::kExhaustive); }
 
 // PlanCapture (docs/plan.md), one pursuer at the origin, u in [0.2, 0.3]. Counters: the
 // mean makespan over the instances, the EXACT nodes explored, and (heuristic) the mean of
@@ -198,9 +195,7 @@ BENCHMARK(BM_Small_Exhaustive)->DenseRange(4, 20, 4)->Complexity([](benchmark::I
 // `evasion path` see the same instances.
 std::vector<Point> GeneratedPoints(std::size_t m) {
   std::mt19937_64 rng(1);
-  auto u = [&rng] {
-    return std::round(static_cast<double>(rng() >> 11) * 0x1.0p-53 * 1e6) / 1e6;
-  };
+  auto u = [&rng] { return std::round(static_cast<double>(rng() >> 11) * 0x1.0p-53 * 1e6) / 1e6; };
   u();
   u();
   std::vector<Point> pts(m);
@@ -228,7 +223,11 @@ void BM_Path(benchmark::State& state) {
   state.counters["length_over_sqrt_mA"] = ratio;
 }
 
-BENCHMARK(BM_Path)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_Path)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
 BENCHMARK(BM_PlanExact)

@@ -5,14 +5,24 @@
 // connections (one thread each) send seeded random requests until --requests are done or
 // --duration passes, then it prints throughput and p50/p90/p99 latency. Targets loopback
 // only. Threads share only atomics and their own latency vectors, merged after join.
+#include <arpa/inet.h>
+#include <google/protobuf/util/json_util.h>
+#include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/grpcpp.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -20,18 +30,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <netinet/tcp.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
-#include <future>
-
-#include <google/protobuf/util/json_util.h>
-#include <grpcpp/generic/generic_stub.h>
-#include <grpcpp/grpcpp.h>
 
 #include "CLI/CLI.hpp"
 #include "api/json.h"
@@ -66,7 +64,8 @@ class HttpConnection {
   // POSTs `body` to `path`; returns the HTTP status (0 on a transport error) and the body.
   int Post(const std::string& path, const std::string& body, std::string* reply) {
     if (fd_ < 0 && !Connect()) return 0;
-    const std::string req = "POST " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+    const std::string req = "POST " + path +
+                            " HTTP/1.1\r\nHost: 127.0.0.1\r\n"
                             "Content-Type: application/json\r\nContent-Length: " +
                             std::to_string(body.size()) + "\r\n\r\n" + body;
     if (::send(fd_, req.data(), req.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(req.size())) {
@@ -157,7 +156,8 @@ grpc::Status HealthCheck(grpc::GenericStub* stub, double deadline_s, bool* servi
   std::vector<grpc::Slice> slices;
   std::string bytes;
   if (s.ok() && out.Dump(&slices).ok()) {
-    for (const auto& sl : slices) bytes.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
+    for (const auto& sl : slices)
+      bytes.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
   }
   *serving = bytes == std::string("\x08\x01", 2);
   return s;
@@ -214,29 +214,37 @@ int main(int argc, char** argv) {
   CLI::App app{"evasion-loadgen: gRPC load against evasion-server on loopback"};
   app.add_option("--server", o.server, "127.0.0.1:PORT (loopback only)")->capture_default_str();
   app.add_option("--channels", o.channels, "concurrent channels (one thread each)")
-      ->check(CLI::Range(1, 256))->capture_default_str();
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
   app.add_option("--requests", o.requests, "stop after this many requests in total")
-      ->check(CLI::Range(uint64_t{1}, uint64_t{100'000'000}))->capture_default_str();
+      ->check(CLI::Range(uint64_t{1}, uint64_t{100'000'000}))
+      ->capture_default_str();
   app.add_option("--duration", o.duration_s, "stop after this many seconds")
-      ->check(CLI::Range(0.1, 3600.0))->capture_default_str();
-  app.add_option("--n", o.n, "evaders per request")->check(CLI::Range(1, 100000))
+      ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
+  app.add_option("--n", o.n, "evaders per request")
+      ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   app.add_option("--algorithm", o.algorithm, "EXACT, SEQ_GREC, GREEDY, RANDOM_SAMPLING, EXHAUSTIVE")
       ->capture_default_str();
   app.add_option("--deadline", o.deadline_s, "per-call deadline in seconds")
-      ->check(CLI::Range(0.001, 600.0))->capture_default_str();
+      ->check(CLI::Range(0.001, 600.0))
+      ->capture_default_str();
   app.add_option("--seed", o.seed, "seed of the request scenarios")->capture_default_str();
   app.add_option("--distinct", o.distinct, "distinct scenarios, cycled")
-      ->check(CLI::Range(1, 100000))->capture_default_str();
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   app.add_flag("--json", o.json, "print one JSON object instead of text");
   app.add_option("--mode", o.mode,
                  "grpc (the call over gRPC), http (the call as HTTP/1.1 keep-alive POSTs; "
                  "--server is then the HTTP port) or health (grpc.health.v1 Check)")
-      ->check(CLI::IsMember({"grpc", "http", "health"}))->capture_default_str();
+      ->check(CLI::IsMember({"grpc", "http", "health"}))
+      ->capture_default_str();
   app.add_option("--call", o.call,
                  "strategy (ComputeStrategy, --algorithm) or intercept (InterceptTime at "
                  "speed u_min for every evader)")
-      ->check(CLI::IsMember({"strategy", "intercept"}))->capture_default_str();
+      ->check(CLI::IsMember({"strategy", "intercept"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   if (const std::string why = CheckLoopback(o.server); !why.empty()) {
@@ -245,8 +253,9 @@ int main(int argc, char** argv) {
   }
   evasion::v1::Algorithm algorithm;
   if (!evasion::v1::Algorithm_Parse("ALGORITHM_" + o.algorithm, &algorithm)) {
-    std::fprintf(stderr, "evasion-loadgen: --algorithm must be one of EXACT, SEQ_GREC, "
-                         "GREEDY, RANDOM_SAMPLING, EXHAUSTIVE (got '%s')\n",
+    std::fprintf(stderr,
+                 "evasion-loadgen: --algorithm must be one of EXACT, SEQ_GREC, "
+                 "GREEDY, RANDOM_SAMPLING, EXHAUSTIVE (got '%s')\n",
                  o.algorithm.c_str());
     return 2;
   }
@@ -286,11 +295,9 @@ int main(int argc, char** argv) {
     grpc::ChannelArguments args;
     args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
     args.SetMaxReceiveMessageSize(64 << 20);
-    auto channel =
-        grpc::CreateCustomChannel(o.server, grpc::InsecureChannelCredentials(), args);
+    auto channel = grpc::CreateCustomChannel(o.server, grpc::InsecureChannelCredentials(), args);
     if (!channel->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(5))) {
-      std::fprintf(stderr, "evasion-loadgen: cannot connect to %s within 5 s\n",
-                   o.server.c_str());
+      std::fprintf(stderr, "evasion-loadgen: cannot connect to %s within 5 s\n", o.server.c_str());
       return 1;
     }
     stubs.push_back(evasion::v1::EvasionService::NewStub(channel));
@@ -400,9 +407,8 @@ int main(int argc, char** argv) {
                                  .Finish();
     std::printf("%s\n", line.c_str());
   } else {
-    std::printf("server %s  mode %s  call %s  channels %d  n %d  algorithm %s\n",
-                o.server.c_str(), o.mode.c_str(), o.call.c_str(), o.channels, o.n,
-                o.algorithm.c_str());
+    std::printf("server %s  mode %s  call %s  channels %d  n %d  algorithm %s\n", o.server.c_str(),
+                o.mode.c_str(), o.call.c_str(), o.channels, o.n, o.algorithm.c_str());
     std::printf("ok %zu  failed %llu  elapsed %.3f s  throughput %.1f req/s\n", all.size(),
                 static_cast<unsigned long long>(failed), elapsed, rps);
     std::printf("latency ms  p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", p50, p90, p99, pmax);

@@ -30,8 +30,8 @@ class RatioReporter final : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& r : runs) {
-      if (r.run_type != Run::RT_Iteration || r.error_occurred || r.report_big_o ||
-          r.report_rms || r.iterations == 0) {
+      if (r.run_type != Run::RT_Iteration || r.error_occurred || r.report_big_o || r.report_rms ||
+          r.iterations == 0) {
         continue;
       }
       const std::string& args = r.run_name.args;
@@ -46,8 +46,8 @@ class RatioReporter final : public benchmark::ConsoleReporter {
     std::ostream& out = GetOutputStream();
     char line[256];
     out << "\nScaling within this run (CPU time per call; ratio = t(n) / t(previous n)):\n";
-    std::snprintf(line, sizeof line, "%-24s %8s %14s %14s %8s %8s\n", "family", "n",
-                  "time/call", "per evader", "n ratio", "t ratio");
+    std::snprintf(line, sizeof line, "%-24s %8s %14s %14s %8s %8s\n", "family", "n", "time/call",
+                  "per evader", "n ratio", "t ratio");
     out << line;
     for (const auto& [family, by_n] : times_) {
       int64_t prev_n = 0;

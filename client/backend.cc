@@ -9,8 +9,8 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "evasion/v1/evasion.grpc.pb.h"
-#include "grpcpp/grpcpp.h"
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "grpcpp/grpcpp.h"
 
 namespace evasion::cli {
 namespace {
@@ -40,8 +40,7 @@ class LocalBackend final : public Backend {
       const v1::InterceptTimeRequest& request) override {
     return api::InterceptTime(request, limits_, MakeInterrupt());
   }
-  absl::StatusOr<v1::UpperBoundResponse> UpperBound(
-      const v1::UpperBoundRequest& request) override {
+  absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& request) override {
     return api::UpperBound(request, limits_, MakeInterrupt());
   }
   absl::StatusOr<v1::CaptureTourResponse> CaptureTour(
@@ -76,8 +75,7 @@ absl::Status FromGrpc(const grpc::Status& status, double timeout_seconds) {
       status.error_message() == "Deadline Exceeded") {
     return DeadlineError(timeout_seconds);
   }
-  return absl::Status(static_cast<absl::StatusCode>(status.error_code()),
-                      status.error_message());
+  return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
 }
 
 // --lb round_robin: spread calls over every address the target resolves to (e.g.
@@ -161,15 +159,13 @@ class RemoteBackend final : public Backend {
 
   absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
       const v1::ComputeStrategyRequest& request) override {
-    return Call<v1::ComputeStrategyResponse>(&v1::EvasionService::Stub::ComputeStrategy,
-                                             request);
+    return Call<v1::ComputeStrategyResponse>(&v1::EvasionService::Stub::ComputeStrategy, request);
   }
   absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(
       const v1::InterceptTimeRequest& request) override {
     return Call<v1::InterceptTimeResponse>(&v1::EvasionService::Stub::InterceptTime, request);
   }
-  absl::StatusOr<v1::UpperBoundResponse> UpperBound(
-      const v1::UpperBoundRequest& request) override {
+  absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& request) override {
     return Call<v1::UpperBoundResponse>(&v1::EvasionService::Stub::UpperBound, request);
   }
   absl::StatusOr<v1::CaptureTourResponse> CaptureTour(
@@ -199,8 +195,7 @@ class RemoteBackend final : public Backend {
 
 }  // namespace
 
-absl::StatusOr<RemoteTarget> LoadRemoteTarget(const std::string& server,
-                                              const std::string& tls_ca,
+absl::StatusOr<RemoteTarget> LoadRemoteTarget(const std::string& server, const std::string& tls_ca,
                                               const std::string& tls_cert,
                                               const std::string& tls_key,
                                               const std::string& token_file,

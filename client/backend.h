@@ -37,9 +37,9 @@ class Backend {
 struct RemoteTarget {
   std::string server;  // HOST:PORT
   bool tls = false;
-  std::string ca_pem;                 // --tls-ca
-  std::string cert_pem, key_pem;      // --tls-cert, --tls-key (client certificate)
-  std::string token;                  // --token-file or EVASION_TOKEN
+  std::string ca_pem;             // --tls-ca
+  std::string cert_pem, key_pem;  // --tls-cert, --tls-key (client certificate)
+  std::string token;              // --token-file or EVASION_TOKEN
   // --lb: "round_robin" balances over every address of `server` (e.g. dns:///HOST:PORT,
   // one A record per replica) and retries UNAVAILABLE; "pick_first" (gRPC's default) uses
   // one address.
@@ -49,12 +49,10 @@ struct RemoteTarget {
 // Reads the files named by the CLI's flags into a RemoteTarget. The token comes from
 // `token_file` (its first non-blank line) or else from `env_token`. Errors: InvalidArgument
 // naming the flag (unreadable file, --tls-cert without --tls-key, ...); never the token.
-absl::StatusOr<RemoteTarget> LoadRemoteTarget(const std::string& server,
-                                              const std::string& tls_ca,
+absl::StatusOr<RemoteTarget> LoadRemoteTarget(const std::string& server, const std::string& tls_ca,
                                               const std::string& tls_cert,
                                               const std::string& tls_key,
-                                              const std::string& token_file,
-                                              const char* env_token);
+                                              const std::string& token_file, const char* env_token);
 
 // REQUIRES: timeout_seconds > 0 and finite (see ValidateTimeout).
 std::unique_ptr<Backend> MakeLocalBackend(const api::Limits& limits, double timeout_seconds);

@@ -1,8 +1,8 @@
 // Unit tests for the CLI's pure pieces: generate determinism, tables, SVG structure.
 #include <algorithm>
 #include <cmath>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -162,7 +162,8 @@ TEST(Render, DrawsOneMarkerPerEvaderAndAManhattanPath) {
   ASSERT_TRUE(svg.ok()) << svg.status();
   auto count = [&](const std::string& needle) {
     int k = 0;
-    for (std::size_t p = svg->find(needle); p != std::string::npos; p = svg->find(needle, p + 1)) ++k;
+    for (std::size_t p = svg->find(needle); p != std::string::npos; p = svg->find(needle, p + 1))
+      ++k;
     return k;
   };
   EXPECT_EQ(count("class=\"intercept\""), 2);
@@ -301,8 +302,8 @@ TEST(CooperationFigure, RegionMatchesBruteForceOverSpeeds) {
         }
       }
       const bool pays = best > greedy * (1 + 1e-9);
-      SCOPED_TRACE(::testing::Message() << "u in [" << u_min << ", " << u_max << "], y1 = "
-                                        << c.y1 << ", y2 = " << c.y2);
+      SCOPED_TRACE(::testing::Message() << "u in [" << u_min << ", " << u_max << "], y1 = " << c.y1
+                                        << ", y2 = " << c.y2);
       EXPECT_EQ(pays, c.decision != paper::Cooperation::kNone)
           << "best " << best << " at (" << best_v1 << ", " << best_v2 << "), greedy " << greedy;
       if (pays && c.decision != paper::Cooperation::kNone) {

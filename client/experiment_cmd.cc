@@ -35,7 +35,7 @@ namespace {
 
 struct Flags {
   ExperimentOptions options;
-  double area = 0.0;  // overrides side when > 0
+  double area = 0.0;                  // overrides side when > 0
   std::string pursuit = "manhattan";  // sims: --pursuit
   std::string out_dir = ".";
   std::vector<std::size_t> tsp_m{1000, 10000, 100000};
@@ -80,22 +80,28 @@ using Header = std::map<std::string, std::string>;
 
 std::string HeaderLine(const std::string& kind, const Shard& shard, const Flags& f) {
   const ExperimentOptions& o = f.options;
-  std::vector<std::string> fields = {
-      "kind=" + kind, absl::StrCat("index=", shard.index), absl::StrCat("count=", shard.count),
-      absl::StrCat("seed=", o.seed)};
+  std::vector<std::string> fields = {"kind=" + kind, absl::StrCat("index=", shard.index),
+                                     absl::StrCat("count=", shard.count),
+                                     absl::StrCat("seed=", o.seed)};
   if (kind == "tsp") {
     fields.push_back("kicks=" + Exact(o.kicks_per_point));
     fields.push_back("m=" + absl::StrJoin(f.tsp_m, ";"));
   } else {
     for (auto [name, value] : {std::pair<const char*, uint32_t>{"trials", o.trials},
-                               {"n_min", o.n_min}, {"n_max", o.n_max}, {"n_step", o.n_step}}) {
+                               {"n_min", o.n_min},
+                               {"n_max", o.n_max},
+                               {"n_step", o.n_step}}) {
       fields.push_back(absl::StrCat(name, "=", value));
     }
-    for (auto [name, value] :
-         {std::pair<const char*, double>{"u_min", o.u_min}, {"u_max", o.u_max},
-          {"side", o.side}, {"delta", o.delta}, {"delta_x", o.delta_x},
-          {"delta_y", o.delta_y}, {"kicks", o.kicks_per_point}, {"area_max", o.area_max},
-          {"area_min", o.area_min}}) {
+    for (auto [name, value] : {std::pair<const char*, double>{"u_min", o.u_min},
+                               {"u_max", o.u_max},
+                               {"side", o.side},
+                               {"delta", o.delta},
+                               {"delta_x", o.delta_x},
+                               {"delta_y", o.delta_y},
+                               {"kicks", o.kicks_per_point},
+                               {"area_max", o.area_max},
+                               {"area_min", o.area_min}}) {
       fields.push_back(absl::StrCat(name, "=", Exact(value)));
     }
     fields.push_back(absl::StrCat("seq_grec_passes=", o.seq_grec_max_passes));
@@ -116,14 +122,15 @@ absl::Status WriteShard(const Flags& f, const std::string& kind, const Shard& sh
   }
   std::error_code ec;
   std::filesystem::rename(partial, path, ec);
-  if (ec) return absl::InternalError(absl::StrCat("cannot rename ", partial.string(), ": ", ec.message()));
+  if (ec)
+    return absl::InternalError(
+        absl::StrCat("cannot rename ", partial.string(), ": ", ec.message()));
   std::printf("wrote %s\n", path.string().c_str());
   return absl::OkStatus();
 }
 
 template <typename T>
-absl::Status ParseField(const Header& h, const std::string& key, const std::string& file,
-                        T* out) {
+absl::Status ParseField(const Header& h, const std::string& key, const std::string& file, T* out) {
   auto it = h.find(key);
   bool ok = it != h.end();
   if (ok) {
@@ -133,7 +140,9 @@ absl::Status ParseField(const Header& h, const std::string& key, const std::stri
       ok = absl::SimpleAtoi(it->second, out);
     }
   }
-  if (!ok) return absl::InvalidArgumentError(absl::StrCat(file, ": header field ", key, " is missing or bad"));
+  if (!ok)
+    return absl::InvalidArgumentError(
+        absl::StrCat(file, ": header field ", key, " is missing or bad"));
   return absl::OkStatus();
 }
 
@@ -157,14 +166,20 @@ absl::Status OptionsFromHeader(const Header& h, const std::string& file, Flags& 
     return s;
   }
   for (auto [key, out] : {std::pair<const char*, uint32_t*>{"trials", &o.trials},
-                          {"n_min", &o.n_min}, {"n_max", &o.n_max}, {"n_step", &o.n_step}}) {
+                          {"n_min", &o.n_min},
+                          {"n_max", &o.n_max},
+                          {"n_step", &o.n_step}}) {
     if (s.ok()) s = ParseField(h, key, file, out);
   }
-  for (auto [key, out] :
-       {std::pair<const char*, double*>{"u_min", &o.u_min}, {"u_max", &o.u_max},
-        {"side", &o.side}, {"delta", &o.delta}, {"delta_x", &o.delta_x},
-        {"delta_y", &o.delta_y}, {"kicks", &o.kicks_per_point}, {"area_max", &o.area_max},
-        {"area_min", &o.area_min}}) {
+  for (auto [key, out] : {std::pair<const char*, double*>{"u_min", &o.u_min},
+                          {"u_max", &o.u_max},
+                          {"side", &o.side},
+                          {"delta", &o.delta},
+                          {"delta_x", &o.delta_x},
+                          {"delta_y", &o.delta_y},
+                          {"kicks", &o.kicks_per_point},
+                          {"area_max", &o.area_max},
+                          {"area_min", &o.area_min}}) {
     if (s.ok()) s = ParseField(h, key, file, out);
   }
   if (s.ok()) s = ParseField(h, "seq_grec_passes", file, &o.seq_grec_max_passes);
@@ -181,9 +196,8 @@ absl::Status OptionsFromHeader(const Header& h, const std::string& file, Flags& 
 }
 
 // Splits "a,b,c" into exactly `want` fields, or says which line of which file is bad.
-absl::StatusOr<std::vector<absl::string_view>> CsvFields(absl::string_view line,
-                                                        std::size_t want,
-                                                        const std::string& where) {
+absl::StatusOr<std::vector<absl::string_view>> CsvFields(absl::string_view line, std::size_t want,
+                                                         const std::string& where) {
   std::vector<absl::string_view> v = absl::StrSplit(line, ',');
   if (v.size() != want) {
     return absl::InvalidArgumentError(
@@ -246,8 +260,7 @@ void AddCommon(CLI::App* cmd, Flags& f) {
   cmd->add_option("--n-step", o.n_step, "step between values of n")->capture_default_str();
   cmd->add_option("--u-min", o.u_min, "minimum evader speed")->capture_default_str();
   cmd->add_option("--u-max", o.u_max, "maximum evader speed")->capture_default_str();
-  cmd->add_option("--side", o.side, "instances are uniform in [0, side]^2")
-      ->capture_default_str();
+  cmd->add_option("--side", o.side, "instances are uniform in [0, side]^2")->capture_default_str();
   cmd->add_option("--area", f.area, "area A of the square (sets --side to sqrt(A))");
   cmd->add_option("--seed", o.seed, "random seed; the same seed gives the same files")
       ->capture_default_str();
@@ -304,9 +317,9 @@ void RunUpperBound(Flags& f) {
     std::string body =
         "n,trial,n_max_random,random_nmax,at_star,at_argmax,max_rel_sim_gap,instance_bound\n";
     for (const UpperBoundTrial& t : *trials) {
-      absl::StrAppend(&body, t.n, ",", t.trial, ",", t.n_max_random, ",", Exact(t.random_nmax),
-                      ",", Exact(t.at_star), ",", Exact(t.at_argmax), ",",
-                      Exact(t.max_rel_sim_gap), ",", Exact(t.instance_bound), "\n");
+      absl::StrAppend(&body, t.n, ",", t.trial, ",", t.n_max_random, ",", Exact(t.random_nmax), ",",
+                      Exact(t.at_star), ",", Exact(t.at_argmax), ",", Exact(t.max_rel_sim_gap), ",",
+                      Exact(t.instance_bound), "\n");
     }
     ThrowIfError(WriteShard(f, "upperbound", *shard, body));
     return;
@@ -350,9 +363,9 @@ void RunCrossover(Flags& f) {
       o.progress = nullptr;
       absl::StatusOr<std::vector<SimsRow>> rows = RunSimsExperiment(o);
       if (!rows.ok()) {
-        ThrowIfError(absl::Status(rows.status().code(),
-                                  absl::StrCat("side ", side, ", u in [", lo, ", ", hi, "]: ",
-                                               rows.status().message())));
+        ThrowIfError(absl::Status(
+            rows.status().code(),
+            absl::StrCat("side ", side, ", u in [", lo, ", ", hi, "]: ", rows.status().message())));
       }
       for (const SimsRow& r : *rows) cells.push_back({side, lo, hi, r});
       if (progress) progress(++done, total);
@@ -392,8 +405,8 @@ void RunTsp(Flags& f) {
     }
     EmhpOptions eo;
     eo.kicks_per_point = f.options.kicks_per_point;
-    eo.max_kicks = std::max<std::size_t>(eo.max_kicks, static_cast<std::size_t>(
-                                                           f.options.kicks_per_point * m));
+    eo.max_kicks = std::max<std::size_t>(eo.max_kicks,
+                                         static_cast<std::size_t>(f.options.kicks_per_point * m));
     eo.seed = f.options.seed;
     const auto start = std::chrono::steady_clock::now();
     absl::StatusOr<EmhpPath> path = SolveEmhp(pts, eo);
@@ -407,8 +420,8 @@ void RunTsp(Flags& f) {
     absl::StrAppend(&csv, m, ",", f.options.kicks_per_point, ",",
                     absl::StrFormat("%.5f", path->construction_length / norm), ",",
                     absl::StrFormat("%.5f", path->length / norm), ",",
-                    absl::StrFormat("%.3f", seconds), ",", path->improving_moves, ",",
-                    path->kicks, ",", absl::StrFormat("%.5f", *bound / norm), "\n");
+                    absl::StrFormat("%.3f", seconds), ",", path->improving_moves, ",", path->kicks,
+                    ",", absl::StrFormat("%.5f", *bound / norm), "\n");
     if (progress) progress(++done, owned);
   }
   if (!f.shard.empty()) {
@@ -431,13 +444,13 @@ absl::StatusOr<ShardFile> ReadShardFile(const std::string& path) {
   ShardFile file;
   file.path = path;
   file.text = *std::move(text);
-  std::vector<absl::string_view> lines =
-      absl::StrSplit(file.text, '\n', absl::SkipEmpty());
+  std::vector<absl::string_view> lines = absl::StrSplit(file.text, '\n', absl::SkipEmpty());
   absl::string_view first = lines.empty() ? absl::string_view() : lines[0];
   if (!absl::ConsumePrefix(&first, "# evasion-shard ") || lines.size() < 2) {
     return absl::InvalidArgumentError(
-        absl::StrCat(path, ": not a shard file (want a first line \"# evasion-shard ...\" "
-                           "from `evasion experiment ... --shard I/N`)"));
+        absl::StrCat(path,
+                     ": not a shard file (want a first line \"# evasion-shard ...\" "
+                     "from `evasion experiment ... --shard I/N`)"));
   }
   for (absl::string_view field : absl::StrSplit(first, ' ', absl::SkipEmpty())) {
     std::pair<std::string, std::string> kv = absl::StrSplit(field, absl::MaxSplits('=', 1));
@@ -473,14 +486,13 @@ void RunMerge(Flags& f, const std::vector<std::string>& paths) {
     Header h = file.header;
     if (!absl::SimpleAtoi(h["index"], &shard.index) || !shard.Validate().ok()) {
       ThrowIfError(absl::InvalidArgumentError(
-          absl::StrCat(file.path, ": header field index is missing or not < count ",
-                       shard.count)));
+          absl::StrCat(file.path, ": header field index is missing or not < count ", shard.count)));
     }
     h.erase("index");
     if (h != common) {
-      ThrowIfError(absl::InvalidArgumentError(absl::StrCat(
-          file.path, ": not from the same sweep as ", files[0].path,
-          " (the header fields other than index differ)")));
+      ThrowIfError(absl::InvalidArgumentError(
+          absl::StrCat(file.path, ": not from the same sweep as ", files[0].path,
+                       " (the header fields other than index differ)")));
     }
     if (by_index[shard.index] != nullptr) {
       ThrowIfError(absl::InvalidArgumentError(absl::StrCat(
@@ -506,7 +518,8 @@ void RunMerge(Flags& f, const std::vector<std::string>& paths) {
     std::vector<SimsTrial> trials;
     for (const ShardFile& file : files) {
       for (std::size_t l = 0; l < file.lines.size(); ++l) {
-        absl::StatusOr<std::vector<absl::string_view>> v = CsvFields(file.lines[l], 7, where(file, l));
+        absl::StatusOr<std::vector<absl::string_view>> v =
+            CsvFields(file.lines[l], 7, where(file, l));
         ThrowIfError(v.status());
         SimsTrial t;
         if (!absl::SimpleAtoi((*v)[0], &t.n) || !absl::SimpleAtoi((*v)[1], &t.trial) ||
@@ -526,13 +539,14 @@ void RunMerge(Flags& f, const std::vector<std::string>& paths) {
     std::vector<UpperBoundTrial> trials;
     for (const ShardFile& file : files) {
       for (std::size_t l = 0; l < file.lines.size(); ++l) {
-        absl::StatusOr<std::vector<absl::string_view>> v = CsvFields(file.lines[l], 8, where(file, l));
+        absl::StatusOr<std::vector<absl::string_view>> v =
+            CsvFields(file.lines[l], 8, where(file, l));
         ThrowIfError(v.status());
         UpperBoundTrial t;
         if (!absl::SimpleAtoi((*v)[0], &t.n) || !absl::SimpleAtoi((*v)[1], &t.trial) ||
             !absl::SimpleAtoi((*v)[2], &t.n_max_random) ||
-            !absl::SimpleAtod((*v)[3], &t.random_nmax) ||
-            !absl::SimpleAtod((*v)[4], &t.at_star) || !absl::SimpleAtod((*v)[5], &t.at_argmax) ||
+            !absl::SimpleAtod((*v)[3], &t.random_nmax) || !absl::SimpleAtod((*v)[4], &t.at_star) ||
+            !absl::SimpleAtod((*v)[5], &t.at_argmax) ||
             !absl::SimpleAtod((*v)[6], &t.max_rel_sim_gap) ||
             !absl::SimpleAtod((*v)[7], &t.instance_bound)) {
           ThrowIfError(bad_number(file, l));
@@ -554,9 +568,9 @@ void RunMerge(Flags& f, const std::vector<std::string>& paths) {
             absl::StrSplit(file.lines[l], absl::MaxSplits(',', 1));
         std::size_t i = 0;
         if (!absl::SimpleAtoi(kv.first, &i) || i >= rows.size() || seen[i]) {
-          ThrowIfError(absl::InvalidArgumentError(absl::StrCat(
-              where(file, l), ": the index must be a position of m, once (got \"", kv.first,
-              "\")")));
+          ThrowIfError(absl::InvalidArgumentError(
+              absl::StrCat(where(file, l), ": the index must be a position of m, once (got \"",
+                           kv.first, "\")")));
         }
         seen[i] = true;
         rows[i] = kv.second;
@@ -565,8 +579,8 @@ void RunMerge(Flags& f, const std::vector<std::string>& paths) {
     std::string csv = kTspHeader;
     for (std::size_t i = 0; i < rows.size(); ++i) {
       if (!seen[i]) {
-        ThrowIfError(absl::InvalidArgumentError(absl::StrCat("merge: tsp row ", i, " (m=",
-                                                             f.tsp_m[i], ") is missing")));
+        ThrowIfError(absl::InvalidArgumentError(
+            absl::StrCat("merge: tsp row ", i, " (m=", f.tsp_m[i], ") is missing")));
       }
       absl::StrAppend(&csv, rows[i], "\n");
     }
@@ -601,15 +615,22 @@ void RunPlan(Flags& f) {
   plot.log_y = true;
   const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
   const Progress progress = MakeProgress("plan");
-  const std::size_t total = f.plan_spreads.size() * f.plan_n.size() +
-                            2 * f.quality_n.size();
+  const std::size_t total = f.plan_spreads.size() * f.plan_n.size() + 2 * f.quality_n.size();
   std::size_t done = 0;
   for (std::size_t si = 0; si < f.plan_spreads.size(); ++si) {
     const double u_max = o.u_min + f.plan_spreads[si];
     PlotSeries given{absl::StrFormat("given, u_max - u_min = %g", f.plan_spreads[si]),
-                     colours[si % 6], {}, {}, {}, false};
+                     colours[si % 6],
+                     {},
+                     {},
+                     {},
+                     false};
     PlotSeries nn{absl::StrFormat("nearest neighbour, u_max - u_min = %g", f.plan_spreads[si]),
-                  colours[si % 6], {}, {}, {}, true};
+                  colours[si % 6],
+                  {},
+                  {},
+                  {},
+                  true};
     for (std::size_t n : f.plan_n) {
       double lg = 0.0, ln = 0.0, sg = 0.0, sn = 0.0, secs = 0.0;
       std::size_t better = 0;
@@ -650,8 +671,9 @@ void RunPlan(Flags& f) {
     plot.series.push_back(std::move(given));
     plot.series.push_back(std::move(nn));
   }
-  std::string quality = "n,pursuers,u_min,u_max,trials,mean_heuristic_over_exact,"
-                        "max_heuristic_over_exact,heuristic_optimal_trials\n";
+  std::string quality =
+      "n,pursuers,u_min,u_max,trials,mean_heuristic_over_exact,"
+      "max_heuristic_over_exact,heuristic_optimal_trials\n";
   const double u_max = o.u_max;
   for (std::size_t k = 1; k <= 2; ++k) {
     for (std::size_t n : f.quality_n) {
@@ -687,8 +709,8 @@ void RunPlan(Flags& f) {
 
 void RegisterExperimentCommands(CLI::App& app) {
   static Flags sims, bound, tsp, plan, crossover;
-  CLI::App* exp = app.add_subcommand(
-      "experiment", "the paper's Monte Carlo experiments, as CSV + SVG files");
+  CLI::App* exp =
+      app.add_subcommand("experiment", "the paper's Monte Carlo experiments, as CSV + SVG files");
   exp->require_subcommand(1);
 
   CLI::App* s = exp->add_subcommand(
@@ -705,14 +727,15 @@ void RegisterExperimentCommands(CLI::App& app) {
                 "SEQ_GREC's maximum cooperation passes (the paper's two iterations)")
       ->capture_default_str();
   s->add_option("--shard", sims.shard,
-                 "compute only shard I of N (I/N, 0-based) into sims.shard-I-of-N.csv; "
-                 "join the shards with `experiment merge`");
+                "compute only shard I of N (I/N, 0-based) into sims.shard-I-of-N.csv; "
+                "join the shards with `experiment merge`");
   s->callback([] { RunSims(sims); });
 
   crossover.options.n_max = 40;
-  CLI::App* x = exp->add_subcommand(
-      "crossover", "the sims sweep over speed ranges and sides: where SEQ_GREC beats "
-                   "RANDOM_SAMPLING, where GREEDY beats SEQ_GREC (crossover.csv, .svg)");
+  CLI::App* x =
+      exp->add_subcommand("crossover",
+                          "the sims sweep over speed ranges and sides: where SEQ_GREC beats "
+                          "RANDOM_SAMPLING, where GREEDY beats SEQ_GREC (crossover.csv, .svg)");
   x->add_option("--speeds", crossover.speeds, "speed ranges U_MIN:U_MAX")->capture_default_str();
   x->add_option("--sides", crossover.sides,
                 "sides of the square (the model is scale-invariant: every side gives the same "
@@ -741,10 +764,8 @@ void RegisterExperimentCommands(CLI::App& app) {
   CLI::App* u = exp->add_subcommand(
       "upperbound", "capture-tour time with n_max uniform at random vs the upper bound");
   AddCommon(u, bound);
-  u->add_option("--delta-x", bound.options.delta_x, "the theorem's Delta x")
-      ->capture_default_str();
-  u->add_option("--delta-y", bound.options.delta_y, "the theorem's Delta y")
-      ->capture_default_str();
+  u->add_option("--delta-x", bound.options.delta_x, "the theorem's Delta x")->capture_default_str();
+  u->add_option("--delta-y", bound.options.delta_y, "the theorem's Delta y")->capture_default_str();
   u->add_option("--area-max", bound.options.area_max,
                 "the theorem's A_max for the fixed-choice bound (0: side^2)")
       ->capture_default_str();
@@ -754,35 +775,33 @@ void RegisterExperimentCommands(CLI::App& app) {
   u->add_option("--kicks", bound.options.kicks_per_point, "EMHP kicks per point")
       ->capture_default_str();
   u->add_option("--shard", bound.shard,
-                 "compute only shard I of N (I/N) into upperbound.shard-I-of-N.csv");
+                "compute only shard I of N (I/N) into upperbound.shard-I-of-N.csv");
   u->callback([] { RunUpperBound(bound); });
 
   CLI::App* t = exp->add_subcommand(
       "tsp", "EMHP heuristic: length / sqrt(m A) and time on uniform points (A = 1)");
   t->add_option("--m", tsp.tsp_m, "numbers of points")->capture_default_str();
-  t->add_option("--kicks", tsp.options.kicks_per_point, "kicks per point")
-      ->capture_default_str();
+  t->add_option("--kicks", tsp.options.kicks_per_point, "kicks per point")->capture_default_str();
   t->add_option("--seed", tsp.options.seed, "random seed")->capture_default_str();
   t->add_option("--out-dir", tsp.out_dir, "directory for tsp.csv")->capture_default_str();
-  t->add_option("--shard", tsp.shard,
-                 "compute only shard I of N (I/N) into tsp.shard-I-of-N.csv");
+  t->add_option("--shard", tsp.shard, "compute only shard I of N (I/N) into tsp.shard-I-of-N.csv");
   t->callback([] { RunTsp(tsp); });
 
   static Flags merge;
   static std::vector<std::string> merge_files;
   CLI::App* mg = exp->add_subcommand(
       "merge", "join the shard files of one sweep into the files the unsharded run writes");
-  mg->add_option("files", merge_files, "every shard file of the sweep (any order)")
-      ->required();
+  mg->add_option("files", merge_files, "every shard file of the sweep (any order)")->required();
   mg->add_option("--out-dir", merge.out_dir, "directory for the merged CSV and SVG files")
       ->capture_default_str();
   mg->callback([] { RunMerge(merge, merge_files); });
   plan.options.u_min = 0.2;
   plan.options.u_max = 0.5;
   plan.options.side = 100.0;
-  CLI::App* pl = exp->add_subcommand(
-      "plan", "PlanCapture: savings over the given and nearest-neighbour orders; "
-              "HEURISTIC vs EXACT");
+  CLI::App* pl =
+      exp->add_subcommand("plan",
+                          "PlanCapture: savings over the given and nearest-neighbour orders; "
+                          "HEURISTIC vs EXACT");
   pl->add_option("--n", plan.plan_n, "numbers of evaders for the savings table")
       ->capture_default_str();
   pl->add_option("--spreads", plan.plan_spreads, "values of u_max - u_min (from --u-min)")

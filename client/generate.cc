@@ -12,9 +12,7 @@ namespace evasion::cli {
 namespace {
 
 // 53 high bits of one draw -> [0, 1), exactly representable, identical on every platform.
-double Uniform01(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
+double Uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 double RoundMicro(double v) { return std::round(v * 1e6) / 1e6; }
 
@@ -30,8 +28,8 @@ absl::StatusOr<v1::ComputeStrategyRequest> GenerateRequest(const GenerateOptions
         absl::StrCat("--n must be in [1, ", kMaxGenerateN, "] (got ", options.n, ")"));
   }
   if (!(options.side > 0.0 && options.side <= kMaxGenerateSide)) {
-    return absl::InvalidArgumentError(absl::StrCat("--side must be in (0, ", kMaxGenerateSide,
-                                                   "] (got ", options.side, ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("--side must be in (0, ", kMaxGenerateSide, "] (got ", options.side, ")"));
   }
   if (absl::Status s = ValidateSpeedRange(options.u_min, options.u_max); !s.ok()) return s;
 

@@ -26,7 +26,7 @@ namespace evasion::cli {
 namespace {
 
 struct GlobalFlags {
-  std::string server;  // empty: in-process
+  std::string server;                                 // empty: in-process
   std::string tls_ca, tls_cert, tls_key, token_file;  // remote calls only
   double timeout = 30.0;
   std::string format = "json";
@@ -47,8 +47,8 @@ absl::Status CheckFlags(const GlobalFlags& flags) {
 
 absl::StatusOr<RemoteTarget> Remote(const GlobalFlags& flags) {
   absl::StatusOr<RemoteTarget> target =
-      LoadRemoteTarget(flags.server, flags.tls_ca, flags.tls_cert, flags.tls_key,
-                       flags.token_file, std::getenv("EVASION_TOKEN"));
+      LoadRemoteTarget(flags.server, flags.tls_ca, flags.tls_cert, flags.tls_key, flags.token_file,
+                       std::getenv("EVASION_TOKEN"));
   if (target.ok()) target->lb_policy = flags.lb;
   return target;
 }
@@ -79,8 +79,8 @@ absl::Status RunRpc(const GlobalFlags& flags, const std::string& input,
   if (!backend.ok()) return backend.status();
   absl::StatusOr<Response> response = ((**backend).*method)(request);
   if (!response.ok()) return response.status();
-  const std::string out = flags.format == "table" ? TableFor(*response)
-                                                  : Json(*response, flags.pretty);
+  const std::string out =
+      flags.format == "table" ? TableFor(*response) : Json(*response, flags.pretty);
   return WriteOutput("-", out);
 }
 
@@ -127,8 +127,8 @@ absl::Status RunGenerate(const GlobalFlags& flags, GenerateFlags g) {
   return WriteOutput(g.out, Json(*request, flags.pretty));
 }
 
-absl::Status RunRender(const GlobalFlags& flags, const std::string& input,
-                       const std::string& out, const std::string& y_scale) {
+absl::Status RunRender(const GlobalFlags& flags, const std::string& input, const std::string& out,
+                       const std::string& y_scale) {
   if (absl::Status s = CheckFlags(flags); !s.ok()) return s;
   absl::StatusOr<std::string> text = ReadInput(input);
   if (!text.ok()) return text.status();
@@ -226,12 +226,11 @@ int Main(int argc, char** argv) {
       ->capture_default_str();
   generate->add_option("--side", gen.options.side, "side of the square [0, side]^2")
       ->capture_default_str();
-  generate->add_option("--u-min", gen.options.u_min, "minimum evader speed")
-      ->capture_default_str();
-  generate->add_option("--u-max", gen.options.u_max, "maximum evader speed")
-      ->capture_default_str();
-  generate->add_option("--algorithm", gen.algorithm,
-                       "exact | seq-grec | greedy | random-sampling | exhaustive")
+  generate->add_option("--u-min", gen.options.u_min, "minimum evader speed")->capture_default_str();
+  generate->add_option("--u-max", gen.options.u_max, "maximum evader speed")->capture_default_str();
+  generate
+      ->add_option("--algorithm", gen.algorithm,
+                   "exact | seq-grec | greedy | random-sampling | exhaustive")
       ->capture_default_str();
   generate->add_option("--pursuit", gen.pursuit, "manhattan | euclidean")->capture_default_str();
   generate->add_option("--out,-o", gen.out, "output file, or - for stdout")->capture_default_str();
@@ -245,9 +244,10 @@ int Main(int argc, char** argv) {
       "tracks, intercepts; each pursuer of a plan in its own colour)");
   CLI::Option* render_in =
       render->add_option("--input,-i", render_input, "ComputeStrategyRequest JSON, or -");
-  render->add_option("--figure", render_figure,
-                     "instead of --input: fig2, the paper's Fig. 2 (where two evaders "
-                     "cooperate, from the closed forms; --u-min, --u-max)")
+  render
+      ->add_option("--figure", render_figure,
+                   "instead of --input: fig2, the paper's Fig. 2 (where two evaders "
+                   "cooperate, from the closed forms; --u-min, --u-max)")
       ->check(CLI::IsMember({"fig2"}))
       ->excludes(render_in);
   render->add_option("--u-min", fig2.u_min, "with --figure fig2: minimum speed")
@@ -255,8 +255,9 @@ int Main(int argc, char** argv) {
   render->add_option("--u-max", fig2.u_max, "with --figure fig2: maximum speed")
       ->capture_default_str();
   render->add_option("--out,-o", render_out, "SVG file to write, or - for stdout")->required();
-  render->add_option("--y-scale", render_y_scale,
-                     "linear, or symlog for captures that grow exponentially with n")
+  render
+      ->add_option("--y-scale", render_y_scale,
+                   "linear, or symlog for captures that grow exponentially with n")
       ->check(CLI::IsMember({"linear", "symlog"}));
   render->callback([&] {
     action = [&]() -> absl::Status {

@@ -7,12 +7,12 @@
 #include <cstdio>
 #include <optional>
 #include <sstream>
-#include "absl/strings/string_view.h"
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "absl/strings/string_view.h"
 #include "absl/strings/strip.h"
 #include "api/json.h"
 #include "client/table.h"
@@ -32,7 +32,8 @@ absl::StatusOr<std::vector<Point>> ParseJsonPoints(const std::string& text) {
   const auto status = google::protobuf::util::JsonStringToMessage(text, &root);
   if (!status.ok()) {
     return absl::InvalidArgumentError(
-        absl::StrCat("--input is not valid JSON: ", std::string(status.message().data(), status.message().size())));
+        absl::StrCat("--input is not valid JSON: ",
+                     std::string(status.message().data(), status.message().size())));
   }
   // "points"; "evaders" is accepted too, so `evasion generate` output can be piped in.
   const char* key = root.fields().contains("points") ? "points" : "evaders";
@@ -94,9 +95,9 @@ absl::StatusOr<std::vector<Point>> ParseTsplib(const std::string& text) {
       if (key == "DIMENSION") {
         int64_t d = 0;
         if (!absl::SimpleAtoi(value, &d) || d < 1) {
-          return absl::InvalidArgumentError(absl::StrCat(
-              "TSPLIB DIMENSION must be a positive integer (got '", value, "', line ", line_no,
-              ")"));
+          return absl::InvalidArgumentError(
+              absl::StrCat("TSPLIB DIMENSION must be a positive integer (got '", value, "', line ",
+                           line_no, ")"));
         }
         dimension = d;
       }
@@ -107,10 +108,10 @@ absl::StatusOr<std::vector<Point>> ParseTsplib(const std::string& text) {
         absl::StrSplit(s, absl::ByAnyChar(" \t"), absl::SkipEmpty());
     double x = 0, y = 0;
     int64_t id = 0;
-    if (parts.size() != 3 || !absl::SimpleAtoi(parts[0], &id) ||
-        !absl::SimpleAtod(parts[1], &x) || !absl::SimpleAtod(parts[2], &y)) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "TSPLIB NODE_COORD_SECTION line ", line_no, " must be 'id x y' (got '", s, "')"));
+    if (parts.size() != 3 || !absl::SimpleAtoi(parts[0], &id) || !absl::SimpleAtod(parts[1], &x) ||
+        !absl::SimpleAtod(parts[2], &y)) {
+      return absl::InvalidArgumentError(absl::StrCat("TSPLIB NODE_COORD_SECTION line ", line_no,
+                                                     " must be 'id x y' (got '", s, "')"));
     }
     pts.push_back({x, y});
   }
@@ -118,9 +119,8 @@ absl::StatusOr<std::vector<Point>> ParseTsplib(const std::string& text) {
     return absl::InvalidArgumentError("TSPLIB input has no NODE_COORD_SECTION");
   }
   if (dimension && *dimension != static_cast<int64_t>(pts.size())) {
-    return absl::InvalidArgumentError(absl::StrCat("TSPLIB DIMENSION is ", *dimension,
-                                                   " but NODE_COORD_SECTION has ", pts.size(),
-                                                   " nodes"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "TSPLIB DIMENSION is ", *dimension, " but NODE_COORD_SECTION has ", pts.size(), " nodes"));
   }
   return pts;
 }
@@ -226,18 +226,18 @@ absl::Status RunPath(const PathFlags& f, const std::string& format, bool pretty)
     }
     out += FormatTable(order);
   } else {
-    out = api::JsonObject(pretty ? api::JsonObject::Style::kPretty
-                                 : api::JsonObject::Style::kCompact)
-              .AddIntegers("order", path->order)
-              .AddDouble("length", length)
-              .AddDouble("length_over_sqrt_mA", ratio)
-              .AddDouble("lemma41_bound", lemma41)
-              .AddDouble("seconds", seconds, 10)
-              .Add("m", static_cast<int64_t>(m))
-              .Add("kicks", static_cast<int64_t>(path->kicks))
-              .Add("optimal", path->optimal)
-              .Finish() +
-          "\n";
+    out =
+        api::JsonObject(pretty ? api::JsonObject::Style::kPretty : api::JsonObject::Style::kCompact)
+            .AddIntegers("order", path->order)
+            .AddDouble("length", length)
+            .AddDouble("length_over_sqrt_mA", ratio)
+            .AddDouble("lemma41_bound", lemma41)
+            .AddDouble("seconds", seconds, 10)
+            .Add("m", static_cast<int64_t>(m))
+            .Add("kicks", static_cast<int64_t>(path->kicks))
+            .Add("optimal", path->optimal)
+            .Finish() +
+        "\n";
   }
   return WriteOutput("-", out);
 }

@@ -17,11 +17,11 @@ namespace {
 
 constexpr double kWidth = 1000.0;
 constexpr double kHeight = 720.0;
-constexpr double kLeft = 80.0;     // room for y tick labels
-constexpr double kRight = 260.0;   // legend column
+constexpr double kLeft = 80.0;    // room for y tick labels
+constexpr double kRight = 260.0;  // legend column
 constexpr double kTop = 30.0;
-constexpr double kBottom = 50.0;   // room for x tick labels
-constexpr int kMaxLabels = 60;     // number the intercepts only when readable
+constexpr double kBottom = 50.0;  // room for x tick labels
+constexpr int kMaxLabels = 60;    // number the intercepts only when readable
 constexpr int kTicks = 5;
 
 std::string F(double v) {
@@ -49,11 +49,20 @@ std::string Escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -171,13 +180,12 @@ class Frame {
 // The document's start: XML declaration, the <svg> element of `w` x `h` with its font
 // size, its title (already escaped), a white page.
 std::string SvgStart(double w, double h, int font_size, const std::string& title) {
-  return absl::StrCat(
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 ", F(w), " ", F(h),
-      "\" width=\"", F(w), "\" height=\"", F(h),
-      "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"", font_size, "\">\n",
-      "<title>", title, "</title>\n", "<rect x=\"0\" y=\"0\" width=\"", F(w),
-      "\" height=\"", F(h), "\" fill=\"white\"/>\n");
+  return absl::StrCat("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
+                      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 ", F(w), " ", F(h),
+                      "\" width=\"", F(w), "\" height=\"", F(h),
+                      "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"", font_size,
+                      "\">\n", "<title>", title, "</title>\n", "<rect x=\"0\" y=\"0\" width=\"",
+                      F(w), "\" height=\"", F(h), "\" fill=\"white\"/>\n");
 }
 std::string SvgStart(const std::string& title) { return SvgStart(kWidth, kHeight, 13, title); }
 
@@ -188,9 +196,8 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
                                       const RenderOptions& options) {
   const int n = request.evaders_size();
   if (response.intercepts_size() != n) {
-    return absl::InvalidArgumentError(absl::StrCat("render: response has ",
-                                                   response.intercepts_size(),
-                                                   " intercepts for ", n, " evaders"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "render: response has ", response.intercepts_size(), " intercepts for ", n, " evaders"));
   }
   Frame frame(options.symlog_y);
   frame.Threshold(request.pursuer());
@@ -202,9 +209,8 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
     }
     const v1::Intercept& c = response.intercepts(i);
     if (c.evader_index() >= static_cast<uint32_t>(n)) {
-      return absl::InvalidArgumentError(absl::StrCat("render: intercepts[", i,
-                                                     "].evader_index ", c.evader_index(),
-                                                     " is not below ", n));
+      return absl::InvalidArgumentError(absl::StrCat("render: intercepts[", i, "].evader_index ",
+                                                     c.evader_index(), " is not below ", n));
     }
     if (absl::Status s = frame.Add(c.point(), absl::StrCat("intercepts[", i, "].point")); !s.ok()) {
       return s;
@@ -225,13 +231,13 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
   const double fx0 = X(xr.lo), fx1 = X(xr.hi);
   const double fy0 = frame.top(), fy1 = frame.bottom();  // top and bottom of the frame
   svg += absl::StrCat("<g class=\"axes\" stroke=\"#999\" fill=\"none\">\n<rect x=\"", F(fx0),
-                      "\" y=\"", F(fy0), "\" width=\"", F(fx1 - fx0), "\" height=\"",
-                      F(fy1 - fy0), "\"/>\n</g>\n<g class=\"ticks\" fill=\"#555\" font-size=\"11\">\n");
+                      "\" y=\"", F(fy0), "\" width=\"", F(fx1 - fx0), "\" height=\"", F(fy1 - fy0),
+                      "\"/>\n</g>\n<g class=\"ticks\" fill=\"#555\" font-size=\"11\">\n");
   for (double x : NiceTicks(xr)) {
-    svg += absl::StrCat("<line x1=\"", F(X(x)), "\" y1=\"", F(fy1), "\" x2=\"", F(X(x)),
-                        "\" y2=\"", F(fy1 + 5), "\" stroke=\"#999\"/>\n");
-    svg += absl::StrCat("<text x=\"", F(X(x)), "\" y=\"", F(fy1 + 18),
-                        "\" text-anchor=\"middle\">", Escape(G(x, 4)), "</text>\n");
+    svg += absl::StrCat("<line x1=\"", F(X(x)), "\" y1=\"", F(fy1), "\" x2=\"", F(X(x)), "\" y2=\"",
+                        F(fy1 + 5), "\" stroke=\"#999\"/>\n");
+    svg += absl::StrCat("<text x=\"", F(X(x)), "\" y=\"", F(fy1 + 18), "\" text-anchor=\"middle\">",
+                        Escape(G(x, 4)), "</text>\n");
   }
   std::vector<double> yticks;
   if (options.symlog_y) {
@@ -250,8 +256,8 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
   for (double y : yticks) {
     svg += absl::StrCat("<line x1=\"", F(fx0 - 5), "\" y1=\"", F(Y(y)), "\" x2=\"", F(fx0),
                         "\" y2=\"", F(Y(y)), "\" stroke=\"#999\"/>\n");
-    svg += absl::StrCat("<text x=\"", F(fx0 - 8), "\" y=\"", F(Y(y) + 4),
-                        "\" text-anchor=\"end\">", Escape(G(y, 4)), "</text>\n");
+    svg += absl::StrCat("<text x=\"", F(fx0 - 8), "\" y=\"", F(Y(y) + 4), "\" text-anchor=\"end\">",
+                        Escape(G(y, 4)), "</text>\n");
   }
   svg += absl::StrCat("<text x=\"", F((fx0 + fx1) / 2), "\" y=\"", F(kHeight - 12),
                       "\" text-anchor=\"middle\">x</text>\n");
@@ -263,15 +269,14 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
   for (const v1::Intercept& c : response.intercepts()) {
     const v1::Point& e = request.evaders(static_cast<int>(c.evader_index()));
     svg += absl::StrCat("<line class=\"track\" x1=\"", F(X(e.x())), "\" y1=\"", F(Y(e.y())),
-                        "\" x2=\"", F(X(c.point().x())), "\" y2=\"", F(Y(c.point().y())),
-                        "\"/>\n");
+                        "\" x2=\"", F(X(c.point().x())), "\" y2=\"", F(Y(c.point().y())), "\"/>\n");
   }
   svg += "</g>\n<g class=\"evader-starts\" fill=\"#4a7ab5\">\n";
   for (int i = 0; i < n; ++i) {
     const v1::Point& e = request.evaders(i);
     svg += absl::StrCat("<circle class=\"evader-start\" cx=\"", F(X(e.x())), "\" cy=\"",
-                        F(Y(e.y())), "\" r=\"3\"><title>E", i + 1, " starts at (", G(e.x()),
-                        ", ", G(e.y()), ")</title></circle>\n");
+                        F(Y(e.y())), "\" r=\"3\"><title>E", i + 1, " starts at (", G(e.x()), ", ",
+                        G(e.y()), ")</title></circle>\n");
   }
   svg += "</g>\n";
 
@@ -288,11 +293,11 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
   svg += absl::StrCat("<polyline class=\"pursuer-path\" points=\"", points,
                       "\" fill=\"none\" stroke=\"#c0392b\" stroke-width=\"2\" "
                       "stroke-linejoin=\"round\"/>\n");
-  svg += absl::StrCat("<rect class=\"pursuer-start\" x=\"", F(X(request.pursuer().x()) - 5),
-                      "\" y=\"", F(Y(request.pursuer().y()) - 5),
-                      "\" width=\"10\" height=\"10\" fill=\"#c0392b\"><title>pursuer starts at (",
-                      G(request.pursuer().x()), ", ", G(request.pursuer().y()),
-                      ")</title></rect>\n");
+  svg +=
+      absl::StrCat("<rect class=\"pursuer-start\" x=\"", F(X(request.pursuer().x()) - 5), "\" y=\"",
+                   F(Y(request.pursuer().y()) - 5),
+                   "\" width=\"10\" height=\"10\" fill=\"#c0392b\"><title>pursuer starts at (",
+                   G(request.pursuer().x()), ", ", G(request.pursuer().y()), ")</title></rect>\n");
 
   // Intercepts, numbered in capture order.
   svg += "<g class=\"intercepts\">\n";
@@ -301,13 +306,13 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
     ++k;
     const double cx = X(c.point().x()), cy = Y(c.point().y());
     svg += absl::StrCat("<circle class=\"intercept\" cx=\"", F(cx), "\" cy=\"", F(cy),
-                        "\" r=\"5\" fill=\"#f39c12\" stroke=\"#7f4b00\"><title>capture ", k,
-                        ": E", c.evader_index() + 1, " at t=", G(c.time(), 10), ", speed ",
-                        G(c.speed()), ", (", G(c.point().x()), ", ", G(c.point().y()), "), ",
+                        "\" r=\"5\" fill=\"#f39c12\" stroke=\"#7f4b00\"><title>capture ", k, ": E",
+                        c.evader_index() + 1, " at t=", G(c.time(), 10), ", speed ", G(c.speed()),
+                        ", (", G(c.point().x()), ", ", G(c.point().y()), "), ",
                         c.above() ? "from below" : "from above", "</title></circle>\n");
     if (n <= kMaxLabels) {
-      svg += absl::StrCat("<text class=\"intercept-label\" x=\"", F(cx + 7), "\" y=\"",
-                          F(cy - 7), "\" font-size=\"12\" fill=\"#7f4b00\">", k, "</text>\n");
+      svg += absl::StrCat("<text class=\"intercept-label\" x=\"", F(cx + 7), "\" y=\"", F(cy - 7),
+                          "\" font-size=\"12\" fill=\"#7f4b00\">", k, "</text>\n");
     }
   }
   svg += "</g>\n";
@@ -326,11 +331,10 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
   line(absl::StrCat("algorithm: ", Name(response.algorithm_used()),
                     response.proven_optimal() ? " (optimal)" : ""));
   line(absl::StrCat("pursuit: ", Name(response.pursuit())));
-  line(absl::StrCat("evaders: ", n, ", speeds in [", G(request.u_min()), ", ",
-                    G(request.u_max()), "]"));
+  line(absl::StrCat("evaders: ", n, ", speeds in [", G(request.u_min()), ", ", G(request.u_max()),
+                    "]"));
   if (options.symlog_y) {
-    line(absl::StrCat("y: symlog, linear to ±", G(c, 3)),
-         " font-style=\"italic\" fill=\"#666\"");
+    line(absl::StrCat("y: symlog, linear to ±", G(c, 3)), " font-style=\"italic\" fill=\"#666\"");
   } else if (!frame.equal()) {
     line("x and y scaled separately", " font-style=\"italic\" fill=\"#666\"");
   }
@@ -347,7 +351,8 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
   key(absl::StrCat("<line x1=\"", F(lx), "\" y1=\"", F(ly), "\" x2=\"", F(lx + 18), "\" y2=\"",
                    F(ly), "\" stroke=\"#c0392b\" stroke-width=\"2\"/>\n"),
       euclidean ? "pursuer path (straight)" : "pursuer path (X then Y)");
-  key(absl::StrCat("<circle cx=\"", F(lx + 8), "\" cy=\"", F(ly), "\" r=\"3\" fill=\"#4a7ab5\"/>\n"),
+  key(absl::StrCat("<circle cx=\"", F(lx + 8), "\" cy=\"", F(ly),
+                   "\" r=\"3\" fill=\"#4a7ab5\"/>\n"),
       "evader start");
   key(absl::StrCat("<line x1=\"", F(lx), "\" y1=\"", F(ly), "\" x2=\"", F(lx + 18), "\" y2=\"",
                    F(ly), "\" stroke=\"#4a7ab5\" stroke-dasharray=\"4 3\"/>\n"),
@@ -387,19 +392,17 @@ std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows, const Experime
       "argmax_tour_sd,n_max_star,bound_star,n_max_argmax,bound_argmax,max_rel_sim_gap,"
       "instance_bound_mean,instance_bound_sd,trials_over_instance_bound,u_min,u_max,side,"
       "area_max,area_min,delta_x,delta_y,kicks,trials,seed\n";
-  const std::string params =
-      absl::StrCat(Roundtrip(o.u_min), ",", Roundtrip(o.u_max), ",", Roundtrip(o.side), ",",
-                   Roundtrip(o.AreaMax()), ",", Roundtrip(o.AreaMin()), ",", Roundtrip(o.delta_x), ",",
-                   Roundtrip(o.delta_y), ",", Roundtrip(o.kicks_per_point), ",", o.trials, ",",
-                   o.seed);
+  const std::string params = absl::StrCat(
+      Roundtrip(o.u_min), ",", Roundtrip(o.u_max), ",", Roundtrip(o.side), ",",
+      Roundtrip(o.AreaMax()), ",", Roundtrip(o.AreaMin()), ",", Roundtrip(o.delta_x), ",",
+      Roundtrip(o.delta_y), ",", Roundtrip(o.kicks_per_point), ",", o.trials, ",", o.seed);
   for (const UpperBoundRow& r : rows) {
     absl::StrAppend(&out, r.n, ",", G(r.mean_nmax, 10), ",", G(r.random_nmax.mean, 10), ",",
                     G(r.random_nmax.sd, 10), ",", G(r.at_star.mean, 10), ",", G(r.at_star.sd, 10),
                     ",", G(r.at_argmax.mean, 10), ",", G(r.at_argmax.sd, 10), ",", r.n_max_star,
                     ",", G(r.bound_star, 10), ",", r.n_max_argmax, ",", G(r.bound_argmax, 10), ",",
                     absl::StrFormat("%.3g", r.max_rel_sim_gap), ",", G(r.instance_bound.mean, 10),
-                    ",", G(r.instance_bound.sd, 10), ",", r.over_instance_bound, ",", params,
-                    "\n");
+                    ",", G(r.instance_bound.sd, 10), ",", r.over_instance_bound, ",", params, "\n");
   }
   return out;
 }
@@ -436,8 +439,8 @@ std::string CrossoverCsv(const std::vector<CrossoverCell>& cells, const Experime
   for (const CrossoverCell& c : cells) {
     const SimsRow& r = c.row;
     const double e = r.exact.mean;
-    absl::StrAppend(&out, Roundtrip(c.side), ",", Roundtrip(c.u_min), ",", Roundtrip(c.u_max),
-                    ",", r.n, ",", absl::StrFormat("%.6f", r.seq_grec.mean / e), ",",
+    absl::StrAppend(&out, Roundtrip(c.side), ",", Roundtrip(c.u_min), ",", Roundtrip(c.u_max), ",",
+                    r.n, ",", absl::StrFormat("%.6f", r.seq_grec.mean / e), ",",
                     absl::StrFormat("%.6f", r.random_sampling.mean / e), ",",
                     absl::StrFormat("%.6f", r.greedy.mean / e), ",", r.seq_grec_optimal, ",",
                     r.random_sampling_optimal, ",", r.greedy_optimal, ",", SeqVsRandom(r), ",",
@@ -459,12 +462,13 @@ std::string CrossoverSvg(const std::vector<CrossoverCell>& cells, const Experime
   const double L = 190, T = 60, cw = 26, ch = 24;
   const double W = L + cw * static_cast<double>(ns.size()) + 30;
   const double H = T + ch * static_cast<double>(rows.size()) + 120;
-  const std::string title = absl::StrFormat(
-      "Where SEQ_GREC beats RANDOM_SAMPLING (mean total, %u trials, %s pursuit)", o.trials,
-      o.pursuit == Pursuit::kManhattan ? "Manhattan" : "Euclidean");
+  const std::string title =
+      absl::StrFormat("Where SEQ_GREC beats RANDOM_SAMPLING (mean total, %u trials, %s pursuit)",
+                      o.trials, o.pursuit == Pursuit::kManhattan ? "Manhattan" : "Euclidean");
   std::string svg = SvgStart(W, H, 12, Escape(title));
-  absl::StrAppend(&svg, "<text x=\"", F(W / 2), "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">",
-                  Escape(title), "</text>\n");
+  absl::StrAppend(&svg, "<text x=\"", F(W / 2),
+                  "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">", Escape(title),
+                  "</text>\n");
   for (std::size_t j = 0; j < ns.size(); ++j) {
     absl::StrAppend(&svg, "<text x=\"", F(L + cw * (j + 0.5)), "\" y=\"", F(T - 6),
                     "\" text-anchor=\"middle\">", ns[j], "</text>\n");
@@ -474,8 +478,8 @@ std::string CrossoverSvg(const std::vector<CrossoverCell>& cells, const Experime
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto [side, u_min, u_max] = rows[i];
     absl::StrAppend(&svg, "<text x=\"", F(L - 8), "\" y=\"", F(T + ch * (i + 0.5) + 4),
-                    "\" text-anchor=\"end\">u in [", G(u_min), ", ", G(u_max), "], side ",
-                    G(side), "</text>\n");
+                    "\" text-anchor=\"end\">u in [", G(u_min), ", ", G(u_max), "], side ", G(side),
+                    "</text>\n");
   }
   for (const CrossoverCell& c : cells) {
     const std::size_t i =
@@ -483,8 +487,9 @@ std::string CrossoverSvg(const std::vector<CrossoverCell>& cells, const Experime
         rows.begin();
     const std::size_t j = std::find(ns.begin(), ns.end(), c.row.n) - ns.begin();
     const std::string who = SeqVsRandom(c.row);
-    const char* fill = who == "seq_grec" ? "#1f77b4" : who == "random_sampling" ? "#ff7f0e"
-                                                                                : "#bbbbbb";
+    const char* fill = who == "seq_grec"          ? "#1f77b4"
+                       : who == "random_sampling" ? "#ff7f0e"
+                                                  : "#bbbbbb";
     const double x = L + cw * j, y = T + ch * i, e = c.row.exact.mean;
     absl::StrAppend(
         &svg, "<rect class=\"cell ", who, "\" x=\"", F(x), "\" y=\"", F(y), "\" width=\"",
@@ -495,8 +500,8 @@ std::string CrossoverSvg(const std::vector<CrossoverCell>& cells, const Experime
                         100 * c.row.greedy.mean / e),
         "</title></rect>\n");
     if (GreedyVsSeq(c.row) == "greedy") {
-      absl::StrAppend(&svg, "<circle class=\"greedy-ahead\" cx=\"", F(x + (cw - 2) / 2),
-                      "\" cy=\"", F(y + (ch - 2) / 2), "\" r=\"4\" fill=\"black\"/>\n");
+      absl::StrAppend(&svg, "<circle class=\"greedy-ahead\" cx=\"", F(x + (cw - 2) / 2), "\" cy=\"",
+                      F(y + (ch - 2) / 2), "\" r=\"4\" fill=\"black\"/>\n");
     }
   }
   const double ly = T + ch * rows.size() + 30;
@@ -505,12 +510,16 @@ std::string CrossoverSvg(const std::vector<CrossoverCell>& cells, const Experime
       {"#ff7f0e", "RANDOM_SAMPLING's mean total is larger"},
       {"#bbbbbb", "equal (relative 1e-9)"}};
   for (int k = 0; k < 3; ++k) {
-    absl::StrAppend(&svg, "<rect x=\"", F(L), "\" y=\"", F(ly + 20 * k - 11), "\" width=\"14\" "
-                    "height=\"14\" fill=\"", keys[k].first, "\"/><text x=\"", F(L + 22),
-                    "\" y=\"", F(ly + 20 * k), "\">", keys[k].second, "</text>\n");
+    absl::StrAppend(&svg, "<rect x=\"", F(L), "\" y=\"", F(ly + 20 * k - 11),
+                    "\" width=\"14\" "
+                    "height=\"14\" fill=\"",
+                    keys[k].first, "\"/><text x=\"", F(L + 22), "\" y=\"", F(ly + 20 * k), "\">",
+                    keys[k].second, "</text>\n");
   }
-  absl::StrAppend(&svg, "<circle cx=\"", F(L + 7), "\" cy=\"", F(ly + 56), "\" r=\"4\" "
-                  "fill=\"black\"/><text x=\"", F(L + 22), "\" y=\"", F(ly + 60),
+  absl::StrAppend(&svg, "<circle cx=\"", F(L + 7), "\" cy=\"", F(ly + 56),
+                  "\" r=\"4\" "
+                  "fill=\"black\"/><text x=\"",
+                  F(L + 22), "\" y=\"", F(ly + 60),
                   "\">GREEDY's mean total is larger than SEQ_GREC's</text>\n</svg>\n");
   return svg;
 }
@@ -526,8 +535,7 @@ absl::StatusOr<std::vector<CooperationCell>> CooperationGrid(const CooperationFi
     return absl::InvalidArgumentError("the y1 and y2 ranges must be finite with min < max");
   }
   if (o.grid < 2 || o.grid > 400) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("grid must be in [2, 400] (got ", o.grid, ")"));
+    return absl::InvalidArgumentError(absl::StrCat("grid must be in [2, 400] (got ", o.grid, ")"));
   }
   std::vector<CooperationCell> cells;
   cells.reserve(static_cast<std::size_t>(o.grid) * o.grid);
@@ -559,8 +567,9 @@ absl::StatusOr<std::string> RenderCooperationFigure(const CooperationFigureOptio
       "The paper's Fig. 2: where two evaders cooperate (u in [%g, %g], dx1 = %g, dx2 = %g)",
       o.u_min, o.u_max, o.dx1, o.dx2);
   std::string svg = SvgStart(W, H, 12, Escape(title));
-  absl::StrAppend(&svg, "<text x=\"", F(W / 2), "\" y=\"24\" text-anchor=\"middle\" font-size=\"14\">",
-                  Escape(title), "</text>\n");
+  absl::StrAppend(&svg, "<text x=\"", F(W / 2),
+                  "\" y=\"24\" text-anchor=\"middle\" font-size=\"14\">", Escape(title),
+                  "</text>\n");
   // Runs of equal cells along y1 as one rect each (keeps the file small).
   const double cw = S / o.grid;
   for (int j = 0; j < o.grid; ++j) {
@@ -570,16 +579,16 @@ absl::StatusOr<std::string> RenderCooperationFigure(const CooperationFigureOptio
       int k = i;
       while (k < o.grid && static_cast<int>((*cells)[j * o.grid + k].decision) == d) ++k;
       absl::StrAppend(&svg, "<rect class=\"", names[d], "\" x=\"", F(L + cw * i), "\" y=\"",
-                      F(T + S - cw * (j + 1)), "\" width=\"", F(cw * (k - i) + 0.3),
-                      "\" height=\"", F(cw + 0.3), "\" fill=\"", fills[d], "\"/>\n");
+                      F(T + S - cw * (j + 1)), "\" width=\"", F(cw * (k - i) + 0.3), "\" height=\"",
+                      F(cw + 0.3), "\" fill=\"", fills[d], "\"/>\n");
       i = k;
     }
   }
   // The lemma's bands in y1: Y - dx1 u_max, Y - dx1 V, Y - dx1 u_min.
   const double v = paper::V(o.u_min, o.u_max);
-  const std::pair<double, const char*> bands[3] = {
-      {-o.dx1 * o.u_max, "y1 = Y - dx1 u_max"}, {-o.dx1 * v, "y1 = Y - dx1 V"},
-      {-o.dx1 * o.u_min, "y1 = Y - dx1 u_min"}};
+  const std::pair<double, const char*> bands[3] = {{-o.dx1 * o.u_max, "y1 = Y - dx1 u_max"},
+                                                   {-o.dx1 * v, "y1 = Y - dx1 V"},
+                                                   {-o.dx1 * o.u_min, "y1 = Y - dx1 u_min"}};
   for (int b = 0; b < 3; ++b) {
     const double y1 = bands[b].first;
     if (y1 <= o.y1_min || y1 >= o.y1_max) continue;
@@ -595,12 +604,13 @@ absl::StatusOr<std::string> RenderCooperationFigure(const CooperationFigureOptio
     const double y1 = o.y1_min + (o.y1_max - o.y1_min) * t / 4;
     const double y2 = o.y2_min + (o.y2_max - o.y2_min) * t / 4;
     absl::StrAppend(&svg, "<text x=\"", F(X(y1)), "\" y=\"", F(T + S + 16),
-                    "\" text-anchor=\"middle\">", G(y1), "</text>\n<text x=\"", F(L - 6),
-                    "\" y=\"", F(Y(y2) + 4), "\" text-anchor=\"end\">", G(y2), "</text>\n");
+                    "\" text-anchor=\"middle\">", G(y1), "</text>\n<text x=\"", F(L - 6), "\" y=\"",
+                    F(Y(y2) + 4), "\" text-anchor=\"end\">", G(y2), "</text>\n");
   }
   absl::StrAppend(&svg, "<text x=\"", F(L + S / 2), "\" y=\"", F(T + S + 36),
                   "\" text-anchor=\"middle\">y1 (E1 starts at (dx1, y1); pursuer at (0, 0))"
-                  "</text>\n<text x=\"", F(18), "\" y=\"", F(T + S / 2),
+                  "</text>\n<text x=\"",
+                  F(18), "\" y=\"", F(T + S / 2),
                   "\" text-anchor=\"middle\" transform=\"rotate(-90 18 ", F(T + S / 2),
                   ")\">y2 (E2 starts at (dx1 + dx2, y2))</text>\n");
   const double lx = L + S + 20;
@@ -610,12 +620,14 @@ absl::StatusOr<std::string> RenderCooperationFigure(const CooperationFigureOptio
       "case 2, Fig. 2 (c): E1 at u_max, E2 at u_min (caught below E1)"};
   for (int k = 0; k < 3; ++k) {
     const double ly = T + 20 + 60 * k;
-    absl::StrAppend(&svg, "<rect x=\"", F(lx), "\" y=\"", F(ly - 11), "\" width=\"14\" "
-                    "height=\"14\" fill=\"", fills[k], "\" stroke=\"#999\"/>\n");
+    absl::StrAppend(&svg, "<rect x=\"", F(lx), "\" y=\"", F(ly - 11),
+                    "\" width=\"14\" "
+                    "height=\"14\" fill=\"",
+                    fills[k], "\" stroke=\"#999\"/>\n");
     // Two lines of text per key.
     const std::string text = keys[k];
-    const std::size_t cut = text.find(':') != std::string::npos && k == 0 ? text.find(':') + 1
-                                                                         : text.find(',') + 1;
+    const std::size_t cut =
+        text.find(':') != std::string::npos && k == 0 ? text.find(':') + 1 : text.find(',') + 1;
     absl::StrAppend(&svg, "<text x=\"", F(lx + 22), "\" y=\"", F(ly), "\">",
                     Escape(text.substr(0, cut)), "</text>\n<text x=\"", F(lx + 22), "\" y=\"",
                     F(ly + 16), "\">", Escape(text.substr(cut + 1)), "</text>\n");
@@ -655,8 +667,9 @@ std::string RenderSvg(const Plot& plot) {
       "viewBox=\"0 0 %.0f %.0f\" font-family=\"sans-serif\" font-size=\"12\">\n"
       "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
       W, H, W, H);
-  absl::StrAppendFormat(&svg, "<text x=\"%.0f\" y=\"22\" font-size=\"15\" text-anchor=\"middle\">%s</text>\n",
-                        (L + W - R) / 2, Escape(plot.title));
+  absl::StrAppendFormat(
+      &svg, "<text x=\"%.0f\" y=\"22\" font-size=\"15\" text-anchor=\"middle\">%s</text>\n",
+      (L + W - R) / 2, Escape(plot.title));
   for (double t : NiceTicks(Range{xlo, xhi})) {
     absl::StrAppendFormat(&svg,
                           "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>"
@@ -692,10 +705,11 @@ std::string RenderSvg(const Plot& plot) {
                           s.color, s.dashed ? " stroke-dasharray=\"6,4\"" : "", pts);
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       if (!s.err.empty() && s.err[i] > 0) {
-        const double lo = plot.log_y ? std::max(s.y[i] - s.err[i], s.y[i] * 1e-3) : s.y[i] - s.err[i];
-        absl::StrAppendFormat(&svg,
-                              "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n",
-                              X(s.x[i]), Y(lo), X(s.x[i]), Y(s.y[i] + s.err[i]), s.color);
+        const double lo =
+            plot.log_y ? std::max(s.y[i] - s.err[i], s.y[i] * 1e-3) : s.y[i] - s.err[i];
+        absl::StrAppendFormat(
+            &svg, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n",
+            X(s.x[i]), Y(lo), X(s.x[i]), Y(s.y[i] + s.err[i]), s.color);
       }
       absl::StrAppendFormat(&svg, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"2.6\" fill=\"%s\"/>\n",
                             X(s.x[i]), Y(s.y[i]), s.color);
@@ -729,8 +743,8 @@ Plot SimsPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& o) {
   plot.x_label = "number of evaders n";
   plot.y_label = "mean total time (log scale)";
   plot.log_y = true;
-  PlotSeries seq = MakeSeries("SEQ_GREC", "#1f77b4"),
-             rs = MakeSeries("RANDOM_SAMPLING", "#ff7f0e"), gr = MakeSeries("GREEDY", "#2ca02c"),
+  PlotSeries seq = MakeSeries("SEQ_GREC", "#1f77b4"), rs = MakeSeries("RANDOM_SAMPLING", "#ff7f0e"),
+             gr = MakeSeries("GREEDY", "#2ca02c"),
              ex = MakeSeries("EXACT (optimum)", "#000000", true);
   for (const SimsRow& r : rows) {
     for (PlotSeries* s : {&seq, &rs, &gr, &ex}) s->x.push_back(r.n);
@@ -769,12 +783,12 @@ Plot UpperBoundPlot(const std::vector<UpperBoundRow>& rows, const ExperimentOpti
 
 Plot SimsRatioPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& o) {
   Plot plot;
-  plot.title = absl::StrFormat("Mean total time / EXACT's mean, %u trials, u in [%g, %g]",
-                               o.trials, o.u_min, o.u_max);
+  plot.title = absl::StrFormat("Mean total time / EXACT's mean, %u trials, u in [%g, %g]", o.trials,
+                               o.u_min, o.u_max);
   plot.x_label = "number of evaders n";
   plot.y_label = "fraction of the optimum";
-  PlotSeries seq = MakeSeries("SEQ_GREC", "#1f77b4"),
-             rs = MakeSeries("RANDOM_SAMPLING", "#ff7f0e"), gr = MakeSeries("GREEDY", "#2ca02c");
+  PlotSeries seq = MakeSeries("SEQ_GREC", "#1f77b4"), rs = MakeSeries("RANDOM_SAMPLING", "#ff7f0e"),
+             gr = MakeSeries("GREEDY", "#2ca02c");
   for (const SimsRow& r : rows) {
     for (PlotSeries* s : {&seq, &rs, &gr}) s->x.push_back(r.n);
     seq.y.push_back(r.seq_grec.mean / r.exact.mean);
@@ -785,7 +799,6 @@ Plot SimsRatioPlot(const std::vector<SimsRow>& rows, const ExperimentOptions& o)
   return plot;
 }
 
-
 absl::StatusOr<std::string> RenderPlanSvg(const v1::PlanCaptureRequest& request,
                                           const v1::PlanCaptureResponse& response,
                                           const RenderOptions& options) {
@@ -793,18 +806,20 @@ absl::StatusOr<std::string> RenderPlanSvg(const v1::PlanCaptureRequest& request,
                                              "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
   const int n = request.evaders_size();
   if (response.plans_size() != request.pursuers_size()) {
-    return absl::InvalidArgumentError(absl::StrCat("render: response has ",
-                                                   response.plans_size(), " plans for ",
-                                                   request.pursuers_size(), " pursuers"));
+    return absl::InvalidArgumentError(absl::StrCat("render: response has ", response.plans_size(),
+                                                   " plans for ", request.pursuers_size(),
+                                                   " pursuers"));
   }
   Frame frame(options.symlog_y);
   for (const v1::Point& p : request.pursuers()) frame.Threshold(p);
   for (const v1::Point& e : request.evaders()) frame.Threshold(e);
   for (int j = 0; j < request.pursuers_size(); ++j) {
-    if (absl::Status s = frame.Add(request.pursuers(j), absl::StrCat("pursuers[", j, "]")); !s.ok()) return s;
+    if (absl::Status s = frame.Add(request.pursuers(j), absl::StrCat("pursuers[", j, "]")); !s.ok())
+      return s;
   }
   for (int i = 0; i < n; ++i) {
-    if (absl::Status s = frame.Add(request.evaders(i), absl::StrCat("evaders[", i, "]")); !s.ok()) return s;
+    if (absl::Status s = frame.Add(request.evaders(i), absl::StrCat("evaders[", i, "]")); !s.ok())
+      return s;
   }
   int captured = 0;
   for (const v1::PursuerPlan& plan : response.plans()) {
@@ -813,8 +828,8 @@ absl::StatusOr<std::string> RenderPlanSvg(const v1::PlanCaptureRequest& request,
     }
     for (const v1::Intercept& ic : plan.intercepts()) {
       if (ic.evader_index() >= static_cast<uint32_t>(n)) {
-        return absl::InvalidArgumentError(absl::StrCat("render: evader_index ", ic.evader_index(),
-                                                       " is not below ", n));
+        return absl::InvalidArgumentError(
+            absl::StrCat("render: evader_index ", ic.evader_index(), " is not below ", n));
       }
       if (absl::Status s = frame.Add(ic.point(), "an intercept point"); !s.ok()) return s;
       ++captured;
@@ -831,29 +846,32 @@ absl::StatusOr<std::string> RenderPlanSvg(const v1::PlanCaptureRequest& request,
   auto X = [&](double x) { return frame.X(x); };
   auto Y = [&](double y) { return frame.Y(y); };
 
-  std::string svg = SvgStart(absl::StrCat("Capture plan: ", request.pursuers_size(),
-                                          " pursuers, ", n, " evaders, makespan ",
-                                          G(response.makespan(), 10)));
+  std::string svg = SvgStart(absl::StrCat("Capture plan: ", request.pursuers_size(), " pursuers, ",
+                                          n, " evaders, makespan ", G(response.makespan(), 10)));
   const double fx0 = X(xr.lo), fx1 = X(xr.hi), fy1 = frame.bottom();
-  svg += absl::StrCat("<rect class=\"axes\" x=\"", F(fx0), "\" y=\"", F(oy), "\" width=\"",
-                      F(fx1 - fx0), "\" height=\"", F(fy1 - oy),
-                      "\" stroke=\"#999\" fill=\"none\"/>\n<g class=\"ticks\" fill=\"#555\" font-size=\"11\">\n");
+  svg += absl::StrCat(
+      "<rect class=\"axes\" x=\"", F(fx0), "\" y=\"", F(oy), "\" width=\"", F(fx1 - fx0),
+      "\" height=\"", F(fy1 - oy),
+      "\" stroke=\"#999\" fill=\"none\"/>\n<g class=\"ticks\" fill=\"#555\" font-size=\"11\">\n");
   for (double x : NiceTicks(xr)) {
     svg += absl::StrCat("<text x=\"", F(X(x)), "\" y=\"", F(fy1 + 18), "\" text-anchor=\"middle\">",
                         Escape(G(x, 4)), "</text>\n");
   }
   if (!options.symlog_y) {
     for (double y : NiceTicks(yr)) {
-      svg += absl::StrCat("<text x=\"", F(fx0 - 8), "\" y=\"", F(Y(y) + 4), "\" text-anchor=\"end\">",
-                          Escape(G(y, 4)), "</text>\n");
+      svg += absl::StrCat("<text x=\"", F(fx0 - 8), "\" y=\"", F(Y(y) + 4),
+                          "\" text-anchor=\"end\">", Escape(G(y, 4)), "</text>\n");
     }
   }
-  svg += "</g>\n<g class=\"tracks\" stroke=\"#4a7ab5\" stroke-width=\"1.2\" stroke-dasharray=\"4 3\">\n";
+  svg +=
+      "</g>\n<g class=\"tracks\" stroke=\"#4a7ab5\" stroke-width=\"1.2\" stroke-dasharray=\"4 "
+      "3\">\n";
   for (const v1::PursuerPlan& plan : response.plans()) {
     for (const v1::Intercept& ic : plan.intercepts()) {
       const v1::Point& e = request.evaders(static_cast<int>(ic.evader_index()));
       svg += absl::StrCat("<line class=\"track\" x1=\"", F(X(e.x())), "\" y1=\"", F(Y(e.y())),
-                          "\" x2=\"", F(X(ic.point().x())), "\" y2=\"", F(Y(ic.point().y())), "\"/>\n");
+                          "\" x2=\"", F(X(ic.point().x())), "\" y2=\"", F(Y(ic.point().y())),
+                          "\"/>\n");
     }
   }
   svg += "</g>\n<g class=\"evader-starts\" fill=\"#4a7ab5\">\n";
@@ -888,8 +906,8 @@ absl::StatusOr<std::string> RenderPlanSvg(const v1::PlanCaptureRequest& request,
       ++k;
       svg += absl::StrCat("<circle class=\"intercept\" cx=\"", F(X(ic.point().x())), "\" cy=\"",
                           F(Y(ic.point().y())), "\" r=\"5\" fill=\"", colour,
-                          "\" stroke=\"#333\"><title>pursuer ", plan.pursuer_index(), " capture ", k,
-                          ": E", ic.evader_index() + 1, " at t=", G(ic.time(), 10),
+                          "\" stroke=\"#333\"><title>pursuer ", plan.pursuer_index(), " capture ",
+                          k, ": E", ic.evader_index() + 1, " at t=", G(ic.time(), 10),
                           "</title></circle>\n");
       if (n <= kMaxLabels) {
         svg += absl::StrCat("<text class=\"intercept-label\" x=\"", F(X(ic.point().x()) + 7),
@@ -909,12 +927,14 @@ absl::StatusOr<std::string> RenderPlanSvg(const v1::PlanCaptureRequest& request,
   line("Capture plan", " font-weight=\"bold\" font-size=\"15\"");
   line(absl::StrCat("makespan: ", G(response.makespan(), 10)), "");
   line(absl::StrCat("method: ", v1::PlanMethod_Name(response.method_used()).substr(12),
-                    response.proven_optimal() ? " (optimal)" : ""), "");
+                    response.proven_optimal() ? " (optimal)" : ""),
+       "");
   line(absl::StrCat(request.speeds_size() > 0 ? "known speeds" : "worst case", ", u in [",
-                    G(request.u_min()), ", ", G(request.u_max()), "]"), "");
+                    G(request.u_min()), ", ", G(request.u_max()), "]"),
+       "");
   for (const v1::PursuerPlan& plan : response.plans()) {
-    line(absl::StrCat("pursuer ", plan.pursuer_index(), ": ", plan.order_size(), " evaders, T = ",
-                      G(plan.total_time(), 8)),
+    line(absl::StrCat("pursuer ", plan.pursuer_index(), ": ", plan.order_size(),
+                      " evaders, T = ", G(plan.total_time(), 8)),
          absl::StrCat(" fill=\"", kColours[plan.pursuer_index() % 8], "\""));
   }
   svg += "</g>\n</svg>\n";

@@ -32,12 +32,10 @@ absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
                                       const v1::ComputeStrategyResponse& response,
                                       const RenderOptions& options = {});
 
-
 // Every row ends with the sweep's parameters (the same in every row), so a CSV says how
 // it was made.
 std::string SimsCsv(const std::vector<SimsRow>& rows, const ExperimentOptions& options);
-std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows,
-                          const ExperimentOptions& options);
+std::string UpperBoundCsv(const std::vector<UpperBoundRow>& rows, const ExperimentOptions& options);
 
 // `evasion experiment crossover`: one cell per (side, speed range, n), from that sweep's
 // SimsRow (the same trials as `experiment sims` with these options).

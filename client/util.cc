@@ -35,7 +35,8 @@ absl::StatusOr<std::string> ReadInput(const std::string& path, const std::string
   if (path == "-") {
     std::ostringstream buffer;
     buffer << std::cin.rdbuf();
-    if (std::cin.bad()) return absl::InvalidArgumentError(absl::StrCat(flag, ": cannot read stdin"));
+    if (std::cin.bad())
+      return absl::InvalidArgumentError(absl::StrCat(flag, ": cannot read stdin"));
     return buffer.str();
   }
   std::ifstream in(path, std::ios::binary);

@@ -43,10 +43,10 @@ struct Harness {
     options.max_deadline_ms = 200;
     options.limits = evasion::fuzz::SmallLimits();
     metrics = std::make_unique<evasion::server::Metrics>("fuzz", "fuzz");
-    dispatcher = std::make_unique<evasion::server::Dispatcher>(
-        options.HandlerLimits(), 2, options.max_queued, metrics.get());
-    http = std::make_unique<evasion::server::HttpService>(options, dispatcher.get(), &abort,
-                                                          &ready);
+    dispatcher = std::make_unique<evasion::server::Dispatcher>(options.HandlerLimits(), 2,
+                                                               options.max_queued, metrics.get());
+    http =
+        std::make_unique<evasion::server::HttpService>(options, dispatcher.get(), &abort, &ready);
     absl::StatusOr<int> p = http->Start("127.0.0.1", 0);
     if (!p.ok()) std::abort();
     port = *p;

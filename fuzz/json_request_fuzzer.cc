@@ -10,8 +10,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
   const std::string_view json(reinterpret_cast<const char*>(data + 1), size - 1);
-  evasion::fuzz::RunOne(data[0], [&](google::protobuf::Message* m) {
-    return evasion::api::ParseJson(json, m).ok();
-  });
+  evasion::fuzz::RunOne(
+      data[0], [&](google::protobuf::Message* m) { return evasion::api::ParseJson(json, m).ok(); });
   return 0;
 }

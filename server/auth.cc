@@ -34,9 +34,9 @@ absl::StatusOr<std::vector<std::string>> ParseTokenFile(const std::string& conte
     }
     for (char c : line) {
       if (c <= ' ' || c > '~') {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "--auth-token-file ", path, ": line ", line_number,
-            " holds a space or a non-printable character (one token per line)"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("--auth-token-file ", path, ": line ", line_number,
+                         " holds a space or a non-printable character (one token per line)"));
       }
     }
     tokens.emplace_back(line);
@@ -51,8 +51,7 @@ absl::StatusOr<std::vector<std::string>> ParseTokenFile(const std::string& conte
 absl::StatusOr<std::size_t> TokenSet::Load(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--auth-token-file ", path, " cannot be read"));
+    return absl::InvalidArgumentError(absl::StrCat("--auth-token-file ", path, " cannot be read"));
   }
   std::ostringstream contents;
   contents << in.rdbuf();
@@ -103,7 +102,8 @@ absl::Status TokenSet::Check(std::string_view authorization) const {
   for (const Digest& d : *digests) {
     match |= CRYPTO_memcmp(d.data(), got.data(), got.size()) == 0 ? 1 : 0;
   }
-  if (match == 0) return absl::UnauthenticatedError("authorization: the bearer token is not accepted");
+  if (match == 0)
+    return absl::UnauthenticatedError("authorization: the bearer token is not accepted");
   return absl::OkStatus();
 }
 

@@ -40,18 +40,16 @@ absl::Status ComputePool::Submit(CallControl&& control, Job&& job, int64_t bytes
       return absl::UnavailableError(absl::StrCat(
           "server overloaded: all --workers = ", threads_.size(),
           " compute slots are busy and --max-queued = ", max_queued_,
-          control.extra_queued > 0
-              ? absl::StrCat(" (+", control.extra_queued, " for gRPC)")
-              : std::string(),
+          control.extra_queued > 0 ? absl::StrCat(" (+", control.extra_queued, " for gRPC)")
+                                   : std::string(),
           " calls already wait; retry later or on another replica"));
     }
     // An entry a free slot takes at once counts too: it is held in memory all the same.
     if (bytes > max_queued_bytes_ - queued_bytes_) {
       return absl::UnavailableError(absl::StrCat(
-          "server overloaded: the calls waiting for a compute slot already hold ",
-          queued_bytes_, " bytes of requests; this one (", bytes,
-          " bytes) would pass --max-queued-bytes = ", max_queued_bytes_,
-          "; retry later or on another replica"));
+          "server overloaded: the calls waiting for a compute slot already hold ", queued_bytes_,
+          " bytes of requests; this one (", bytes, " bytes) would pass --max-queued-bytes = ",
+          max_queued_bytes_, "; retry later or on another replica"));
     }
     queued_bytes_ += bytes;
     queue_.push_back(Entry{std::move(control), std::move(job), bytes});
@@ -89,9 +87,8 @@ void ComputePool::ReleaseSlot() {
 void ComputePool::WorkerLoop() {
   std::unique_lock<std::mutex> lock(mu_);
   for (;;) {
-    work_cv_.wait(lock, [this] {
-      return (!queue_.empty() && free_slots_ > 0) || (stop_ && queue_.empty());
-    });
+    work_cv_.wait(
+        lock, [this] { return (!queue_.empty() && free_slots_ > 0) || (stop_ && queue_.empty()); });
     if (queue_.empty()) return;  // stop_ and nothing left
     --free_slots_;
     Entry e = std::move(queue_.front());
@@ -102,7 +99,7 @@ void ComputePool::WorkerLoop() {
     // A call that expired or lost its client while queued ends here without computing.
     const absl::Status s = CheckCall(e.control);
     e.job(e.control, s);  // may free the slot itself (ReleaseSlot) before it answers
-    e = Entry{};  // destroy the job (and what it holds) outside the lock
+    e = Entry{};          // destroy the job (and what it holds) outside the lock
     lock.lock();
     if (t_slot_of == this) {
       t_slot_of = nullptr;

@@ -69,11 +69,11 @@ class ComputePool final {
   const int max_queued_;
   const int64_t max_queued_bytes_;
   mutable std::mutex mu_;
-  std::condition_variable work_cv_;     // workers: an entry arrived, or stop
-  std::condition_variable watch_cv_;    // watcher: the queue became non-empty, or stop
+  std::condition_variable work_cv_;   // workers: an entry arrived, or stop
+  std::condition_variable watch_cv_;  // watcher: the queue became non-empty, or stop
   std::deque<Entry> queue_;
   int64_t queued_bytes_ = 0;  // sum of queue_'s Entry::bytes
-  int free_slots_;  // compute slots not held by a worker or an inline caller
+  int free_slots_;            // compute slots not held by a worker or an inline caller
   bool stop_ = false;
   std::vector<std::thread> threads_;
   std::thread watcher_;

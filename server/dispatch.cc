@@ -5,9 +5,7 @@
 
 namespace evasion::server {
 
-std::string_view TransportName(Transport t) {
-  return t == Transport::kGrpc ? "grpc" : "http";
-}
+std::string_view TransportName(Transport t) { return t == Transport::kGrpc ? "grpc" : "http"; }
 
 namespace {
 
@@ -29,8 +27,9 @@ std::string_view MethodTraits<v1::ComputeStrategyRequest>::Algorithm(
   return WithoutPrefix(v1::Algorithm_Name(a), "ALGORITHM_");
 }
 
-std::string_view MethodTraits<v1::PlanCaptureRequest>::Algorithm(
-    const v1::PlanCaptureRequest& r, const absl::Status& status, const Response& response) {
+std::string_view MethodTraits<v1::PlanCaptureRequest>::Algorithm(const v1::PlanCaptureRequest& r,
+                                                                 const absl::Status& status,
+                                                                 const Response& response) {
   const v1::PlanMethod m = status.ok() ? response.method_used() : r.method();
   if (m == v1::PLAN_METHOD_UNSPECIFIED) return "AUTO";
   if (!v1::PlanMethod_IsValid(m)) return "INVALID";
@@ -38,23 +37,21 @@ std::string_view MethodTraits<v1::PlanCaptureRequest>::Algorithm(
 }
 
 void Dispatcher::RecordRejected(std::string_view method, Transport transport,
-                                const absl::Status& status,
-                                Clock::time_point started) const {
+                                const absl::Status& status, Clock::time_point started) const {
   Finish(metrics_->ForMethod(method), method, transport, 0, "NONE", status, started);
 }
 
 void Dispatcher::Finish(Metrics::Method* m, std::string_view method, Transport transport,
-                        std::size_t n, std::string_view algorithm,
-                        const absl::Status& status, Clock::time_point started) const {
+                        std::size_t n, std::string_view algorithm, const absl::Status& status,
+                        Clock::time_point started) const {
   const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
   m->RecordRequest(static_cast<int>(transport), status.code(), algorithm, seconds);
-  const spdlog::level::level_enum level =
-      status.ok() ? spdlog::level::info
-      : (status.code() == absl::StatusCode::kInternal ||
-         status.code() == absl::StatusCode::kUnknown ||
-         status.code() == absl::StatusCode::kDataLoss)
-          ? spdlog::level::err
-          : spdlog::level::warn;
+  const spdlog::level::level_enum level = status.ok() ? spdlog::level::info
+                                          : (status.code() == absl::StatusCode::kInternal ||
+                                             status.code() == absl::StatusCode::kUnknown ||
+                                             status.code() == absl::StatusCode::kDataLoss)
+                                              ? spdlog::level::err
+                                              : spdlog::level::warn;
   // Nothing is formatted for a line below the log level.
   if (!spdlog::default_logger_raw()->should_log(level)) return;
   const std::string_view code = CodeName(status.code());

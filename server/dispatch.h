@@ -1,9 +1,9 @@
 // The per-request pipeline shared by the gRPC and HTTP transports: admit the call (every
 // count and size limit, api/admission.h, checked before it waits), queue it for a compute
 // slot (ComputePool: `workers` threads, at most `max_queued` calls and `max_queued_bytes`
-// bytes of requests waiting, the rest shed with UNAVAILABLE), run the api handler with the call's Interrupt, then record metrics,
-// write the one log line and hand the result back to the transport. Holds no mathematics;
-// thread-safe.
+// bytes of requests waiting, the rest shed with UNAVAILABLE), run the api handler with the call's
+// Interrupt, then record metrics, write the one log line and hand the result back to the transport.
+// Holds no mathematics; thread-safe.
 #ifndef EVASION_SERVER_DISPATCH_H_
 #define EVASION_SERVER_DISPATCH_H_
 
@@ -51,7 +51,9 @@ struct MethodTraitsBase {
     out->Swap(&*result);
     return absl::OkStatus();
   }
-  static std::size_t Evaders(const Request& r) { return static_cast<std::size_t>(r.evaders_size()); }
+  static std::size_t Evaders(const Request& r) {
+    return static_cast<std::size_t>(r.evaders_size());
+  }
   // What a waiting call counts against --max-queued-bytes: its encoded size, which is
   // close to its wire size (walks the message once; only for calls that are queued).
   static int64_t QueuedBytes(const Request& r) { return static_cast<int64_t>(r.ByteSizeLong()); }
@@ -72,19 +74,18 @@ struct MethodTraits<v1::ComputeStrategyRequest>
   // EXACT and GREEDY are linear (~140 and ~80 ns per evader): at most ~10 us up to 64.
   static bool Inline(const v1::ComputeStrategyRequest& r) {
     const v1::Algorithm a = r.algorithm();
-    return r.evaders_size() <= 64 && (a == v1::ALGORITHM_UNSPECIFIED ||
-                                        a == v1::ALGORITHM_EXACT || a == v1::ALGORITHM_GREEDY);
+    return r.evaders_size() <= 64 && (a == v1::ALGORITHM_UNSPECIFIED || a == v1::ALGORITHM_EXACT ||
+                                      a == v1::ALGORITHM_GREEDY);
   }
   // The algorithm used when known, else the one asked for, without the enum's prefix
   // (UNSPECIFIED means EXACT; INVALID for a number the enum does not define).
-  static std::string_view Algorithm(const v1::ComputeStrategyRequest& r,
-                                    const absl::Status& status, const Response& response);
+  static std::string_view Algorithm(const v1::ComputeStrategyRequest& r, const absl::Status& status,
+                                    const Response& response);
 };
 
 template <>
 struct MethodTraits<v1::InterceptTimeRequest>
-    : MethodTraitsBase<v1::InterceptTimeRequest, v1::InterceptTimeResponse,
-                       &api::InterceptTime> {
+    : MethodTraitsBase<v1::InterceptTimeRequest, v1::InterceptTimeResponse, &api::InterceptTime> {
   static constexpr std::string_view kName = "InterceptTime";
   static constexpr std::string_view kHttpPath = "/v1/intercept-time";
   // One closed-form pass: with its validation and the gRPC encoding about 220
@@ -127,8 +128,8 @@ struct MethodTraits<v1::PlanCaptureRequest>
   // The plan method used when known (EXACT, HEURISTIC), else the one asked for, without
   // the enum's prefix as ComputeStrategy's label: AUTO for PLAN_METHOD_UNSPECIFIED,
   // INVALID for a number the enum does not define.
-  static std::string_view Algorithm(const v1::PlanCaptureRequest& r,
-                                    const absl::Status& status, const Response& response);
+  static std::string_view Algorithm(const v1::PlanCaptureRequest& r, const absl::Status& status,
+                                    const Response& response);
 };
 
 class Dispatcher final {
@@ -160,8 +161,8 @@ class Dispatcher final {
 
   // Counts and logs a request on `method` that never reached its handler (unparsable
   // body, body over the size limit, bad deadline header, refused authorization).
-  void RecordRejected(std::string_view method, Transport transport,
-                      const absl::Status& status, Clock::time_point started) const;
+  void RecordRejected(std::string_view method, Transport transport, const absl::Status& status,
+                      Clock::time_point started) const;
 
   const Metrics& metrics() const { return *metrics_; }
   int workers() const { return pool_.workers(); }
@@ -170,8 +171,8 @@ class Dispatcher final {
   const api::Limits& limits() const { return limits_; }
 
  private:
-  void Finish(Metrics::Method* m, std::string_view method, Transport transport,
-              std::size_t n, std::string_view algorithm, const absl::Status& status,
+  void Finish(Metrics::Method* m, std::string_view method, Transport transport, std::size_t n,
+              std::string_view algorithm, const absl::Status& status,
               Clock::time_point started) const;
 
   const api::Limits limits_;
@@ -193,10 +194,11 @@ void Dispatcher::Submit(Transport transport, const Request* request, Out* respon
   auto job = [this, m, in_flight, transport, request, response, n, started, request_bytes,
               done = std::move(done)](const CallControl& c, const absl::Status& ready) mutable {
     const absl::Status status =
-        ready.ok() ? Traits::CallInto(*request, limits_, [&c] { return CheckCall(c); }, response)
+        ready.ok() ? Traits::CallInto(
+                         *request, limits_, [&c] { return CheckCall(c); }, response)
                    : ready;
-    Finish(m, Traits::kName, transport, n, Traits::Algorithm(*request, status, *response),
-           status, started);
+    Finish(m, Traits::kName, transport, n, Traits::Algorithm(*request, status, *response), status,
+           started);
     in_flight->Decrement();
     // The HTTP path releases its bodies itself (HttpService); a large gRPC message (its
     // wire size, `request_bytes`) is freed once `done` has finished the call.

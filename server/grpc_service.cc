@@ -54,9 +54,9 @@ absl::Status EvasionGrpcService::Authorize(grpc::CallbackServerContext* context,
   if (tokens_ == nullptr) return absl::OkStatus();
   const auto& metadata = context->client_metadata();
   const auto it = metadata.find("authorization");
-  const std::string_view header =
-      it == metadata.end() ? std::string_view()
-                           : std::string_view(it->second.data(), it->second.size());
+  const std::string_view header = it == metadata.end()
+                                      ? std::string_view()
+                                      : std::string_view(it->second.data(), it->second.size());
   absl::Status s = tokens_->Check(header);
   if (!s.ok()) dispatcher_->RecordRejected(method, Transport::kGrpc, s, Clock::now());
   return s;
@@ -163,23 +163,24 @@ grpc::ServerUnaryReactor* EvasionGrpcService::Serve(grpc::CallbackServerContext*
   const auto wire_bytes = static_cast<int64_t>(request->Length());
   CallControl control = ControlFor(context);
   control.extra_queued = kHealthStreamHeadroom;
-  dispatcher_->Submit(Transport::kGrpc, c->request.get(), &c->result, std::move(control),
-                      [this, reactor, c, response](const absl::Status& status) {
-                        if (status.ok()) {
-                          grpc::ByteBuffer bytes = Call::Encode(c->result);
-                          response->Swap(&bytes);
-                        }
-                        delete c;
-                        reactor->Finish(status.ok() ? grpc::Status::OK : ToGrpcStatus(status));
-                        calls_.fetch_sub(1);
-                      },
-                      wire_bytes);
+  dispatcher_->Submit(
+      Transport::kGrpc, c->request.get(), &c->result, std::move(control),
+      [this, reactor, c, response](const absl::Status& status) {
+        if (status.ok()) {
+          grpc::ByteBuffer bytes = Call::Encode(c->result);
+          response->Swap(&bytes);
+        }
+        delete c;
+        reactor->Finish(status.ok() ? grpc::Status::OK : ToGrpcStatus(status));
+        calls_.fetch_sub(1);
+      },
+      wire_bytes);
   return reactor;
 }
 
-grpc::ServerUnaryReactor* EvasionGrpcService::ComputeStrategy(
-    grpc::CallbackServerContext* context, const grpc::ByteBuffer* request,
-    grpc::ByteBuffer* response) {
+grpc::ServerUnaryReactor* EvasionGrpcService::ComputeStrategy(grpc::CallbackServerContext* context,
+                                                              const grpc::ByteBuffer* request,
+                                                              grpc::ByteBuffer* response) {
   return Serve<MessageCall<v1::ComputeStrategyRequest>>(context, request, response);
 }
 

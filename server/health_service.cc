@@ -14,8 +14,7 @@ using grpc::health::v1::HealthCheckResponse;
 // while a write is in flight replaces any earlier pending one, so the client always ends
 // on the latest status. Finish comes after the last write completes. Deletes itself in
 // OnDone, after the service has forgotten it.
-class HealthService::WatchReactor final
-    : public grpc::ServerWriteReactor<HealthCheckResponse> {
+class HealthService::WatchReactor final : public grpc::ServerWriteReactor<HealthCheckResponse> {
  public:
   WatchReactor(HealthService* service, std::string name)
       : service_(service), name_(std::move(name)) {}
@@ -128,9 +127,9 @@ grpc::ServerUnaryReactor* HealthService::Check(grpc::CallbackServerContext* cont
     status = StatusLocked(request->service());
   }
   if (status == HealthCheckResponse::SERVICE_UNKNOWN) {
-    reactor->Finish(grpc::Status(grpc::StatusCode::NOT_FOUND,
-                                 absl::StrCat("service: unknown service name \"",
-                                              request->service(), "\"")));
+    reactor->Finish(
+        grpc::Status(grpc::StatusCode::NOT_FOUND,
+                     absl::StrCat("service: unknown service name \"", request->service(), "\"")));
     return reactor;
   }
   response->set_status(status);

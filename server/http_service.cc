@@ -85,10 +85,9 @@ std::uint64_t BodyBudget(const ServerOptions& o) {
   }
   const long pages = sysconf(_SC_PHYS_PAGES);
   const long page_size = sysconf(_SC_PAGESIZE);
-  std::uint64_t memory = pages > 0 && page_size > 0
-                             ? static_cast<std::uint64_t>(pages) *
-                                   static_cast<std::uint64_t>(page_size)
-                             : std::uint64_t{2} << 30;
+  std::uint64_t memory = pages > 0 && page_size > 0 ? static_cast<std::uint64_t>(pages) *
+                                                          static_cast<std::uint64_t>(page_size)
+                                                    : std::uint64_t{2} << 30;
   if (std::FILE* f = std::fopen("/sys/fs/cgroup/memory.max", "r")) {
     unsigned long long limit = 0;
     // "max" (no limit) does not scan.
@@ -275,12 +274,10 @@ class Connection final : public HttpService::Impl::ConnectionBase,
     // The body's timer was armed once in OnHeader and runs on. Until the header is in,
     // reads fill what the buffer has (512 bytes at first, as Beast's own reads); a body
     // is read kReadBytes at a time (the buffer is shrunk again in ReleaseRequest).
-    const std::size_t ask = parser_->is_header_done()
-                                ? kReadBytes
-                                : beast::read_size(buffer_, kReadBytes);
+    const std::size_t ask =
+        parser_->is_header_done() ? kReadBytes : beast::read_size(buffer_, kReadBytes);
     stream_.async_read_some(buffer_.prepare(ask),
-                            [self = this->shared_from_this()](beast::error_code ec,
-                                                              std::size_t n) {
+                            [self = this->shared_from_this()](beast::error_code ec, std::size_t n) {
                               if (ec) return self->Close();  // timeout, reset, end of stream
                               self->buffer_.commit(n);
                               self->Parse();
@@ -373,12 +370,11 @@ class Connection final : public HttpService::Impl::ConnectionBase,
   bool Reserve(std::uint64_t need) {
     if (need <= reserved_) return true;
     if (!impl_->ReserveBody(need - reserved_)) {
-      const absl::Status busy = absl::UnavailableError(absl::StrCat(
-          "request bodies in flight would exceed --http-max-body-bytes-in-flight = ",
-          impl_->body_budget, " bytes; retry later"));
+      const absl::Status busy = absl::UnavailableError(
+          absl::StrCat("request bodies in flight would exceed --http-max-body-bytes-in-flight = ",
+                       impl_->body_budget, " bytes; retry later"));
       if (route_ != nullptr && !route_->api_method.empty()) {
-        impl_->dispatcher->RecordRejected(route_->api_method, Transport::kHttp, busy,
-                                          started_);
+        impl_->dispatcher->RecordRejected(route_->api_method, Transport::kHttp, busy, started_);
       }
       Respond(ErrorResponse(busy), false);
       return false;
@@ -427,17 +423,17 @@ class Connection final : public HttpService::Impl::ConnectionBase,
       if (!allowed.empty()) {
         // As grpc-gateway answers a wrong method: 405 with code UNIMPLEMENTED (which
         // ToHttpStatus maps to 501 when a handler returns it).
-        HttpResponse r = ErrorResponse(absl::UnimplementedError(absl::StrCat(
-            "method ", api::Shortened(method_), " is not allowed on ", api::Shortened(path_),
-            "; use ", allowed)));
+        HttpResponse r = ErrorResponse(absl::UnimplementedError(
+            absl::StrCat("method ", api::Shortened(method_), " is not allowed on ",
+                         api::Shortened(path_), "; use ", allowed)));
         r.status = 405;
         r.headers.emplace_back("Allow", allowed);
         return Respond(std::move(r), !has_body);
       }
-      return Respond(ErrorResponse(absl::NotFoundError(absl::StrCat(
-                         "no endpoint at ", api::Shortened(path_), "; see ",
-                         impl_->endpoint_list))),
-                     !has_body);
+      return Respond(
+          ErrorResponse(absl::NotFoundError(absl::StrCat("no endpoint at ", api::Shortened(path_),
+                                                         "; see ", impl_->endpoint_list))),
+          !has_body);
     }
     const auto& authorize = impl_->options.http_security.authorize;
     // Every /v1 route needs the token except the API's description, which holds no data
@@ -447,8 +443,8 @@ class Connection final : public HttpService::Impl::ConnectionBase,
       if (!s.ok()) {
         const absl::Status refused = absl::UnauthenticatedError(s.message());
         if (!route_->api_method.empty()) {
-          impl_->dispatcher->RecordRejected(route_->api_method, Transport::kHttp,
-                                                      refused, started_);
+          impl_->dispatcher->RecordRejected(route_->api_method, Transport::kHttp, refused,
+                                            started_);
         }
         HttpResponse r = ErrorResponse(refused);
         r.headers.emplace_back("WWW-Authenticate", "Bearer");
@@ -463,14 +459,14 @@ class Connection final : public HttpService::Impl::ConnectionBase,
     parser_->body_limit(max);
     if (beast::iequals(req[http::field::expect], "100-continue")) {
       auto cont = std::make_shared<http::response<http::empty_body>>(http::status::continue_,
-                                                                      req.version());
+                                                                     req.version());
       beast::get_lowest_layer(stream_).expires_after(Millis(impl_->options.http_body_timeout_ms));
-      return http::async_write(stream_, *cont,
-                               [self = this->shared_from_this(), cont](beast::error_code ec,
-                                                                       std::size_t) {
-                                 if (ec) return self->Close();
-                                 self->ReadBody();
-                               });
+      return http::async_write(
+          stream_, *cont,
+          [self = this->shared_from_this(), cont](beast::error_code ec, std::size_t) {
+            if (ec) return self->Close();
+            self->ReadBody();
+          });
     }
     ReadBody();
   }
@@ -495,9 +491,9 @@ class Connection final : public HttpService::Impl::ConnectionBase,
     }
     if (!present) return absl::OkStatus();
     if (!parser_->chunked()) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "Transfer-Encoding must end with chunked (got \"", api::Shortened(codings),
-          "\"); the request cannot be framed"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("Transfer-Encoding must end with chunked (got \"", api::Shortened(codings),
+                       "\"); the request cannot be framed"));
     }
     int count = 0;
     bool only_chunked = true;
@@ -506,20 +502,19 @@ class Connection final : public HttpService::Impl::ConnectionBase,
       only_chunked = only_chunked && beast::iequals(coding, "chunked");
     }
     if (count != 1 || !only_chunked) {
-      return absl::UnimplementedError(absl::StrCat(
-          "Transfer-Encoding must be chunked alone (got \"", api::Shortened(codings),
-          "\"); this server decodes no other transfer coding"));
+      return absl::UnimplementedError(
+          absl::StrCat("Transfer-Encoding must be chunked alone (got \"", api::Shortened(codings),
+                       "\"); this server decodes no other transfer coding"));
     }
     return absl::OkStatus();
   }
 
   void TooLarge(const std::string& got) {
-    const absl::Status big = absl::ResourceExhaustedError(
-        absl::StrCat("request body must be at most --max-message-bytes = ",
-                     impl_->options.max_message_bytes, " bytes", got));
+    const absl::Status big = absl::ResourceExhaustedError(absl::StrCat(
+        "request body must be at most --max-message-bytes = ", impl_->options.max_message_bytes,
+        " bytes", got));
     if (route_ != nullptr && !route_->api_method.empty()) {
-      impl_->dispatcher->RecordRejected(route_->api_method, Transport::kHttp, big,
-                                                  started_);
+      impl_->dispatcher->RecordRejected(route_->api_method, Transport::kHttp, big, started_);
     }
     Respond(ErrorResponse(big), false);
   }
@@ -542,17 +537,16 @@ class Connection final : public HttpService::Impl::ConnectionBase,
     // cancel. Only a reply from another thread (a compute worker) is posted.
     auto self = this->shared_from_this();
     in_handler_ = true;
-    route_->handler(request_, [self, strand_thread = std::this_thread::get_id()](
-                                  HttpResponse response) {
+    route_->handler(request_, [self,
+                               strand_thread = std::this_thread::get_id()](HttpResponse response) {
       // Another thread never reads in_handler_: the thread test comes first.
       if (std::this_thread::get_id() == strand_thread && self->in_handler_) {
         self->inline_reply_ = std::move(response);
         return;
       }
-      asio::post(self->stream_.get_executor(),
-                 [self, response = std::move(response)]() mutable {
-                   self->Respond(std::move(response), true);
-                 });
+      asio::post(self->stream_.get_executor(), [self, response = std::move(response)]() mutable {
+        self->Respond(std::move(response), true);
+      });
     });
     in_handler_ = false;
     if (inline_reply_.has_value()) {
@@ -567,16 +561,15 @@ class Connection final : public HttpService::Impl::ConnectionBase,
   // RST). Bytes of a pipelined next request end the watch (they stay unread).
   void WatchHangUp() {
     watching_ = true;
-    Socket(stream_).async_wait(tcp::socket::wait_read,
-                               [self = this->shared_from_this()](beast::error_code ec) {
-                                 self->watching_ = false;
-                                 if (ec) return;  // cancelled: the response is being written
-                                 pollfd p{Socket(self->stream_).native_handle(), POLLRDHUP, 0};
-                                 if (poll(&p, 1, 0) > 0 &&
-                                     (p.revents & (POLLRDHUP | POLLHUP | POLLERR)) != 0) {
-                                   self->client_gone_.store(true);
-                                 }
-                               });
+    Socket(stream_).async_wait(
+        tcp::socket::wait_read, [self = this->shared_from_this()](beast::error_code ec) {
+          self->watching_ = false;
+          if (ec) return;  // cancelled: the response is being written
+          pollfd p{Socket(self->stream_).native_handle(), POLLRDHUP, 0};
+          if (poll(&p, 1, 0) > 0 && (p.revents & (POLLRDHUP | POLLHUP | POLLERR)) != 0) {
+            self->client_gone_.store(true);
+          }
+        });
   }
 
   void Respond(HttpResponse response, bool keep_alive_ok) {
@@ -586,8 +579,8 @@ class Connection final : public HttpService::Impl::ConnectionBase,
       beast::error_code ignored;
       Socket(stream_).cancel(ignored);
     }
-    const bool keep = keep_alive_ok && keep_alive_ && !impl_->draining.load() &&
-                      !client_gone_.load();
+    const bool keep =
+        keep_alive_ok && keep_alive_ && !impl_->draining.load() && !client_gone_.load();
     auto res = std::make_shared<http::response<http::string_body>>();
     res->version(11);
     res->result(static_cast<unsigned>(response.status));
@@ -597,13 +590,13 @@ class Connection final : public HttpService::Impl::ConnectionBase,
     res->keep_alive(keep);
     res->prepare_payload();
     beast::get_lowest_layer(stream_).expires_after(Millis(impl_->options.http_body_timeout_ms));
-    http::async_write(stream_, *res,
-                      [self = this->shared_from_this(), res, keep](beast::error_code ec,
-                                                                   std::size_t) {
-                        if (ec) return self->Close();
-                        if (keep) return self->ReadRequest();
-                        self->LingeringClose();
-                      });
+    http::async_write(
+        stream_, *res,
+        [self = this->shared_from_this(), res, keep](beast::error_code ec, std::size_t) {
+          if (ec) return self->Close();
+          if (keep) return self->ReadRequest();
+          self->LingeringClose();
+        });
   }
 
   // Closing with unread request bytes makes the kernel send RST, which can destroy the
@@ -624,8 +617,7 @@ class Connection final : public HttpService::Impl::ConnectionBase,
 
   void Drain() {
     stream_.async_read_some(asio::buffer(discard_),
-                            [self = this->shared_from_this()](beast::error_code ec,
-                                                              std::size_t) {
+                            [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
                               if (ec) return self->Close();
                               self->Drain();
                             });
@@ -643,8 +635,8 @@ class Connection final : public HttpService::Impl::ConnectionBase,
   uint64_t id_ = 0;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
-  std::size_t consumed_ = 0;     // bytes of this request the parser has consumed
-  std::uint64_t reserved_ = 0;   // this request's share of the body budget
+  std::size_t consumed_ = 0;    // bytes of this request the parser has consumed
+  std::uint64_t reserved_ = 0;  // this request's share of the body budget
   State state_ = State::kReading;
   bool header_deadline_set_ = false;
   bool keep_alive_ = true;
@@ -672,41 +664,40 @@ void HttpService::Impl::StartConnection(StrandSocket socket) {
 }
 
 void HttpService::Impl::Accept() {
-  acceptor->async_accept(
-      asio::make_strand(ioc), [this](beast::error_code ec, StrandSocket socket) {
-        if (ec) {
-          if (ec == asio::error::operation_aborted || !acceptor->is_open()) return;
-          // EMFILE and friends: log, back off briefly, keep accepting.
-          LogEvent(spdlog::level::warn, "http_accept_failed", {{"message", ec.message()}});
-          auto timer = std::make_shared<asio::steady_timer>(ioc, Millis(50));
-          timer->async_wait([this, timer](beast::error_code) {
-            if (acceptor->is_open()) Accept();
-          });
-          return;
-        }
-        beast::error_code ignored;
-        socket.set_option(tcp::no_delay(true), ignored);
-        if (static_cast<int>(Live()) >= options.http_max_connections) {
-          LogEvent(spdlog::level::warn, "http_connection_refused",
-                   {{"limit", static_cast<int64_t>(options.http_max_connections)}});
-          auto s = std::make_shared<StrandSocket>(std::move(socket));
-          static const std::string kBusy = absl::StrCat(
-              "HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/json\r\n"
-              "Retry-After: 1\r\nConnection: close\r\nContent-Length: ",
-              ErrorBody(absl::UnavailableError("too many connections")).size(), "\r\n\r\n",
-              ErrorBody(absl::UnavailableError("too many connections")));
-          asio::async_write(*s, asio::buffer(kBusy), [s](beast::error_code, std::size_t) {
-            beast::error_code e;
-            s->shutdown(tcp::socket::shutdown_both, e);
-            s->close(e);
-          });
-        } else if (tls) {
-          StartConnection<TlsStream>(std::move(socket));
-        } else {
-          StartConnection<PlainStream>(std::move(socket));
-        }
-        Accept();
+  acceptor->async_accept(asio::make_strand(ioc), [this](beast::error_code ec, StrandSocket socket) {
+    if (ec) {
+      if (ec == asio::error::operation_aborted || !acceptor->is_open()) return;
+      // EMFILE and friends: log, back off briefly, keep accepting.
+      LogEvent(spdlog::level::warn, "http_accept_failed", {{"message", ec.message()}});
+      auto timer = std::make_shared<asio::steady_timer>(ioc, Millis(50));
+      timer->async_wait([this, timer](beast::error_code) {
+        if (acceptor->is_open()) Accept();
       });
+      return;
+    }
+    beast::error_code ignored;
+    socket.set_option(tcp::no_delay(true), ignored);
+    if (static_cast<int>(Live()) >= options.http_max_connections) {
+      LogEvent(spdlog::level::warn, "http_connection_refused",
+               {{"limit", static_cast<int64_t>(options.http_max_connections)}});
+      auto s = std::make_shared<StrandSocket>(std::move(socket));
+      static const std::string kBusy = absl::StrCat(
+          "HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/json\r\n"
+          "Retry-After: 1\r\nConnection: close\r\nContent-Length: ",
+          ErrorBody(absl::UnavailableError("too many connections")).size(), "\r\n\r\n",
+          ErrorBody(absl::UnavailableError("too many connections")));
+      asio::async_write(*s, asio::buffer(kBusy), [s](beast::error_code, std::size_t) {
+        beast::error_code e;
+        s->shutdown(tcp::socket::shutdown_both, e);
+        s->close(e);
+      });
+    } else if (tls) {
+      StartConnection<TlsStream>(std::move(socket));
+    } else {
+      StartConnection<PlainStream>(std::move(socket));
+    }
+    Accept();
+  });
 }
 
 // ---------------------------------------------------------------------------------------
@@ -805,12 +796,12 @@ std::vector<HttpRoute> HttpService::Routes() {
   };
   // The web playground (web/, embedded): GET of each of its files (server/web_assets.h).
   for (const WebAsset& a : AllWebAssets()) {
-    routes.push_back({"GET", a.path, "", [&a](const HttpRequest&, HttpReply r) {
-                        HttpResponse response{200, std::string(a.body),
-                                              std::string(a.content_type), {}};
-                        for (const auto& [k, v] : a.headers) response.headers.emplace_back(k, v);
-                        r(std::move(response));
-                      }});
+    routes.push_back(
+        {"GET", a.path, "", [&a](const HttpRequest&, HttpReply r) {
+           HttpResponse response{200, std::string(a.body), std::string(a.content_type), {}};
+           for (const auto& [k, v] : a.headers) response.headers.emplace_back(k, v);
+           r(std::move(response));
+         }});
   }
   return routes;
 }
@@ -885,8 +876,8 @@ absl::StatusOr<int> HttpService::Start(const std::string& address, int port) {
   // SOMAXCONN (the kernel caps it at net.core.somaxconn, 4096 on current kernels).
   if (!ec) impl.acceptor->listen(asio::socket_base::max_listen_connections, ec);
   if (ec) {
-    return absl::UnavailableError(absl::StrCat("--http-port: cannot bind ", address, ":",
-                                               port, " (", ec.message(), ")"));
+    return absl::UnavailableError(
+        absl::StrCat("--http-port: cannot bind ", address, ":", port, " (", ec.message(), ")"));
   }
   const int bound = impl.acceptor->local_endpoint().port();
   impl.work.emplace(impl.ioc.get_executor());

@@ -60,8 +60,8 @@ struct HttpRoute {
 class HttpService final {
  public:
   // Every pointer must outlive the service. `ready` drives /readyz.
-  HttpService(const ServerOptions& options, Dispatcher* dispatcher,
-              const std::atomic<bool>* abort, const std::atomic<bool>* ready);
+  HttpService(const ServerOptions& options, Dispatcher* dispatcher, const std::atomic<bool>* abort,
+              const std::atomic<bool>* ready);
   ~HttpService();
   HttpService(const HttpService&) = delete;
   HttpService& operator=(const HttpService&) = delete;
@@ -81,7 +81,7 @@ class HttpService final {
 
   // A handler that always answers 200 with `body` (a page, a schema document).
   static std::function<void(const HttpRequest&, HttpReply)> Fixed(std::string content_type,
-                                                                 std::string body);
+                                                                  std::string body);
 
   struct Impl;
 

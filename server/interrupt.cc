@@ -14,8 +14,7 @@ absl::Status CheckCall(const CallControl& c) {
   const bool has_deadline = c.deadline != Clock::time_point::max();
   const Clock::time_point now = Clock::now();
   if (has_deadline && now >= c.deadline) {
-    return absl::DeadlineExceededError(
-        absl::StrCat("deadline of ", c.deadline_ms, " ms exceeded"));
+    return absl::DeadlineExceededError(absl::StrCat("deadline of ", c.deadline_ms, " ms exceeded"));
   }
   if (c.client_gone && c.client_gone()) {
     if (has_deadline && now + c.deadline_slack >= c.deadline) {

@@ -141,8 +141,8 @@ absl::Status ProbeListener(const ListenerProbe& probe) {
   const std::string port = std::to_string(probe.port);
   if (const int rc = getaddrinfo(host.c_str(), port.c_str(), &hints, &found);
       rc != 0 || found == nullptr) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "listener check: --bind-address ", host, " does not resolve: ", gai_strerror(rc)));
+    return absl::InvalidArgumentError(absl::StrCat("listener check: --bind-address ", host,
+                                                   " does not resolve: ", gai_strerror(rc)));
   }
   sockaddr_storage addr{};
   const socklen_t addr_len = found->ai_addrlen;
@@ -155,8 +155,8 @@ absl::Status ProbeListener(const ListenerProbe& probe) {
   }
   if (connect(fd.get(), reinterpret_cast<sockaddr*>(&addr), addr_len) != 0) {
     if (errno != EINPROGRESS) {
-      return absl::UnavailableError(absl::StrCat("connect to ", host, ":", probe.port,
-                                                 " failed: ", std::strerror(errno)));
+      return absl::UnavailableError(
+          absl::StrCat("connect to ", host, ":", probe.port, " failed: ", std::strerror(errno)));
     }
     if (!WaitFor(fd.get(), POLLOUT, deadline)) {
       return absl::UnavailableError(absl::StrCat("connect to ", host, ":", probe.port,
@@ -166,8 +166,8 @@ absl::Status ProbeListener(const ListenerProbe& probe) {
     socklen_t len = sizeof(err);
     getsockopt(fd.get(), SOL_SOCKET, SO_ERROR, &err, &len);
     if (err != 0) {
-      return absl::UnavailableError(absl::StrCat("connect to ", host, ":", probe.port,
-                                                 " failed: ", std::strerror(err)));
+      return absl::UnavailableError(
+          absl::StrCat("connect to ", host, ":", probe.port, " failed: ", std::strerror(err)));
     }
   }
   std::string hello;
@@ -183,15 +183,15 @@ absl::Status ProbeListener(const ListenerProbe& probe) {
   std::string answer;
   // TLS: a record header (5 bytes); HTTP/2: a frame header (9 bytes).
   const std::size_t want = probe.tls ? 5 : 9;
-  if (absl::Status s = ReadAtLeast(fd.get(), want, &answer, deadline, probe.timeout_ms);
-      !s.ok()) {
+  if (absl::Status s = ReadAtLeast(fd.get(), want, &answer, deadline, probe.timeout_ms); !s.ok()) {
     return s;
   }
   const auto type = static_cast<unsigned char>(answer[probe.tls ? 0 : 3]);
   if (probe.tls ? type != 0x16 : type != 0x04) {  // handshake record; SETTINGS frame
-    return absl::UnavailableError(absl::StrCat(
-        "the listener answered, but not with ", probe.tls ? "a TLS handshake record" :
-        "HTTP/2 SETTINGS", " (first byte of interest 0x", absl::Hex(type), ")"));
+    return absl::UnavailableError(
+        absl::StrCat("the listener answered, but not with ",
+                     probe.tls ? "a TLS handshake record" : "HTTP/2 SETTINGS",
+                     " (first byte of interest 0x", absl::Hex(type), ")"));
   }
   return absl::OkStatus();
 }
@@ -250,8 +250,9 @@ void ListenerCheck::Loop() {
       healthy_.store(false);
       LogEvent(spdlog::level::critical, "grpc_listener_unhealthy",
                {{"failures", static_cast<int64_t>(failed)},
-                {"message", "the gRPC port no longer accepts connections; /healthz, /readyz "
-                            "and gRPC health now report not serving: restart the process"}});
+                {"message",
+                 "the gRPC port no longer accepts connections; /healthz, /readyz "
+                 "and gRPC health now report not serving: restart the process"}});
       lock.unlock();
       if (on_unhealthy_) on_unhealthy_();
       return;

@@ -2,8 +2,8 @@
 // a sigwait loop in main (never handled inside a signal handler) and start the graceful
 // shutdown; the process then exits 0. SIGHUP reloads --auth-token-file.
 #include <pthread.h>
-#include <sys/resource.h>
 #include <signal.h>
+#include <sys/resource.h>
 
 #include <cstdio>
 
@@ -61,10 +61,10 @@ int main(int argc, char** argv) {
     const rlim_t soft = fds.rlim_cur;
     fds.rlim_cur = fds.rlim_max;
     const bool raised = setrlimit(RLIMIT_NOFILE, &fds) == 0;
-    evasion::server::LogEvent(raised ? spdlog::level::info : spdlog::level::warn,
-                              raised ? "fd_limit_raised" : "fd_limit_not_raised",
-                              {{"from", static_cast<int64_t>(soft)},
-                               {"to", static_cast<int64_t>(fds.rlim_max)}});
+    evasion::server::LogEvent(
+        raised ? spdlog::level::info : spdlog::level::warn,
+        raised ? "fd_limit_raised" : "fd_limit_not_raised",
+        {{"from", static_cast<int64_t>(soft)}, {"to", static_cast<int64_t>(fds.rlim_max)}});
   }
   if (getrlimit(RLIMIT_NOFILE, &fds) == 0 &&
       fds.rlim_cur < static_cast<rlim_t>(options.http_max_connections) + 64) {
@@ -72,14 +72,14 @@ int main(int argc, char** argv) {
         spdlog::level::warn, "fd_limit_low",
         {{"fd_limit", static_cast<int64_t>(fds.rlim_cur)},
          {"http_max_connections", static_cast<int64_t>(options.http_max_connections)},
-         {"message", "raise the hard RLIMIT_NOFILE (ulimit -Hn) or lower "
-                     "--http-max-connections; see docs/deploy.md"}});
+         {"message",
+          "raise the hard RLIMIT_NOFILE (ulimit -Hn) or lower "
+          "--http-max-connections; see docs/deploy.md"}});
   }
 
   evasion::server::EvasionServer server(options);
   if (absl::Status s = server.Start(); !s.ok()) {
-    evasion::server::LogEvent(spdlog::level::critical, "start_failed",
-                              {{"message", s.message()}});
+    evasion::server::LogEvent(spdlog::level::critical, "start_failed", {{"message", s.message()}});
     // A flag's file that cannot be read or is not valid is bad input, like a bad flag.
     return s.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
   }

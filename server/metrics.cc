@@ -46,12 +46,12 @@ Metrics::Metrics(std::string_view version, std::string_view revision)
                      .Name("evasion_build_info")
                      .Help("Always 1; labels carry the version and git revision")
                      .Register(*registry_);
-  build_info_->Add({{"version", std::string(version)}, {"revision", std::string(revision)}})
-      .Set(1);
+  build_info_->Add({{"version", std::string(version)}, {"revision", std::string(revision)}}).Set(1);
   shed_ = &prometheus::BuildCounter()
                .Name("evasion_requests_shed_total")
-               .Help("API calls refused at once because every compute slot was busy and "
-                     "--max-queued calls already waited, by method, transport and code")
+               .Help(
+                   "API calls refused at once because every compute slot was busy and "
+                   "--max-queued calls already waited, by method, transport and code")
                .Register(*registry_);
   // Create the in-flight series up front so a scrape shows 0 before the first call.
   for (int t = 0; t < kTransports; ++t) {
@@ -68,8 +68,7 @@ Metrics::Method* Metrics::ForMethod(std::string_view name) {
   return methods_.back().get();
 }
 
-Metrics::Method::Method(Metrics* metrics, std::string_view name)
-    : metrics_(metrics), name_(name) {
+Metrics::Method::Method(Metrics* metrics, std::string_view name) : metrics_(metrics), name_(name) {
   static const auto kEvaderBuckets = EvaderBuckets();
   evaders_ = &metrics_->evaders_->Add({{"method", name_}}, kEvaderBuckets);
 }

@@ -17,7 +17,6 @@
 #include <vector>
 
 #include "absl/status/status.h"
-
 #include "prometheus/counter.h"
 #include "prometheus/family.h"
 #include "prometheus/gauge.h"
@@ -36,9 +35,7 @@ class Metrics final {
 
   // Transport index used below: 0 = grpc, 1 = http.
   static constexpr int kTransports = 2;
-  static std::string_view TransportLabel(int transport) {
-    return transport == 0 ? "grpc" : "http";
-  }
+  static std::string_view TransportLabel(int transport) { return transport == 0 ? "grpc" : "http"; }
 
   // The series of one API method; get it once (ForMethod) and keep the pointer. Recording
   // is lock-free after the first call with each label set.

@@ -58,8 +58,8 @@ namespace {
 absl::Status CheckPort(const char* flag, int port, bool may_disable) {
   const int low = may_disable ? -1 : 0;
   if (port < low || port > 65535) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        flag, " must be in [", low, ", 65535] (got ", port, ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(flag, " must be in [", low, ", 65535] (got ", port, ")"));
   }
   return absl::OkStatus();
 }
@@ -82,22 +82,21 @@ absl::Status ServerOptions::Validate() const {
     return absl::InvalidArgumentError(absl::StrCat(
         "--http-max-connections must be in [1, 1000000] (got ", http_max_connections, ")"));
   }
-  for (const auto& [flag, ms] : {std::pair<const char*, int64_t>{"--http-header-timeout-ms",
-                                                                  http_header_timeout_ms},
-                                 {"--http-body-timeout-ms", http_body_timeout_ms},
-                                 {"--http-idle-timeout-ms", http_idle_timeout_ms}}) {
+  for (const auto& [flag, ms] :
+       {std::pair<const char*, int64_t>{"--http-header-timeout-ms", http_header_timeout_ms},
+        {"--http-body-timeout-ms", http_body_timeout_ms},
+        {"--http-idle-timeout-ms", http_idle_timeout_ms}}) {
     if (ms < 1 || ms > 3'600'000) {
       return absl::InvalidArgumentError(
           absl::StrCat(flag, " must be in [1, 3600000] (got ", ms, ")"));
     }
   }
   if (max_message_bytes < 1024 || max_message_bytes > (int64_t{1} << 30)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "--max-message-bytes must be in [1024, 2^30] (got ", max_message_bytes, ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("--max-message-bytes must be in [1024, 2^30] (got ", max_message_bytes, ")"));
   }
-  if (http_max_body_bytes_in_flight != 0 &&
-      (http_max_body_bytes_in_flight < max_message_bytes ||
-       http_max_body_bytes_in_flight > (int64_t{1} << 40))) {
+  if (http_max_body_bytes_in_flight != 0 && (http_max_body_bytes_in_flight < max_message_bytes ||
+                                             http_max_body_bytes_in_flight > (int64_t{1} << 40))) {
     return absl::InvalidArgumentError(absl::StrCat(
         "--http-max-body-bytes-in-flight must be 0 (auto) or in [--max-message-bytes = ",
         max_message_bytes, ", 2^40] (got ", http_max_body_bytes_in_flight, ")"));
@@ -107,9 +106,9 @@ absl::Status ServerOptions::Validate() const {
         absl::StrCat("--http-deadline-ms must be >= 1 (got ", http_deadline_ms, ")"));
   }
   if (max_deadline_ms < http_deadline_ms) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "--max-deadline-ms must be >= --http-deadline-ms (got ", max_deadline_ms, " < ",
-        http_deadline_ms, ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("--max-deadline-ms must be >= --http-deadline-ms (got ", max_deadline_ms,
+                     " < ", http_deadline_ms, ")"));
   }
   if (grpc_default_deadline_ms < 0 || grpc_default_deadline_ms > max_deadline_ms) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -127,9 +126,9 @@ absl::Status ServerOptions::Validate() const {
   }
   if (listener_check_interval_ms != 0 &&
       (listener_check_interval_ms < 100 || listener_check_interval_ms > 600'000)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "--listener-check-interval-ms must be 0 (off) or in [100, 600000] (got ",
-        listener_check_interval_ms, ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("--listener-check-interval-ms must be 0 (off) or in [100, 600000] (got ",
+                     listener_check_interval_ms, ")"));
   }
   if (listener_check_failures < 1 || listener_check_failures > 1000) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -151,9 +150,9 @@ absl::Status ServerOptions::Validate() const {
         log_level, ")"));
   }
   if (tls_cert.empty() != tls_key.empty()) {
-    return absl::InvalidArgumentError(
-        tls_cert.empty() ? "--tls-cert must be set when --tls-key is set"
-                         : "--tls-key must be set when --tls-cert is set");
+    return absl::InvalidArgumentError(tls_cert.empty()
+                                          ? "--tls-cert must be set when --tls-key is set"
+                                          : "--tls-key must be set when --tls-cert is set");
   }
   if (!tls_client_ca.empty() && tls_cert.empty()) {
     return absl::InvalidArgumentError(
@@ -244,8 +243,7 @@ void AddFlags(CLI::App& app, ServerOptions* o) {
                  "On SIGTERM/SIGINT, time in-flight calls get before being cancelled")
       ->capture_default_str();
   app.add_option("--log-format", o->log_format, "json or text")->capture_default_str();
-  app.add_option("--log-level", o->log_level,
-                 "trace, debug, info, warn, error, critical or off")
+  app.add_option("--log-level", o->log_level, "trace, debug, info, warn, error, critical or off")
       ->capture_default_str();
   app.add_option("--max-evaders", o->limits.max_evaders, "Most evaders in any request")
       ->capture_default_str();
@@ -257,8 +255,7 @@ void AddFlags(CLI::App& app, ServerOptions* o) {
       ->capture_default_str();
   app.add_option("--max-bound-n", o->limits.max_bound_n, "Largest n for UpperBound")
       ->capture_default_str();
-  app.add_option("--max-tour-points", o->limits.max_tour_points,
-                 "Most evaders for CaptureTour")
+  app.add_option("--max-tour-points", o->limits.max_tour_points, "Most evaders for CaptureTour")
       ->capture_default_str();
   app.add_option("--max-call-memory-bytes", o->limits.max_call_memory_bytes,
                  "Largest estimated working memory of one call (refused before work)")

@@ -48,11 +48,10 @@ void AddJson(api::JsonObject& line, const LogField& f) {
 
 // gRPC's own log lines (gpr_log) become events of ours, at our level and in our format.
 void GrpcLogToSpdlog(gpr_log_func_args* args) {
-  const spdlog::level::level_enum level = args->severity == GPR_LOG_SEVERITY_ERROR
-                                              ? spdlog::level::err
-                                          : args->severity == GPR_LOG_SEVERITY_INFO
-                                              ? spdlog::level::info
-                                              : spdlog::level::debug;
+  const spdlog::level::level_enum level =
+      args->severity == GPR_LOG_SEVERITY_ERROR  ? spdlog::level::err
+      : args->severity == GPR_LOG_SEVERITY_INFO ? spdlog::level::info
+                                                : spdlog::level::debug;
   LogEvent(level, "grpc",
            {{"message", args->message == nullptr ? "" : args->message},
             {"file", args->file == nullptr ? "" : args->file},
@@ -71,8 +70,8 @@ absl::Status ConfigureLogging(std::string_view format, std::string_view level) {
     return absl::InvalidArgumentError(absl::StrCat("--log-level is unknown (got ", A(level), ")"));
   }
   g_json.store(format == "json");
-  auto logger = std::make_shared<spdlog::logger>(
-      "evasion", std::make_shared<spdlog::sinks::stderr_sink_mt>());
+  auto logger = std::make_shared<spdlog::logger>("evasion",
+                                                 std::make_shared<spdlog::sinks::stderr_sink_mt>());
   // JSON lines are whole objects from api::JsonObject; spdlog adds nothing to them.
   logger->set_pattern(format == "json" ? "%v" : "%Y-%m-%dT%H:%M:%S.%e%z %l %v");
   logger->set_level(lvl);

@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "grpc/compression.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/resource_quota.h"
-#include "grpc/compression.h"
 #include "prometheus/exposer.h"
 #include "server/dispatch.h"
 #include "server/grpc_service.h"
@@ -39,8 +39,7 @@ namespace {
 // Opens and closes one TCP connection to address:port (the wildcard addresses mean
 // loopback); errors are ignored. Used to wake a listener blocked in poll.
 void Knock(const std::string& address, int port) {
-  const std::string host =
-      address == "0.0.0.0" ? "127.0.0.1" : address == "::" ? "::1" : address;
+  const std::string host = address == "0.0.0.0" ? "127.0.0.1" : address == "::" ? "::1" : address;
   addrinfo hints{};
   hints.ai_socktype = SOCK_STREAM;
   hints.ai_flags = AI_NUMERICHOST | AI_NUMERICSERV;
@@ -76,13 +75,11 @@ absl::Status EvasionServer::Start() {
   const TokenSet* tokens = options_.auth_token_file.empty() ? nullptr : &tokens_;
   const int workers = options_.ResolvedWorkers();
   metrics_ = std::make_unique<Metrics>(EVASION_VERSION, EVASION_GIT_REVISION);
-  dispatcher_ = std::make_unique<Dispatcher>(options_.HandlerLimits(), workers,
-                                             options_.max_queued, metrics_.get(),
-                                             options_.ResolvedMaxQueuedBytes());
+  dispatcher_ = std::make_unique<Dispatcher>(options_.HandlerLimits(), workers, options_.max_queued,
+                                             metrics_.get(), options_.ResolvedMaxQueuedBytes());
 
-  const std::string& metrics_address = options_.metrics_bind_address.empty()
-                                           ? options_.bind_address
-                                           : options_.metrics_bind_address;
+  const std::string& metrics_address =
+      options_.metrics_bind_address.empty() ? options_.bind_address : options_.metrics_bind_address;
   if (options_.metrics_port >= 0) {
     try {
       // civetweb gives each connection a thread until its request is read: with one
@@ -92,9 +89,8 @@ absl::Status EvasionServer::Start() {
           "listening_ports", absl::StrCat(metrics_address, ":", options_.metrics_port),
           "num_threads", "4", "request_timeout_ms", "5000"});
     } catch (const std::exception& e) {
-      return absl::UnavailableError(absl::StrCat("--metrics-port: cannot bind ",
-                                                 metrics_address, ":",
-                                                 options_.metrics_port, ": ", e.what()));
+      return absl::UnavailableError(absl::StrCat("--metrics-port: cannot bind ", metrics_address,
+                                                 ":", options_.metrics_port, ": ", e.what()));
     }
     exposer_->RegisterCollectable(metrics_->registry());
     const auto ports = exposer_->GetListeningPorts();
@@ -107,9 +103,9 @@ absl::Status EvasionServer::Start() {
   grpc::EnableDefaultHealthCheckService(false);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   health_ = std::make_unique<HealthService>();
-  grpc_service_ = std::make_unique<EvasionGrpcService>(
-      dispatcher_.get(), &abort_, options_.max_deadline_ms,
-      options_.ResolvedGrpcDefaultDeadlineMs(), tokens);
+  grpc_service_ =
+      std::make_unique<EvasionGrpcService>(dispatcher_.get(), &abort_, options_.max_deadline_ms,
+                                           options_.ResolvedGrpcDefaultDeadlineMs(), tokens);
   grpc::ServerBuilder builder;
   builder.AddListeningPort(absl::StrCat(options_.bind_address, ":", options_.grpc_port),
                            GrpcServerCredentials(tls_.get()), &grpc_port_);
@@ -153,9 +149,8 @@ absl::Status EvasionServer::Start() {
   grpc_server_ = builder.BuildAndStart();
   if (grpc_server_ == nullptr || grpc_port_ <= 0) {
     grpc_server_.reset();
-    return absl::UnavailableError(absl::StrCat("--grpc-port: cannot bind ",
-                                               options_.bind_address, ":",
-                                               options_.grpc_port, " (in use?)"));
+    return absl::UnavailableError(absl::StrCat("--grpc-port: cannot bind ", options_.bind_address,
+                                               ":", options_.grpc_port, " (in use?)"));
   }
   health_->SetServingStatus(kServiceName, true);
   health_->SetServingStatus("", true);
@@ -167,8 +162,7 @@ absl::Status EvasionServer::Start() {
     probe.timeout_ms = options_.listener_check_interval_ms;
     HealthService* health = health_.get();
     listener_check_ = std::make_unique<ListenerCheck>(
-        probe, options_.listener_check_interval_ms, options_.listener_check_failures,
-        [health] {
+        probe, options_.listener_check_interval_ms, options_.listener_check_failures, [health] {
           health->SetServingStatus(kServiceName, false);
           health->SetServingStatus("", false);
         });
@@ -209,7 +203,9 @@ absl::Status EvasionServer::Start() {
             {"grpc_memory_bytes", options_.ResolvedGrpcMemoryBytes()},
             {"grpc_default_deadline_ms", options_.ResolvedGrpcDefaultDeadlineMs()},
             {"grpc_compression", options_.grpc_accept_compression ? "accepted" : "refused"},
-            {"tls", tls_ == nullptr ? "off" : tls_->mutual() ? "mutual" : "on"},
+            {"tls", tls_ == nullptr  ? "off"
+                    : tls_->mutual() ? "mutual"
+                                     : "on"},
             {"auth", tokens == nullptr ? "off" : "bearer"},
             {"bind_address", options_.bind_address}});
   return absl::OkStatus();

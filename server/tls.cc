@@ -63,13 +63,12 @@ absl::StatusOr<std::shared_ptr<const TlsFiles>> LoadTlsFiles(const ServerOptions
   std::unique_ptr<EVP_PKEY, KeyFree> pkey(
       PEM_read_bio_PrivateKey(Bio(files->key_pem).get(), nullptr, nullptr, nullptr));
   if (!pkey) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "--tls-key ", options.tls_key, " holds no unencrypted PEM private key"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("--tls-key ", options.tls_key, " holds no unencrypted PEM private key"));
   }
   if (X509_check_private_key(x509.get(), pkey.get()) != 1) {
-    return absl::InvalidArgumentError(absl::StrCat("--tls-key ", options.tls_key,
-                                                   " does not match --tls-cert ",
-                                                   options.tls_cert));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--tls-key ", options.tls_key, " does not match --tls-cert ", options.tls_cert));
   }
   if (!options.tls_client_ca.empty()) {
     absl::StatusOr<std::string> ca = ReadPem("--tls-client-ca", options.tls_client_ca);
@@ -78,8 +77,8 @@ absl::StatusOr<std::shared_ptr<const TlsFiles>> LoadTlsFiles(const ServerOptions
     std::unique_ptr<X509, X509Free> ca_cert(
         PEM_read_bio_X509(Bio(files->client_ca_pem).get(), nullptr, nullptr, nullptr));
     if (!ca_cert) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "--tls-client-ca ", options.tls_client_ca, " holds no PEM certificate"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("--tls-client-ca ", options.tls_client_ca, " holds no PEM certificate"));
     }
   }
   return std::shared_ptr<const TlsFiles>(std::move(files));

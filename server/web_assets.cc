@@ -52,10 +52,10 @@ const Table& Assets() {
     }
     // The paths are complete, so the views below into them stay valid.
     for (std::size_t i = 0; i < files.size(); ++i) {
-      t->assets.push_back({t->paths[i], ContentType(files[i]->name),
-                           std::string_view(reinterpret_cast<const char*>(files[i]->data),
-                                            files[i]->size),
-                           kHeaders});
+      t->assets.push_back(
+          {t->paths[i], ContentType(files[i]->name),
+           std::string_view(reinterpret_cast<const char*>(files[i]->data), files[i]->size),
+           kHeaders});
     }
     return t;
   }();

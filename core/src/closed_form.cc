@@ -20,12 +20,11 @@ class Slack {
 };
 
 // Shared body of the n-evader lemma with the errata fixes selectable.
-CooperationCheck KEvaderCooperation(const PairPrefix& prefix, Point e_km1, Point e_k,
-                                    double u_min, double u_max, bool fix_sign,
-                                    bool fix_sum) {
+CooperationCheck KEvaderCooperation(const PairPrefix& prefix, Point e_km1, Point e_k, double u_min,
+                                    double u_max, bool fix_sign, bool fix_sum) {
   const double v = V(u_min, u_max);
   const double u = U(u_min, u_max);
-  const double s_prev = prefix.elapsed;      // Σ_{i=1}^{k-2} T_i^{i-1}
+  const double s_prev = prefix.elapsed;  // Σ_{i=1}^{k-2} T_i^{i-1}
   const double y_km2 = prefix.prev.y;
   const double y_km1 = e_km1.y;
   const double y_k = e_k.y;
@@ -116,8 +115,7 @@ double SingleEvaderOptimalSpeed(Point pursuer, Point e1, double u_min, double u_
   return e1.y < SingleEvaderThreshold(pursuer, e1, u_min, u_max) ? u_min : u_max;
 }
 
-double E2GreedyThreshold(Point e1, Point e2, double v1g, double t1, double u_min,
-                         double u_max) {
+double E2GreedyThreshold(Point e1, Point e2, double v1g, double t1, double u_min, double u_max) {
   const double v = V(u_min, u_max);
   return e1.y - Dx(e1, e2) * v + (v1g - v) * t1;
 }
@@ -126,16 +124,16 @@ double E2GreedySpeed(Point e1, Point e2, double v1g, double t1, double u_min, do
   return e2.y >= E2GreedyThreshold(e1, e2, v1g, t1, u_min, u_max) ? u_max : u_min;
 }
 
-double KEvaderGreedyThreshold(Point e_prev, Point e_k, double v_prev, double elapsed,
-                              double u_min, double u_max) {
+double KEvaderGreedyThreshold(Point e_prev, Point e_k, double v_prev, double elapsed, double u_min,
+                              double u_max) {
   const double v = V(u_min, u_max);
   return e_prev.y - Dx(e_prev, e_k) * v + (v_prev - v) * elapsed;
 }
 
-double KEvaderGreedySpeed(Point e_prev, Point e_k, double v_prev, double elapsed,
-                          double u_min, double u_max) {
+double KEvaderGreedySpeed(Point e_prev, Point e_k, double v_prev, double elapsed, double u_min,
+                          double u_max) {
   return e_k.y >= KEvaderGreedyThreshold(e_prev, e_k, v_prev, elapsed, u_min, u_max) ? u_max
-                                                                                    : u_min;
+                                                                                     : u_min;
 }
 
 const char* CooperationName(Cooperation c) {
@@ -192,8 +190,8 @@ CooperationCheck KEvaderCooperationPrinted(const PairPrefix& prefix, Point e_km1
   return KEvaderCooperation(prefix, e_km1, e_k, u_min, u_max, false, false);
 }
 
-CooperationCheck KEvaderCooperationCorrected(const PairPrefix& prefix, Point e_km1,
-                                             Point e_k, double u_min, double u_max) {
+CooperationCheck KEvaderCooperationCorrected(const PairPrefix& prefix, Point e_km1, Point e_k,
+                                             double u_min, double u_max) {
   return KEvaderCooperation(prefix, e_km1, e_k, u_min, u_max, true, true);
 }
 

@@ -69,8 +69,8 @@ TEST(InterceptTimeLemma, SecondEvaderMatchesEvaluate) {
     // The condition (eq:2evader-condition) is the "above" branch of the evaluation.
     const bool cond = TwoEvaderCondition(sc.evaders[0], sc.evaders[1], v[0], v[1], t1);
     const Intercept& c1 = schedule->intercepts[0];
-    const double gap = sc.evaders[1].y + v[1] * (c1.time + std::abs(sc.evaders[0].x - sc.evaders[1].x)) -
-                       c1.point.y;
+    const double gap = sc.evaders[1].y +
+                       v[1] * (c1.time + std::abs(sc.evaders[0].x - sc.evaders[1].x)) - c1.point.y;
     if (std::abs(gap) > 1e-9 * Scale(sc)) {
       ASSERT_EQ(cond, schedule->intercepts[1].above) << "case " << i;
     }
@@ -84,8 +84,8 @@ TEST(InterceptTimeLemma, KthEvaderMatchesEvaluateForEveryStage) {
     const std::size_t n = 1 + rng() % 10;
     const Scenario sc = RandomScenario(rng, n);
     std::vector<double> v(n);
-    for (double& s : v) s = (rng() % 3 == 0) ? Uniform(rng, sc.u_min, sc.u_max)
-                                              : (rng() % 2 ? sc.u_max : sc.u_min);
+    for (double& s : v)
+      s = (rng() % 3 == 0) ? Uniform(rng, sc.u_min, sc.u_max) : (rng() % 2 ? sc.u_max : sc.u_min);
     auto schedule = Evaluate(sc.pursuer, sc.evaders, v, Pursuit::kManhattan);
     ASSERT_TRUE(schedule.ok()) << schedule.status();
     // k = 1 is the lemma with E_0 := (X, Y), v_0 := 0, elapsed 0.
@@ -155,8 +155,7 @@ TEST(GreedyLemma, SecondEvaderThresholdMatchesBestOwnStage) {
     ++scored;
     const double best = t_max > t_min ? sc.u_max : sc.u_min;
     umax_count += best == sc.u_max;
-    ASSERT_EQ(E2GreedySpeed(sc.evaders[0], sc.evaders[1], v1g, s1.time, sc.u_min, sc.u_max),
-              best)
+    ASSERT_EQ(E2GreedySpeed(sc.evaders[0], sc.evaders[1], v1g, s1.time, sc.u_min, sc.u_max), best)
         << "case " << i;
   }
   std::printf("[ counts ] Lemma \"E_2's greedy strategy\": %d/%d agree (%d u_max, %d skipped)\n",
@@ -179,8 +178,7 @@ TEST(GreedyLemma, KthEvaderThresholdMatchesBestOwnStageForAnyPrefix) {
       const Point e = sc.evaders[k];
       const double t_min = ManhattanStage(state, e, sc.u_min).duration;
       const double t_max = ManhattanStage(state, e, sc.u_max).duration;
-      const double formula =
-          KEvaderGreedySpeed(prev, e, v_prev, state.time, sc.u_min, sc.u_max);
+      const double formula = KEvaderGreedySpeed(prev, e, v_prev, state.time, sc.u_min, sc.u_max);
       if (std::abs(t_min - t_max) < kMargin * std::max(Scale(sc), state.time)) {
         ++skipped;
       } else {
@@ -241,8 +239,8 @@ class Judge {
   bool ambiguous_ = false;
 };
 
-PairOutcome EvaluatePair(const PursuerState& state, Point a, Point b, double u_min,
-                         double u_max, double scale) {
+PairOutcome EvaluatePair(const PursuerState& state, Point a, Point b, double u_min, double u_max,
+                         double scale) {
   const double speeds[2] = {u_min, u_max};
   double total[2][2];
   for (int i = 0; i < 2; ++i) {
@@ -312,11 +310,10 @@ struct Confusion {
                 scored - EvalAgree());
     for (int f = 0; f < 3; ++f) {
       std::printf("[ counts ]     formula %-18s -> eval none %6d case1 %6d case2 %6d\n",
-                  CooperationName(static_cast<Cooperation>(f)), eval[f][0], eval[f][1],
-                  eval[f][2]);
+                  CooperationName(static_cast<Cooperation>(f)), eval[f][0], eval[f][1], eval[f][2]);
     }
-    std::printf("[ counts ]   vs optimum of the 4 pairs: %d agree, %d disagree\n",
-                OptimumAgree(), scored - OptimumAgree());
+    std::printf("[ counts ]   vs optimum of the 4 pairs: %d agree, %d disagree\n", OptimumAgree(),
+                scored - OptimumAgree());
     for (int f = 0; f < 3; ++f) {
       std::printf("[ counts ]     formula %-18s ->", CooperationName(static_cast<Cooperation>(f)));
       for (int o = 0; o < 4; ++o) std::printf(" %s %6d", kOptimumNames[o], optimum[f][o]);
@@ -366,8 +363,8 @@ TEST(TwoEvaderCooperation, AgreesWithExactPairEvaluation) {
     const Scenario sc = TwoEvaderScenario(rng);
     const CooperationCheck check =
         TwoEvaderCooperation(sc.pursuer, sc.evaders[0], sc.evaders[1], sc.u_min, sc.u_max);
-    const PairOutcome ref = EvaluatePair({0.0, sc.pursuer}, sc.evaders[0], sc.evaders[1],
-                                         sc.u_min, sc.u_max, Scale(sc));
+    const PairOutcome ref = EvaluatePair({0.0, sc.pursuer}, sc.evaders[0], sc.evaders[1], sc.u_min,
+                                         sc.u_max, Scale(sc));
     if (check.slack < kMargin * Scale(sc) || ref.ambiguous) {
       ++c.skipped;
       continue;
@@ -385,7 +382,6 @@ TEST(TwoEvaderCooperation, AgreesWithExactPairEvaluation) {
   EXPECT_GT(c.scored, 39000);
 }
 
-
 // Places E_{k-1} in its cooperation band, P - u_max (t + Δx) <= y_{k-1} <= P - u_min (t + Δx)
 // (P, t: pursuer height and time after E_{k-2}), with probability 1/2.
 void MaybePlaceInBand(std::mt19937_64& rng, PairCase& pc, const Scenario& sc) {
@@ -401,9 +397,8 @@ TEST(KEvaderCooperation, CorrectedReducesToTheTwoEvaderLemma) {
     const Scenario sc = TwoEvaderScenario(rng);
     const CooperationCheck two =
         TwoEvaderCooperation(sc.pursuer, sc.evaders[0], sc.evaders[1], sc.u_min, sc.u_max);
-    const CooperationCheck k2 = KEvaderCooperationCorrected({sc.pursuer, 0.0, 0.0},
-                                                            sc.evaders[0], sc.evaders[1],
-                                                            sc.u_min, sc.u_max);
+    const CooperationCheck k2 = KEvaderCooperationCorrected({sc.pursuer, 0.0, 0.0}, sc.evaders[0],
+                                                            sc.evaders[1], sc.u_min, sc.u_max);
     if (std::min(two.slack, k2.slack) < kMargin * Scale(sc)) continue;
     ++compared;
     ASSERT_EQ(two.decision, k2.decision) << "case " << i;
@@ -443,11 +438,12 @@ Confusion RunKEvader(uint64_t seed, int instances, bool corrected, bool smallest
       // Report the disagreement with the smallest prefix time (easiest to check by hand).
       if (pc.state.time < smallest) {
         smallest = pc.state.time;
-        std::printf("[ example ] k=%zu u=[%.4g,%.4g] prev=(%.6g,%.6g) v_prev=%.4g S'=%.6g "
-                    "E_k-1=(%.6g,%.6g) E_k=(%.6g,%.6g): formula %s, evaluation %s\n",
-                    k, sc.u_min, sc.u_max, pc.prefix.prev.x, pc.prefix.prev.y,
-                    pc.prefix.v_prev, pc.prefix.elapsed, pc.a.x, pc.a.y, pc.b.x, pc.b.y,
-                    CooperationName(check.decision), CooperationName(ref.eval));
+        std::printf(
+            "[ example ] k=%zu u=[%.4g,%.4g] prev=(%.6g,%.6g) v_prev=%.4g S'=%.6g "
+            "E_k-1=(%.6g,%.6g) E_k=(%.6g,%.6g): formula %s, evaluation %s\n",
+            k, sc.u_min, sc.u_max, pc.prefix.prev.x, pc.prefix.prev.y, pc.prefix.v_prev,
+            pc.prefix.elapsed, pc.a.x, pc.a.y, pc.b.x, pc.b.y, CooperationName(check.decision),
+            CooperationName(ref.eval));
       }
     }
   }
@@ -471,7 +467,6 @@ TEST(KEvaderCooperation, CorrectedConditionsAgreeWithExactPairEvaluation) {
   EXPECT_GT(c.eval[1][1], 1000);
   EXPECT_GT(c.eval[2][2], 100);
 }
-
 
 // Smallest integer counterexamples (grid search over |coordinates| <= 4, u = [0.25, 0.75],
 // pursuer on y = 0, ordered by the sum of |coordinates|). k = 2: the prefix is the start.
@@ -525,8 +520,8 @@ TEST(KEvaderCooperation, EachErratumAloneLeavesDisagreements) {
       ASSERT_TRUE(seq.ok()) << seq.status();
       PairCase pc = MakePairCase(sc, seq->speeds, 3 + rng() % (n - 2));
       MaybePlaceInBand(rng, pc, sc);
-      const CooperationCheck check = KEvaderCooperationVariant(
-          pc.prefix, pc.a, pc.b, sc.u_min, sc.u_max, fix_sign, !fix_sign);
+      const CooperationCheck check =
+          KEvaderCooperationVariant(pc.prefix, pc.a, pc.b, sc.u_min, sc.u_max, fix_sign, !fix_sign);
       const PairOutcome ref = EvaluatePair(pc.state, pc.a, pc.b, sc.u_min, sc.u_max, pc.scale);
       if (check.slack < kMargin * pc.scale || ref.ambiguous) continue;
       ++scored;
@@ -613,13 +608,15 @@ TEST(SeqGreC, PassesToFixedPointAndGapToExact) {
       ratio_min = std::min(ratio_min, s2 / e);
       greedy_ratio_sum += g / e;
     }
-    std::printf("[ counts ] n=%zu (%d instances, seed 501): fixed point after 0/1/2/>=3 "
-                "changing passes: %d/%d/%d/%d; cycling (no fixed point): %d (period <= %d)\n",
-                n, instances, fixed[0], fixed[1], fixed[2], fixed[3], cycles, cycle_period_max);
-    std::printf("[ counts ]   SEQ_GREC (2 passes) vs GREEDY: better %d, equal %d, worse %d; "
-                "= EXACT in %d; mean SEQ/EXACT %.4f (min %.4f); mean GREEDY/EXACT %.4f\n",
-                better, equal, worse, optimal2, ratio_sum / instances, ratio_min,
-                greedy_ratio_sum / instances);
+    std::printf(
+        "[ counts ] n=%zu (%d instances, seed 501): fixed point after 0/1/2/>=3 "
+        "changing passes: %d/%d/%d/%d; cycling (no fixed point): %d (period <= %d)\n",
+        n, instances, fixed[0], fixed[1], fixed[2], fixed[3], cycles, cycle_period_max);
+    std::printf(
+        "[ counts ]   SEQ_GREC (2 passes) vs GREEDY: better %d, equal %d, worse %d; "
+        "= EXACT in %d; mean SEQ/EXACT %.4f (min %.4f); mean GREEDY/EXACT %.4f\n",
+        better, equal, worse, optimal2, ratio_sum / instances, ratio_min,
+        greedy_ratio_sum / instances);
   }
 }
 
@@ -636,8 +633,8 @@ TEST(SeqGreC, ClosedFormDrivenPassEqualsEvaluationDrivenPass) {
     PursuerState state{0.0, sc.pursuer};
     PairPrefix prefix{sc.pursuer, 0.0, 0.0};
     for (std::size_t k = 0; k < n; ++k) {  // step 1: greedy
-      v[k] = KEvaderGreedySpeed(prefix.prev, sc.evaders[k], prefix.v_prev, state.time,
-                                sc.u_min, sc.u_max);
+      v[k] = KEvaderGreedySpeed(prefix.prev, sc.evaders[k], prefix.v_prev, state.time, sc.u_min,
+                                sc.u_max);
       state = StepM(state, sc.evaders[k], v[k]);
       prefix = {sc.evaders[k], v[k], state.time};
     }
@@ -651,8 +648,7 @@ TEST(SeqGreC, ClosedFormDrivenPassEqualsEvaluationDrivenPass) {
         const PursuerState s1 = StepM(state, a, v[k]);
         v[k + 1] = KEvaderGreedySpeed(a, b, v[k], s1.time, sc.u_min, sc.u_max);
       } else {
-        const CooperationCheck c =
-            KEvaderCooperationCorrected(prefix, a, b, sc.u_min, sc.u_max);
+        const CooperationCheck c = KEvaderCooperationCorrected(prefix, a, b, sc.u_min, sc.u_max);
         const double sc_k = std::max(scale, state.time);
         // seq_grec.cc compares with a strict '>' and no tolerance, so at a structural tie
         // rounding noise decides; such instances are counted, not scored.
@@ -660,8 +656,7 @@ TEST(SeqGreC, ClosedFormDrivenPassEqualsEvaluationDrivenPass) {
         boundary = boundary || c.slack < kMargin * sc_k || ref.ambiguous;
         tie = tie || ref.cooperative_tie;
         if (c.decision == Cooperation::kNone) {
-          v[k] = KEvaderGreedySpeed(prefix.prev, a, prefix.v_prev, state.time, sc.u_min,
-                                    sc.u_max);
+          v[k] = KEvaderGreedySpeed(prefix.prev, a, prefix.v_prev, state.time, sc.u_min, sc.u_max);
           const PursuerState s1 = StepM(state, a, v[k]);
           v[k + 1] = KEvaderGreedySpeed(a, b, v[k], s1.time, sc.u_min, sc.u_max);
         } else {
@@ -691,10 +686,11 @@ TEST(SeqGreC, ClosedFormDrivenPassEqualsEvaluationDrivenPass) {
     cooperating += any;
     ASSERT_EQ(v, seq->speeds) << "instance " << i << " (n = " << n << ")";
   }
-  std::printf("[ counts ] closed-form Algorithm 1 = SEQ_GREC in %d/%d instances (%d with "
-              "cooperation; not scored: %d at a boundary, %d with a cooperative candidate "
-              "tying the greedy pair within 1e-12, of which %d differ, seed 502)\n",
-              compared, compared, cooperating, skipped, tied, tied_differ);
+  std::printf(
+      "[ counts ] closed-form Algorithm 1 = SEQ_GREC in %d/%d instances (%d with "
+      "cooperation; not scored: %d at a boundary, %d with a cooperative candidate "
+      "tying the greedy pair within 1e-12, of which %d differ, seed 502)\n",
+      compared, compared, cooperating, skipped, tied, tied_differ);
   EXPECT_GT(compared, 1500);
   EXPECT_GT(cooperating, 300);
 }
@@ -748,9 +744,10 @@ TEST(ExtremeSpeeds, GridNeverBeatsTheBestExtremeAssignment) {
         worst = std::max(worst, gain);
         beaten += gain > 1e-12;
       }
-      std::printf("[ counts ] %s n=%zu: grid %d^%zu beats the extremes in %d/%d instances "
-                  "(max relative gain %.3g, seed 601)\n",
-                  PursuitName(pursuit), n, grid + 1, n, beaten, instances, worst);
+      std::printf(
+          "[ counts ] %s n=%zu: grid %d^%zu beats the extremes in %d/%d instances "
+          "(max relative gain %.3g, seed 601)\n",
+          PursuitName(pursuit), n, grid + 1, n, beaten, instances, worst);
       EXPECT_EQ(beaten, 0);
     }
   }

@@ -19,10 +19,10 @@ namespace evasion::internal {
 namespace {
 
 struct Node {
-  double t;  // capture time T
-  double p;  // pursuer height P
-  double a;  // T - P
-  double b;  // T + P
+  double t;         // capture time T
+  double p;         // pursuer height P
+  double a;         // T - P
+  double b;         // T + P
   uint32_t parent;  // index into the previous stage's frontier
   uint8_t bit;      // 0 = u_min, 1 = u_max
 };
@@ -63,9 +63,8 @@ absl::StatusOr<FrontierResult> FrontierSweep(const Scenario& sc, const StrategyO
     }
     // Keep the states not dominated in both coordinates: sort by a descending (b descending
     // on ties) and keep each state whose b beats every b seen so far.
-    std::sort(candidates.begin(), candidates.end(), [](const Node& x, const Node& y) {
-      return x.a != y.a ? x.a > y.a : x.b > y.b;
-    });
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Node& x, const Node& y) { return x.a != y.a ? x.a > y.a : x.b > y.b; });
     frontier.clear();
     double best_b = -INFINITY;
     for (const Node& c : candidates) {

@@ -317,7 +317,8 @@ TEST(Exact, OverflowNamesTheEvader) {
   sc.pursuer = {0, 0};
   sc.u_min = 0.01;
   sc.u_max = 0.999;
-  for (int i = 0; i < 4000; ++i) sc.evaders.push_back({(i % 2) ? 1.0 : -1.0, (i % 2) ? 100.0 : -100.0});
+  for (int i = 0; i < 4000; ++i)
+    sc.evaders.push_back({(i % 2) ? 1.0 : -1.0, (i % 2) ? 100.0 : -100.0});
   StrategyOptions opt;
   absl::StatusOr<StrategyResult> r = ComputeStrategy(sc, opt);
   ASSERT_FALSE(r.ok());

@@ -36,7 +36,8 @@ absl::Status ValidatePoints(absl::Span<const Point> points, absl::string_view fi
 
 absl::Status ValidateNotEmpty(std::size_t count, absl::string_view field, absl::string_view item) {
   if (count >= 1) return absl::OkStatus();
-  return InvalidFieldError(field, absl::StrCat(field, " must contain at least 1 ", item, " (got 0)"));
+  return InvalidFieldError(field,
+                           absl::StrCat(field, " must contain at least 1 ", item, " (got 0)"));
 }
 
 absl::Status ValidatePositions(Point pursuer, absl::Span<const Point> evaders) {
@@ -78,7 +79,7 @@ absl::Status Scenario::Validate() const {
 
 Stage ManhattanStage(const PursuerState& from, Point evader0, double v) {
   const double dx = std::abs(from.position.x - evader0.x);
-  const double t0 = from.time + dx;             // end of the X leg
+  const double t0 = from.time + dx;  // end of the X leg
   const double gap = evader0.y + v * t0 - from.position.y;
   Stage stage;
   stage.above = gap > 0.0;

@@ -79,7 +79,8 @@ TEST(ManhattanStage, MatchesKthEvaderLemmaAlongRandomChains) {
         Evaluate(sc.pursuer, sc.evaders, speeds, Pursuit::kManhattan);
     ASSERT_TRUE(schedule.ok()) << schedule.status();
     const auto& in = schedule->intercepts;
-    ASSERT_TRUE(RelNear(LemmaSingle(sc.pursuer, sc.evaders[0], speeds[0]), in[0].stage_time, 1e-12));
+    ASSERT_TRUE(
+        RelNear(LemmaSingle(sc.pursuer, sc.evaders[0], speeds[0]), in[0].stage_time, 1e-12));
     for (std::size_t k = 1; k < in.size(); ++k) {
       const double closed =
           LemmaK(sc.evaders[k - 1], speeds[k - 1], in[k - 1].time, sc.evaders[k], speeds[k]);
@@ -159,8 +160,9 @@ TEST(Evaluate, RejectsSpeedOutsideUnitInterval) {
   const std::vector<Point> evaders{{1, 1}, {2, 2}};
   for (double bad : {0.0, 1.0, -0.1}) {
     const std::vector<double> speeds{0.5, bad};
-    EXPECT_THAT(Evaluate({0, 0}, evaders, speeds, Pursuit::kManhattan).status(),
-                StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speeds[1] must be in (0, 1)")));
+    EXPECT_THAT(
+        Evaluate({0, 0}, evaders, speeds, Pursuit::kManhattan).status(),
+        StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speeds[1] must be in (0, 1)")));
   }
   // Non-finite speeds get the finiteness message that InterceptTime always gave (the
   // check now lives here only).
@@ -190,8 +192,9 @@ TEST(ValidatePoints, NamesTheFirstNonFiniteElementAndItsCoordinate) {
                           HasSubstr("targets[417].y must be finite (got -inf)")));
   EXPECT_EQ(ErrorField(s), "targets[417].y");
   points[417].y = 0.0;
-  EXPECT_THAT(ValidatePoints(points, "pursuers"),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("pursuers[903].x must be finite")));
+  EXPECT_THAT(
+      ValidatePoints(points, "pursuers"),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("pursuers[903].x must be finite")));
 }
 
 TEST(Scenario, ValidateNamesTheField) {
@@ -204,16 +207,19 @@ TEST(Scenario, ValidateNamesTheField) {
   };
   EXPECT_THAT(with([](Scenario& s) { s.u_min = 0; }),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("u_min must be > 0 (got 0)")));
-  EXPECT_THAT(with([](Scenario& s) { s.u_max = 1.2; }),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("u_max must be < 1 (got 1.2)")));
+  EXPECT_THAT(
+      with([](Scenario& s) { s.u_max = 1.2; }),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("u_max must be < 1 (got 1.2)")));
   EXPECT_THAT(with([](Scenario& s) { s.u_min = 0.6; }),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("u_min must be < u_max")));
   EXPECT_THAT(with([](Scenario& s) { s.u_max = NAN; }),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("u_max must be finite")));
-  EXPECT_THAT(with([](Scenario& s) { s.evaders.clear(); }),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("evaders must contain at least 1")));
+  EXPECT_THAT(
+      with([](Scenario& s) { s.evaders.clear(); }),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("evaders must contain at least 1")));
   EXPECT_THAT(with([](Scenario& s) { s.evaders[0].y = INFINITY; }),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("evaders[0].y must be finite (got inf)")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("evaders[0].y must be finite (got inf)")));
   EXPECT_THAT(with([](Scenario& s) { s.pursuer.x = NAN; }),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("pursuer.x must be finite")));
 }

@@ -45,8 +45,7 @@ std::vector<double> Greedy(const Scenario& sc, Pursuit pursuit) {
   return speeds;
 }
 
-absl::StatusOr<std::vector<uint8_t>> RandomSampling(const Scenario& sc,
-                                                    const StrategyOptions& opt,
+absl::StatusOr<std::vector<uint8_t>> RandomSampling(const Scenario& sc, const StrategyOptions& opt,
                                                     uint64_t samples) {
   const std::size_t n = sc.evaders.size();
   std::mt19937_64 rng(opt.seed);
@@ -102,7 +101,8 @@ absl::StatusOr<std::vector<uint8_t>> Exhaustive(const Scenario& sc, const Strate
     if (auto st = poller.Tick(); !st.ok()) return st;
     const uint8_t bit = next[depth]++;
     bits[depth] = bit;
-    stack[depth + 1] = Step(opt.pursuit, stack[depth], sc.evaders[depth], bit ? sc.u_max : sc.u_min);
+    stack[depth + 1] =
+        Step(opt.pursuit, stack[depth], sc.evaders[depth], bit ? sc.u_max : sc.u_min);
     if (!std::isfinite(stack[depth + 1].time) || !std::isfinite(stack[depth + 1].position.y)) {
       return OverflowError(depth);
     }
@@ -179,7 +179,8 @@ absl::StatusOr<StrategyResult> ComputeStrategy(const Scenario& sc, const Strateg
       if (!r.ok()) return r.status();
       result.speeds = std::move(r->speeds);
       result.passes = r->passes;
-      result.optimality_note = "heuristic: Algorithm 1 (Seq-GreC), greedy then pairwise cooperation";
+      result.optimality_note =
+          "heuristic: Algorithm 1 (Seq-GreC), greedy then pairwise cooperation";
       break;
     }
     case Algorithm::kRandomSampling: {
@@ -196,8 +197,8 @@ absl::StatusOr<StrategyResult> ComputeStrategy(const Scenario& sc, const Strateg
       if (!bits.ok()) return bits.status();
       result.speeds = SpeedsFromBits(sc, *bits);
       result.samples = samples;
-      result.optimality_note = absl::StrCat(
-          "heuristic: best of ", samples, " uniform samples from {u_min, u_max}^n");
+      result.optimality_note =
+          absl::StrCat("heuristic: best of ", samples, " uniform samples from {u_min, u_max}^n");
       break;
     }
     case Algorithm::kExhaustive: {

@@ -37,7 +37,8 @@ TEST(Greedy, SingleEvaderFollowsTheTheorem) {
     const StrategyResult g = Solve(sc, Algorithm::kGreedy);
     ASSERT_EQ(g.speeds[0], expected) << trial;
     // For one evader greedy is optimal.
-    ASSERT_TRUE(RelNear(Solve(sc, Algorithm::kExact).schedule.total_time, g.schedule.total_time, 1e-12));
+    ASSERT_TRUE(
+        RelNear(Solve(sc, Algorithm::kExact).schedule.total_time, g.schedule.total_time, 1e-12));
     ++checked;
   }
   EXPECT_GT(checked, 19900);
@@ -92,8 +93,8 @@ TEST(SeqGreC, TwoEvadersPickTheBestOfGreedyAndBothCooperations) {
       return Evaluate(sc.pursuer, sc.evaders, std::vector<double>{a, b}, Pursuit::kManhattan)
           ->total_time;
     };
-    const double best = std::max({g.schedule.total_time, total(sc.u_min, sc.u_max),
-                                  total(sc.u_max, sc.u_min)});
+    const double best =
+        std::max({g.schedule.total_time, total(sc.u_min, sc.u_max), total(sc.u_max, sc.u_min)});
     ASSERT_TRUE(RelNear(best, s.schedule.total_time, 1e-12)) << trial;
     ASSERT_GE(s.schedule.total_time, g.schedule.total_time * (1 - 1e-12));
     ASSERT_LE(s.passes, 2);
@@ -116,9 +117,9 @@ TEST(SeqGreC, PassLimitIsRespected) {
 }
 
 TEST(RandomSampling, SampleCountIsTheCeilingOfTheFormula) {
-  EXPECT_EQ(RandomSampleCount(10, 0.1), 300u);  // 10*10*ln(20) = 299.57
-  EXPECT_EQ(RandomSampleCount(1, 0.5), 14u);    // 10*ln(4) = 13.86
-  EXPECT_EQ(RandomSampleCount(50, 0.1), 1498u); // 500*ln(20) = 1497.87
+  EXPECT_EQ(RandomSampleCount(10, 0.1), 300u);   // 10*10*ln(20) = 299.57
+  EXPECT_EQ(RandomSampleCount(1, 0.5), 14u);     // 10*ln(4) = 13.86
+  EXPECT_EQ(RandomSampleCount(50, 0.1), 1498u);  // 500*ln(20) = 1497.87
   std::mt19937_64 rng(37);
   const Scenario sc = RandomScenario(rng, 10);
   EXPECT_EQ(Solve(sc, Algorithm::kRandomSampling).samples, 300u);
@@ -153,7 +154,9 @@ TEST(RandomSampling, FindsTheOptimumWhenSamplesOutnumberAssignments) {
     StrategyOptions opt;
     opt.seed = trial;
     found += RelNear(Solve(sc, Algorithm::kExact).schedule.total_time,
-                     Solve(sc, Algorithm::kRandomSampling, opt).schedule.total_time, 1e-12) ? 1 : 0;
+                     Solve(sc, Algorithm::kRandomSampling, opt).schedule.total_time, 1e-12)
+                 ? 1
+                 : 0;
   }
   EXPECT_GE(found, 95);
 }
@@ -166,8 +169,9 @@ TEST(ComputeStrategy, RefusesExhaustiveAboveTheLimit) {
               StatusIs(absl::StatusCode::kResourceExhausted,
                        HasSubstr("evaders: 25 exceeds the limit of 24 for EXHAUSTIVE")));
   opt.max_exhaustive_n = 10;
-  EXPECT_THAT(ComputeStrategy(RandomScenario(rng, 11), opt).status(),
-              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("limit of 10 for EXHAUSTIVE")));
+  EXPECT_THAT(
+      ComputeStrategy(RandomScenario(rng, 11), opt).status(),
+      StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("limit of 10 for EXHAUSTIVE")));
 }
 
 TEST(ComputeStrategy, RefusesSamplingAboveTheWorkLimit) {
@@ -215,8 +219,9 @@ TEST(ComputeStrategy, RejectsAnInvalidScenarioForEveryAlgorithm) {
                       Algorithm::kRandomSampling, Algorithm::kExhaustive}) {
     StrategyOptions opt;
     opt.algorithm = a;
-    EXPECT_THAT(ComputeStrategy(sc, opt).status(),
-                StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("evaders[1].y must be finite")));
+    EXPECT_THAT(
+        ComputeStrategy(sc, opt).status(),
+        StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("evaders[1].y must be finite")));
   }
 }
 

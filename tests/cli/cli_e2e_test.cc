@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -18,7 +19,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-#include <algorithm>
 
 #include "api/json.h"
 #include "evasion/v1/evasion.pb.h"
@@ -89,8 +89,9 @@ TEST(Cli, PrettyAndTableFormats) {
 TEST(Cli, InterceptTimeEvaluatesGivenSpeeds) {
   TempDir dir;
   // Pursuer (0,0), evader (3,4) at 0.5: 3 + (4 + 1.5)/0.5 = 14.
-  const Result r = RunCli(dir, "intercept-time --input " +
-                                dir.Write("t.json", R"({"evaders":[{"x":3,"y":4}],"speeds":[0.5]})"));
+  const Result r =
+      RunCli(dir, "intercept-time --input " +
+                      dir.Write("t.json", R"({"evaders":[{"x":3,"y":4}],"speeds":[0.5]})"));
   ASSERT_EQ(r.code, 0) << r.err;
   evasion::v1::InterceptTimeResponse resp;
   ASSERT_TRUE(evasion::api::ParseJson(r.out, &resp).ok());
@@ -105,8 +106,7 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
     std::string substr;
   } cases[] = {
       {"strategy", "{", "not valid JSON for evasion.v1.ComputeStrategyRequest"},
-      {"strategy", R"({"evaders":[{"x":1,"y":1}],"u_min":0.1,"u_max":0.9,"colour":1})",
-       "colour"},
+      {"strategy", R"({"evaders":[{"x":1,"y":1}],"u_min":0.1,"u_max":0.9,"colour":1})", "colour"},
       {"strategy", R"({"evaders":[{"x":1,"y":1}],"u_min":0.1,"u_max":1.2})",
        "u_max must be < 1 (got 1.2)"},
       {"strategy", R"({"evaders":[{"x":1,"y":"NaN"}],"u_min":0.1,"u_max":0.9})",
@@ -180,10 +180,9 @@ TEST(Cli, OtherFailuresExitOneWithOneLine) {
       "deadline");
 
   // Nothing listens on port 1 of loopback.
-  ExpectOneLineError(
-      RunCli(dir, "strategy --timeout 2 --server 127.0.0.1:1 --input " +
-                   dir.Write("req.json", kRequest)),
-      1, "");
+  ExpectOneLineError(RunCli(dir, "strategy --timeout 2 --server 127.0.0.1:1 --input " +
+                                     dir.Write("req.json", kRequest)),
+                     1, "");
   ExpectOneLineError(RunCli(dir, "health --timeout 2 --server 127.0.0.1:1"), 1, "");
 }
 
@@ -219,7 +218,7 @@ TEST(Cli, GenerateIsDeterministicForASeed) {
   // The generated request is accepted as is, by every algorithm.
   for (const char* algorithm : {"greedy", "seq-grec", "random-sampling", "exact"}) {
     const Result g = RunCli(dir, std::string("generate --n 12 --seed 5 --algorithm ") + algorithm +
-                                  " --out " + (dir / "g.json").string());
+                                     " --out " + (dir / "g.json").string());
     ASSERT_EQ(g.code, 0) << g.err;
     EXPECT_EQ(g.out, "");
     const Result s = RunCli(dir, "strategy --input " + (dir / "g.json").string());
@@ -235,7 +234,8 @@ int CountInterceptMarkers(const TempDir& dir, const fs::path& svg) {
       "print(sum(1 for e in root.iter('{http://www.w3.org/2000/svg}circle')\n"
       "          if e.get('class') == 'intercept'))\n";
   const std::string py = dir.Write("count.py", script);
-  FILE* pipe = popen((std::string(EVASION_PYTHON) + " " + py + " " + svg.string() + " 2>&1").c_str(), "r");
+  FILE* pipe =
+      popen((std::string(EVASION_PYTHON) + " " + py + " " + svg.string() + " 2>&1").c_str(), "r");
   if (pipe == nullptr) return -1;
   char buffer[256] = {0};
   std::string out;
@@ -253,10 +253,10 @@ TEST(Cli, RenderWritesAWellFormedSvgWithOneMarkerPerEvader) {
   for (const char* pursuit : {"manhattan", "euclidean"}) {
     SCOPED_TRACE(pursuit);
     const Result g = RunCli(dir, std::string("generate --n 17 --seed 3 --pursuit ") + pursuit +
-                                  " --out " + (dir / "r.json").string());
+                                     " --out " + (dir / "r.json").string());
     ASSERT_EQ(g.code, 0) << g.err;
-    const Result r =
-        RunCli(dir, "render --input " + (dir / "r.json").string() + " --out " + (dir / "r.svg").string());
+    const Result r = RunCli(
+        dir, "render --input " + (dir / "r.json").string() + " --out " + (dir / "r.svg").string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(r.out, "");
     EXPECT_EQ(CountInterceptMarkers(dir, dir / "r.svg"), 17);
@@ -265,7 +265,7 @@ TEST(Cli, RenderWritesAWellFormedSvgWithOneMarkerPerEvader) {
     EXPECT_THAT(svg, HasSubstr("algorithm: EXACT"));
   }
   ExpectOneLineError(RunCli(dir, "render --input " + dir.Write("bad.json", "{}") + " --out " +
-                                  (dir / "x.svg").string()),
+                                     (dir / "x.svg").string()),
                      2, "evaders must contain");
   EXPECT_FALSE(fs::exists(dir / "x.svg"));
 }
@@ -396,7 +396,7 @@ TEST_F(ServerTest, StrategyIsTheSameInProcessAndRemote) {
       SCOPED_TRACE(std::string(algorithm) + " " + pursuit);
       const std::string file = (dir_ / "g.json").string();
       ASSERT_EQ(RunCli(dir_, std::string("generate --n 14 --seed 21 --algorithm ") + algorithm +
-                              " --pursuit " + pursuit + " --out " + file)
+                                 " --pursuit " + pursuit + " --out " + file)
                     .code,
                 0);
       const Result local = RunCli(dir_, "strategy --input " + file);
@@ -410,17 +410,17 @@ TEST_F(ServerTest, StrategyIsTheSameInProcessAndRemote) {
 }
 
 TEST_F(ServerTest, InterceptTimeIsTheSameInProcessAndRemote) {
-  const std::string file = dir_.Write(
-      "t.json", R"({"pursuer":{"x":1,"y":-2},"evaders":[{"x":3,"y":4},{"x":-1,"y":0}],)"
-                R"("speeds":[0.3,0.7],"pursuit":"PURSUIT_EUCLIDEAN"})");
+  const std::string file =
+      dir_.Write("t.json", R"({"pursuer":{"x":1,"y":-2},"evaders":[{"x":3,"y":4},{"x":-1,"y":0}],)"
+                           R"("speeds":[0.3,0.7],"pursuit":"PURSUIT_EUCLIDEAN"})");
   const Result local = RunCli(dir_, "intercept-time --input " + file);
   const Result remote = RunCli(dir_, "intercept-time --input " + file + " --server " + target_);
   ASSERT_EQ(local.code, 0) << local.err;
   ASSERT_EQ(remote.code, 0) << remote.err;
   EXPECT_EQ(WithoutComputeSeconds<evasion::v1::InterceptTimeResponse>(local.out),
             WithoutComputeSeconds<evasion::v1::InterceptTimeResponse>(remote.out));
-  const Result table = RunCli(dir_, "intercept-time --format table --input " + file +
-                                     " --server " + target_);
+  const Result table =
+      RunCli(dir_, "intercept-time --format table --input " + file + " --server " + target_);
   EXPECT_EQ(table.code, 0);
   EXPECT_THAT(table.out, HasSubstr("total_time"));
 }
@@ -461,7 +461,8 @@ TEST_F(ServerTest, DeadlineGivesTheSameErrorInProcessAndRemote) {
   slow += "]}";
   const std::string file = dir_.Write("slow.json", slow);
   const Result local = RunCli(dir_, "strategy --timeout 0.05 --input " + file);
-  const Result remote = RunCli(dir_, "strategy --timeout 0.05 --server " + target_ + " --input " + file);
+  const Result remote =
+      RunCli(dir_, "strategy --timeout 0.05 --server " + target_ + " --input " + file);
   ExpectOneLineError(local, 1, "deadline of 0.05 s (--timeout) exceeded");
   ExpectOneLineError(remote, 1, "deadline");
   // The server stays healthy afterwards (the computation was abandoned, not crashed).
@@ -469,9 +470,9 @@ TEST_F(ServerTest, DeadlineGivesTheSameErrorInProcessAndRemote) {
 }
 
 TEST_F(ServerTest, UpperBoundAndCaptureTourAreTheSameInProcessAndRemote) {
-  const std::string bound = dir_.Write(
-      "ub.json", R"({"n":20,"u_min":0.1,"u_max":0.5,"area":100,"delta_x":1,"delta_y":1,)"
-                 R"("include_curve":true})");
+  const std::string bound =
+      dir_.Write("ub.json", R"({"n":20,"u_min":0.1,"u_max":0.5,"area":100,"delta_x":1,"delta_y":1,)"
+                            R"("include_curve":true})");
   Result local = RunCli(dir_, "upper-bound --input " + bound);
   Result remote = RunCli(dir_, "upper-bound --server " + target_ + " --input " + bound);
   ASSERT_EQ(local.code, 0) << local.err;
@@ -479,10 +480,10 @@ TEST_F(ServerTest, UpperBoundAndCaptureTourAreTheSameInProcessAndRemote) {
   EXPECT_EQ(WithoutComputeSeconds<evasion::v1::UpperBoundResponse>(local.out),
             WithoutComputeSeconds<evasion::v1::UpperBoundResponse>(remote.out));
 
-  const std::string tour = dir_.Write(
-      "ct.json", R"({"pursuer":{"x":0,"y":0},"evaders":[{"x":3,"y":4},{"x":-2,"y":1},)"
-                 R"({"x":5,"y":-3},{"x":1,"y":1}],"u_min":0.2,"u_max":0.6,)"
-                 R"("fast":[true,false,true,false]})");
+  const std::string tour =
+      dir_.Write("ct.json", R"({"pursuer":{"x":0,"y":0},"evaders":[{"x":3,"y":4},{"x":-2,"y":1},)"
+                            R"({"x":5,"y":-3},{"x":1,"y":1}],"u_min":0.2,"u_max":0.6,)"
+                            R"("fast":[true,false,true,false]})");
   local = RunCli(dir_, "capture-tour --input " + tour);
   remote = RunCli(dir_, "capture-tour --server " + target_ + " --input " + tour);
   ASSERT_EQ(local.code, 0) << local.err;
@@ -548,7 +549,7 @@ TEST_F(ServerTest, RenderThroughTheServerMatchesInProcess) {
   ASSERT_EQ(RunCli(dir_, "generate --n 9 --seed 4 --out " + req).code, 0);
   const Result a = RunCli(dir_, "render --input " + req + " --out " + (dir_ / "a.svg").string());
   const Result b = RunCli(dir_, "render --server " + target_ + " --input " + req + " --out " +
-                                 (dir_ / "b.svg").string());
+                                    (dir_ / "b.svg").string());
   ASSERT_EQ(a.code, 0) << a.err;
   ASSERT_EQ(b.code, 0) << b.err;
   EXPECT_EQ(Slurp(dir_ / "a.svg"), Slurp(dir_ / "b.svg"));

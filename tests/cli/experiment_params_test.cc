@@ -68,9 +68,14 @@ constexpr char kSims[] = "--n-min 6 --n-max 10 --n-step 2 --trials 6";
 
 TEST(ExperimentParams, SimsWritesItsDefaultsIntoEveryRow) {
   TempDir dir;
-  ExpectParams(RunExperiment(dir, "sims", kSims),
-               {{"pursuit", "manhattan"}, {"u_min", "0.1"}, {"u_max", "0.5"}, {"side", "10"},
-                {"delta", "0.1"}, {"seq_grec_passes", "2"}, {"trials", "6"}, {"seed", "1"}});
+  ExpectParams(RunExperiment(dir, "sims", kSims), {{"pursuit", "manhattan"},
+                                                   {"u_min", "0.1"},
+                                                   {"u_max", "0.5"},
+                                                   {"side", "10"},
+                                                   {"delta", "0.1"},
+                                                   {"seq_grec_passes", "2"},
+                                                   {"trials", "6"},
+                                                   {"seed", "1"}});
 }
 
 // Each flag appears in its column and moves the totals (EXACT's mean at n = 10).
@@ -104,8 +109,10 @@ TEST(ExperimentParams, SimsFlagsChangeTheResultAndAreRecorded) {
 // docs/paper-notes.md proves ("a second pass always reproduces the first").
 TEST(ExperimentParams, SeqGrecPassesIsRecordedAndOnePassIsAFixedPoint) {
   TempDir dir;
-  const auto one = RunExperiment(dir, "sims", std::string(kSims) + " --seq-grec-passes 1 --u-max 0.8");
-  const auto five = RunExperiment(dir, "sims", std::string(kSims) + " --seq-grec-passes 5 --u-max 0.8");
+  const auto one =
+      RunExperiment(dir, "sims", std::string(kSims) + " --seq-grec-passes 1 --u-max 0.8");
+  const auto five =
+      RunExperiment(dir, "sims", std::string(kSims) + " --seq-grec-passes 5 --u-max 0.8");
   ExpectParams(one, {{"seq_grec_passes", "1"}});
   ExpectParams(five, {{"seq_grec_passes", "5"}});
   ASSERT_EQ(one.size(), five.size());
@@ -118,12 +125,10 @@ TEST(ExperimentParams, BadSimsFlagsAreOneLineErrors) {
   TempDir dir;
   ExpectOneLineError(RunCli(dir, "experiment sims --pursuit taxi --out-dir " + dir.Path("o")), 2,
                      "--pursuit must be one of manhattan, euclidean (got 'taxi')");
-  ExpectOneLineError(
-      RunCli(dir, "experiment sims --seq-grec-passes 0 --out-dir " + dir.Path("o")), 2,
-      "seq_grec_max_passes must be >= 1 (got 0)");
-  ExpectOneLineError(
-      RunCli(dir, "experiment upperbound --area-max -1 --out-dir " + dir.Path("o")), 2,
-      "area_max must be finite and >= 0");
+  ExpectOneLineError(RunCli(dir, "experiment sims --seq-grec-passes 0 --out-dir " + dir.Path("o")),
+                     2, "seq_grec_max_passes must be >= 1 (got 0)");
+  ExpectOneLineError(RunCli(dir, "experiment upperbound --area-max -1 --out-dir " + dir.Path("o")),
+                     2, "area_max must be finite and >= 0");
 }
 
 constexpr char kBound[] = "--n-min 10 --n-max 30 --n-step 10 --trials 8";
@@ -133,14 +138,21 @@ constexpr char kBound[] = "--n-min 10 --n-max 30 --n-step 10 --trials 8";
 TEST(ExperimentParams, UpperBoundFixedAndInstanceBounds) {
   TempDir dir;
   const auto base = RunExperiment(dir, "upperbound", kBound);
-  ExpectParams(base, {{"u_min", "0.1"}, {"u_max", "0.5"}, {"side", "10"}, {"area_max", "100"},
-                      {"area_min", "100"}, {"delta_x", "0"}, {"delta_y", "0"}, {"kicks", "1"},
-                      {"trials", "8"}, {"seed", "1"}});
-  const auto moved = RunExperiment(dir, "upperbound",
-                         std::string(kBound) +
-                             " --delta-x 3 --delta-y -4 --area-max 50 --area-min 80");
-  ExpectParams(moved, {{"area_max", "50"}, {"area_min", "80"}, {"delta_x", "3"},
-                       {"delta_y", "-4"}});
+  ExpectParams(base, {{"u_min", "0.1"},
+                      {"u_max", "0.5"},
+                      {"side", "10"},
+                      {"area_max", "100"},
+                      {"area_min", "100"},
+                      {"delta_x", "0"},
+                      {"delta_y", "0"},
+                      {"kicks", "1"},
+                      {"trials", "8"},
+                      {"seed", "1"}});
+  const auto moved =
+      RunExperiment(dir, "upperbound",
+                    std::string(kBound) + " --delta-x 3 --delta-y -4 --area-max 50 --area-min 80");
+  ExpectParams(moved,
+               {{"area_max", "50"}, {"area_min", "80"}, {"delta_x", "3"}, {"delta_y", "-4"}});
   ASSERT_EQ(base.size(), 3u);
   ASSERT_EQ(moved.size(), 3u);
   for (std::size_t i = 0; i < base.size(); ++i) {
@@ -165,11 +177,14 @@ TEST(ExperimentParams, UpperBoundFixedAndInstanceBounds) {
 // range are `experiment sims`'s rows, and the side changes nothing (scale invariance).
 TEST(ExperimentParams, CrossoverIsScaleInvariant) {
   TempDir dir;
-  const auto cells = RunExperiment(
-      dir, "crossover", "--speeds 0.2:0.8 0.4:0.6 --sides 10 100 --n-max 12 --trials 8");
+  const auto cells = RunExperiment(dir, "crossover",
+                                   "--speeds 0.2:0.8 0.4:0.6 --sides 10 100 --n-max 12 --trials 8");
   ASSERT_EQ(cells.size(), 2u * 2u * 6u);
-  ExpectParams(cells, {{"pursuit", "manhattan"}, {"trials", "8"}, {"seed", "1"},
-                       {"delta", "0.1"}, {"seq_grec_passes", "2"}});
+  ExpectParams(cells, {{"pursuit", "manhattan"},
+                       {"trials", "8"},
+                       {"seed", "1"},
+                       {"delta", "0.1"},
+                       {"seq_grec_passes", "2"}});
   for (std::size_t i = 0; i < 12; ++i) {
     const auto& a = cells[i];
     const auto& b = cells[i + 12];
@@ -194,8 +209,8 @@ TEST(ExperimentParams, CrossoverIsScaleInvariant) {
     EXPECT_NEAR(Num(cell, "random_sampling_ratio"),
                 Num(sims[i], "random_sampling_mean") / Num(sims[i], "exact_mean"), 1e-6);
   }
-  ExpectOneLineError(RunCli(dir, "experiment crossover --speeds 0.5 --out-dir " + dir.Path("o")),
-                     2, "--speeds values must look like U_MIN:U_MAX");
+  ExpectOneLineError(RunCli(dir, "experiment crossover --speeds 0.5 --out-dir " + dir.Path("o")), 2,
+                     "--speeds values must look like U_MIN:U_MAX");
   ExpectOneLineError(
       RunCli(dir, "experiment crossover --speeds 0.6:0.2 --out-dir " + dir.Path("o")), 2,
       "--speeds 0.6:0.2: ");
@@ -209,8 +224,7 @@ TEST(ExperimentParams, TspWritesLemma41BoundAboveTheMeasuredPaths) {
   ASSERT_EQ(rows.size(), 3u);
   for (const auto& r : rows) {
     const double m = Num(r, "m");
-    EXPECT_NEAR(Num(r, "lemma41_bound_per_sqrt_mA"), (std::sqrt(2 * m) + 3.5) / std::sqrt(m),
-                1e-5)
+    EXPECT_NEAR(Num(r, "lemma41_bound_per_sqrt_mA"), (std::sqrt(2 * m) + 3.5) / std::sqrt(m), 1e-5)
         << "m=" << m;
     EXPECT_LT(Num(r, "final_per_sqrt_mA"), Num(r, "lemma41_bound_per_sqrt_mA")) << "m=" << m;
     if (m > 12) {  // the heuristic (Held-Karp below) improves on its construction

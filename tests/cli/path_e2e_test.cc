@@ -243,8 +243,7 @@ TEST(CliPath, BadInputExitsTwoWithOneLine) {
       "points[0].y must be a number");
   ExpectOneLineError(RunCli(dir, "path --input " + dir.Write("c.json", "{\"points\": [")),
                      "not valid JSON");
-  ExpectOneLineError(RunCli(dir, "path --input " + dir.Write("d.txt", "hello\n")),
-                     "neither JSON");
+  ExpectOneLineError(RunCli(dir, "path --input " + dir.Write("d.txt", "hello\n")), "neither JSON");
   ExpectOneLineError(RunCli(dir, "path --input " + dir.Write("e.json", "{\"points\": []}")),
                      "no points");
   ExpectOneLineError(

@@ -5,17 +5,17 @@
 #include <random>
 #include <thread>
 
+#include "api/handlers.h"
+#include "evasion/v1/evasion.grpc.pb.h"
 #include "gmock/gmock.h"
 #include "google/protobuf/util/message_differencer.h"
 #include "google/rpc/error_details.pb.h"
 #include "google/rpc/status.pb.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "grpcpp/generic/generic_stub.h"
-#include "grpcpp/support/error_details.h"
 #include "grpcpp/grpcpp.h"
+#include "grpcpp/support/error_details.h"
 #include "gtest/gtest.h"
-#include "api/handlers.h"
-#include "evasion/v1/evasion.grpc.pb.h"
 #include "server_test_util.h"
 
 namespace evasion::server {
@@ -61,14 +61,13 @@ class GrpcServerTest : public ::testing::Test {
 };
 
 TEST_F(GrpcServerTest, ComputeStrategyMatchesTheHandlerForEveryAlgorithm) {
-  for (v1::Algorithm a : {v1::ALGORITHM_UNSPECIFIED, v1::ALGORITHM_EXACT, v1::ALGORITHM_SEQ_GREC,
-                          v1::ALGORITHM_GREEDY, v1::ALGORITHM_RANDOM_SAMPLING,
-                          v1::ALGORITHM_EXHAUSTIVE}) {
+  for (v1::Algorithm a :
+       {v1::ALGORITHM_UNSPECIFIED, v1::ALGORITHM_EXACT, v1::ALGORITHM_SEQ_GREC,
+        v1::ALGORITHM_GREEDY, v1::ALGORITHM_RANDOM_SAMPLING, v1::ALGORITHM_EXHAUSTIVE}) {
     SCOPED_TRACE(v1::Algorithm_Name(a));
     const v1::ComputeStrategyRequest request = StrategyRequest(8, a);
     v1::ComputeStrategyResponse response;
-    const grpc::Status s =
-        Call(&v1::EvasionService::Stub::ComputeStrategy, request, &response);
+    const grpc::Status s = Call(&v1::EvasionService::Stub::ComputeStrategy, request, &response);
     ASSERT_TRUE(s.ok()) << s.error_message();
     const auto want = api::ComputeStrategy(request, options_.limits);
     ASSERT_TRUE(want.ok()) << want.status();
@@ -132,8 +131,8 @@ TEST_F(GrpcServerTest, UnparsableInterceptTimeBytesAreInvalidArgumentAndCounted)
   grpc::ClientContext ctx;
   SetDeadline(&ctx);
   std::promise<grpc::Status> done;
-  generic.UnaryCall(&ctx, "/evasion.v1.EvasionService/InterceptTime", grpc::StubOptions(),
-                    &request, &reply, [&done](grpc::Status s) { done.set_value(s); });
+  generic.UnaryCall(&ctx, "/evasion.v1.EvasionService/InterceptTime", grpc::StubOptions(), &request,
+                    &reply, [&done](grpc::Status s) { done.set_value(s); });
   const grpc::Status s = done.get_future().get();
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << s.error_message();
   EXPECT_THAT(s.error_message(), HasSubstr("evasion.v1.InterceptTimeRequest"));
@@ -148,8 +147,7 @@ TEST_F(GrpcServerTest, UnparsableInterceptTimeBytesAreInvalidArgumentAndCounted)
 
 TEST_F(GrpcServerTest, UpperBoundMatchesTheHandler) {
   v1::UpperBoundResponse response;
-  const grpc::Status s =
-      Call(&v1::EvasionService::Stub::UpperBound, BoundRequest(), &response);
+  const grpc::Status s = Call(&v1::EvasionService::Stub::UpperBound, BoundRequest(), &response);
   ASSERT_TRUE(s.ok()) << s.error_message();
   const auto want = api::UpperBound(BoundRequest(), options_.limits);
   ASSERT_TRUE(want.ok()) << want.status();
@@ -159,8 +157,7 @@ TEST_F(GrpcServerTest, UpperBoundMatchesTheHandler) {
 
 TEST_F(GrpcServerTest, CaptureTourMatchesTheHandler) {
   v1::CaptureTourResponse response;
-  const grpc::Status s =
-      Call(&v1::EvasionService::Stub::CaptureTour, TourRequest(9), &response);
+  const grpc::Status s = Call(&v1::EvasionService::Stub::CaptureTour, TourRequest(9), &response);
   ASSERT_TRUE(s.ok()) << s.error_message();
   const auto want = api::CaptureTour(TourRequest(9), options_.limits);
   ASSERT_TRUE(want.ok()) << want.status();
@@ -172,8 +169,7 @@ TEST_F(GrpcServerTest, BadFieldIsInvalidArgumentNamingTheField) {
   v1::ComputeStrategyRequest request = StrategyRequest(3, v1::ALGORITHM_EXACT);
   request.set_u_max(1.2);
   v1::ComputeStrategyResponse response;
-  const grpc::Status s =
-      Call(&v1::EvasionService::Stub::ComputeStrategy, request, &response);
+  const grpc::Status s = Call(&v1::EvasionService::Stub::ComputeStrategy, request, &response);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(s.error_message(), HasSubstr("u_max"));
   EXPECT_EQ(Requests(server_->metrics(), "ComputeStrategy", "INVALID_ARGUMENT", "grpc"), 1.0);
@@ -188,8 +184,8 @@ TEST_F(GrpcServerTest, BadFieldIsInvalidArgumentNamingTheField) {
 
 TEST_F(GrpcServerTest, ExhaustiveOverItsLimitIsResourceExhaustedNamingTheLimit) {
   v1::ComputeStrategyResponse response;
-  const grpc::Status s =
-      Call(&v1::EvasionService::Stub::ComputeStrategy, StrategyRequest(25, v1::ALGORITHM_EXHAUSTIVE), &response);
+  const grpc::Status s = Call(&v1::EvasionService::Stub::ComputeStrategy,
+                              StrategyRequest(25, v1::ALGORITHM_EXHAUSTIVE), &response);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_THAT(s.error_message(), HasSubstr("24"));
   EXPECT_THAT(s.error_message(), HasSubstr("evaders"));
@@ -201,8 +197,8 @@ TEST_F(GrpcServerTest, MaxEvadersFlagIsEnforced) {
   server_.reset();
   StartWith(o);
   v1::ComputeStrategyResponse response;
-  const grpc::Status s =
-      Call(&v1::EvasionService::Stub::ComputeStrategy, StrategyRequest(6, v1::ALGORITHM_GREEDY), &response);
+  const grpc::Status s = Call(&v1::EvasionService::Stub::ComputeStrategy,
+                              StrategyRequest(6, v1::ALGORITHM_GREEDY), &response);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_THAT(s.error_message(), HasSubstr("5"));
 }
@@ -215,16 +211,15 @@ TEST_F(GrpcServerTest, MessageOverMaxBytesIsResourceExhausted) {
   const v1::ComputeStrategyRequest request = StrategyRequest(400, v1::ALGORITHM_GREEDY);
   ASSERT_GT(request.ByteSizeLong(), 2048u);
   v1::ComputeStrategyResponse response;
-  const grpc::Status s =
-      Call(&v1::EvasionService::Stub::ComputeStrategy, request, &response);
+  const grpc::Status s = Call(&v1::EvasionService::Stub::ComputeStrategy, request, &response);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_THAT(s.error_message(), HasSubstr("2048"));
 }
 
 TEST_F(GrpcServerTest, DeadlineStopsExhaustiveOnTheServer) {
   v1::ComputeStrategyResponse response;
-  const grpc::Status s =
-      Call(&v1::EvasionService::Stub::ComputeStrategy, StrategyRequest(24, v1::ALGORITHM_EXHAUSTIVE), &response, 50);
+  const grpc::Status s = Call(&v1::EvasionService::Stub::ComputeStrategy,
+                              StrategyRequest(24, v1::ALGORITHM_EXHAUSTIVE), &response, 50);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   // The server itself ends the call with DEADLINE_EXCEEDED (not OK after finishing).
   EXPECT_TRUE(WaitFor([&] {
@@ -242,8 +237,7 @@ TEST_F(GrpcServerTest, RandomSamplingStopsAtTheDeadline) {
   v1::ComputeStrategyRequest request = StrategyRequest(2000, v1::ALGORITHM_RANDOM_SAMPLING);
   request.set_delta(1e-9);  // ~ 10 n ln(2e9) = 4.3e5 samples of 2000 evaders: minutes
   v1::ComputeStrategyResponse response;
-  const grpc::Status s =
-      Call(&v1::EvasionService::Stub::ComputeStrategy, request, &response, 100);
+  const grpc::Status s = Call(&v1::EvasionService::Stub::ComputeStrategy, request, &response, 100);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   EXPECT_TRUE(WaitFor([&] {
     return Requests(server_->metrics(), "ComputeStrategy", "DEADLINE_EXCEEDED", "grpc") == 1.0;
@@ -258,15 +252,13 @@ TEST_F(GrpcServerTest, ClientCancellationStopsServerWork) {
   grpc::ClientContext ctx;  // no deadline: only the cancellation can stop it
   v1::ComputeStrategyResponse response;
   std::future<grpc::Status> call = std::async(std::launch::async, [&] {
-    return stub_->ComputeStrategy(&ctx, StrategyRequest(32, v1::ALGORITHM_EXHAUSTIVE),
-                                  &response);
+    return stub_->ComputeStrategy(&ctx, StrategyRequest(32, v1::ALGORITHM_EXHAUSTIVE), &response);
   });
   ASSERT_TRUE(WaitFor([&] { return InFlight() == 1.0; }));
   ctx.TryCancel();
   EXPECT_EQ(call.get().error_code(), grpc::StatusCode::CANCELLED);
-  EXPECT_TRUE(WaitFor([&] {
-    return Requests(server_->metrics(), "ComputeStrategy", "CANCELLED", "grpc") == 1.0;
-  }));
+  EXPECT_TRUE(WaitFor(
+      [&] { return Requests(server_->metrics(), "ComputeStrategy", "CANCELLED", "grpc") == 1.0; }));
   EXPECT_TRUE(WaitFor([&] { return InFlight() == 0.0; }));
 }
 
@@ -362,8 +354,7 @@ TEST_F(GrpcServerTest, ShutdownLetsAnInFlightCallFinish) {
   SetDeadline(&ctx, 120'000);
   v1::ComputeStrategyResponse response;
   std::future<grpc::Status> call = std::async(std::launch::async, [&] {
-    return stub_->ComputeStrategy(&ctx, StrategyRequest(n, v1::ALGORITHM_EXHAUSTIVE),
-                                  &response);
+    return stub_->ComputeStrategy(&ctx, StrategyRequest(n, v1::ALGORITHM_EXHAUSTIVE), &response);
   });
   ASSERT_TRUE(WaitFor([&] { return InFlight() == 1.0; }));
   server_->Shutdown();
@@ -387,8 +378,7 @@ TEST_F(GrpcServerTest, ShutdownCancelsCallsStillRunningAfterTheDrain) {
   SetDeadline(&ctx, 120'000);
   v1::ComputeStrategyResponse response;
   std::future<grpc::Status> call = std::async(std::launch::async, [&] {
-    return stub_->ComputeStrategy(&ctx, StrategyRequest(32, v1::ALGORITHM_EXHAUSTIVE),
-                                  &response);
+    return stub_->ComputeStrategy(&ctx, StrategyRequest(32, v1::ALGORITHM_EXHAUSTIVE), &response);
   });
   ASSERT_TRUE(WaitFor([&] { return InFlight() == 1.0; }));
   server_->Shutdown();  // returns only once the computation has stopped

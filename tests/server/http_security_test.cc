@@ -47,9 +47,9 @@ class Certificates {
                                         "extendedKeyUsage=serverAuth\n";
     std::ofstream(d + "/client.ext") << "extendedKeyUsage=clientAuth\n";
     const std::string script =
-        "set -e; cd " + d + "; exec 2>openssl.log; " +
-        "openssl req -x509 " + key + " -keyout ca.key -out ca.crt -days 2 -subj /CN=test-ca; " +
-        "openssl req -x509 " + key + " -keyout other-ca.key -out other-ca.crt -days 2 "
+        "set -e; cd " + d + "; exec 2>openssl.log; " + "openssl req -x509 " + key +
+        " -keyout ca.key -out ca.crt -days 2 -subj /CN=test-ca; " + "openssl req -x509 " + key +
+        " -keyout other-ca.key -out other-ca.crt -days 2 "
         "-subj /CN=other-ca; " +
         "openssl req " + key + " -keyout server.key -out server.csr -subj /CN=localhost; " +
         "openssl x509 -req -in server.csr -CA ca.crt -CAkey ca.key -CAcreateserial "
@@ -67,8 +67,7 @@ class Certificates {
 class HttpSecurityTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    ASSERT_TRUE(Certificates::Get().ok)
-        << ReadFile(Certificates::Get().Path("openssl.log"));
+    ASSERT_TRUE(Certificates::Get().ok) << ReadFile(Certificates::Get().Path("openssl.log"));
   }
 
   const Certificates& certs() const { return Certificates::Get(); }

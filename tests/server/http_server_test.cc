@@ -27,7 +27,7 @@ class HttpServerTest : public ::testing::Test {
   void SetUp() override { StartWith(TestOptions()); }
 
   HttpResult Post(const std::string& path, const std::string& body,
-                       const HttpHeaders& headers = {}) {
+                  const HttpHeaders& headers = {}) {
     return client_->Post(path.c_str(), headers, body, "application/json");
   }
 
@@ -213,9 +213,8 @@ TEST_F(HttpServerTest, ClientThatHangsUpStopsTheComputation) {
                   {{"X-Request-Timeout-Ms", "3600000"}});
   EXPECT_FALSE(res);
   client_->stop();
-  EXPECT_TRUE(WaitFor([&] {
-    return Requests(server_->metrics(), "ComputeStrategy", "CANCELLED", "http") == 1.0;
-  }));
+  EXPECT_TRUE(WaitFor(
+      [&] { return Requests(server_->metrics(), "ComputeStrategy", "CANCELLED", "http") == 1.0; }));
   EXPECT_TRUE(WaitFor([&] { return InFlight() == 0.0; }));
 }
 
@@ -247,10 +246,11 @@ TEST_F(HttpServerTest, CallStillRunningAfterTheDrainGets503) {
 TEST_F(HttpServerTest, ShutdownWhileTheLastClientClosesAlwaysReturns) {
   constexpr int kRounds = 200;
   const std::string body = api::ToJson(StrategyRequest(25, v1::ALGORITHM_EXHAUSTIVE));
-  const std::string request = "POST /v1/strategy HTTP/1.1\r\nHost: 127.0.0.1\r\n"
-                              "Connection: close\r\nContent-Type: application/json\r\n"
-                              "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" +
-                              body;
+  const std::string request =
+      "POST /v1/strategy HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+      "Connection: close\r\nContent-Type: application/json\r\n"
+      "Content-Length: " +
+      std::to_string(body.size()) + "\r\n\r\n" + body;
   for (int round = 0; round < kRounds; ++round) {
     server_.reset();
     StartWith(TestOptions());
@@ -300,9 +300,8 @@ TEST_F(HttpServerTest, MetricsEndpointServesTheCounters) {
   auto scrape = metrics.Get("/metrics");
   ASSERT_TRUE(scrape);
   ASSERT_EQ(scrape->status, 200);
-  EXPECT_THAT(scrape->body,
-              HasSubstr("evasion_requests_total{code=\"OK\",method=\"UpperBound\","
-                        "transport=\"http\"} 3"));
+  EXPECT_THAT(scrape->body, HasSubstr("evasion_requests_total{code=\"OK\",method=\"UpperBound\","
+                                      "transport=\"http\"} 3"));
   EXPECT_THAT(scrape->body, HasSubstr("evasion_build_info{"));
   EXPECT_THAT(scrape->body, HasSubstr("evasion_requests_in_flight{transport=\"http\"} 0"));
 }

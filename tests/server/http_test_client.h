@@ -79,8 +79,8 @@ class HttpClient {
   HttpResult Get(const std::string& path, const HttpHeaders& headers = {}) {
     return Send("GET", path, headers, nullptr, "");
   }
-  HttpResult Post(const std::string& path, const HttpHeaders& headers,
-                  const std::string& body, const std::string& content_type) {
+  HttpResult Post(const std::string& path, const HttpHeaders& headers, const std::string& body,
+                  const std::string& content_type) {
     return Send("POST", path, headers, &body, content_type);
   }
   HttpResult Post(const std::string& path, const std::string& body,
@@ -103,9 +103,8 @@ class HttpClient {
     return r;
   }
 
-  HttpResult Send(const std::string& method, const std::string& path,
-                  const HttpHeaders& headers, const std::string* body,
-                  const std::string& content_type) {
+  HttpResult Send(const std::string& method, const std::string& path, const HttpHeaders& headers,
+                  const std::string* body, const std::string& content_type) {
     const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
     if (fd < 0) return Fail("socket", -1, nullptr, nullptr);
     setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout_, sizeof(timeout_));
@@ -142,17 +141,17 @@ class HttpClient {
                       std::to_string(port_) + "\r\nConnection: close\r\n";
     for (const auto& [k, v] : headers) out += k + ": " + v + "\r\n";
     if (body != nullptr) {
-      out += "Content-Type: " + content_type + "\r\nContent-Length: " +
-             std::to_string(body->size()) + "\r\n\r\n" + *body;
+      out += "Content-Type: " + content_type +
+             "\r\nContent-Length: " + std::to_string(body->size()) + "\r\n\r\n" + *body;
     } else {
       out += "\r\n";
     }
     std::size_t sent = 0;
     while (sent < out.size()) {
-      const int n = ssl != nullptr
-                        ? SSL_write(ssl, out.data() + sent, static_cast<int>(out.size() - sent))
-                        : static_cast<int>(::send(fd, out.data() + sent, out.size() - sent,
-                                                  MSG_NOSIGNAL));
+      const int n =
+          ssl != nullptr
+              ? SSL_write(ssl, out.data() + sent, static_cast<int>(out.size() - sent))
+              : static_cast<int>(::send(fd, out.data() + sent, out.size() - sent, MSG_NOSIGNAL));
       // The server may answer (413) and stop reading before the whole body is sent.
       if (n <= 0) break;
       sent += static_cast<std::size_t>(n);

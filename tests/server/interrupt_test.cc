@@ -3,8 +3,8 @@
 
 #include <atomic>
 #include <chrono>
-#include <future>
 #include <condition_variable>
+#include <future>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -20,9 +20,7 @@ namespace {
 using ::evasion::testing::StatusIs;
 using ::testing::HasSubstr;
 
-TEST(CheckCall, OkWithoutDeadlineOrCancellation) {
-  EXPECT_TRUE(CheckCall(CallControl{}).ok());
-}
+TEST(CheckCall, OkWithoutDeadlineOrCancellation) { EXPECT_TRUE(CheckCall(CallControl{}).ok()); }
 
 TEST(CheckCall, PastDeadlineIsDeadlineExceededNamingTheDeadline) {
   CallControl c;
@@ -169,8 +167,7 @@ TEST(ComputePool, SlotTakenInlineCountsAgainstTheWorkers) {
   ASSERT_TRUE(pool.Submit(CallControl{}, p.Recording()).ok());  // waits for the slot
   CallControl c;
   ComputePool::Job refused = p.Recording();
-  EXPECT_EQ(pool.Submit(std::move(c), std::move(refused)).code(),
-            absl::StatusCode::kUnavailable);
+  EXPECT_EQ(pool.Submit(std::move(c), std::move(refused)).code(), absl::StatusCode::kUnavailable);
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   EXPECT_EQ(p.WaitFor(0).size(), 0u);  // not run while the inline caller holds the slot
   pool.ReleaseSlot();
@@ -209,12 +206,14 @@ TEST(ComputePool, SlotReleasedByItsJobAdmitsTheNextCallBeforeTheJobReturns) {
   std::promise<void> answered;
   std::promise<void> finish;
   std::shared_future<void> finish_f = finish.get_future().share();
-  ASSERT_TRUE(pool.Submit(CallControl{}, [&](const CallControl&, const absl::Status&) {
-                    pool.ReleaseSlot();
-                    pool.ReleaseSlot();  // a second release frees nothing more
-                    answered.set_value();
-                    finish_f.wait();
-                  }).ok());
+  ASSERT_TRUE(pool.Submit(CallControl{},
+                          [&](const CallControl&, const absl::Status&) {
+                            pool.ReleaseSlot();
+                            pool.ReleaseSlot();  // a second release frees nothing more
+                            answered.set_value();
+                            finish_f.wait();
+                          })
+                  .ok());
   answered.get_future().wait();
   Probe p;
   EXPECT_TRUE(pool.Submit(CallControl{}, p.Recording()).ok());

@@ -100,7 +100,10 @@ TEST(ProbeListener, ClosedWithoutAnswerFails) {
 
 TEST(ProbeListener, ClosedPortFails) {
   int port;
-  { Listener l; port = l.port(); }
+  {
+    Listener l;
+    port = l.port();
+  }
   EXPECT_THAT(ProbeListener(ProbeOf(port)),
               StatusIs(absl::StatusCode::kUnavailable, HasSubstr("failed")));
 }

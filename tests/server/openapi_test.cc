@@ -4,6 +4,8 @@
 // server's route table (HttpService::Routes()). A /v1 route added without an annotation,
 // an annotation without a route, or a schema whose property names differ from the JSON
 // names the server prints fails here.
+#include "server/openapi.h"
+
 #include <atomic>
 #include <cctype>
 #include <map>
@@ -17,7 +19,6 @@
 #include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
 #include "server/http_service.h"
-#include "server/openapi.h"
 #include "server/options.h"
 
 namespace evasion::server {
@@ -143,8 +144,8 @@ TEST(OpenApiTest, EveryRequestAndResponseHasADefinitionWithTheServersJsonNames) 
     for (const auto& [k, v] : Field(def, "properties").fields()) properties.insert(k);
     for (int f = 0; f < d->field_count(); ++f) {
       fields.insert(d->field(f)->name());
-      if (const auto* sub = d->field(f)->message_type(); sub != nullptr &&
-                                                         sub->file() == d->file()) {
+      if (const auto* sub = d->field(f)->message_type();
+          sub != nullptr && sub->file() == d->file()) {
         todo.insert(sub);
       }
     }

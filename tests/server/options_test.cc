@@ -33,11 +33,11 @@ TEST(ServerOptions, DefaultsAreValidAndMatchTheIssue) {
 }
 
 TEST(ServerOptions, LimitFlagsReachTheHandlerLimits) {
-  const ServerOptions o = Parse({"--max-evaders", "7", "--max-exhaustive-n", "10",
-                                 "--max-sampling-work", "1000", "--max-bound-n", "99",
-                                 "--max-tour-points", "55", "--max-seq-grec-passes", "3",
-                                 "--max-message-bytes", "5000", "--http-deadline-ms", "123",
-                                 "--drain-seconds", "1.5", "--workers", "3"});
+  const ServerOptions o = Parse(
+      {"--max-evaders",       "7",    "--max-exhaustive-n", "10",  "--max-sampling-work",   "1000",
+       "--max-bound-n",       "99",   "--max-tour-points",  "55",  "--max-seq-grec-passes", "3",
+       "--max-message-bytes", "5000", "--http-deadline-ms", "123", "--drain-seconds",       "1.5",
+       "--workers",           "3"});
   EXPECT_EQ(o.limits.max_evaders, 7u);
   EXPECT_EQ(o.limits.max_exhaustive_n, 10);
   EXPECT_EQ(o.limits.max_sampling_work, 1000u);
@@ -90,7 +90,8 @@ TEST(ServerOptions, ValidateNamesTheFlag) {
             "--max-queued-bytes must be 0 (auto) or >= --max-message-bytes = 4194304"},
            {{"--grpc-memory-bytes", "1000"}, "--grpc-memory-bytes must be 0 (auto) or >= 16777216"},
            {{"--listener-check-interval-ms", "50"}, "--listener-check-interval-ms"},
-           {{"--listener-check-failures", "0"}, "--listener-check-failures must be in [1, 1000]"}}) {
+           {{"--listener-check-failures", "0"},
+            "--listener-check-failures must be in [1, 1000]"}}) {
     const absl::Status s = Parse(c.args).Validate();
     EXPECT_THAT(s, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(c.needle))) << c.needle;
   }

@@ -62,12 +62,17 @@ inline double MetricValue(const Metrics& metrics, const std::string& name,
       }
       if (!match) continue;
       switch (f.type) {
-        case prometheus::MetricType::Counter: total += m.counter.value; break;
-        case prometheus::MetricType::Gauge: total += m.gauge.value; break;
+        case prometheus::MetricType::Counter:
+          total += m.counter.value;
+          break;
+        case prometheus::MetricType::Gauge:
+          total += m.gauge.value;
+          break;
         case prometheus::MetricType::Histogram:
           total += static_cast<double>(m.histogram.sample_count);
           break;
-        default: break;
+        default:
+          break;
       }
     }
   }
@@ -169,7 +174,9 @@ void ExpectSameIgnoringTime(M got, M want) {
   got.set_compute_seconds(0);
   want.set_compute_seconds(0);
   EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(got, want))
-      << "got:\n" << got.DebugString() << "want:\n" << want.DebugString();
+      << "got:\n"
+      << got.DebugString() << "want:\n"
+      << want.DebugString();
 }
 
 }  // namespace evasion::server::testing

@@ -51,8 +51,7 @@ TEST(StatusMapping, CodeNamesAreCanonical) {
 }
 
 TEST(StatusMapping, ErrorBodyEscapesTheMessage) {
-  const std::string body =
-      ErrorBody(absl::InvalidArgumentError("bad \"x\"\nline\\two \x01"));
+  const std::string body = ErrorBody(absl::InvalidArgumentError("bad \"x\"\nline\\two \x01"));
   EXPECT_EQ(body,
             "{\"code\": \"INVALID_ARGUMENT\", \"message\": \"bad \\\"x\\\"\\nline\\\\two "
             "\\u0001\", \"field\": \"\"}");

@@ -71,8 +71,8 @@ TEST(WebAssets, EveryListedFileIsServedWithItsContentType) {
 
 TEST(WebAssets, UnknownOrTraversingPathsAreNotFound) {
   for (std::string_view p : {"", "/nope", "/index.htm", "/INDEX.HTML", "//index.html",
-                             "/index.html/", "/../CMakeLists.txt", "/web/index.html",
-                             "index.html", "/assets.cmake", "/embed.cmake", "/v1/strategy"}) {
+                             "/index.html/", "/../CMakeLists.txt", "/web/index.html", "index.html",
+                             "/assets.cmake", "/embed.cmake", "/v1/strategy"}) {
     EXPECT_EQ(FindWebAsset(p), nullptr) << p;
   }
 }
@@ -96,8 +96,8 @@ TEST(WebAssets, IndexReferencesOnlyEmbeddedFilesAndNoInlineCode) {
   const std::string html(FindWebAsset("/")->body);
   const std::regex ref(R"re((src|href)="([^"]*)")re");
   std::set<std::string> refs;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), ref);
-       it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), ref); it != std::sregex_iterator();
+       ++it) {
     refs.insert((*it)[2].str());
   }
   EXPECT_EQ(refs, (std::set<std::string>{"favicon.svg", "playground.css", "playground.js"}));

@@ -48,18 +48,17 @@ double SingleEvaderThreshold(Point pursuer, Point e1, double u_min, double u_max
 double SingleEvaderOptimalSpeed(Point pursuer, Point e1, double u_min, double u_max);
 
 // Lemma "E_2's greedy strategy": y_2' = y_1 - Δx_2^1 V + (v_1g - V) T_1^0(v_1g).
-double E2GreedyThreshold(Point e1, Point e2, double v1g, double t1, double u_min,
-                         double u_max);
+double E2GreedyThreshold(Point e1, Point e2, double v1g, double t1, double u_min, double u_max);
 // u_max if y_2 >= y_2', else u_min.
 double E2GreedySpeed(Point e1, Point e2, double v1g, double t1, double u_min, double u_max);
 
 // Lemma "Evader k's greedy strategy": y_k' = y_{k-1} - Δx_k^{k-1} V + (v_{k-1} - V) S,
 // S = Σ_{i=1}^{k-1} T_i^{i-1}. The lemma states it for a greedy prefix; the formula (and
 // this function) holds for any prefix speeds, since only E_{k-1}'s capture point matters.
-double KEvaderGreedyThreshold(Point e_prev, Point e_k, double v_prev, double elapsed,
-                              double u_min, double u_max);
-double KEvaderGreedySpeed(Point e_prev, Point e_k, double v_prev, double elapsed,
-                          double u_min, double u_max);
+double KEvaderGreedyThreshold(Point e_prev, Point e_k, double v_prev, double elapsed, double u_min,
+                              double u_max);
+double KEvaderGreedySpeed(Point e_prev, Point e_k, double v_prev, double elapsed, double u_min,
+                          double u_max);
 
 // --- Cooperation conditions -------------------------------------------------------------
 
@@ -95,9 +94,9 @@ CooperationCheck TwoEvaderCooperation(Point pursuer, Point e1, Point e2, double 
 
 // The situation before the pair (E_{k-1}, E_k): E_{k-2} has just been captured.
 struct PairPrefix {
-  Point prev;           // (x_{k-2}, y_{k-2}); the pursuer start (X, Y) when k = 2
-  double v_prev = 0.0;  // v_{(k-2)a}^*, E_{k-2}'s speed as assigned; 0 when k = 2
-  double elapsed = 0.0; // Σ_{i=1}^{k-2} T_i^{i-1}, E_{k-2}'s capture time; 0 when k = 2
+  Point prev;            // (x_{k-2}, y_{k-2}); the pursuer start (X, Y) when k = 2
+  double v_prev = 0.0;   // v_{(k-2)a}^*, E_{k-2}'s speed as assigned; 0 when k = 2
+  double elapsed = 0.0;  // Σ_{i=1}^{k-2} T_i^{i-1}, E_{k-2}'s capture time; 0 when k = 2
 };
 
 // Lemma "Cooperation conditions for E_k-1", as printed, reading Σ_{i=1}^{k} T_i^{i-1}
@@ -116,14 +115,13 @@ CooperationCheck KEvaderCooperationPrinted(const PairPrefix& prefix, Point e_km1
 // the left (printed: Δy_k^{k-1}, the opposite sign), and both equations sum to k-1
 // (Σ_{i=1}^{k-1} T, E_{k-1}'s greedy capture time; printed: to k). For k = 2 it reduces
 // to TwoEvaderCooperation.
-CooperationCheck KEvaderCooperationCorrected(const PairPrefix& prefix, Point e_km1,
-                                             Point e_k, double u_min, double u_max);
+CooperationCheck KEvaderCooperationCorrected(const PairPrefix& prefix, Point e_km1, Point e_k,
+                                             double u_min, double u_max);
 
 // For the errata analysis: the lemma with each fix applied separately. (false, false) is
 // KEvaderCooperationPrinted, (true, true) KEvaderCooperationCorrected.
 CooperationCheck KEvaderCooperationVariant(const PairPrefix& prefix, Point e_km1, Point e_k,
-                                           double u_min, double u_max, bool fix_sign,
-                                           bool fix_sum);
+                                           double u_min, double u_max, bool fix_sign, bool fix_sum);
 
 }  // namespace evasion::paper
 

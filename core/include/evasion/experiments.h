@@ -83,16 +83,16 @@ absl::StatusOr<std::vector<SimsRow>> RunSimsExperiment(const ExperimentOptions& 
 
 struct UpperBoundRow {
   uint32_t n = 0;
-  Stat random_nmax;     // capture-tour time, n_max uniform in {0..n}, random fast subset
+  Stat random_nmax;  // capture-tour time, n_max uniform in {0..n}, random fast subset
   double mean_nmax = 0.0;
-  Stat at_star;         // capture-tour time with n_max = n_max* fast evaders (random subset)
-  Stat at_argmax;       // likewise with the bound's true argmax
+  Stat at_star;    // capture-tour time with n_max = n_max* fast evaders (random subset)
+  Stat at_argmax;  // likewise with the bound's true argmax
   uint32_t n_max_star = 0;
   double bound_star = 0.0;
   uint32_t n_max_argmax = 0;
   double bound_argmax = 0.0;
-  double max_rel_sim_gap = 0.0;  // max |formula - simulation| / simulation over all tours
-  Stat instance_bound;             // UpperBoundTrial::instance_bound over the trials
+  double max_rel_sim_gap = 0.0;      // max |formula - simulation| / simulation over all tours
+  Stat instance_bound;               // UpperBoundTrial::instance_bound over the trials
   uint32_t over_instance_bound = 0;  // trials whose random-n_max tour exceeds it
 };
 
@@ -140,10 +140,10 @@ struct UpperBoundTrial {
   double instance_bound = 0.0;
 };
 
-absl::StatusOr<std::vector<UpperBoundTrial>> RunUpperBoundTrials(
-    const ExperimentOptions& options, const Shard& shard);
-absl::StatusOr<std::vector<UpperBoundRow>> SummariseUpperBound(
-    const ExperimentOptions& options, std::vector<UpperBoundTrial> trials);
+absl::StatusOr<std::vector<UpperBoundTrial>> RunUpperBoundTrials(const ExperimentOptions& options,
+                                                                 const Shard& shard);
+absl::StatusOr<std::vector<UpperBoundRow>> SummariseUpperBound(const ExperimentOptions& options,
+                                                               std::vector<UpperBoundTrial> trials);
 }  // namespace evasion
 
 #endif  // EVASION_EXPERIMENTS_H_

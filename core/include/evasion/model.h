@@ -85,7 +85,7 @@ Stage EuclideanStage(const PursuerState& from, Point evader0, double v);
 Stage PursuitStage(Pursuit pursuit, const PursuerState& from, Point evader0, double v);
 
 struct Intercept {
-  std::size_t evader = 0;   // index into Scenario::evaders
+  std::size_t evader = 0;  // index into Scenario::evaders
   double speed = 0.0;
   double stage_time = 0.0;  // T_k^{k-1}
   double time = 0.0;        // absolute capture time, sum of stage times so far

@@ -75,32 +75,32 @@ struct PlanOptions {
 };
 
 struct PursuerRoute {
-  std::size_t pursuer = 0;            // index into PlanProblem::pursuers
-  std::vector<std::size_t> order;     // evader indices, capture order
-  std::vector<double> speeds;         // evaders' speeds against this route, capture order
-  Schedule schedule;                  // Evaluate() of order/speeds; Intercept::evader is
-                                      // the original evader index
-  double total_time = 0.0;            // schedule.total_time (0 with no evaders)
-  double worst_case_time = 0.0;       // EXACT of this order (equals total_time in the
-                                      // worst-case mode)
+  std::size_t pursuer = 0;         // index into PlanProblem::pursuers
+  std::vector<std::size_t> order;  // evader indices, capture order
+  std::vector<double> speeds;      // evaders' speeds against this route, capture order
+  Schedule schedule;               // Evaluate() of order/speeds; Intercept::evader is
+                                   // the original evader index
+  double total_time = 0.0;         // schedule.total_time (0 with no evaders)
+  double worst_case_time = 0.0;    // EXACT of this order (equals total_time in the
+                                   // worst-case mode)
 };
 
 struct PlanResult {
-  std::vector<PursuerRoute> routes;   // one per pursuer, in pursuer order
-  double makespan = 0.0;              // max of total_time
+  std::vector<PursuerRoute> routes;  // one per pursuer, in pursuer order
+  double makespan = 0.0;             // max of total_time
   bool proven_optimal = false;
   std::string optimality_note;
-  double lower_bound = 0.0;           // proven lower bound on the optimal makespan
+  double lower_bound = 0.0;  // proven lower bound on the optimal makespan
   PlanMethod method_used = PlanMethod::kExact;
   // Known-speeds mode: max of worst_case_time over routes, and its ratio to the makespan
   // (how much worse this plan fares if the evaders play their best constant speeds).
   double worst_case_makespan = 0.0;
   double worst_case_ratio = 0.0;
   // Diagnostics.
-  double construction_makespan = 0.0; // best constructed plan, before local search
-  double heuristic_makespan = 0.0;    // after local search (EXACT's upper bound)
-  uint64_t nodes_explored = 0;        // EXACT: frontiers built; HEURISTIC: moves scored
-  uint64_t frontiers_kept = 0;        // EXACT: frontiers kept after dominance and bounds
+  double construction_makespan = 0.0;  // best constructed plan, before local search
+  double heuristic_makespan = 0.0;     // after local search (EXACT's upper bound)
+  uint64_t nodes_explored = 0;         // EXACT: frontiers built; HEURISTIC: moves scored
+  uint64_t frontiers_kept = 0;         // EXACT: frontiers kept after dominance and bounds
   double construction_seconds = 0.0;
   double search_seconds = 0.0;
   double exact_seconds = 0.0;

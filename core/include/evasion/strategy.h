@@ -54,10 +54,10 @@ struct StrategyResult {
   // True only when the answer is proven to be the maximum over all speeds in
   // [u_min, u_max] (EXACT and EXHAUSTIVE under Manhattan pursuit).
   bool proven_optimal = false;
-  std::string optimality_note;  // why it is, or is not, proven optimal
-  uint64_t samples = 0;         // RANDOM_SAMPLING: samples drawn; EXHAUSTIVE: 2^n
-  std::size_t frontier_max = 0; // EXACT: largest Pareto frontier kept
-  int passes = 0;               // SEQ_GREC: cooperation passes run
+  std::string optimality_note;   // why it is, or is not, proven optimal
+  uint64_t samples = 0;          // RANDOM_SAMPLING: samples drawn; EXHAUSTIVE: 2^n
+  std::size_t frontier_max = 0;  // EXACT: largest Pareto frontier kept
+  int passes = 0;                // SEQ_GREC: cooperation passes run
 };
 
 // ceil(10 n ln(2/delta)), the paper's sample count (Sec. V, after Alamo et al.).

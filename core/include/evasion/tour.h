@@ -38,8 +38,8 @@ struct TourOptions {
   // Chained Lin-Kernighan kicks after the first local optimum (a local double bridge,
   // then local search from its endpoints, undone unless the objective improves), as a
   // multiple of max(m, 100). 0 disables them. Not used when time_limit_seconds > 0.
-  // REQUIRES: finite, 0 <= kicks_per_point <= kMaxKicksPerPoint. Default: 0.1 (about 0.15 s of CPU at
-  // m = 10^4, shorter than 1 kick per point of the former 2-opt + Or-opt kicks).
+  // REQUIRES: finite, 0 <= kicks_per_point <= kMaxKicksPerPoint. Default: 0.1 (about 0.15 s of CPU
+  // at m = 10^4, shorter than 1 kick per point of the former 2-opt + Or-opt kicks).
   double kicks_per_point = 0.1;
   // A kick count kicks_per_point * max(m, 100) above this is refused (ResourceExhausted
   // naming kicks_per_point), never silently capped. Default: no limit.
@@ -75,10 +75,10 @@ struct EmhpOptions : TourOptions {
 };
 
 struct EmhpPath {
-  std::vector<std::size_t> order;  // every index once; order.front() == start
-  double length = 0.0;             // Euclidean length of the path
-  double objective = 0.0;          // length (+ end_weight_y * y_last for a free end)
-  bool optimal = false;            // Held-Karp, or m <= 3
+  std::vector<std::size_t> order;    // every index once; order.front() == start
+  double length = 0.0;               // Euclidean length of the path
+  double objective = 0.0;            // length (+ end_weight_y * y_last for a free end)
+  bool optimal = false;              // Held-Karp, or m <= 3
   double construction_length = 0.0;  // heuristic only: greedy-edge path length
   std::size_t improving_moves = 0;   // heuristic only
   std::size_t kicks = 0;             // heuristic only
@@ -88,17 +88,14 @@ struct EmhpPath {
 // Errors: InvalidArgument for an empty set, non-finite points or bad options.
 absl::StatusOr<EmhpPath> SolveEmhp(absl::Span<const Point> points, const EmhpOptions& options);
 // Exact; refuses m > kHeldKarpMaxPoints (ResourceExhausted).
-absl::StatusOr<EmhpPath> HeldKarpEmhp(absl::Span<const Point> points,
-                                      const EmhpOptions& options);
+absl::StatusOr<EmhpPath> HeldKarpEmhp(absl::Span<const Point> points, const EmhpOptions& options);
 // Heuristic for any m >= 1 (never claims optimality for m > 3).
-absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points,
-                                       const EmhpOptions& options);
+absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points, const EmhpOptions& options);
 
 double PathLength(absl::Span<const Point> points, absl::Span<const std::size_t> order);
 
 // C_v(x, y) = (x / sqrt(1 - v^2), y / (1 - v^2)). REQUIRES: 0 <= v < 1.
 Point TranslationalMap(Point p, double v);
-
 
 // A TMHP from a fixed start (a point translating with the targets, or the pursuer's
 // position at the moment the chase starts) through every target, free end.
@@ -114,8 +111,8 @@ struct TmhpPath {
 // straight-line (time-optimal) intercepts this is exact, not only a bound: in the frame
 // moving with the targets each leg is the Euclidean stage with a constant offset, and
 // the v*dy terms telescope (docs/upper-bound.md). An empty order gives 0.
-double TmhpTime(Point start, absl::Span<const Point> targets,
-                absl::Span<const std::size_t> order, double v);
+double TmhpTime(Point start, absl::Span<const Point> targets, absl::Span<const std::size_t> order,
+                double v);
 
 // Minimises the TMHP time (the drift term depends on the free end, so it is part of the
 // EMHP objective through EmhpOptions::end_weight_y = v). REQUIRES: 0 < v < 1.
@@ -150,11 +147,9 @@ struct CaptureTourResult {
 // by u_min * t_fast, is the start of the u_min group's TMHP (free end), whose first leg
 // is the transition. Errors: InvalidArgument (sizes, finiteness, speed rules,
 // Scenario::Validate wording), the interrupt's status when it fires.
-absl::StatusOr<CaptureTourResult> ComputeCaptureTour(Point pursuer,
-                                                     absl::Span<const Point> evaders,
-                                                     const std::vector<bool>& fast,
-                                                     double u_min, double u_max,
-                                                     const TourOptions& options);
+absl::StatusOr<CaptureTourResult> ComputeCaptureTour(Point pursuer, absl::Span<const Point> evaders,
+                                                     const std::vector<bool>& fast, double u_min,
+                                                     double u_max, const TourOptions& options);
 
 }  // namespace evasion
 

@@ -54,8 +54,8 @@ double PaperNMaxStar(const UpperBoundParams& params);
 
 struct UpperBoundResult {
   double n_max_star_real = 0.0;
-  BoundTerms at_star;    // at the closed form rounded to nearest (clamped to 0..n)
-  BoundTerms at_argmax;  // at the smallest maximiser of T over 0..n
+  BoundTerms at_star;                  // at the closed form rounded to nearest (clamped to 0..n)
+  BoundTerms at_argmax;                // at the smallest maximiser of T over 0..n
   std::optional<BoundTerms> at_n_max;  // when requested
   std::vector<BoundTerms> curve;       // n_max = 0..n when requested
 };

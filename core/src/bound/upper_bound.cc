@@ -59,16 +59,14 @@ BoundTerms EvaluateUpperBound(const UpperBoundParams& p, uint32_t n_max) {
 
 double PaperNMaxStar(const UpperBoundParams& p) {
   const double du2 = (p.u_min - p.u_max) * (p.u_min - p.u_max);
-  const double denom = std::sqrt(1.0 - p.u_min * p.u_min) *
-                           std::pow(1.0 - p.u_max * p.u_max, 1.5) +
-                       du2;
+  const double denom =
+      std::sqrt(1.0 - p.u_min * p.u_min) * std::pow(1.0 - p.u_max * p.u_max, 1.5) + du2;
   return du2 * p.n / denom;
 }
 
 absl::StatusOr<UpperBoundResult> ComputeUpperBound(const UpperBoundParams& params,
                                                    std::optional<uint32_t> n_max,
-                                                   bool include_curve,
-                                                   const Interrupt& interrupt) {
+                                                   bool include_curve, const Interrupt& interrupt) {
   if (absl::Status s = params.Validate(); !s.ok()) return s;
   if (n_max.has_value() && *n_max > params.n) {
     return InvalidFieldError("n_max",

@@ -113,13 +113,13 @@ TEST(EvaluateUpperBound, PaperDerivativesMatchFiniteDifferences) {
   auto T = [&](double k) {
     const double tn = std::sqrt(2 * p.area_max * k / std::pow(wmax, 1.5));
     const double g = p.delta_y + du * tn;
-    return tn + 0.2 / wmin * g +
-           std::sqrt(p.delta_x * p.delta_x / wmin + g * g / (wmin * wmin)) +
+    return tn + 0.2 / wmin * g + std::sqrt(p.delta_x * p.delta_x / wmin + g * g / (wmin * wmin)) +
            std::sqrt(2 * p.area_min * (p.n - k - 1) / std::pow(wmin, 1.5));
   };
   for (double k : {100.0, 5000.0, 50000.0, 90000.0}) {
     const double dtn = std::sqrt(p.area_max) / (std::pow(wmax, 0.75) * std::sqrt(2 * k));
-    const double dts = -std::sqrt(p.area_min) / (std::pow(wmin, 0.75) * std::sqrt(2 * (p.n - k - 1)));
+    const double dts =
+        -std::sqrt(p.area_min) / (std::pow(wmin, 0.75) * std::sqrt(2 * (p.n - k - 1)));
     const double tn = std::sqrt(2 * p.area_max * k / std::pow(wmax, 1.5));
     const double g = p.delta_y + du * tn;
     const double root = std::sqrt(p.delta_x * p.delta_x / wmin + g * g / (wmin * wmin));
@@ -176,15 +176,15 @@ TEST(ComputeUpperBound, RejectsBadParamsNamingTheField) {
 
 TEST(ComputeUpperBound, StopsWhenInterrupted) {
   const UpperBoundParams p = Params(1000000, 0.1, 0.5);
-  const absl::Status s =
-      ComputeUpperBound(p, std::nullopt, false, [] { return absl::CancelledError("stop"); })
-          .status();
+  const absl::Status s = ComputeUpperBound(p, std::nullopt, false, [] {
+                           return absl::CancelledError("stop");
+                         }).status();
   EXPECT_THAT(s, StatusIs(absl::StatusCode::kCancelled, ::testing::_));
 }
 
 // Lemma 4.1 by hand: sqrt(2 l h m) + h + 2.5 l.
 TEST(EmhpLengthBound, MatchesTheFormulaByHand) {
-  EXPECT_NEAR(*EmhpLengthBound(1.0, 1.0, 2), 2.0 + 1.0 + 2.5, 1e-12);     // sqrt(4) = 2
+  EXPECT_NEAR(*EmhpLengthBound(1.0, 1.0, 2), 2.0 + 1.0 + 2.5, 1e-12);    // sqrt(4) = 2
   EXPECT_NEAR(*EmhpLengthBound(2.0, 8.0, 50), 40.0 + 8.0 + 5.0, 1e-12);  // sqrt(1600) = 40
   EXPECT_NEAR(*EmhpLengthBound(0.5, 2.0, 1), std::sqrt(2.0) + 2.0 + 1.25, 1e-12);
   EXPECT_THAT(EmhpLengthBound(0.0, 1.0, 5).status(),

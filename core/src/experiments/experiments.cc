@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <utility>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "Eigen/Core"
@@ -88,13 +88,16 @@ bool SameTotal(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1
 }  // namespace
 
 absl::Status ExperimentOptions::Validate() const {
-  if (n_min < 1) return absl::InvalidArgumentError(absl::StrCat("n_min must be >= 1 (got ", n_min, ")"));
+  if (n_min < 1)
+    return absl::InvalidArgumentError(absl::StrCat("n_min must be >= 1 (got ", n_min, ")"));
   if (n_max < n_min) {
     return absl::InvalidArgumentError(
         absl::StrCat("n_max must be >= n_min (got n_min=", n_min, ", n_max=", n_max, ")"));
   }
-  if (n_step < 1) return absl::InvalidArgumentError(absl::StrCat("n_step must be >= 1 (got ", n_step, ")"));
-  if (trials < 1) return absl::InvalidArgumentError(absl::StrCat("trials must be >= 1 (got ", trials, ")"));
+  if (n_step < 1)
+    return absl::InvalidArgumentError(absl::StrCat("n_step must be >= 1 (got ", n_step, ")"));
+  if (trials < 1)
+    return absl::InvalidArgumentError(absl::StrCat("trials must be >= 1 (got ", trials, ")"));
   if (absl::Status s = ValidateSpeedRange(u_min, u_max); !s.ok()) return s;
   if (!std::isfinite(side) || !(side > 0.0)) {
     return absl::InvalidArgumentError(absl::StrCat("side must be finite and > 0 (got ", side, ")"));
@@ -108,8 +111,8 @@ absl::Status ExperimentOptions::Validate() const {
   if (!std::isfinite(delta_y)) {
     return absl::InvalidArgumentError(absl::StrCat("delta_y must be finite (got ", delta_y, ")"));
   }
-  for (auto [name, value] : {std::pair<const char*, double>{"area_max", area_max},
-                             {"area_min", area_min}}) {
+  for (auto [name, value] :
+       {std::pair<const char*, double>{"area_max", area_max}, {"area_min", area_min}}) {
     if (!std::isfinite(value) || value < 0.0) {
       return absl::InvalidArgumentError(
           absl::StrCat(name, " must be finite and >= 0 (0: side^2) (got ", value, ")"));
@@ -132,8 +135,8 @@ absl::Status Shard::Validate() const {
         absl::StrCat("shard count must be in [1, 1000000] (got ", count, ")"));
   }
   if (index >= count) {
-    return absl::InvalidArgumentError(absl::StrCat("shard index must be < the shard count ",
-                                                   count, " (got ", index, ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("shard index must be < the shard count ", count, " (got ", index, ")"));
   }
   return absl::OkStatus();
 }
@@ -181,8 +184,7 @@ absl::Status SortAndCheck(const ExperimentOptions& o, const std::vector<uint32_t
   }
   if (next != trials.size()) {
     return absl::InvalidArgumentError(absl::StrCat("trial (n=", trials[next].n, ", trial ",
-                                                   trials[next].trial,
-                                                   ") is outside the sweep"));
+                                                   trials[next].trial, ") is outside the sweep"));
   }
   return absl::OkStatus();
 }
@@ -213,8 +215,7 @@ absl::StatusOr<std::vector<SimsTrial>> RunSimsTrials(const ExperimentOptions& o,
         SimsTrial trial;
         trial.n = n;
         trial.trial = t;
-        double* totals[4] = {&trial.seq_grec, &trial.random_sampling, &trial.greedy,
-                             &trial.exact};
+        double* totals[4] = {&trial.seq_grec, &trial.random_sampling, &trial.greedy, &trial.exact};
         const Algorithm algs[4] = {Algorithm::kSeqGreC, Algorithm::kRandomSampling,
                                    Algorithm::kGreedy, Algorithm::kExact};
         for (int a = 0; a < 4; ++a) {
@@ -307,8 +308,8 @@ double BoxArea(const std::vector<Point>& pts) {
 }
 
 // The theorem with the trial's own areas and offsets (UpperBoundTrial::instance_bound).
-double InstanceBound(const ExperimentOptions& o, const Instance& in,
-                     const std::vector<bool>& fast, const CaptureTourResult& tour) {
+double InstanceBound(const ExperimentOptions& o, const Instance& in, const std::vector<bool>& fast,
+                     const CaptureTourResult& tour) {
   const uint32_t n = static_cast<uint32_t>(in.evaders.size());
   std::vector<Point> fast_pts, slow_pts;
   for (uint32_t i = 0; i < n; ++i) (fast[i] ? fast_pts : slow_pts).push_back(in.evaders[i]);
@@ -364,9 +365,9 @@ absl::StatusOr<std::vector<UpperBoundTrial>> RunUpperBoundTrials(const Experimen
           if (!r.ok()) return r.status();
           *out_time[c] = r->simulated.total_time;
           if (c == 0) trial.instance_bound = InstanceBound(o, in, fast, *r);
-          trial.max_rel_sim_gap = std::max(
-              trial.max_rel_sim_gap,
-              std::abs(r->total_time - r->simulated.total_time) / r->simulated.total_time);
+          trial.max_rel_sim_gap =
+              std::max(trial.max_rel_sim_gap,
+                       std::abs(r->total_time - r->simulated.total_time) / r->simulated.total_time);
         }
         out.push_back(trial);
         return absl::OkStatus();

@@ -18,7 +18,9 @@ using ::evasion::testing::StatusIs;
 using ::testing::HasSubstr;
 
 // Every number of the rows, at full precision: rows are equal when these are.
-std::string Key(const Stat& s) { return absl::StrFormat("%.17g,%.17g,%.17g,%.17g;", s.mean, s.sd, s.min, s.max); }
+std::string Key(const Stat& s) {
+  return absl::StrFormat("%.17g,%.17g,%.17g,%.17g;", s.mean, s.sd, s.min, s.max);
+}
 std::string Key(const std::vector<SimsRow>& rows) {
   std::string out;
   for (const SimsRow& r : rows) {

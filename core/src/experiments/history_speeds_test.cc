@@ -123,7 +123,8 @@ TEST(HistorySpeeds, AverageSpeedsReproduceEveryPlayAndNothingBeatsExact) {
       for (std::size_t i = 0; i < n; ++i) {
         const double scale = std::max(1.0, caps[i].time);
         const double d = std::max(std::abs(s->intercepts[i].time - caps[i].time),
-                                  std::abs(s->intercepts[i].point.y - caps[i].point.y)) / scale;
+                                  std::abs(s->intercepts[i].point.y - caps[i].point.y)) /
+                         scale;
         worst_reproduction = std::max(worst_reproduction, d);
         EXPECT_LT(d, 1e-9) << "evader " << i << " of instance " << inst;
       }
@@ -153,10 +154,11 @@ TEST(HistorySpeeds, AverageSpeedsReproduceEveryPlayAndNothingBeatsExact) {
     }
   }
   EXPECT_EQ(plays, 120 * 251);
-  std::printf("[ history ] %d plays with piecewise-constant speeds (1-5 pieces) on 120 "
-              "instances (n = 2..8): best total / EXACT's = %.12f, largest relative "
-              "difference between a play and its average-speed replay = %.2e\n",
-              plays, worst_ratio, worst_reproduction);
+  std::printf(
+      "[ history ] %d plays with piecewise-constant speeds (1-5 pieces) on 120 "
+      "instances (n = 2..8): best total / EXACT's = %.12f, largest relative "
+      "difference between a play and its average-speed replay = %.2e\n",
+      plays, worst_ratio, worst_reproduction);
 }
 
 }  // namespace

@@ -22,8 +22,8 @@ inline PursuerState Step(Pursuit pursuit, const PursuerState& from, Point evader
 
 // Greedy choice of Lemma "Evader k's greedy strategy": the extreme speed with the longer
 // own stage time; ties go to u_max (the lemma's ">=").
-inline double GreedySpeed(Pursuit pursuit, const PursuerState& from, Point evader0,
-                          double u_min, double u_max) {
+inline double GreedySpeed(Pursuit pursuit, const PursuerState& from, Point evader0, double u_min,
+                          double u_max) {
   const double t_min = PursuitStage(pursuit, from, evader0, u_min).duration;
   const double t_max = PursuitStage(pursuit, from, evader0, u_max).duration;
   return t_max >= t_min ? u_max : u_min;

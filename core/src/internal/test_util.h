@@ -43,8 +43,8 @@ inline std::vector<Point> UniformPoints(std::mt19937_64& rng, std::size_t m, dou
 inline ::testing::AssertionResult RelNear(double expected, double actual, double rel) {
   const double scale = std::max({1.0, std::abs(expected), std::abs(actual)});
   if (std::abs(expected - actual) <= rel * scale) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "expected " << expected << " got " << actual
-                                       << " (rel tol " << rel << ")";
+  return ::testing::AssertionFailure()
+         << "expected " << expected << " got " << actual << " (rel tol " << rel << ")";
 }
 
 }  // namespace evasion::testing

@@ -35,8 +35,8 @@ double SimpleLowerBound(const Instance& inst) {
     for (int k = 0; k < ss.count; ++k) {
       double nearest = INFINITY;
       for (const Point& p : inst.pursuers) {
-        nearest = std::min(nearest, EuclideanStage(PursuerState{0.0, p}, inst.evaders[e],
-                                                   ss.v[k]).duration);
+        nearest = std::min(nearest,
+                           EuclideanStage(PursuerState{0.0, p}, inst.evaders[e], ss.v[k]).duration);
       }
       lb = std::max(lb, nearest);
     }
@@ -52,8 +52,7 @@ struct ExactOutcome {
 };
 
 absl::StatusOr<ExactOutcome> RunExact(const Instance& inst, const PlanOptions& opt,
-                                      double upper_bound,
-                                      internal::InterruptPoller& poller) {
+                                      double upper_bound, internal::InterruptPoller& poller) {
   const std::size_t n = inst.evaders.size();
   const std::size_t k = inst.pursuers.size();
   ExactOutcome out;
@@ -86,8 +85,8 @@ absl::StatusOr<ExactOutcome> RunExact(const Instance& inst, const PlanOptions& o
     auto it = by_position.find(key);
     if (it == by_position.end()) {
       dps.emplace_back();
-      if (absl::Status s = plan_internal::SubsetDp(inst, inst.pursuers[j], dpo, poller,
-                                                   &dps.back());
+      if (absl::Status s =
+              plan_internal::SubsetDp(inst, inst.pursuers[j], dpo, poller, &dps.back());
           !s.ok()) {
         return s;
       }
@@ -160,8 +159,8 @@ absl::Status PlanProblem::Validate() const {
     if (speeds.size() != evaders.size()) {
       return InvalidFieldError(
           "speeds", absl::StrCat("speeds must be empty (worst case) or have one entry per "
-                                 "evader (got ", speeds.size(), " for ", evaders.size(),
-                                 " evaders)"));
+                                 "evader (got ",
+                                 speeds.size(), " for ", evaders.size(), " evaders)"));
     }
     for (std::size_t i = 0; i < speeds.size(); ++i) {
       if (!(speeds[i] >= u_min && speeds[i] <= u_max)) {
@@ -176,18 +175,23 @@ absl::Status PlanProblem::Validate() const {
 
 absl::Status PlanOptions::Validate() const {
   if (max_exact_evaders < 1 || max_exact_evaders > 24) {
-    return absl::InvalidArgumentError(absl::StrCat("max_exact_evaders must be in [1, 24] (got ", max_exact_evaders, ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_exact_evaders must be in [1, 24] (got ", max_exact_evaders, ")"));
   }
   if (max_exact_evaders_multi < 1 || max_exact_evaders_multi > 20) {
-    return absl::InvalidArgumentError(absl::StrCat("max_exact_evaders_multi must be in [1, 20] (got ", max_exact_evaders_multi, ")"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_exact_evaders_multi must be in [1, 20] (got ", max_exact_evaders_multi, ")"));
   }
   if (max_exact_frontiers < 1 || max_exact_frontiers > 0xfffffff0u) {
-    return absl::InvalidArgumentError(absl::StrCat("max_exact_frontiers must be in [1, 2^32 - 16] (got ", max_exact_frontiers, ")"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_exact_frontiers must be in [1, 2^32 - 16] (got ", max_exact_frontiers, ")"));
   }
   if (max_pursuers < 1) return absl::InvalidArgumentError("max_pursuers must be >= 1");
-  if (max_heuristic_evaders < 1) return absl::InvalidArgumentError("max_heuristic_evaders must be >= 1");
+  if (max_heuristic_evaders < 1)
+    return absl::InvalidArgumentError("max_heuristic_evaders must be >= 1");
   if (neighbours < 2 || neighbours > 64) {
-    return absl::InvalidArgumentError(absl::StrCat("neighbours must be in [2, 64] (got ", neighbours, ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("neighbours must be in [2, 64] (got ", neighbours, ")"));
   }
   return absl::OkStatus();
 }
@@ -252,9 +256,9 @@ absl::StatusOr<PlanResult> PlanCapture(const PlanProblem& problem, const PlanOpt
   const std::size_t n = problem.evaders.size();
   const std::size_t k = problem.pursuers.size();
   if (k > options.max_pursuers) {
-    return FieldError(absl::StatusCode::kResourceExhausted, "pursuers",
-                      absl::StrCat("pursuers: at most ", options.max_pursuers,
-                                   " are allowed (got ", k, ")"));
+    return FieldError(
+        absl::StatusCode::kResourceExhausted, "pursuers",
+        absl::StrCat("pursuers: at most ", options.max_pursuers, " are allowed (got ", k, ")"));
   }
   const std::size_t exact_limit =
       k == 1 ? options.max_exact_evaders : options.max_exact_evaders_multi;
@@ -263,10 +267,10 @@ absl::StatusOr<PlanResult> PlanCapture(const PlanProblem& problem, const PlanOpt
     method = n <= exact_limit ? PlanMethod::kExact : PlanMethod::kHeuristic;
   }
   if (method == PlanMethod::kExact && n > exact_limit) {
-    return FieldError(absl::StatusCode::kResourceExhausted, "evaders", absl::StrCat(
-        "evaders: EXACT planning allows at most ", exact_limit, " evaders with ",
-        k == 1 ? "one pursuer" : "several pursuers", " (got ", n,
-        "); use PLAN_METHOD_HEURISTIC"));
+    return FieldError(absl::StatusCode::kResourceExhausted, "evaders",
+                      absl::StrCat("evaders: EXACT planning allows at most ", exact_limit,
+                                   " evaders with ", k == 1 ? "one pursuer" : "several pursuers",
+                                   " (got ", n, "); use PLAN_METHOD_HEURISTIC"));
   }
   if (n > options.max_heuristic_evaders) {
     return FieldError(absl::StatusCode::kResourceExhausted, "evaders",
@@ -282,8 +286,8 @@ absl::StatusOr<PlanResult> PlanCapture(const PlanProblem& problem, const PlanOpt
   // The heuristic is the answer of HEURISTIC and the upper bound of EXACT (fewer kicks).
   // Perturbation rounds pay on small instances; on large ones each round costs more and
   // gains less, so their number falls as 30000 / n^2 (at least 8).
-  std::size_t kicks = std::min<std::size_t>(options.heuristic_kicks,
-                                            std::max<std::size_t>(8, 30000 / (n * n)));
+  std::size_t kicks =
+      std::min<std::size_t>(options.heuristic_kicks, std::max<std::size_t>(8, 30000 / (n * n)));
   if (method == PlanMethod::kExact) kicks = std::min<std::size_t>(kicks, 30);
   absl::StatusOr<plan_internal::HeuristicResult> h =
       plan_internal::Heuristic(inst, options, kicks, poller);
@@ -299,8 +303,7 @@ absl::StatusOr<PlanResult> PlanCapture(const PlanProblem& problem, const PlanOpt
   result.nodes_explored = h->moves;
   std::vector<std::vector<std::size_t>> routes = h->routes;
   result.lower_bound = SimpleLowerBound(inst);
-  const bool manhattan_or_known =
-      problem.pursuit == Pursuit::kManhattan || problem.known_speeds();
+  const bool manhattan_or_known = problem.pursuit == Pursuit::kManhattan || problem.known_speeds();
   if (method == PlanMethod::kExact) {
     const auto t0 = Clock::now();
     absl::StatusOr<ExactOutcome> ex = RunExact(inst, options, h->makespan, poller);

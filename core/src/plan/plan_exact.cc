@@ -29,7 +29,7 @@ struct Layer {
 };
 
 struct Candidate {
-  uint32_t begin;   // into the candidate node pool
+  uint32_t begin;  // into the candidate node pool
   uint32_t size;
   uint32_t parent;  // global frontier id of the parent
   double max_t;
@@ -108,9 +108,8 @@ absl::Status SubsetDp(const Instance& inst, Point start, const SubsetDpOptions& 
                 const int q = std::countr_zero(rest);
                 const SpeedSet& ss = inst.speeds[q];
                 for (int k = 0; k < ss.count; ++k) {
-                  const Stage e = EuclideanStage(
-                      PursuerState{st.t, Point{inst.evaders[j].x, st.p}}, inst.evaders[q],
-                      ss.v[k]);
+                  const Stage e = EuclideanStage(PursuerState{st.t, Point{inst.evaders[j].x, st.p}},
+                                                 inst.evaders[q], ss.v[k]);
                   lb = std::max(lb, st.t + e.duration);
                 }
               }
@@ -118,8 +117,7 @@ absl::Status SubsetDp(const Instance& inst, Point start, const SubsetDpOptions& 
             }
           }
           cands.push_back(Candidate{static_cast<uint32_t>(pool.size()),
-                                    static_cast<uint32_t>(step.size()), parent, MaxT(step),
-                                    false});
+                                    static_cast<uint32_t>(step.size()), parent, MaxT(step), false});
           pool.insert(pool.end(), step.begin(), step.end());
         };
         if (m == 0) {
@@ -155,10 +153,11 @@ absl::Status SubsetDp(const Instance& inst, Point start, const SubsetDpOptions& 
           if (c.dropped) continue;
           const uint32_t gid = static_cast<uint32_t>(out->back.size());
           if (out->back.size() >= opt.max_frontiers) {
-            return FieldError(absl::StatusCode::kResourceExhausted, "evaders", absl::StrCat(
-                "evaders: EXACT planning kept more than ", opt.max_frontiers,
-                " frontiers (the max_exact_frontiers limit) at ", m + 1, " of ", n,
-                " evaders; use PLAN_METHOD_HEURISTIC"));
+            return FieldError(
+                absl::StatusCode::kResourceExhausted, "evaders",
+                absl::StrCat("evaders: EXACT planning kept more than ", opt.max_frontiers,
+                             " frontiers (the max_exact_frontiers limit) at ", m + 1, " of ", n,
+                             " evaders; use PLAN_METHOD_HEURISTIC"));
           }
           out->back.push_back(Back{c.parent, static_cast<uint32_t>(j)});
           next.front_gid.push_back(gid);

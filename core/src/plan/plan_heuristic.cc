@@ -70,8 +70,7 @@ class Route {
   }
 
   // Any candidate sharing order()[0, lo): its value, or INFINITY if it reaches `bound`.
-  double TryFrom(absl::Span<const std::size_t> cand, std::size_t lo, double bound,
-                 uint64_t* work) {
+  double TryFrom(absl::Span<const std::size_t> cand, std::size_t lo, double bound, uint64_t* work) {
     lo = std::min({lo, valid_ - 1, cand.size()});
     buf_ = pre_[lo];
     double x = X(lo);
@@ -146,8 +145,8 @@ class Search {
           const double dy = inst.evaders[q].y - inst.evaders[e].y;
           return dx * dx + dy * dy;
         };
-        std::partial_sort(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(kn + 1),
-                          idx.end(), [&](std::size_t p, std::size_t q) {
+        std::partial_sort(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(kn + 1), idx.end(),
+                          [&](std::size_t p, std::size_t q) {
                             const double dp = d(p), dq = d(q);
                             return dp != dq ? dp < dq : p < q;
                           });
@@ -371,7 +370,8 @@ class Search {
               for (std::size_t q = lo; q < i; ++q) win.push_back(o[q]);
             } else {
               lo = i;
-              for (std::size_t q = i + len; q <= static_cast<std::size_t>(p); ++q) win.push_back(o[q]);
+              for (std::size_t q = i + len; q <= static_cast<std::size_t>(p); ++q)
+                win.push_back(o[q]);
               seg();
             }
             if (accept(lo, r.TryWindow(win, lo, r.value(), &work_))) {
@@ -428,7 +428,8 @@ class Search {
           // Relocate e into b after position p.
           std::vector<std::ptrdiff_t> ps;
           if (n <= kSmall) {
-            for (std::ptrdiff_t p = -1; p < static_cast<std::ptrdiff_t>(b.size()); ++p) ps.push_back(p);
+            for (std::ptrdiff_t p = -1; p < static_cast<std::ptrdiff_t>(b.size()); ++p)
+              ps.push_back(p);
           } else {
             ps.push_back(-1);
             ps.push_back(static_cast<std::ptrdiff_t>(b.size()) - 1);
@@ -448,7 +449,8 @@ class Search {
               ++moves_;
               any = done = moved_e = true;
               Activate(a, i == 0 ? 0 : i - 1, i + 1);
-              Activate(b, static_cast<std::size_t>(p + 1 == 0 ? 0 : p), static_cast<std::size_t>(p + 3));
+              Activate(b, static_cast<std::size_t>(p + 1 == 0 ? 0 : p),
+                       static_cast<std::size_t>(p + 3));
               break;
             }
           }
@@ -514,8 +516,10 @@ class Search {
       std::sort(c, c + 3);
       if (c[0] < c[1] && c[1] < c[2]) {
         std::vector<std::size_t> nr(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(c[0]));
-        nr.insert(nr.end(), r.begin() + static_cast<std::ptrdiff_t>(c[1]), r.begin() + static_cast<std::ptrdiff_t>(c[2]));
-        nr.insert(nr.end(), r.begin() + static_cast<std::ptrdiff_t>(c[0]), r.begin() + static_cast<std::ptrdiff_t>(c[1]));
+        nr.insert(nr.end(), r.begin() + static_cast<std::ptrdiff_t>(c[1]),
+                  r.begin() + static_cast<std::ptrdiff_t>(c[2]));
+        nr.insert(nr.end(), r.begin() + static_cast<std::ptrdiff_t>(c[0]),
+                  r.begin() + static_cast<std::ptrdiff_t>(c[1]));
         nr.insert(nr.end(), r.begin() + static_cast<std::ptrdiff_t>(c[2]), r.end());
         r = std::move(nr);
       }

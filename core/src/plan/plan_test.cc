@@ -75,7 +75,8 @@ PlanProblem RandomProblem(std::mt19937_64& rng, std::size_t n, std::size_t k, bo
   const Scenario sc = RandomScenario(rng, n);
   PlanProblem p;
   p.pursuers.push_back(sc.pursuer);
-  for (std::size_t j = 1; j < k; ++j) p.pursuers.push_back({Uniform(rng, -10, 10), Uniform(rng, -10, 10)});
+  for (std::size_t j = 1; j < k; ++j)
+    p.pursuers.push_back({Uniform(rng, -10, 10), Uniform(rng, -10, 10)});
   p.evaders = sc.evaders;
   p.u_min = sc.u_min;
   p.u_max = sc.u_max;
@@ -123,8 +124,8 @@ TEST(PlanExact, EqualsBruteForceOnThousandsOfInstances) {
     absl::StatusOr<PlanResult> r = PlanCapture(p, opt);
     ASSERT_TRUE(r.ok()) << r.status();
     const double brute = BruteForce(p);
-    ASSERT_TRUE(RelNear(brute, r->makespan, 1e-9)) << "instance " << i << " n=" << n << " k=" << k
-                                                   << " known=" << known;
+    ASSERT_TRUE(RelNear(brute, r->makespan, 1e-9))
+        << "instance " << i << " n=" << n << " k=" << k << " known=" << known;
     ASSERT_NO_FATAL_FAILURE(ExpectConsistent(p, *r));
     EXPECT_EQ(r->method_used, PlanMethod::kExact);
     EXPECT_EQ(r->proven_optimal, pursuit == Pursuit::kManhattan || known);
@@ -147,9 +148,9 @@ TEST(PlanExact, OnePursuerAtTwelveEvadersBeatsOrMatchesEveryHeuristicStart) {
     std::vector<std::size_t> given(12);
     std::iota(given.begin(), given.end(), 0);
     EXPECT_LE(r->makespan, IndependentRouteTime(p, 0, given) * (1 + 1e-12));
-    EXPECT_LE(r->makespan,
-              IndependentRouteTime(p, 0, NearestNeighbourOrder(p.pursuers[0], p.evaders)) *
-                  (1 + 1e-12));
+    EXPECT_LE(
+        r->makespan,
+        IndependentRouteTime(p, 0, NearestNeighbourOrder(p.pursuers[0], p.evaders)) * (1 + 1e-12));
   }
 }
 
@@ -214,8 +215,8 @@ TEST(PlanHeuristic, NoWorseThanGivenAndNearestNeighbourOrders) {
 TEST(PlanKnownSpeeds, WorstCaseIsNoShorterThanTheKnownSpeeds) {
   std::mt19937_64 rng(23);
   for (int i = 0; i < 50; ++i) {
-    const PlanProblem p = RandomProblem(rng, 6, 1 + static_cast<std::size_t>(i % 2), true,
-                                        Pursuit::kManhattan);
+    const PlanProblem p =
+        RandomProblem(rng, 6, 1 + static_cast<std::size_t>(i % 2), true, Pursuit::kManhattan);
     absl::StatusOr<PlanResult> r = PlanCapture(p, PlanOptions{});
     ASSERT_TRUE(r.ok()) << r.status();
     EXPECT_GE(r->worst_case_ratio, 1.0 - 1e-12);
@@ -255,7 +256,9 @@ TEST(PlanCapture, BadInputNamesTheField) {
   PlanProblem wrong = p;
   wrong.speeds = {p.u_min, p.u_max};
   EXPECT_THAT(PlanCapture(wrong, {}).status(),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speeds must be empty (worst case) or have one entry per evader (got 2 for 4 evaders)")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("speeds must be empty (worst case) or have one entry per evader "
+                                 "(got 2 for 4 evaders)")));
   EXPECT_EQ(ErrorField(PlanCapture(wrong, {}).status()), "speeds");
   PlanProblem fast = p;
   fast.speeds.assign(4, p.u_max + 0.01);

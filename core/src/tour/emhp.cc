@@ -34,13 +34,12 @@ absl::Status ValidateEmhp(absl::Span<const Point> points, const EmhpOptions& opt
   if (absl::Status s = ValidatePoints(points); !s.ok()) return s;
   if (options.start >= points.size()) {
     return absl::InvalidArgumentError(absl::StrCat("start must be < the number of points (",
-                                                   points.size(), ", got ", options.start,
-                                                   ")"));
+                                                   points.size(), ", got ", options.start, ")"));
   }
   if (options.end.has_value()) {
     if (*options.end >= points.size()) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "end must be < the number of points (", points.size(), ", got ", *options.end, ")"));
+      return absl::InvalidArgumentError(absl::StrCat("end must be < the number of points (",
+                                                     points.size(), ", got ", *options.end, ")"));
     }
     if (*options.end == options.start && points.size() > 1) {
       return absl::InvalidArgumentError(
@@ -51,14 +50,14 @@ absl::Status ValidateEmhp(absl::Span<const Point> points, const EmhpOptions& opt
 }
 
 double EmhpObjective(absl::Span<const Point> points, absl::Span<const std::size_t> order,
-                 const EmhpOptions& options) {
+                     const EmhpOptions& options) {
   double value = PathLength(points, order);
   if (!options.end.has_value()) value += options.end_weight_y * points[order.back()].y;
   return value;
 }
 
 EmhpPath FinishEmhp(absl::Span<const Point> points, std::vector<std::size_t> order,
-                const EmhpOptions& options, bool optimal) {
+                    const EmhpOptions& options, bool optimal) {
   EmhpPath path;
   path.length = PathLength(points, order);
   path.objective = EmhpObjective(points, order, options);
@@ -98,9 +97,8 @@ using tour_internal::ValidateEmhp;
 
 absl::Status EmhpOptions::Validate() const {
   if (!std::isfinite(end_weight_y) || !(std::abs(end_weight_y) < 1.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("end_weight_y must be finite with |end_weight_y| < 1 (got ", end_weight_y,
-                     ")"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "end_weight_y must be finite with |end_weight_y| < 1 (got ", end_weight_y, ")"));
   }
   if (end.has_value() && end_weight_y != 0.0) {
     return absl::InvalidArgumentError(
@@ -111,9 +109,8 @@ absl::Status EmhpOptions::Validate() const {
 
 absl::Status TourOptions::Validate() const {
   if (exact_max_points > kHeldKarpMaxPoints) {
-    return absl::InvalidArgumentError(absl::StrCat("exact_max_points must be <= ",
-                                                   kHeldKarpMaxPoints, " (got ",
-                                                   exact_max_points, ")"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "exact_max_points must be <= ", kHeldKarpMaxPoints, " (got ", exact_max_points, ")"));
   }
   if (neighbours < 2 || neighbours > 64) {
     return absl::InvalidArgumentError(
@@ -121,15 +118,14 @@ absl::Status TourOptions::Validate() const {
   }
   if (!std::isfinite(kicks_per_point) || kicks_per_point < 0.0 ||
       kicks_per_point > kMaxKicksPerPoint) {
-    return absl::InvalidArgumentError(absl::StrCat("kicks_per_point must be in [0, ",
-                                                   kMaxKicksPerPoint, "] (got ",
-                                                   kicks_per_point, ")"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "kicks_per_point must be in [0, ", kMaxKicksPerPoint, "] (got ", kicks_per_point, ")"));
   }
   if (!std::isfinite(time_limit_seconds) || time_limit_seconds < 0.0 ||
       time_limit_seconds > kMaxTourTimeLimitSeconds) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("time_limit_seconds must be in [0, ", kMaxTourTimeLimitSeconds, "] (got ",
-                     time_limit_seconds, ")"));
+    return absl::InvalidArgumentError(absl::StrCat("time_limit_seconds must be in [0, ",
+                                                   kMaxTourTimeLimitSeconds, "] (got ",
+                                                   time_limit_seconds, ")"));
   }
   return absl::OkStatus();
 }
@@ -148,18 +144,18 @@ absl::StatusOr<EmhpPath> SolveEmhp(absl::Span<const Point> points, const EmhpOpt
   return HeuristicEmhp(points, options);
 }
 
-absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points,
-                                       const EmhpOptions& options) {
+absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points, const EmhpOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   if (absl::Status s = ValidateEmhp(points, options); !s.ok()) return s;
   const std::size_t m = points.size();
   if (m <= 3) return tour_internal::TinyEmhp(points, options);
   const bool timed = options.time_limit_seconds > 0.0;
-  const double planned = options.kicks_per_point * static_cast<double>(std::max<std::size_t>(m, 100));
+  const double planned =
+      options.kicks_per_point * static_cast<double>(std::max<std::size_t>(m, 100));
   if (!timed && planned > static_cast<double>(options.max_kicks)) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "kicks_per_point: ", options.kicks_per_point, " * max(m, 100) = ", planned,
-        " kicks exceeds max_kicks (", options.max_kicks, ")"));
+    return absl::ResourceExhaustedError(
+        absl::StrCat("kicks_per_point: ", options.kicks_per_point, " * max(m, 100) = ", planned,
+                     " kicks exceeds max_kicks (", options.max_kicks, ")"));
   }
   internal::InterruptPoller poller(options.interrupt, 1024);
   if (absl::Status s = poller.Check(); !s.ok()) return s;
@@ -186,8 +182,8 @@ absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points,
   search.QueueAll();
   if (absl::Status s = search.Optimize(true, poller, deadline); !s.ok()) return s;
 
-  const std::size_t kicks = timed ? std::numeric_limits<std::size_t>::max()
-                                  : static_cast<std::size_t>(planned);
+  const std::size_t kicks =
+      timed ? std::numeric_limits<std::size_t>::max() : static_cast<std::size_t>(planned);
   std::mt19937_64 rng(options.seed);
   for (std::size_t i = 0; i < kicks && !deadline.Expired(); ++i) {
     if (absl::Status s = search.Kick(rng, poller, deadline); !s.ok()) return s;

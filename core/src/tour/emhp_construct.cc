@@ -65,7 +65,7 @@ std::vector<uint32_t> NeighbourLists(const std::vector<Point>& pts, std::size_t 
     // tree can return no other point at all (fuzz_proto_request: cand.back() of an empty
     // list); then other indices stand in, so that every list names k points other than i.
     for (std::size_t j = 0; j < k; ++j) {
-      out[i * k + j] = j < cand.size()   ? cand[j].second
+      out[i * k + j] = j < cand.size() ? cand[j].second
                        : !cand.empty() ? cand.back().second
                                        : static_cast<uint32_t>((i + 1 + j) % m);
     }
@@ -74,9 +74,8 @@ std::vector<uint32_t> NeighbourLists(const std::vector<Point>& pts, std::size_t 
 }
 
 absl::StatusOr<std::vector<std::size_t>> GreedyPath(const std::vector<Point>& pts,
-                                                    const std::vector<uint32_t>& nbr,
-                                                    std::size_t k, std::size_t start,
-                                                    std::size_t end,
+                                                    const std::vector<uint32_t>& nbr, std::size_t k,
+                                                    std::size_t start, std::size_t end,
                                                     internal::InterruptPoller& poller) {
   const std::size_t m = pts.size();
   struct Edge {

@@ -7,10 +7,10 @@
 #include <random>
 #include <vector>
 
+#include "../internal/test_util.h"
 #include "absl/status/statusor.h"
 #include "evasion/tour.h"
 #include "gtest/gtest.h"
-#include "../internal/test_util.h"
 
 namespace evasion {
 namespace {

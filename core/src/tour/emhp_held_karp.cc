@@ -16,13 +16,12 @@ using tour_internal::kInf;
 using tour_internal::TinyEmhp;
 using tour_internal::ValidateEmhp;
 
-absl::StatusOr<EmhpPath> HeldKarpEmhp(absl::Span<const Point> points,
-                                      const EmhpOptions& options) {
+absl::StatusOr<EmhpPath> HeldKarpEmhp(absl::Span<const Point> points, const EmhpOptions& options) {
   if (absl::Status s = ValidateEmhp(points, options); !s.ok()) return s;
   const std::size_t m = points.size();
   if (m > kHeldKarpMaxPoints) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "Held-Karp needs m <= ", kHeldKarpMaxPoints, " points (got ", m, ")"));
+    return absl::ResourceExhaustedError(
+        absl::StrCat("Held-Karp needs m <= ", kHeldKarpMaxPoints, " points (got ", m, ")"));
   }
   if (m <= 3) return TinyEmhp(points, options);
   std::vector<std::size_t> others;
@@ -37,8 +36,8 @@ absl::StatusOr<EmhpPath> HeldKarpEmhp(absl::Span<const Point> points,
     dp[(std::size_t{1} << j) * r + j] = Dist(points[options.start], points[others[j]]);
   }
   const std::size_t fixed_end =
-      options.end ? static_cast<std::size_t>(
-                        std::find(others.begin(), others.end(), *options.end) - others.begin())
+      options.end ? static_cast<std::size_t>(std::find(others.begin(), others.end(), *options.end) -
+                                             others.begin())
                   : r;
   internal::InterruptPoller poller(options.interrupt, 1 << 14);
   for (std::size_t mask = 1; mask <= full; ++mask) {

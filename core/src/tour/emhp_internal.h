@@ -50,9 +50,8 @@ std::vector<uint32_t> NeighbourLists(const std::vector<Point>& pts, std::size_t 
 // fragments chained by nearest free endpoint from the start, the end's fragment last.
 // `end` is kNone for a free end. Returns the path, start first (end last when fixed).
 absl::StatusOr<std::vector<std::size_t>> GreedyPath(const std::vector<Point>& pts,
-                                                    const std::vector<uint32_t>& nbr,
-                                                    std::size_t k, std::size_t start,
-                                                    std::size_t end,
+                                                    const std::vector<uint32_t>& nbr, std::size_t k,
+                                                    std::size_t start, std::size_t end,
                                                     internal::InterruptPoller& poller);
 
 }  // namespace evasion::tour_internal

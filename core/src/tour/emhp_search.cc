@@ -26,8 +26,14 @@ constexpr std::size_t kKickSegment = 15;
 
 PathSearch::PathSearch(const std::vector<Point>& pts, const std::vector<uint32_t>& nbr,
                        std::size_t k, std::size_t start, std::size_t end, double end_weight_y)
-    : pts_(pts), nbr_(nbr), k_(k), m_(pts.size()), n_(pts.size() + 1), d_(pts.size()),
-      start_(start), end_(end) {
+    : pts_(pts),
+      nbr_(nbr),
+      k_(k),
+      m_(pts.size()),
+      n_(pts.size() + 1),
+      d_(pts.size()),
+      start_(start),
+      end_(end) {
   double ymin = kInf, ymax = -kInf, xmin = kInf, xmax = -kInf;
   for (const Point& p : pts) {
     ymin = std::min(ymin, p.y);
@@ -45,7 +51,8 @@ PathSearch::PathSearch(const std::vector<Point>& pts, const std::vector<uint32_t
   queued_.assign(n_, 0);
   nbr_cost_.resize(m_ * k_);
   for (std::size_t i = 0; i < m_; ++i) {
-    for (std::size_t j = 0; j < k_; ++j) nbr_cost_[i * k_ + j] = Dist(pts_[i], pts_[nbr_[i * k_ + j]]);
+    for (std::size_t j = 0; j < k_; ++j)
+      nbr_cost_[i * k_ + j] = Dist(pts_[i], pts_[nbr_[i * k_ + j]]);
   }
 }
 
@@ -327,8 +334,7 @@ bool PathSearch::LinKernighan(std::size_t t1) {
   return false;
 }
 
-absl::Status PathSearch::Optimize(bool lk, internal::InterruptPoller& poller,
-                                  Deadline& deadline) {
+absl::Status PathSearch::Optimize(bool lk, internal::InterruptPoller& poller, Deadline& deadline) {
   while (head_ < queue_.size()) {
     if (absl::Status s = poller.Tick(); !s.ok()) return s;
     if (deadline.Expired()) return absl::OkStatus();
@@ -369,8 +375,8 @@ absl::Status PathSearch::Kick(std::mt19937_64& rng, internal::InterruptPoller& p
   if (y == x) return absl::OkStatus();
   // No fixed edge may be cut; the dummy may sit inside A or B (its edges move with it).
   if (Fixed(x, a1) || Fixed(a2, b1) || Fixed(b2, y)) return absl::OkStatus();
-  const double delta = Cost(x, b1) + Cost(b2, a1) + Cost(a2, y) - Cost(x, a1) -
-                       Cost(a2, b1) - Cost(b2, y);
+  const double delta =
+      Cost(x, b1) + Cost(b2, a1) + Cost(a2, y) - Cost(x, a1) - Cost(a2, b1) - Cost(b2, y);
   if (!std::isfinite(delta)) return absl::OkStatus();
   log_.clear();
   in_kick_ = true;

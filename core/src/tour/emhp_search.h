@@ -73,8 +73,7 @@ class PathSearch {
   absl::Status Optimize(bool lk, internal::InterruptPoller& poller, Deadline& deadline);
   // One chained-LK step: a local double bridge, local search from its endpoints, undone
   // unless the objective got shorter (also when the deadline expires inside it).
-  absl::Status Kick(std::mt19937_64& rng, internal::InterruptPoller& poller,
-                    Deadline& deadline);
+  absl::Status Kick(std::mt19937_64& rng, internal::InterruptPoller& poller, Deadline& deadline);
 
   const SearchCounters& counters() const { return counters_; }
   // Current tour cost minus the cost at Load (exact up to rounding).
@@ -100,8 +99,8 @@ class PathSearch {
   void UndoTo(std::size_t mark);
   // Moves the segment with ends a (outside neighbour pa) and b (outside neighbour nb)
   // between the adjacent nodes c and d, with end e next to c.
-  void MoveSegment(std::size_t pa, std::size_t a, std::size_t b, std::size_t nb,
-                   std::size_t c, std::size_t d, std::size_t e);
+  void MoveSegment(std::size_t pa, std::size_t a, std::size_t b, std::size_t nb, std::size_t c,
+                   std::size_t d, std::size_t e);
 
   bool TwoOpt(std::size_t t1);
   bool OrOpt(std::size_t t1);

@@ -2,6 +2,8 @@
 // the kicks the tour cost recomputed from the array equals the start cost plus the
 // search's own bookkeeping, the path keeps its fixed ends, and it never gets longer than
 // the greedy start. Seeded random sets, fixed and free ends, signed end weights.
+#include "tour/emhp_search.h"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -12,7 +14,6 @@
 #include "internal/solvers.h"
 #include "internal/test_util.h"
 #include "tour/emhp_internal.h"
-#include "tour/emhp_search.h"
 
 namespace evasion::tour_internal {
 namespace {

@@ -6,11 +6,11 @@
 #include <random>
 #include <vector>
 
+#include "../internal/test_util.h"
 #include "absl/status/status.h"
 #include "evasion/tour.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "../internal/test_util.h"
 
 namespace evasion {
 namespace {
@@ -47,8 +47,7 @@ void ExpectValidPath(const EmhpPath& path, const std::vector<Point>& pts, const 
     EXPECT_EQ(path.order.back(), *o.end);
   }
   EXPECT_NEAR(path.length, PathLength(pts, path.order), 1e-9 * (1 + path.length));
-  const double objective =
-      path.length + (o.end ? 0.0 : o.end_weight_y * pts[path.order.back()].y);
+  const double objective = path.length + (o.end ? 0.0 : o.end_weight_y * pts[path.order.back()].y);
   EXPECT_NEAR(path.objective, objective, 1e-9 * (1 + std::abs(objective)));
 }
 
@@ -110,9 +109,10 @@ TEST(HeuristicEmhp, StaysCloseToHeldKarpOnSmallSets) {
     }
   }
   const double mean_excess = sum_excess / count;
-  std::printf("heuristic vs Held-Karp on %d sets (m = 6..12): mean excess %.4f%%, max %.4f%%, "
-              "optimal in %d\n",
-              count, 100 * mean_excess, 100 * max_excess, optimal_hits);
+  std::printf(
+      "heuristic vs Held-Karp on %d sets (m = 6..12): mean excess %.4f%%, max %.4f%%, "
+      "optimal in %d\n",
+      count, 100 * mean_excess, 100 * max_excess, optimal_hits);
   EXPECT_LT(mean_excess, 0.01);
   EXPECT_LT(max_excess, 0.10);
 }
@@ -172,11 +172,11 @@ TEST(HeuristicEmhp, IsDeterministicForASeed) {
 }
 
 TEST(SolveEmhp, RejectsBadInputNamingTheField) {
-  EXPECT_THAT(SolveEmhp({}, EmhpOptions{}).status(),
-              ::testing::AllOf(::testing::Property(&absl::Status::code,
-                                                   absl::StatusCode::kInvalidArgument),
-                               ::testing::Property(&absl::Status::message,
-                                                   HasSubstr("points must not be empty"))));
+  EXPECT_THAT(
+      SolveEmhp({}, EmhpOptions{}).status(),
+      ::testing::AllOf(
+          ::testing::Property(&absl::Status::code, absl::StatusCode::kInvalidArgument),
+          ::testing::Property(&absl::Status::message, HasSubstr("points must not be empty"))));
   std::vector<Point> pts{{0, 0}, {1, std::nan("")}};
   absl::Status s = SolveEmhp(pts, EmhpOptions{}).status();
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
@@ -226,8 +226,8 @@ void ExpectAnyValidOrderOfInfiniteLength(const absl::StatusOr<EmhpPath>& path, s
 // when every path overflows to infinity the parents stay unset, and walking them read
 // past `others`. Now a valid order comes back, with or without a fixed end.
 TEST(HeldKarpEmhp, NoFinitePathStillGivesAValidOrder) {
-  const std::vector<Point> pts = {{0, 0}, {1.7e308, 0}, {-1.7e308, 0}, {1.7e308, 1.7e308},
-                                  {-1.7e308, -1.7e308}, {0, 1.7e308}};
+  const std::vector<Point> pts = {
+      {0, 0}, {1.7e308, 0}, {-1.7e308, 0}, {1.7e308, 1.7e308}, {-1.7e308, -1.7e308}, {0, 1.7e308}};
   for (int fixed = 0; fixed < 2; ++fixed) {
     EmhpOptions o;
     o.start = 2;

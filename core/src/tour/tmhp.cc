@@ -35,9 +35,8 @@ double Leg(Point from, Point to, double v) {
 
 }  // namespace
 
-
-double TmhpTime(Point start, absl::Span<const Point> targets,
-                absl::Span<const std::size_t> order, double v) {
+double TmhpTime(Point start, absl::Span<const Point> targets, absl::Span<const std::size_t> order,
+                double v) {
   if (order.empty()) return 0.0;
   const double w = 1.0 - v * v;
   double length = 0.0;
@@ -109,11 +108,9 @@ absl::StatusOr<Schedule> SimulateTour(Point pursuer, absl::Span<const Point> eva
   return schedule;
 }
 
-absl::StatusOr<CaptureTourResult> ComputeCaptureTour(Point pursuer,
-                                                     absl::Span<const Point> evaders,
-                                                     const std::vector<bool>& fast,
-                                                     double u_min, double u_max,
-                                                     const TourOptions& options) {
+absl::StatusOr<CaptureTourResult> ComputeCaptureTour(Point pursuer, absl::Span<const Point> evaders,
+                                                     const std::vector<bool>& fast, double u_min,
+                                                     double u_max, const TourOptions& options) {
   Scenario scenario;
   scenario.pursuer = pursuer;
   scenario.evaders.assign(evaders.begin(), evaders.end());

@@ -5,11 +5,11 @@
 #include <random>
 #include <vector>
 
+#include "../internal/test_util.h"
 #include "absl/status/status.h"
 #include "evasion/tour.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "../internal/test_util.h"
 
 namespace evasion {
 namespace {
