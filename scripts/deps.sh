@@ -23,6 +23,10 @@ EVASION_APT_PACKAGES=(
   # protoc-gen-swagger (docs/openapi.json, GET /v1/openapi.json); the protos evasion.proto
   # imports are vendored in proto/third_party/
   golang-grpc-gateway
+  # scripts/format.sh --check: the one code format (.clang-format)
+  clang-format-14
+  # clients/python: the package's build (pip, setuptools, venv) and its tests and example
+  python3-pip python3-setuptools python3-venv python3-pytest python3-numpy python3-matplotlib
 )
 
 evasion_missing_packages() {
