@@ -117,9 +117,16 @@ absl::StatusOr<v1::CaptureTourResponse> CaptureTour(const v1::CaptureTourRequest
     return InvalidFieldError("max_passes", absl::StrCat("max_passes must be <= ", kMaxKicksPerPoint,
                                                         " (got ", request.max_passes(), ")"));
   }
+  const double time_limit = request.time_limit_seconds();
+  if (!std::isfinite(time_limit) || time_limit < 0.0 || time_limit > kMaxTourTimeLimitSeconds) {
+    return InvalidFieldError("time_limit_seconds",
+                             absl::StrCat("time_limit_seconds must be finite and in [0, ",
+                                          kMaxTourTimeLimitSeconds, "] (got ", time_limit, ")"));
+  }
 
   TourOptions options;
   if (request.max_passes() > 0) options.kicks_per_point = request.max_passes();
+  options.time_limit_seconds = time_limit;
   options.interrupt = interrupt;
   const std::vector<Point> evaders = FromProto(request.evaders());
   const std::vector<bool> fast(request.fast().begin(), request.fast().end());

@@ -207,6 +207,39 @@ TEST(CaptureTourHandler, RejectsBadRequestsAndRespectsTheLimit) {
                        HasSubstr("evaders: 5 exceeds the limit of 4 for CaptureTour")));
 }
 
+TEST(CaptureTourHandler, RejectsBadTimeLimits) {
+  for (double bad : {-1.0, 86400.5, std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::infinity()}) {
+    v1::CaptureTourRequest r = TourRequest(5);
+    r.set_time_limit_seconds(bad);
+    EXPECT_THAT(CaptureTour(r, Limits{}),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         HasSubstr("time_limit_seconds must be finite and in [0, 86400]")))
+        << bad;
+    EXPECT_THAT(CaptureTour(r, Limits{}), HasErrorField("time_limit_seconds")) << bad;
+  }
+  v1::CaptureTourRequest r = TourRequest(5);
+  r.set_time_limit_seconds(86400.0);  // the limit itself is allowed (5 points: Held-Karp)
+  EXPECT_TRUE(CaptureTour(r, Limits{}).ok());
+}
+
+// A budget that is over before the first kick leaves both groups at their construction
+// (plus the few moves before the deadline is first read): a longer tour than the default
+// effort, whose LK descent and kicks run to the end. If the handler dropped the field,
+// both calls would return the same tour.
+TEST(CaptureTourHandler, HonoursTheTimeLimit) {
+  v1::CaptureTourRequest r = TourRequest(3000);
+  r.set_include_intercepts(false);
+  absl::StatusOr<v1::CaptureTourResponse> full = CaptureTour(r, Limits{});
+  ASSERT_TRUE(full.ok()) << full.status();
+  r.set_time_limit_seconds(1e-9);
+  absl::StatusOr<v1::CaptureTourResponse> cut = CaptureTour(r, Limits{});
+  ASSERT_TRUE(cut.ok()) << cut.status();
+  ASSERT_EQ(cut->order_size(), 3000);
+  EXPECT_GT(cut->total_time(), full->total_time() * 1.01);
+  EXPECT_NEAR(cut->total_time(), cut->simulated_total_time(), 1e-9 * cut->total_time());
+}
+
 TEST(CaptureTourHandler, StopsWhenInterrupted) {
   EXPECT_THAT(CaptureTour(TourRequest(3000), Limits{},
                           [] { return absl::CancelledError("client went away"); }),

@@ -7,6 +7,7 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "CLI/CLI.hpp"
@@ -67,14 +68,17 @@ std::string Json(const google::protobuf::Message& message, bool pretty) {
 }
 
 // strategy | intercept-time | upper-bound | capture-tour: JSON request in, response out.
+// `adjust` (optional) applies the subcommand's own flags to the parsed request.
 template <typename Request, typename Response>
 absl::Status RunRpc(const GlobalFlags& flags, const std::string& input,
-                    absl::StatusOr<Response> (Backend::*method)(const Request&)) {
+                    absl::StatusOr<Response> (Backend::*method)(const Request&),
+                    const std::function<void(Request&)>& adjust = nullptr) {
   if (absl::Status s = CheckFlags(flags); !s.ok()) return s;
   absl::StatusOr<std::string> text = ReadInput(input);
   if (!text.ok()) return text.status();
   Request request;
   if (absl::Status s = api::ParseJson(*text, &request); !s.ok()) return s;
+  if (adjust) adjust(request);
   absl::StatusOr<std::unique_ptr<Backend>> backend = MakeBackend(flags);
   if (!backend.ok()) return backend.status();
   absl::StatusOr<Response> response = ((**backend).*method)(request);
@@ -209,8 +213,25 @@ int Main(int argc, char** argv) {
           &Backend::InterceptTime);
   add_rpc("upper-bound", "UpperBound: the paper's fundamental limit on the total time",
           &Backend::UpperBound);
-  add_rpc("capture-tour", "CaptureTour: the bound's capture tour (TMHP of each speed group)",
-          &Backend::CaptureTour);
+  {
+    // capture-tour: also --time-limit, the request's time_limit_seconds (the handler or the
+    // server validates it, naming that field).
+    auto input = std::make_shared<std::string>();
+    auto time_limit = std::make_shared<std::optional<double>>();
+    CLI::App* sub = app.add_subcommand(
+        "capture-tour", "CaptureTour: the bound's capture tour (TMHP of each speed group)");
+    sub->add_option("--input,-i", *input, "JSON request file, or - for stdin")->required();
+    sub->add_option("--time-limit", *time_limit,
+                    "wall-time budget of the call in seconds (sets time_limit_seconds)");
+    sub->callback([&flags, &action, input, time_limit] {
+      action = [&flags, input, time_limit] {
+        return RunRpc<v1::CaptureTourRequest, v1::CaptureTourResponse>(
+            flags, *input, &Backend::CaptureTour, [time_limit](v1::CaptureTourRequest& r) {
+              if (time_limit->has_value()) r.set_time_limit_seconds(**time_limit);
+            });
+      };
+    });
+  }
   add_rpc("plan",
           "PlanCapture: which pursuer takes which evader, in which order (the pursuers' side)",
           &Backend::PlanCapture);

@@ -490,6 +490,18 @@ TEST_F(ServerTest, UpperBoundAndCaptureTourAreTheSameInProcessAndRemote) {
   ASSERT_EQ(remote.code, 0) << remote.err;
   EXPECT_EQ(WithoutComputeSeconds<evasion::v1::CaptureTourResponse>(local.out),
             WithoutComputeSeconds<evasion::v1::CaptureTourResponse>(remote.out));
+  // --time-limit reaches the handler both ways: a bad value is the same one-line error
+  // naming the request field, a good one the same (exact, 2-point groups) answer.
+  const Result untimed = local;
+  local = RunCli(dir_, "capture-tour --time-limit -1 --input " + tour);
+  remote = RunCli(dir_, "capture-tour --time-limit -1 --server " + target_ + " --input " + tour);
+  ExpectOneLineError(local, 2, "time_limit_seconds must be finite and in [0, 86400] (got -1)");
+  EXPECT_EQ(local.err, remote.err);
+  EXPECT_EQ(local.code, remote.code);
+  const Result timed = RunCli(dir_, "capture-tour --time-limit 0.5 --input " + tour);
+  ASSERT_EQ(timed.code, 0) << timed.err;
+  EXPECT_EQ(WithoutComputeSeconds<evasion::v1::CaptureTourResponse>(timed.out),
+            WithoutComputeSeconds<evasion::v1::CaptureTourResponse>(untimed.out));
 
   const std::string bad = dir_.Write("bad.json", R"({"n":1,"u_min":0.1,"u_max":0.5,"area":100})");
   local = RunCli(dir_, "upper-bound --input " + bad);

@@ -165,6 +165,22 @@ TEST_F(GrpcServerTest, CaptureTourMatchesTheHandler) {
   EXPECT_EQ(response.order_size(), 9);
 }
 
+TEST_F(GrpcServerTest, CaptureTourTimeLimitReachesTheHandler) {
+  v1::CaptureTourRequest request = TourRequest(9);
+  request.set_time_limit_seconds(86401.0);
+  v1::CaptureTourResponse response;
+  grpc::Status s = Call(&v1::EvasionService::Stub::CaptureTour, request, &response);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(),
+              HasSubstr("time_limit_seconds must be finite and in [0, 86400] (got 86401)"));
+  request.set_time_limit_seconds(0.5);  // 9 evaders: both groups exact, the budget unused
+  s = Call(&v1::EvasionService::Stub::CaptureTour, request, &response);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  const auto want = api::CaptureTour(request, options_.limits);
+  ASSERT_TRUE(want.ok()) << want.status();
+  ExpectSameIgnoringTime(response, *want);
+}
+
 TEST_F(GrpcServerTest, BadFieldIsInvalidArgumentNamingTheField) {
   v1::ComputeStrategyRequest request = StrategyRequest(3, v1::ALGORITHM_EXACT);
   request.set_u_max(1.2);

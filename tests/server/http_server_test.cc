@@ -115,6 +115,16 @@ TEST_F(HttpServerTest, BadValueIs400NamingTheField) {
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 400);
   EXPECT_THAT(res->body, HasSubstr("u_max"));
+  // CaptureTour's budget, by its JSON name.
+  v1::CaptureTourRequest tour = TourRequest(7);
+  tour.set_time_limit_seconds(-2.0);
+  const std::string json = api::ToJson(tour);
+  ASSERT_THAT(json, HasSubstr("\"time_limit_seconds\""));
+  res = Post("/v1/capture-tour", json);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 400);
+  EXPECT_THAT(res->body, HasSubstr("time_limit_seconds must be finite and in [0, 86400] (got -2)"));
+  EXPECT_THAT(res->body, HasSubstr("\"field\": \"time_limit_seconds\""));
 }
 
 TEST_F(HttpServerTest, BodyOverMaxMessageBytesIs413) {

@@ -48,7 +48,8 @@ struct TourOptions {
   uint64_t seed = 1;
   // Optional; polled during construction and local search.
   Interrupt interrupt;
-  // Wall-time budget of each EMHP solve in seconds, from the start of the call; 0 means
+  // Wall-time budget of each EMHP solve in seconds, from the start of the call (of the
+  // whole call for ComputeCaptureTour, which splits it between its two solves); 0 means
   // none. When > 0 the kicks go on until the time is up (kicks_per_point is not used) and
   // the search returns its best path at the limit. Held-Karp (m <= exact_max_points)
   // ignores it. REQUIRES: finite, 0 <= time_limit_seconds <= kMaxTourTimeLimitSeconds.
@@ -105,6 +106,7 @@ struct TmhpPath {
   double emhp_length = 0.0;        // L_E of the mapped path
   double time = 0.0;               // drift + emhp_length
   bool optimal = false;            // the EMHP was solved exactly
+  std::size_t kicks = 0;           // the EMHP heuristic's kicks (0 when exact)
 };
 
 // The lemma's time for a given order: v (y_f - y_s)/(1 - v^2) + L_E(C_v(...)). For
@@ -140,12 +142,15 @@ struct CaptureTourResult {
   Schedule simulated;         // SimulateTour of `order`; simulated.total_time
   bool fast_optimal = false;
   bool slow_optimal = false;
+  std::size_t kicks = 0;  // kicks of both groups' EMHP heuristics (0 when both exact)
 };
 
 // fast[i] says evader i moves at u_max (else u_min). The u_max group is taken by TMHP from
 // the pursuer's start (free end); the pursuer's position at the end of it, shifted back
 // by u_min * t_fast, is the start of the u_min group's TMHP (free end), whose first leg
-// is the transition. Errors: InvalidArgument (sizes, finiteness, speed rules,
+// is the transition. options.time_limit_seconds > 0 is the budget of the whole call:
+// the u_max group's solve gets time_limit_seconds * n_fast / n, the u_min group's what is
+// left of it (at least 1 ns). Errors: InvalidArgument (sizes, finiteness, speed rules,
 // Scenario::Validate wording), the interrupt's status when it fires.
 absl::StatusOr<CaptureTourResult> ComputeCaptureTour(Point pursuer, absl::Span<const Point> evaders,
                                                      const std::vector<bool>& fast, double u_min,

@@ -1,5 +1,7 @@
 // Translational minimum Hamiltonian paths, the capture tour of the upper-bound proof and
 // the direct simulation used to check them (evasion/tour.h).
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -72,6 +74,7 @@ absl::StatusOr<TmhpPath> SolveTmhp(Point start, absl::Span<const Point> targets,
   out.drift = v * (targets[out.order.back()].y - start.y) / (1.0 - v * v);
   out.time = out.drift + out.emhp_length;
   out.optimal = path->optimal;
+  out.kicks = path->kicks;
   return out;
 }
 
@@ -130,15 +133,27 @@ absl::StatusOr<CaptureTourResult> ComputeCaptureTour(Point pursuer, absl::Span<c
     (fast[i] ? fast_idx : slow_idx).push_back(i);
     (fast[i] ? fast_pts : slow_pts).push_back(evaders[i]);
   }
+  // One budget for the call: the u_max group's share is by point count, the u_min group
+  // gets what is left. A share never becomes 0, which would mean no limit.
+  const auto started = std::chrono::steady_clock::now();
+  const bool timed = options.time_limit_seconds > 0.0;
+  constexpr double kMinShareSeconds = 1e-9;
+  TourOptions fast_options = options;
+  if (timed) {
+    fast_options.time_limit_seconds = std::max(
+        kMinShareSeconds, options.time_limit_seconds * static_cast<double>(fast_idx.size()) /
+                              static_cast<double>(evaders.size()));
+  }
   CaptureTourResult out;
   out.n_fast = fast_idx.size();
   Point position = pursuer;
   out.fast_optimal = true;
   if (!fast_pts.empty()) {
-    absl::StatusOr<TmhpPath> tour = SolveTmhp(pursuer, fast_pts, u_max, options);
+    absl::StatusOr<TmhpPath> tour = SolveTmhp(pursuer, fast_pts, u_max, fast_options);
     if (!tour.ok()) return tour.status();
     out.t_fast = tour->time;
     out.fast_optimal = tour->optimal;
+    out.kicks += tour->kicks;
     for (std::size_t j : tour->order) out.order.push_back(fast_idx[j]);
     const Point last = fast_pts[tour->order.back()];
     position = Point{last.x, last.y + u_max * out.t_fast};
@@ -148,11 +163,18 @@ absl::StatusOr<CaptureTourResult> ComputeCaptureTour(Point pursuer, absl::Span<c
     // The pursuer's position at t_fast, as the initial position of a point that moves
     // with the u_min group: the group's TMHP from there is the rest of the chase.
     const Point start{position.x, position.y - u_min * out.t_fast};
-    absl::StatusOr<TmhpPath> tour = SolveTmhp(start, slow_pts, u_min, options);
+    TourOptions slow_options = options;
+    if (timed) {
+      const std::chrono::duration<double> spent = std::chrono::steady_clock::now() - started;
+      slow_options.time_limit_seconds =
+          std::max(kMinShareSeconds, options.time_limit_seconds - spent.count());
+    }
+    absl::StatusOr<TmhpPath> tour = SolveTmhp(start, slow_pts, u_min, slow_options);
     if (!tour.ok()) return tour.status();
     out.t_transition = Leg(start, slow_pts[tour->order.front()], u_min);
     out.t_slow = tour->time - out.t_transition;
     out.slow_optimal = tour->optimal;
+    out.kicks += tour->kicks;
     for (std::size_t j : tour->order) out.order.push_back(slow_idx[j]);
   }
   out.total_time = out.t_fast + out.t_transition + out.t_slow;

@@ -164,6 +164,27 @@ TEST(ComputeCaptureTour, RejectsBadInputNamingTheField) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("order[1] repeats evader 1")));
 }
 
+// The budget is the whole call's: a budget over before the construction ends leaves both
+// groups without a kick, where the default effort kicks 0.1 times per point in each.
+TEST(ComputeCaptureTour, TimeLimitIsTheBudgetOfBothSolves) {
+  std::mt19937_64 rng(4);
+  const std::vector<Point> pts = UniformPoints(rng, 2000, 10.0);
+  std::vector<bool> fast(2000);
+  for (std::size_t i = 0; i < fast.size(); ++i) fast[i] = i % 2 == 0;
+  absl::StatusOr<CaptureTourResult> full =
+      ComputeCaptureTour({0, 0}, pts, fast, 0.2, 0.5, TourOptions{});
+  ASSERT_TRUE(full.ok()) << full.status();
+  EXPECT_EQ(full->kicks, 200u);  // 0.1 * 1000 in each group
+  TourOptions o;
+  o.time_limit_seconds = 1e-9;
+  absl::StatusOr<CaptureTourResult> cut = ComputeCaptureTour({0, 0}, pts, fast, 0.2, 0.5, o);
+  ASSERT_TRUE(cut.ok()) << cut.status();
+  EXPECT_EQ(cut->kicks, 0u);
+  EXPECT_EQ(cut->order.size(), 2000u);
+  EXPECT_GT(cut->total_time, full->total_time);
+  EXPECT_NEAR(cut->total_time, cut->simulated.total_time, 1e-9 * cut->total_time);
+}
+
 TEST(ComputeCaptureTour, StopsWhenInterrupted) {
   std::mt19937_64 rng(2);
   const std::vector<Point> pts = UniformPoints(rng, 5000, 10.0);
