@@ -206,27 +206,38 @@ std::vector<Point> GeneratedPoints(std::size_t m) {
   return pts;
 }
 
-// The EMHP solver at its default settings (free end from point 0, 1 kick per point).
-// Counter: length / sqrt(m A) with A = 1.
+// The EMHP solver on GeneratedPoints(m): BM_Path/<m>/<budget_ms>/<fixed>. budget_ms 0 is
+// the default effort (0.1 kick per point), else --time-limit budget_ms / 1000 s (the
+// issue-21 budgets: 600 ms and 7 s at 10^4, 10 s at 10^5); fixed 1 pins the end at m-1
+// (start 0 either way). Counters: length / sqrt(m A) with A = 1, and the kicks done.
 void BM_Path(benchmark::State& state) {
   const std::size_t m = static_cast<std::size_t>(state.range(0));
   const std::vector<Point> pts = GeneratedPoints(m);
-  double ratio = 0.0;
+  EmhpOptions options;
+  options.time_limit_seconds = static_cast<double>(state.range(1)) / 1000.0;
+  if (state.range(2) != 0) options.end = m - 1;
+  double ratio = 0.0, kicks = 0.0;
   for (auto _ : state) {
-    absl::StatusOr<EmhpPath> path = SolveEmhp(pts, EmhpOptions{});
+    absl::StatusOr<EmhpPath> path = SolveEmhp(pts, options);
     if (!path.ok()) {
       state.SkipWithError(std::string(path.status().message()).c_str());
       return;
     }
     ratio = path->length / std::sqrt(static_cast<double>(m));
+    kicks = static_cast<double>(path->kicks);
   }
   state.counters["length_over_sqrt_mA"] = ratio;
+  state.counters["kicks"] = kicks;
 }
 
 BENCHMARK(BM_Path)
-    ->Arg(1000)
-    ->Arg(10000)
-    ->Arg(100000)
+    ->Args({1000, 0, 0})
+    ->Args({10000, 0, 0})
+    ->Args({100000, 0, 0})
+    ->Args({10000, 600, 0})
+    ->Args({10000, 7000, 0})
+    ->Args({10000, 7000, 1})
+    ->Args({100000, 10000, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
