@@ -6,6 +6,7 @@ add_library(evasion_api
   handlers.cc
   handlers_bound.cc
   admission.cc
+  batch_json.cc
   budget.cc
   handlers_plan.cc
   json.cc
@@ -24,4 +25,5 @@ if(EVASION_BUILD_TESTS)
   evasion_test(api_admission_test admission_test.cc evasion_api)
   evasion_test(api_wire_test wire_test.cc evasion_api)
   evasion_test(api_shorten_test shorten_test.cc evasion_api)
+  evasion_test(api_batch_json_test batch_json_test.cc evasion_api)
 endif()

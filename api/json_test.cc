@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "api/handlers.h"
 #include "api/test_util.h"
 #include "evasion/field_error.h"
@@ -437,7 +438,10 @@ void FillRandomly(google::protobuf::Message* m, std::mt19937_64& rng, bool escap
           break;
         }
         case F::CPPTYPE_MESSAGE:
-          if (depth < 3) {
+          // google.protobuf.* (google.rpc.Status's `repeated Any details`, in a batch
+          // item's error): printed by protobuf, refused by ParseJson (no request holds
+          // one), so left empty here; the details are tested in server/batch_test.cc.
+          if (depth < 3 && !absl::StartsWith(f->message_type()->full_name(), "google.protobuf.")) {
             FillRandomly(f->is_repeated() ? r->AddMessage(m, f) : r->MutableMessage(m, f), rng,
                          escapes, depth + 1);
           }
@@ -881,6 +885,18 @@ TEST_F(EveryKind, TheReaderFindsFieldsByBothNamesAndRejectsASecondOneofMember) {
                                  "type type.googleapis.com/jt.Color")));
 }
 
+// Whether a message of type `d` has a google.protobuf.* field, directly or in a field's
+// message (to depth 4).
+bool HoldsWellKnownType(const google::protobuf::Descriptor* d, int depth = 0) {
+  for (int i = 0; i < d->field_count() && depth < 4; ++i) {
+    const google::protobuf::Descriptor* sub = d->field(i)->message_type();
+    if (sub == nullptr) continue;
+    if (absl::StartsWith(sub->full_name(), "google.protobuf.")) return true;
+    if (HoldsWellKnownType(sub, depth + 1)) return true;
+  }
+  return false;
+}
+
 // The plan cache under concurrent first use: threads start together on a cold cache (each
 // test runs in its own process under ctest) and print and read every message type of the
 // schema; every text must be protobuf's and read back to the same message.
@@ -918,7 +934,15 @@ TEST(ToJson, PlansAreSharedSafelyByConcurrentCallers) {
           const std::string json = ToJson(*c.message);
           if (json != c.json) mismatches.fetch_add(1);
           std::unique_ptr<google::protobuf::Message> back(c.message->New());
-          if (!ParseJson(json, back.get()).ok() || ToJson(*back) != json) mismatches.fetch_add(1);
+          const absl::Status read = ParseJson(json, back.get());
+          // A response that holds a well-known type (a batch item's google.rpc.Status,
+          // whose `details` are Any, printed as []) is never read: the reader refuses
+          // it naming the field, and that is the only refusal allowed.
+          if (read.ok() ? ToJson(*back) != json
+                        : !(HoldsWellKnownType(c.message->GetDescriptor()) &&
+                            absl::StrContains(read.message(), "well-known type"))) {
+            mismatches.fetch_add(1);
+          }
         }
       }
     });

@@ -5,10 +5,13 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "evasion/field_error.h"
 #include "evasion/v1/evasion.grpc.pb.h"
+#include "google/rpc/error_details.pb.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "grpcpp/grpcpp.h"
 
@@ -50,6 +53,34 @@ class LocalBackend final : public Backend {
   absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(
       const v1::PlanCaptureRequest& request) override {
     return api::PlanCapture(request, limits_, MakeInterrupt());
+  }
+  absl::Status ComputeStrategyBatch(const std::vector<v1::ComputeStrategyRequest>& requests,
+                                    const BatchItemFn& on_item) override {
+    const Interrupt interrupt = MakeInterrupt();  // one deadline for the whole batch
+    for (std::size_t i = 0; i < requests.size(); ++i) {
+      absl::StatusOr<v1::ComputeStrategyResponse> r =
+          api::ComputeStrategy(requests[i], limits_, interrupt);
+      // As the server ends its stream: the deadline ends the call, not one item.
+      if (r.status().code() == absl::StatusCode::kDeadlineExceeded) return r.status();
+      v1::ComputeStrategyBatchItem item;
+      item.set_index(i);
+      if (r.ok()) {
+        item.mutable_result()->Swap(&*r);
+      } else {
+        google::rpc::Status* error = item.mutable_error();
+        error->set_code(static_cast<int>(r.status().code()));
+        error->set_message(std::string(r.status().message()));
+        if (const std::string field = ErrorField(r.status()); !field.empty()) {
+          google::rpc::BadRequest bad;
+          google::rpc::BadRequest::FieldViolation* v = bad.add_field_violations();
+          v->set_field(field);
+          v->set_description(error->message());
+          error->add_details()->PackFrom(bad);
+        }
+      }
+      on_item(item);
+    }
+    return absl::OkStatus();
   }
 
  private:
@@ -175,6 +206,26 @@ class RemoteBackend final : public Backend {
   absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(
       const v1::PlanCaptureRequest& request) override {
     return Call<v1::PlanCaptureResponse>(&v1::EvasionService::Stub::PlanCapture, request);
+  }
+  absl::Status ComputeStrategyBatch(const std::vector<v1::ComputeStrategyRequest>& requests,
+                                    const BatchItemFn& on_item) override {
+    grpc::ClientContext context;
+    Prepare(&context, target_, timeout_seconds_);
+    std::unique_ptr<
+        grpc::ClientReaderWriter<v1::ComputeStrategyRequest, v1::ComputeStrategyBatchItem>>
+        stream = stub_->ComputeStrategyBatch(&context);
+    // gRPC's flow control holds the writer back while the server reads ahead its bound; a
+    // write fails once the call has ended (the server's limit, the deadline).
+    std::thread writer([&stream, &requests] {
+      for (const v1::ComputeStrategyRequest& r : requests) {
+        if (!stream->Write(r)) return;
+      }
+      stream->WritesDone();
+    });
+    v1::ComputeStrategyBatchItem item;
+    while (stream->Read(&item)) on_item(item);
+    writer.join();
+    return FromGrpc(stream->Finish(), timeout_seconds_);
   }
 
  private:

@@ -6,8 +6,10 @@
 #ifndef EVASION_CLIENT_BACKEND_H_
 #define EVASION_CLIENT_BACKEND_H_
 
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -29,6 +31,15 @@ class Backend {
       const v1::CaptureTourRequest& request) = 0;
   virtual absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(
       const v1::PlanCaptureRequest& request) = 0;
+  // ComputeStrategyBatch: remote, one stream carrying every request (docs/service.md,
+  // "Batch stream"); in-process, the requests one after the other. `on_item` gets each
+  // item in request order as it arrives (its result, or its error as a google.rpc.Status
+  // with a BadRequest detail naming the field). The status is the call's own: OK, or why
+  // it ended early (deadline, --batch-max-items, ...); an item's error is not it. --timeout
+  // bounds the whole call.
+  using BatchItemFn = std::function<void(const v1::ComputeStrategyBatchItem&)>;
+  virtual absl::Status ComputeStrategyBatch(const std::vector<v1::ComputeStrategyRequest>& requests,
+                                            const BatchItemFn& on_item) = 0;
 };
 
 // How to reach a server. Plaintext unless a CA or a client certificate is given; then

@@ -6,12 +6,16 @@
 #include <exception>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "CLI/CLI.hpp"
 #include "absl/status/status.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "api/batch_json.h"
 #include "api/handlers.h"
 #include "api/json.h"
 #include "client/backend.h"
@@ -21,6 +25,7 @@
 #include "client/render.h"
 #include "client/table.h"
 #include "client/util.h"
+#include "google/rpc/error_details.pb.h"
 
 namespace evasion::cli {
 namespace {
@@ -64,6 +69,78 @@ std::string Json(const google::protobuf::Message& message, bool pretty) {
   std::string out = api::ToJson(message, pretty);
   if (out.empty() || out.back() != '\n') out += '\n';
   return out;
+}
+
+// The line of one batch item: {"index": "i", "result": {...}} (the item's proto3 JSON), or
+// {"index": "i", "error": {"code", "message", "field"}}, as POST /v1/strategy:batch
+// answers.
+std::string BatchItemLine(const v1::ComputeStrategyBatchItem& item) {
+  if (!item.has_error()) return api::ToJson(item) + "\n";
+  std::string field;
+  for (const google::protobuf::Any& detail : item.error().details()) {
+    google::rpc::BadRequest bad;
+    if (detail.UnpackTo(&bad) && bad.field_violations_size() > 0) {
+      field = bad.field_violations(0).field();
+    }
+  }
+  const std::string error =
+      api::JsonObject()
+          .Add("code", absl::StatusCodeToString(static_cast<absl::StatusCode>(item.error().code())))
+          .Add("message", item.error().message())
+          .Add("field", field)
+          .Finish();
+  return absl::StrCat("{\"index\":\"", item.index(), "\",\"error\":", error, "}\n");
+}
+
+// strategy --input FILE.ndjson: one ComputeStrategyRequest a line, sent as one batch
+// (remote: one ComputeStrategyBatch stream); one output line per item, in order. A line
+// that is no request is bad input (exit 2, naming the line) before anything is sent; an
+// item that fails is printed as its error line, and the exit status is then its code's.
+absl::Status RunStrategyBatch(const GlobalFlags& flags, const std::string& input) {
+  if (absl::Status s = CheckFlags(flags); !s.ok()) return s;
+  if (flags.format == "table") {
+    return absl::InvalidArgumentError(
+        "--format table is not available with an .ndjson --input (it prints one JSON line an "
+        "item)");
+  }
+  absl::StatusOr<std::string> text = ReadInput(input);
+  if (!text.ok()) return text.status();
+  absl::StatusOr<std::vector<api::BatchItemText>> lines =
+      api::SplitJsonLines(*text, std::numeric_limits<int64_t>::max(), "");
+  if (!lines.ok()) return lines.status();
+  if (lines->empty()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--input ", input, " has no request (one JSON object a line)"));
+  }
+  std::vector<v1::ComputeStrategyRequest> requests(lines->size());
+  for (std::size_t i = 0; i < lines->size(); ++i) {
+    if (absl::Status s = api::ParseJson((*lines)[i].text, &requests[i]); !s.ok()) {
+      return absl::Status(
+          s.code(), absl::StrCat("--input ", input, " line ", (*lines)[i].line, ": ", s.message()));
+    }
+  }
+  absl::StatusOr<std::unique_ptr<Backend>> backend = MakeBackend(flags);
+  if (!backend.ok()) return backend.status();
+  std::size_t failed = 0;
+  absl::Status first_failure;
+  const absl::Status call =
+      (**backend).ComputeStrategyBatch(requests, [&](const v1::ComputeStrategyBatchItem& item) {
+        const std::string line = BatchItemLine(item);
+        std::fwrite(line.data(), 1, line.size(), stdout);
+        if (item.has_error() && failed++ == 0) {
+          const std::size_t i = static_cast<std::size_t>(item.index());
+          first_failure =
+              absl::Status(static_cast<absl::StatusCode>(item.error().code()),
+                           absl::StrCat("line ", i < lines->size() ? (*lines)[i].line : 0, ": ",
+                                        item.error().message()));
+        }
+      });
+  std::fflush(stdout);
+  if (!call.ok()) return call;
+  if (failed == 0) return absl::OkStatus();
+  return absl::Status(first_failure.code(),
+                      absl::StrCat(failed, " of ", requests.size(), " items failed; the first, ",
+                                   first_failure.message()));
 }
 
 // strategy | intercept-time | upper-bound | capture-tour: JSON request in, response out.
@@ -198,8 +275,18 @@ int Main(int argc, char** argv) {
   auto add_rpc = [&](const std::string& name, const std::string& help, auto method) {
     auto input = std::make_shared<std::string>();
     CLI::App* sub = app.add_subcommand(name, help);
-    sub->add_option("--input,-i", *input, "JSON request file, or - for stdin")->required();
-    sub->callback([&flags, &action, input, method] {
+    sub->add_option("--input,-i", *input,
+                    name == "strategy"
+                        ? "JSON request file, or - for stdin; FILE.ndjson: one request a line, "
+                          "sent as one batch (one output line per item, in order)"
+                        : "JSON request file, or - for stdin")
+        ->required();
+    sub->callback([&flags, &action, input, method, name] {
+      // strategy --input FILE.ndjson: many requests on one call.
+      if (name == "strategy" && absl::EndsWith(*input, ".ndjson")) {
+        action = [&flags, input] { return RunStrategyBatch(flags, *input); };
+        return;
+      }
       action = [&flags, input, method] { return RunRpc(flags, *input, method); };
     });
   };

@@ -66,3 +66,8 @@ target_compile_definitions(evasion_server_lib PRIVATE
 
 add_executable(evasion-server main.cc)
 target_link_libraries(evasion-server PRIVATE evasion_server_lib evasion_warnings)
+
+if(EVASION_BUILD_TESTS)
+  # Unit tests that live beside the code they test.
+  evasion_test(server_batch_test batch_test.cc evasion_server_lib)
+endif()

@@ -163,6 +163,13 @@ class Dispatcher final {
   // body, body over the size limit, bad deadline header, refused authorization).
   void RecordRejected(std::string_view method, Transport transport, const absl::Status& status,
                       Clock::time_point started) const;
+  // Counts and logs a call whose work went through Submit item by item (a batch call as a
+  // whole, with its final status; `items`: how many it carried, the log line's n).
+  void RecordCall(std::string_view method, Transport transport, std::size_t items,
+                  const absl::Status& status, Clock::time_point started) const {
+    Finish(metrics_->ForMethod(method), method, transport, items, "NONE", status, started);
+  }
+  Metrics* mutable_metrics() const { return metrics_; }
 
   const Metrics& metrics() const { return *metrics_; }
   int workers() const { return pool_.workers(); }

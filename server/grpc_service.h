@@ -3,7 +3,10 @@
 // Dispatcher's compute queue and returns; the worker that computes it finishes the call.
 // No gRPC thread waits for a computation. Every method is served raw (the service parses
 // the request's bytes and encodes the response's); InterceptTime's response is encoded
-// by api/wire.h from the core's result. Thread-safe; holds only pointers.
+// by api/wire.h from the core's result. ComputeStrategyBatch is a bidirectional stream
+// (a ServerBidiReactor, server/batch_window.h's flow control): each item goes through the
+// same admission, queue and budgets as a ComputeStrategy call. Thread-safe; holds only
+// pointers.
 #ifndef EVASION_SERVER_GRPC_SERVICE_H_
 #define EVASION_SERVER_GRPC_SERVICE_H_
 
@@ -64,7 +67,14 @@ using EvasionServiceBase = v1::EvasionService::WithRawCallbackMethod_ComputeStra
         v1::EvasionService::WithRawCallbackMethod_UpperBound<
             v1::EvasionService::WithRawCallbackMethod_CaptureTour<
                 v1::EvasionService::WithRawCallbackMethod_PlanCapture<
-                    v1::EvasionService::Service>>>>>;
+                    v1::EvasionService::WithRawCallbackMethod_ComputeStrategyBatch<
+                        v1::EvasionService::Service>>>>>>;
+
+// The limits of one ComputeStrategyBatch call (--batch-read-ahead, --batch-max-items).
+struct BatchLimits {
+  int read_ahead = 16;
+  int64_t max_items = 1'000'000;
+};
 
 class EvasionGrpcService final : public EvasionServiceBase {
  public:
@@ -75,12 +85,13 @@ class EvasionGrpcService final : public EvasionServiceBase {
   // other services and stay open).
   EvasionGrpcService(Dispatcher* dispatcher, const std::atomic<bool>* abort,
                      int64_t max_deadline_ms, int64_t default_deadline_ms,
-                     const TokenSet* tokens = nullptr)
+                     const TokenSet* tokens = nullptr, BatchLimits batch = {})
       : dispatcher_(dispatcher),
         abort_(abort),
         max_deadline_ms_(max_deadline_ms),
         default_deadline_ms_(std::min(default_deadline_ms, max_deadline_ms)),
-        tokens_(tokens) {}
+        tokens_(tokens),
+        batch_(batch) {}
 
   // Each parses its bytes (INVALID_ARGUMENT when they are no valid request message of the
   // method's type) and answers with its response's bytes.
@@ -101,6 +112,13 @@ class EvasionGrpcService final : public EvasionServiceBase {
                                         const grpc::ByteBuffer* request,
                                         grpc::ByteBuffer* response) override;
 
+  // The stream of docs/service.md "Batch stream": reads at most batch.read_ahead items
+  // ahead, answers each (result or google.rpc.Status) in request order; the item past
+  // batch.max_items ends the call with RESOURCE_EXHAUSTED, the call's deadline or
+  // cancellation with DEADLINE_EXCEEDED or CANCELLED.
+  grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>* ComputeStrategyBatch(
+      grpc::CallbackServerContext* context) override;
+
   // Shutdown: every later call is refused with UNAVAILABLE (counted and logged), and
   // CallsInFlight() counts down to 0 as the accepted ones call Finish.
   void StopAccepting() { accepting_.store(false); }
@@ -113,6 +131,7 @@ class EvasionGrpcService final : public EvasionServiceBase {
   template <class Call>
   grpc::ServerUnaryReactor* Serve(grpc::CallbackServerContext* context,
                                   const grpc::ByteBuffer* request, grpc::ByteBuffer* response);
+  class BatchReactor;
   CallControl ControlFor(grpc::CallbackServerContext* context) const;
   // With tokens set, checks the call's `authorization` metadata; a refusal is recorded
   // against `method` and the status returned.
@@ -123,6 +142,7 @@ class EvasionGrpcService final : public EvasionServiceBase {
   int64_t max_deadline_ms_;
   int64_t default_deadline_ms_;
   const TokenSet* tokens_;
+  const BatchLimits batch_;
   std::atomic<bool> accepting_{true};
   std::atomic<int> calls_{0};  // accepted calls that have not called Finish yet
 };

@@ -1,9 +1,9 @@
 // HTTP/JSON transport on Boost.Beast/Asio (event-driven: a few I/O threads serve every
 // connection; computations run on the Dispatcher's compute slots). Routes come from one
-// table (Routes() in http_service.cc): POST /v1/strategy, /v1/intercept-time,
-// /v1/upper-bound, /v1/capture-tour, /v1/plan with proto3 JSON bodies (the google.api.http
-// annotations of evasion.proto), GET /healthz, /readyz, /v1/openapi.json and the playground.
-// Errors are {"code": ..., "message": ...} from status_mapping.h. Keep-alive with
+// table (Routes() in http_service.cc): POST /v1/strategy, /v1/strategy:batch,
+// /v1/intercept-time, /v1/upper-bound, /v1/capture-tour, /v1/plan with proto3 JSON bodies (the
+// google.api.http annotations of evasion.proto), GET /healthz, /readyz, /v1/openapi.json and the
+// playground. Errors are {"code": ..., "message": ...} from status_mapping.h. Keep-alive with
 // TCP_NODELAY; header, body and idle timeouts; a connection limit; a 64 KiB budget per
 // request for header and chunk framing; a server-wide budget for bodies in flight
 // (--http-max-body-bytes-in-flight); a client that closes its connection cancels its
@@ -90,6 +90,11 @@ class HttpService final {
   HttpRoute ApiRoute();
   template <class Request>
   void HandleApi(const HttpRequest& req, HttpReply reply);
+  // POST /v1/strategy:batch (docs/service.md, "Batch stream").
+  void HandleBatch(const HttpRequest& req, HttpReply reply);
+  // The call's deadline (X-Request-Timeout-Ms or --http-deadline-ms) and client watch;
+  // InvalidArgument for a bad header.
+  absl::StatusOr<CallControl> ControlFor(const HttpRequest& req) const;
 
   // False once the gRPC listener's self-check has failed (ServerOptions::grpc_listener_ok).
   bool GrpcListenerOk() const;

@@ -53,6 +53,12 @@ Metrics::Metrics(std::string_view version, std::string_view revision)
                    "API calls refused at once because every compute slot was busy and "
                    "--max-queued calls already waited, by method, transport and code")
                .Register(*registry_);
+  batch_items_ = &prometheus::BuildCounter()
+                      .Name("evasion_batch_items_total")
+                      .Help(
+                          "Items of ComputeStrategyBatch calls answered, by transport and code "
+                          "(OK: a result; otherwise the item's error)")
+                      .Register(*registry_);
   // Create the in-flight series up front so a scrape shows 0 before the first call.
   for (int t = 0; t < kTransports; ++t) {
     in_flight_gauges_[t] = &in_flight_->Add({{"transport", std::string(TransportLabel(t))}});
@@ -122,6 +128,19 @@ void Metrics::Method::RecordShed(int transport, absl::StatusCode code) {
                                      {"code", std::string(CodeLabel(code))},
                                      {"transport", std::string(TransportLabel(transport))}});
     if (c >= 0 && c < kCodes) shed_[transport][c].store(counter, std::memory_order_release);
+  }
+  counter->Increment();
+}
+
+void Metrics::RecordBatchItem(int transport, absl::StatusCode code) {
+  const int c = static_cast<int>(code);
+  const bool cached = c >= 0 && c < static_cast<int>(batch_item_series_[0].size());
+  prometheus::Counter* counter =
+      cached ? batch_item_series_[transport][c].load(std::memory_order_acquire) : nullptr;
+  if (counter == nullptr) {
+    counter = &batch_items_->Add({{"code", std::string(CodeLabel(code))},
+                                  {"transport", std::string(TransportLabel(transport))}});
+    if (cached) batch_item_series_[transport][c].store(counter, std::memory_order_release);
   }
   counter->Increment();
 }

@@ -3,6 +3,7 @@
 // build-info gauge, and calls shed by the compute queue. Thread-safe. Per-call recording
 // takes cached series pointers (prometheus-cpp's Family::Add hashes and locks on every
 // call): a counter per (method, transport, code) and a histogram per (method, algorithm).
+// Items of ComputeStrategyBatch calls are also counted by outcome (RecordBatchItem).
 #ifndef EVASION_SERVER_METRICS_H_
 #define EVASION_SERVER_METRICS_H_
 
@@ -68,6 +69,11 @@ class Metrics final {
   // The series of API method `name` (created on first use, then the same pointer).
   Method* ForMethod(std::string_view name);
 
+  // One item of a ComputeStrategyBatch call answered (an item with its result: OK; an
+  // error item: its code) on `transport`: evasion_batch_items_total{transport, code}. The
+  // item's computation is also a ComputeStrategy request of evasion_requests_total.
+  void RecordBatchItem(int transport, absl::StatusCode code);
+
   // Calls being served (running or queued for a compute slot) on `transport`.
   prometheus::Gauge* in_flight(int transport) const { return in_flight_gauges_[transport]; }
 
@@ -79,6 +85,8 @@ class Metrics final {
   prometheus::Family<prometheus::Histogram>* evaders_;
   prometheus::Family<prometheus::Gauge>* build_info_;
   prometheus::Family<prometheus::Counter>* shed_;
+  prometheus::Family<prometheus::Counter>* batch_items_;
+  std::array<std::array<std::atomic<prometheus::Counter*>, 17>, kTransports> batch_item_series_{};
   std::array<prometheus::Gauge*, kTransports> in_flight_gauges_{};
   std::mutex methods_mu_;
   std::vector<std::unique_ptr<Method>> methods_;

@@ -17,6 +17,10 @@ int ServerOptions::ResolvedWorkers() const {
   return std::max(2, cores);
 }
 
+int ServerOptions::ResolvedBatchReadAhead() const {
+  return batch_read_ahead > 0 ? batch_read_ahead : 2 * ResolvedWorkers();
+}
+
 namespace {
 
 // Physical memory, or the cgroup v2 limit of the process when it is lower (a container's
@@ -77,6 +81,14 @@ absl::Status ServerOptions::Validate() const {
   if (max_queued < 0 || max_queued > 100'000) {
     return absl::InvalidArgumentError(
         absl::StrCat("--max-queued must be in [0, 100000] (got ", max_queued, ")"));
+  }
+  if (batch_read_ahead < 0 || batch_read_ahead > 4096) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--batch-read-ahead must be in [0, 4096] (got ", batch_read_ahead, ")"));
+  }
+  if (batch_max_items < 1 || batch_max_items > 1'000'000'000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--batch-max-items must be in [1, 1000000000] (got ", batch_max_items, ")"));
   }
   if (http_max_connections < 1 || http_max_connections > 1'000'000) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -189,6 +201,14 @@ void AddFlags(CLI::App& app, ServerOptions* o) {
   app.add_option("--max-queued", o->max_queued,
                  "Calls that may wait for a compute slot; past it calls are refused at once "
                  "with UNAVAILABLE (HTTP 503)")
+      ->capture_default_str();
+  app.add_option("--batch-read-ahead", o->batch_read_ahead,
+                 "Items of one ComputeStrategyBatch call read but not yet answered "
+                 "(0 = 2 x workers)")
+      ->capture_default_str();
+  app.add_option("--batch-max-items", o->batch_max_items,
+                 "Items one ComputeStrategyBatch call may carry (past it: RESOURCE_EXHAUSTED, "
+                 "HTTP 413)")
       ->capture_default_str();
   app.add_option("--http-max-connections", o->http_max_connections,
                  "HTTP connections held open at once (more are answered 503 and closed)")

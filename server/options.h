@@ -35,6 +35,13 @@ struct ServerOptions {
   // MAX_CONCURRENT_STREAMS = workers + max_queued per connection. Default: 128.
   // REQUIRES: 0 <= max_queued <= 100000.
   int max_queued = 128;
+  // ComputeStrategyBatch (gRPC stream and POST /v1/strategy:batch, docs/service.md "Batch
+  // stream"): items one call holds at once, read but not yet answered (0 means 2 x
+  // workers), and items one call may carry; the next one ends the call with
+  // RESOURCE_EXHAUSTED (HTTP 413). Defaults: 0 and 1000000.
+  // REQUIRES: 0 <= batch_read_ahead <= 4096; 1 <= batch_max_items <= 10^9.
+  int batch_read_ahead = 0;
+  int64_t batch_max_items = 1'000'000;
 
   // HTTP connections held open at once; a connection past it is answered 503 and closed.
   // Default: 10000. REQUIRES: 1 <= http_max_connections <= 1000000.
@@ -113,6 +120,8 @@ struct ServerOptions {
 
   // Resolved worker count (workers, or the number of cores, at least 2).
   int ResolvedWorkers() const;
+  // batch_read_ahead with 0 resolved (2 x ResolvedWorkers()).
+  int ResolvedBatchReadAhead() const;
   // grpc_default_deadline_ms, max_queued_bytes and grpc_memory_bytes with 0 resolved.
   int64_t ResolvedGrpcDefaultDeadlineMs() const;
   int64_t ResolvedMaxQueuedBytes() const;

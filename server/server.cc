@@ -103,9 +103,10 @@ absl::Status EvasionServer::Start() {
   grpc::EnableDefaultHealthCheckService(false);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   health_ = std::make_unique<HealthService>();
-  grpc_service_ =
-      std::make_unique<EvasionGrpcService>(dispatcher_.get(), &abort_, options_.max_deadline_ms,
-                                           options_.ResolvedGrpcDefaultDeadlineMs(), tokens);
+  grpc_service_ = std::make_unique<EvasionGrpcService>(
+      dispatcher_.get(), &abort_, options_.max_deadline_ms,
+      options_.ResolvedGrpcDefaultDeadlineMs(), tokens,
+      BatchLimits{options_.ResolvedBatchReadAhead(), options_.batch_max_items});
   grpc::ServerBuilder builder;
   builder.AddListeningPort(absl::StrCat(options_.bind_address, ":", options_.grpc_port),
                            GrpcServerCredentials(tls_.get()), &grpc_port_);

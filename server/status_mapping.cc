@@ -49,22 +49,26 @@ grpc::StatusCode ToGrpcCode(absl::StatusCode code) {
   }
 }
 
+google::rpc::Status ToRpcStatus(const absl::Status& status) {
+  google::rpc::Status details;
+  details.set_code(static_cast<int>(ToGrpcCode(status.code())));
+  details.set_message(std::string(status.message()));
+  if (const std::string field = ErrorField(status); !field.empty()) {
+    google::rpc::BadRequest bad_request;
+    google::rpc::BadRequest::FieldViolation* v = bad_request.add_field_violations();
+    v->set_field(field);
+    v->set_description(std::string(status.message()));
+    details.add_details()->PackFrom(bad_request);
+  }
+  return details;
+}
+
 grpc::Status ToGrpcStatus(const absl::Status& status) {
   if (status.ok()) return grpc::Status::OK;
   const grpc::StatusCode code = ToGrpcCode(status.code());
-  const std::string message(status.message());
-  const std::string field = ErrorField(status);
-  if (field.empty()) return grpc::Status(code, message);
-  google::rpc::BadRequest bad_request;
-  google::rpc::BadRequest::FieldViolation* v = bad_request.add_field_violations();
-  v->set_field(field);
-  v->set_description(message);
-  google::rpc::Status details;
-  details.set_code(static_cast<int>(code));
-  details.set_message(message);
-  details.add_details()->PackFrom(bad_request);
+  if (ErrorField(status).empty()) return grpc::Status(code, std::string(status.message()));
   grpc::Status out;
-  grpc::SetErrorDetails(details, &out);
+  grpc::SetErrorDetails(ToRpcStatus(status), &out);
   return out;
 }
 

@@ -12,6 +12,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
+#include "google/rpc/status.pb.h"
 #include "grpcpp/support/status.h"
 
 namespace evasion::server {
@@ -21,6 +22,10 @@ grpc::StatusCode ToGrpcCode(absl::StatusCode code);
 // A status that carries a field (evasion::ErrorField) also carries a google.rpc.Status
 // with a google.rpc.BadRequest naming that field in grpc-status-details-bin.
 grpc::Status ToGrpcStatus(const absl::Status& status);
+// The google.rpc.Status of a failed call or batch item: code, message and, when the
+// status carries a field, one google.rpc.BadRequest detail naming it (the same detail
+// ToGrpcStatus sends in grpc-status-details-bin).
+google::rpc::Status ToRpcStatus(const absl::Status& status);
 
 // HTTP status for a gRPC code, e.g. INVALID_ARGUMENT -> 400, DEADLINE_EXCEEDED -> 504.
 int ToHttpStatus(grpc::StatusCode code);

@@ -16,6 +16,8 @@ set(EVASION_E2E_TESTS grpc_interop http shutdown edge keepalive plan limits open
 list(APPEND EVASION_E2E_TESTS health_watch protocol one_connection)
 # hardening_grpc: issue 17, rows D8 D10 D11 D12 L3 (needs python3-h2).
 list(APPEND EVASION_E2E_TESTS hardening_grpc)
+# issue 19: the ComputeStrategyBatch stream, POST /v1/strategy:batch, the CLI's --input FILE.ndjson.
+list(APPEND EVASION_E2E_TESTS batch)
 if(EVASION_OPENSSL)
   list(APPEND EVASION_E2E_TESTS security tls_resume)
   # issue 17's HTTP rows (D1-D5, L1, L2, L4): bounded attacks, about 30 s.

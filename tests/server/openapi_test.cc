@@ -92,7 +92,7 @@ std::map<Route, std::string> AnnotatedRoutes() {
 TEST(OpenApiTest, EveryRpcIsAnnotatedAndTheRouteTableHasExactlyThoseV1Routes) {
   const std::map<Route, std::string> annotated = AnnotatedRoutes();
   const std::map<Route, std::string> served = ServerV1Routes();
-  EXPECT_EQ(annotated.size(), 5u);
+  EXPECT_EQ(annotated.size(), 6u);
   EXPECT_EQ(served, annotated) << "the server's /v1 routes (server/http_service.cc Routes()) "
                                   "and the google.api.http annotations in evasion.proto differ";
 }
