@@ -1,10 +1,13 @@
-// evasion-loadgen: closed-loop load generator for evasion-server, one tool for the three
-// things the service edge is measured by: gRPC calls (--mode grpc: ComputeStrategy or
-// InterceptTime), the same calls as HTTP/1.1 keep-alive POSTs (--mode http), and the
-// server's own grpc.health.v1 Check (--mode health, the yardstick). N concurrent
-// connections (one thread each) send seeded random requests until --requests are done or
-// --duration passes, then it prints throughput and p50/p90/p99 latency. Targets loopback
-// only. Threads share only atomics and their own latency vectors, merged after join.
+// evasion-loadgen: closed-loop load generator for evasion-server, one tool for the things
+// the service edge is measured by: gRPC calls (--mode grpc: ComputeStrategy or
+// InterceptTime), the same calls as HTTP/1.1 keep-alive POSTs (--mode http), the
+// ComputeStrategyBatch stream (--mode stream: one stream per connection carrying every
+// request, latency from an item's write to its answer), and the server's own
+// grpc.health.v1 Check (--mode health, the yardstick). --channels connections, each with
+// --in-flight threads sending seeded random requests (or, in stream mode, one writer and
+// one reader), until --requests are done or --duration passes; then it prints throughput
+// and p50/p90/p99 latency. Targets loopback only. Threads share only atomics and their own
+// latency vectors, merged after join.
 #include <arpa/inet.h>
 #include <google/protobuf/util/json_util.h>
 #include <grpcpp/generic/generic_stub.h>
@@ -22,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <future>
 #include <map>
 #include <memory>
@@ -43,6 +47,8 @@ using Clock = std::chrono::steady_clock;
 struct Options {
   std::string server = "127.0.0.1:50051";
   int channels = 4;
+  int in_flight = 1;  // threads (calls in flight) per connection; stream mode: 1
+  int cork = 16;      // stream mode: messages per flush (buffer_hint on the others)
   uint64_t requests = 2000;
   double duration_s = 10.0;
   int n = 32;
@@ -207,69 +213,88 @@ double Percentile(const std::vector<double>& sorted, double p) {
   return sorted[std::min(sorted.size() - 1, rank == 0 ? 0 : rank - 1)];
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options o;
+// The command line into `o`; returns an exit status when the program should stop (help,
+// bad flags), or -1 to go on.
+int ParseOptions(int argc, char** argv, Options* o) {
   CLI::App app{"evasion-loadgen: gRPC load against evasion-server on loopback"};
-  app.add_option("--server", o.server, "127.0.0.1:PORT (loopback only)")->capture_default_str();
-  app.add_option("--channels", o.channels, "concurrent channels (one thread each)")
+  app.add_option("--server", o->server, "127.0.0.1:PORT (loopback only)")->capture_default_str();
+  app.add_option("--channels", o->channels, "concurrent connections")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
-  app.add_option("--requests", o.requests, "stop after this many requests in total")
+  app.add_option("--in-flight", o->in_flight,
+                 "calls in flight per connection, one thread each (grpc, health, http modes)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  app.add_option("--cork", o->cork,
+                 "stream mode: messages per flush (gRPC buffer_hint on the others; 1 = flush "
+                 "every message)")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  app.add_option("--requests", o->requests, "stop after this many requests in total")
       ->check(CLI::Range(uint64_t{1}, uint64_t{100'000'000}))
       ->capture_default_str();
-  app.add_option("--duration", o.duration_s, "stop after this many seconds")
+  app.add_option("--duration", o->duration_s, "stop after this many seconds")
       ->check(CLI::Range(0.1, 3600.0))
       ->capture_default_str();
-  app.add_option("--n", o.n, "evaders per request")
+  app.add_option("--n", o->n, "evaders per request")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  app.add_option("--algorithm", o.algorithm, "EXACT, SEQ_GREC, GREEDY, RANDOM_SAMPLING, EXHAUSTIVE")
+  app.add_option("--algorithm", o->algorithm,
+                 "EXACT, SEQ_GREC, GREEDY, RANDOM_SAMPLING, EXHAUSTIVE")
       ->capture_default_str();
-  app.add_option("--deadline", o.deadline_s, "per-call deadline in seconds")
+  app.add_option("--deadline", o->deadline_s,
+                 "per-call deadline in seconds (stream mode: added to --duration for the "
+                 "stream's)")
       ->check(CLI::Range(0.001, 600.0))
       ->capture_default_str();
-  app.add_option("--seed", o.seed, "seed of the request scenarios")->capture_default_str();
-  app.add_option("--distinct", o.distinct, "distinct scenarios, cycled")
+  app.add_option("--seed", o->seed, "seed of the request scenarios")->capture_default_str();
+  app.add_option("--distinct", o->distinct, "distinct scenarios, cycled")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  app.add_flag("--json", o.json, "print one JSON object instead of text");
-  app.add_option("--mode", o.mode,
+  app.add_flag("--json", o->json, "print one JSON object instead of text");
+  app.add_option("--mode", o->mode,
                  "grpc (the call over gRPC), http (the call as HTTP/1.1 keep-alive POSTs; "
-                 "--server is then the HTTP port) or health (grpc.health.v1 Check)")
-      ->check(CLI::IsMember({"grpc", "http", "health"}))
+                 "--server is then the HTTP port), stream (ComputeStrategyBatch, one stream "
+                 "per connection) or health (grpc.health.v1 Check)")
+      ->check(CLI::IsMember({"grpc", "http", "stream", "health"}))
       ->capture_default_str();
-  app.add_option("--call", o.call,
+  app.add_option("--call", o->call,
                  "strategy (ComputeStrategy, --algorithm) or intercept (InterceptTime at "
                  "speed u_min for every evader)")
       ->check(CLI::IsMember({"strategy", "intercept"}))
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
-
-  if (const std::string why = CheckLoopback(o.server); !why.empty()) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (const std::string why = CheckLoopback(o->server); !why.empty()) {
     std::fprintf(stderr, "evasion-loadgen: %s\n", why.c_str());
     return 2;
   }
-  evasion::v1::Algorithm algorithm;
-  if (!evasion::v1::Algorithm_Parse("ALGORITHM_" + o.algorithm, &algorithm)) {
-    std::fprintf(stderr,
-                 "evasion-loadgen: --algorithm must be one of EXACT, SEQ_GREC, "
-                 "GREEDY, RANDOM_SAMPLING, EXHAUSTIVE (got '%s')\n",
-                 o.algorithm.c_str());
+  if (o->mode == "stream" && o->call != "strategy") {
+    std::fprintf(stderr, "evasion-loadgen: --mode stream needs --call strategy\n");
     return 2;
   }
+  return -1;
+}
 
+// The requests, cycled: as messages, as InterceptTime requests, and as HTTP bodies.
+struct Workload {
   std::vector<evasion::v1::ComputeStrategyRequest> pool;
-  for (int i = 0; i < o.distinct; ++i) pool.push_back(MakeRequest(o.n, algorithm, o.seed + i));
   std::vector<evasion::v1::InterceptTimeRequest> intercepts;
   std::vector<std::string> bodies;  // HTTP mode: the same requests as proto3 JSON
-  for (const auto& r : pool) {
+};
+
+Workload MakeWorkload(const Options& o, evasion::v1::Algorithm algorithm) {
+  Workload w;
+  for (int i = 0; i < o.distinct; ++i) w.pool.push_back(MakeRequest(o.n, algorithm, o.seed + i));
+  for (const auto& r : w.pool) {
     evasion::v1::InterceptTimeRequest it;
     *it.mutable_pursuer() = r.pursuer();
     *it.mutable_evaders() = r.evaders();
     for (int i = 0; i < r.evaders_size(); ++i) it.add_speeds(r.u_min());
-    intercepts.push_back(it);
+    w.intercepts.push_back(it);
     std::string json;
     google::protobuf::util::JsonPrintOptions print;
     print.preserve_proto_field_names = true;
@@ -278,127 +303,223 @@ int main(int argc, char** argv) {
     } else {
       (void)google::protobuf::util::MessageToJsonString(r, &json, print);
     }
-    bodies.push_back(std::move(json));
+    w.bodies.push_back(std::move(json));
   }
-  const bool intercept = o.call == "intercept";
-  const int port = std::stoi(o.server.substr(o.server.rfind(':') + 1));
-  const std::string path = intercept ? "/v1/intercept-time" : "/v1/strategy";
+  return w;
+}
 
-  // One connection per channel: a local subchannel pool stops gRPC from sharing one.
+// One connection per channel: a local subchannel pool stops gRPC from sharing one.
+struct Connections {
   std::vector<std::unique_ptr<evasion::v1::EvasionService::Stub>> stubs;
   std::vector<std::unique_ptr<grpc::GenericStub>> generic;
-  std::vector<std::unique_ptr<HttpConnection>> http;
-  for (int c = 0; c < o.channels && o.mode == "http"; ++c) {
-    http.push_back(std::make_unique<HttpConnection>(port, o.deadline_s));
+  std::vector<std::unique_ptr<HttpConnection>> http;  // one per thread (HTTP/1.1)
+};
+
+// False (with the reason on stderr) when a gRPC channel does not connect within 5 s.
+bool Connect(const Options& o, Connections* c) {
+  const int port = std::stoi(o.server.substr(o.server.rfind(':') + 1));
+  for (int t = 0; t < o.channels * o.in_flight && o.mode == "http"; ++t) {
+    c->http.push_back(std::make_unique<HttpConnection>(port, o.deadline_s));
   }
-  for (int c = 0; c < o.channels && o.mode != "http"; ++c) {
+  for (int i = 0; i < o.channels && o.mode != "http"; ++i) {
     grpc::ChannelArguments args;
     args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
     args.SetMaxReceiveMessageSize(64 << 20);
     auto channel = grpc::CreateCustomChannel(o.server, grpc::InsecureChannelCredentials(), args);
     if (!channel->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(5))) {
       std::fprintf(stderr, "evasion-loadgen: cannot connect to %s within 5 s\n", o.server.c_str());
-      return 1;
+      return false;
     }
-    stubs.push_back(evasion::v1::EvasionService::NewStub(channel));
-    generic.push_back(std::make_unique<grpc::GenericStub>(channel));
+    c->stubs.push_back(evasion::v1::EvasionService::NewStub(channel));
+    c->generic.push_back(std::make_unique<grpc::GenericStub>(channel));
   }
+  return true;
+}
 
+std::chrono::system_clock::time_point DeadlineIn(double seconds) {
+  // gRPC deadlines take system_clock time points.
+  return std::chrono::system_clock::now() +
+         std::chrono::duration_cast<std::chrono::system_clock::duration>(
+             std::chrono::duration<double>(seconds));
+}
+
+// What the threads share: the request counter and the stop time.
+struct Run {
+  const Options& o;
+  const Workload& w;
+  Connections& c;
   std::atomic<uint64_t> issued{0};
-  std::vector<std::vector<double>> latencies(o.channels);
-  std::mutex errors_mu;
-  std::map<std::string, uint64_t> errors;  // by gRPC code name or "bad_response"
-  const auto start = Clock::now();
-  const auto stop_at = start + std::chrono::duration_cast<Clock::duration>(
-                                   std::chrono::duration<double>(o.duration_s));
-  std::vector<std::thread> threads;
-  for (int c = 0; c < o.channels; ++c) {
-    threads.emplace_back([&, c] {
-      auto& mine = latencies[c];
-      std::map<std::string, uint64_t> my_errors;
-      while (Clock::now() < stop_at) {
-        const uint64_t k = issued.fetch_add(1);
-        if (k >= o.requests) break;
-        const std::size_t which = k % pool.size();
-        const auto& req = pool[which];
-        const auto t0 = Clock::now();
-        std::string failure;  // empty: a good answer
-        if (o.mode == "http") {
-          std::string reply;
-          const int status = http[c]->Post(path, bodies[which], &reply);
-          if (status != 200) {
-            failure = "http_status_" + std::to_string(status);
-          } else if (reply.find("\"total_time\"") == std::string::npos) {
-            failure = "bad_response";
-          }
-        } else if (o.mode == "health") {
-          bool serving = false;
-          const grpc::Status st = HealthCheck(generic[c].get(), o.deadline_s, &serving);
-          if (!st.ok()) {
-            failure = "grpc_code_" + std::to_string(static_cast<int>(st.error_code()));
-          } else if (!serving) {
-            failure = "not_serving";
-          }
-        } else {
-          grpc::ClientContext ctx;
-          // gRPC deadlines take system_clock time points.
-          ctx.set_deadline(std::chrono::system_clock::now() +
-                           std::chrono::duration_cast<std::chrono::system_clock::duration>(
-                               std::chrono::duration<double>(o.deadline_s)));
-          grpc::Status st;
-          int speeds = 0;
-          double total = 0.0;
-          if (intercept) {
-            evasion::v1::InterceptTimeResponse resp;
-            st = stubs[c]->InterceptTime(&ctx, intercepts[which], &resp);
-            speeds = req.evaders_size();
-            total = resp.total_time();
-          } else {
-            evasion::v1::ComputeStrategyResponse resp;
-            st = stubs[c]->ComputeStrategy(&ctx, req, &resp);
-            speeds = resp.speeds_size();
-            total = resp.total_time();
-          }
-          if (!st.ok()) {
-            failure = "grpc_code_" + std::to_string(static_cast<int>(st.error_code()));
-          } else if (speeds != req.evaders_size() || !(total > 0.0)) {
-            failure = "bad_response";
-          }
-        }
-        const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-        if (!failure.empty()) {
-          ++my_errors[failure];
-        } else {
-          mine.push_back(ms);
-        }
+  Clock::time_point stop_at;
+};
+
+// One call of the grpc, http or health mode; returns "" for a good answer, else a label.
+std::string OneCall(Run& run, int thread, int channel, std::size_t which) {
+  const Options& o = run.o;
+  const auto& req = run.w.pool[which];
+  if (o.mode == "http") {
+    std::string reply;
+    const std::string path = o.call == "intercept" ? "/v1/intercept-time" : "/v1/strategy";
+    const int status = run.c.http[thread]->Post(path, run.w.bodies[which], &reply);
+    if (status != 200) return "http_status_" + std::to_string(status);
+    if (reply.find("\"total_time\"") == std::string::npos) return "bad_response";
+    return "";
+  }
+  if (o.mode == "health") {
+    bool serving = false;
+    const grpc::Status st = HealthCheck(run.c.generic[channel].get(), o.deadline_s, &serving);
+    if (!st.ok()) return "grpc_code_" + std::to_string(static_cast<int>(st.error_code()));
+    return serving ? "" : "not_serving";
+  }
+  grpc::ClientContext ctx;
+  ctx.set_deadline(DeadlineIn(o.deadline_s));
+  grpc::Status st;
+  int speeds = 0;
+  double total = 0.0;
+  if (o.call == "intercept") {
+    evasion::v1::InterceptTimeResponse resp;
+    st = run.c.stubs[channel]->InterceptTime(&ctx, run.w.intercepts[which], &resp);
+    speeds = req.evaders_size();
+    total = resp.total_time();
+  } else {
+    evasion::v1::ComputeStrategyResponse resp;
+    st = run.c.stubs[channel]->ComputeStrategy(&ctx, req, &resp);
+    speeds = resp.speeds_size();
+    total = resp.total_time();
+  }
+  if (!st.ok()) return "grpc_code_" + std::to_string(static_cast<int>(st.error_code()));
+  if (speeds != req.evaders_size() || !(total > 0.0)) return "bad_response";
+  return "";
+}
+
+// Closed loop of one thread: one call at a time until the count or the time is up.
+void CallLoop(Run& run, int thread, std::vector<double>* latencies,
+              std::map<std::string, uint64_t>* errors) {
+  const int channel = thread % run.o.channels;
+  while (Clock::now() < run.stop_at) {
+    const uint64_t k = run.issued.fetch_add(1);
+    if (k >= run.o.requests) break;
+    const auto t0 = Clock::now();
+    const std::string failure = OneCall(run, thread, channel, k % run.w.pool.size());
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    if (failure.empty()) {
+      latencies->push_back(ms);
+    } else {
+      ++(*errors)[failure];
+    }
+  }
+}
+
+// Stream mode on one connection: one ComputeStrategyBatch stream, a writer thread sending
+// requests (gRPC's flow control holds it back) and this thread reading the items, which
+// come in order, so each one's write time is the oldest one left.
+void StreamLoop(Run& run, int channel, std::vector<double>* latencies,
+                std::map<std::string, uint64_t>* errors) {
+  grpc::ClientContext ctx;
+  ctx.set_deadline(DeadlineIn(run.o.duration_s + run.o.deadline_s));
+  auto stream = run.c.stubs[channel]->ComputeStrategyBatch(&ctx);
+  std::mutex mu;
+  std::deque<std::pair<Clock::time_point, std::size_t>> sent;  // write time, which
+  std::thread writer([&] {
+    while (Clock::now() < run.stop_at) {
+      const uint64_t k = run.issued.fetch_add(1);
+      if (k >= run.o.requests) break;
+      const std::size_t which = k % run.w.pool.size();
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        sent.emplace_back(Clock::now(), which);
       }
-      std::lock_guard<std::mutex> lock(errors_mu);
-      for (const auto& [k, v] : my_errors) errors[k] += v;
+      // Corked: gRPC sends --cork messages per flush (WritesDone flushes the rest).
+      grpc::WriteOptions options;
+      if (k % static_cast<uint64_t>(run.o.cork) != static_cast<uint64_t>(run.o.cork - 1)) {
+        options.set_buffer_hint();
+      }
+      if (!stream->Write(run.w.pool[which], options)) break;
+    }
+    stream->WritesDone();
+  });
+  evasion::v1::ComputeStrategyBatchItem item;
+  while (stream->Read(&item)) {
+    std::pair<Clock::time_point, std::size_t> front;
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      front = sent.front();
+      sent.pop_front();
+    }
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - front.first).count();
+    if (item.has_error()) {
+      ++(*errors)["item_code_" + std::to_string(item.error().code())];
+    } else if (item.result().speeds_size() != run.w.pool[front.second].evaders_size() ||
+               !(item.result().total_time() > 0.0)) {
+      ++(*errors)["bad_response"];
+    } else {
+      latencies->push_back(ms);
+    }
+  }
+  writer.join();
+  const grpc::Status st = stream->Finish();
+  if (!st.ok()) ++(*errors)["stream_code_" + std::to_string(static_cast<int>(st.error_code()))];
+}
+
+struct Results {
+  std::vector<double> sorted_ms;  // latencies of the good answers
+  std::map<std::string, uint64_t> errors;
+  uint64_t failed = 0;
+  double elapsed_s = 0.0;
+};
+
+Results RunLoad(const Options& o, const Workload& w, Connections& c) {
+  const auto start = Clock::now();
+  Run run{o,
+          w,
+          c,
+          {0},
+          start + std::chrono::duration_cast<Clock::duration>(
+                      std::chrono::duration<double>(o.duration_s))};
+  const bool stream = o.mode == "stream";
+  const int threads = stream ? o.channels : o.channels * o.in_flight;
+  std::vector<std::vector<double>> latencies(threads);
+  std::vector<std::map<std::string, uint64_t>> errors(threads);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&, t] {
+      if (stream) {
+        StreamLoop(run, t, &latencies[t], &errors[t]);
+      } else {
+        CallLoop(run, t, &latencies[t], &errors[t]);
+      }
     });
   }
-  for (auto& t : threads) t.join();
-  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  for (auto& t : pool) t.join();
+  Results r;
+  r.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+  for (const auto& v : latencies) r.sorted_ms.insert(r.sorted_ms.end(), v.begin(), v.end());
+  std::sort(r.sorted_ms.begin(), r.sorted_ms.end());
+  for (const auto& m : errors) {
+    for (const auto& [k, v] : m) {
+      r.errors[k] += v;
+      r.failed += v;
+    }
+  }
+  return r;
+}
 
-  std::vector<double> all;
-  for (const auto& v : latencies) all.insert(all.end(), v.begin(), v.end());
-  std::sort(all.begin(), all.end());
-  uint64_t failed = 0;
-  for (const auto& [k, v] : errors) failed += v;
-  const double rps = static_cast<double>(all.size()) / elapsed;
+void Report(const Options& o, const Results& r) {
+  const std::vector<double>& all = r.sorted_ms;
+  const double rps = static_cast<double>(all.size()) / r.elapsed_s;
   const double p50 = Percentile(all, 50), p90 = Percentile(all, 90), p99 = Percentile(all, 99);
   const double pmax = all.empty() ? 0.0 : all.back();
-
   if (o.json) {
     const std::string line = evasion::api::JsonObject(evasion::api::JsonObject::Style::kCompact)
                                  .Add("server", o.server)
                                  .Add("mode", o.mode)
                                  .Add("call", o.call)
                                  .Add("channels", int64_t{o.channels})
+                                 .Add("in_flight", int64_t{o.in_flight})
                                  .Add("n", int64_t{o.n})
                                  .Add("algorithm", o.algorithm)
                                  .Add("ok", static_cast<int64_t>(all.size()))
-                                 .Add("failed", static_cast<int64_t>(failed))
-                                 .AddFixed("elapsed_s", elapsed, 3)
+                                 .Add("failed", static_cast<int64_t>(r.failed))
+                                 .AddFixed("elapsed_s", r.elapsed_s, 3)
                                  .AddFixed("rps", rps, 1)
                                  .AddFixed("p50_ms", p50, 3)
                                  .AddFixed("p90_ms", p90, 3)
@@ -406,15 +527,36 @@ int main(int argc, char** argv) {
                                  .AddFixed("max_ms", pmax, 3)
                                  .Finish();
     std::printf("%s\n", line.c_str());
-  } else {
-    std::printf("server %s  mode %s  call %s  channels %d  n %d  algorithm %s\n", o.server.c_str(),
-                o.mode.c_str(), o.call.c_str(), o.channels, o.n, o.algorithm.c_str());
-    std::printf("ok %zu  failed %llu  elapsed %.3f s  throughput %.1f req/s\n", all.size(),
-                static_cast<unsigned long long>(failed), elapsed, rps);
-    std::printf("latency ms  p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", p50, p90, p99, pmax);
-    for (const auto& [k, v] : errors) {
-      std::printf("errors %s: %llu\n", k.c_str(), static_cast<unsigned long long>(v));
-    }
+    return;
   }
-  return failed == 0 && !all.empty() ? 0 : 1;
+  std::printf("server %s  mode %s  call %s  channels %d  in-flight %d  n %d  algorithm %s\n",
+              o.server.c_str(), o.mode.c_str(), o.call.c_str(), o.channels, o.in_flight, o.n,
+              o.algorithm.c_str());
+  std::printf("ok %zu  failed %llu  elapsed %.3f s  throughput %.1f req/s\n", all.size(),
+              static_cast<unsigned long long>(r.failed), r.elapsed_s, rps);
+  std::printf("latency ms  p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", p50, p90, p99, pmax);
+  for (const auto& [k, v] : r.errors) {
+    std::printf("errors %s: %llu\n", k.c_str(), static_cast<unsigned long long>(v));
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  if (const int exit_status = ParseOptions(argc, argv, &o); exit_status >= 0) return exit_status;
+  evasion::v1::Algorithm algorithm;
+  if (!evasion::v1::Algorithm_Parse("ALGORITHM_" + o.algorithm, &algorithm)) {
+    std::fprintf(stderr,
+                 "evasion-loadgen: --algorithm must be one of EXACT, SEQ_GREC, "
+                 "GREEDY, RANDOM_SAMPLING, EXHAUSTIVE (got '%s')\n",
+                 o.algorithm.c_str());
+    return 2;
+  }
+  const Workload workload = MakeWorkload(o, algorithm);
+  Connections connections;
+  if (!Connect(o, &connections)) return 1;
+  const Results results = RunLoad(o, workload, connections);
+  Report(o, results);
+  return results.failed == 0 && !results.sorted_ms.empty() ? 0 : 1;
 }

@@ -84,6 +84,20 @@ loadgen)
   echo "$out"
   jq -e '.ok == 40 and .failed == 0 and .mode == "health"' <<<"$out" >/dev/null \
     || fail "health mode: $out"
+  # The batch stream (one stream per connection, exactly --requests items) and several
+  # unary calls in flight on one connection.
+  out="$("$bin/evasion-loadgen" --server "127.0.0.1:$grpc_port" --mode stream --channels 2 \
+           --requests 333 --n 10 --json)"
+  echo "$out"
+  jq -e '.ok == 333 and .failed == 0 and .mode == "stream" and .p50_ms <= .max_ms' \
+    <<<"$out" >/dev/null || fail "stream mode: $out"
+  out="$("$bin/evasion-loadgen" --server "127.0.0.1:$grpc_port" --channels 1 --in-flight 8 \
+           --requests 80 --n 10 --json)"
+  jq -e '.ok == 80 and .failed == 0 and .in_flight == 8' <<<"$out" >/dev/null \
+    || fail "in-flight run: $out"
+  status=0
+  "$bin/evasion-loadgen" --mode stream --call intercept --requests 1 2>/dev/null || status=$?
+  [[ "$status" == 2 ]] || fail "--mode stream --call intercept gave exit $status, want 2"
   out="$("$bin/evasion-loadgen" --server "127.0.0.1:$grpc_port" --call intercept \
            --channels 2 --requests 40 --n 100 --json)"
   jq -e '.ok == 40 and .failed == 0 and .call == "intercept"' <<<"$out" >/dev/null \

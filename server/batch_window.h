@@ -53,6 +53,9 @@ class BatchWindow final {
     return head_++;
   }
 
+  // Whether TakeNext() would return an index now.
+  bool NextReady() const { return !done_.empty() && done_.front(); }
+
   // No more items will arrive (the client ended its input, or the call is ending).
   void Close() { closed_ = true; }
   bool closed() const { return closed_; }

@@ -423,6 +423,7 @@ class EvasionGrpcService::BatchReactor final
   void Pump() {
     bool read = false;
     bool write = false;
+    bool coalesce = false;
     bool finish = false;
     grpc::Status final_status;
     {
@@ -447,6 +448,9 @@ class EvasionGrpcService::BatchReactor final
             write_buffer_ = EncodeMessage(out);
             writing_ = true;
             write = true;
+            // The next answer is ready too: let gRPC hold this one and send both in one
+            // frame write (the next StartWrite, or Finish, flushes).
+            coalesce = window_.NextReady();
           }
         }
       }
@@ -471,7 +475,10 @@ class EvasionGrpcService::BatchReactor final
     // reaction, and so Pump, inline in a Start call on this thread.
     std::lock_guard<std::recursive_mutex> ops(ops_mu_);
     if (finish_sent_) return;
-    if (write) StartWrite(&write_buffer_);
+    if (write) {
+      StartWrite(&write_buffer_,
+                 coalesce ? grpc::WriteOptions().set_buffer_hint() : grpc::WriteOptions());
+    }
     if (read) StartRead(&read_buffer_);
     if (finish) {
       finish_sent_ = true;
