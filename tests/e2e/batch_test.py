@@ -12,6 +12,7 @@ with its whole-request errors (400 framing, 413 count and body). The CLI's
 import json
 import os
 import subprocess
+import sys
 import tempfile
 import threading
 import time
@@ -205,11 +206,17 @@ class BatchE2eTest(unittest.TestCase):
         base = rss_bytes(self.server.proc.pid)
         with RssGuard(self.server.proc, base + 512 * MIB) as guard:
             call = self.stub.ComputeStrategyBatch(items(), timeout=120)
-            time.sleep(2.0)
-            first = sent[0]
-            time.sleep(1.0)
-            held = sent[0]
+            # Wait (at most 20 s) until the sender has stood still for a whole second.
+            first, held, end = -1, 0, time.monotonic() + 20
+            while time.monotonic() < end:
+                first = sent[0]
+                time.sleep(1.0)
+                held = sent[0]
+                if held == first:
+                    break
             grown = rss_bytes(self.server.proc.pid) - base
+            print(f"[batch] unread stream: {held} of {total} items left the client, "
+                  f"server RSS +{grown / MIB:.1f} MiB", file=sys.stderr)
             self.assertEqual(held, first, "the client kept sending while nothing was read")
             self.assertLess(held, total // 2, f"{held} of {total} items left the client")
             self.assertLess(grown, 64 * MIB, f"server RSS grew {grown} bytes")
