@@ -136,7 +136,7 @@ class GrpcInteropTest(unittest.TestCase):
         self.assertEqual(len(evasion), 1)
         methods = {m.name for m in evasion[0].service[0].method}
         self.assertEqual(methods, {"ComputeStrategy", "InterceptTime", "UpperBound",
-                                   "CaptureTour", "PlanCapture"})
+                                   "CaptureTour", "PlanCapture", "ComputeStrategyBatch"})
 
     def test_one_log_line_per_request(self):
         before = [e for e in self.server.events() if e.get("event") == "request"]

@@ -31,6 +31,9 @@ SAMPLES = {
     "PlanCapture": {"pursuers": [P, {"x": 5.0, "y": 0.0}], "evaders": E, "u_min": 0.2,
                     "u_max": 0.6, "seed": "3"},
 }
+# A streaming operation (ComputeStrategyBatch, "(streaming inputs)" on its body): over HTTP
+# the body is a JSON array of its schema's objects, the answer an array of its items.
+SAMPLES["ComputeStrategyBatch"] = SAMPLES["ComputeStrategy"]
 
 TYPES = {"number": (int, float), "integer": (int,), "boolean": (bool,), "string": (str,)}
 
@@ -111,10 +114,14 @@ class OpenApiE2eTest(unittest.TestCase):
                     self.assertEqual(len(body_params), 1, op["parameters"])
                     request = SAMPLES[name]
                     schema.check(request, body_params[0]["schema"], name + " request")
+                    streaming = "(streaming inputs)" in body_params[0].get("description", "")
                     status, text, _ = harness.http(method.upper(), self.server.url(path),
-                                                   json.dumps(request))
+                                                   json.dumps([request] if streaming
+                                                              else request))
                     self.assertEqual(status, 200, f"{method.upper()} {path}: {text}")
-                    schema.check(json.loads(text), op["responses"]["200"]["schema"],
+                    answers = json.loads(text) if streaming else [json.loads(text)]
+                    self.assertEqual(len(answers), 1, text)
+                    schema.check(answers[0], op["responses"]["200"]["schema"],
                                  name + " response")
         self.assertEqual(seen, set(SAMPLES), "a sample for an operation the schema lacks")
 

@@ -220,6 +220,11 @@ class ProtocolTest(unittest.TestCase):
                 self.raw(method)(MALFORMED, timeout=10)
             except grpc.RpcError:
                 pass
+        # The batch stream, one call each way (its items count as ComputeStrategy).
+        good, bad = VALID["ComputeStrategy"][0], pb.ComputeStrategyRequest(u_min=3)
+        self.assertEqual(len(list(self.stub.ComputeStrategyBatch(iter([good, bad]),
+                                                                 timeout=30))), 2)
+        harness.http("POST", self.server.url("/v1/strategy:batch"), f"[{to_json(good)}]")
         samples = harness.scrape(self.server)
         algorithms = {dict(ls).get("algorithm") for (n, ls) in samples
                       if n.startswith("evasion_request_duration_seconds")}
