@@ -1,0 +1,242 @@
+"""Client: the blocking client of evasion.v1.EvasionService (one method per RPC).
+
+A Client owns one gRPC channel (HTTP/2 connection) made with the retry service config
+(_channel.py), sends the bearer token with every call and gives every unary call a
+deadline (timeout, 30 s unless told). Methods take plain values and return the frozen
+dataclasses of _types.py; a failed call raises the EvasionError subclass of its gRPC
+code, with the field of the server's BadRequest detail. Thread-safe: one Client may be
+shared by threads (gRPC channels are); close() it, or use it as a context manager.
+"""
+
+from typing import Iterable, Iterator, Optional, Union
+
+import grpc
+
+from evasion_client import _channel, _types
+from evasion_client._errors import (EvasionError, Internal, InvalidArgument, from_rpc_error,
+                                    from_status)
+from evasion_client._proto.evasion.v1 import evasion_pb2_grpc
+from evasion_client._proto.grpc.health.v1 import health_pb2, health_pb2_grpc
+
+
+class _BatchOrder:
+    """The items of a ComputeStrategyBatch answer in request order (by their index), each
+    a StrategyResult or the EvasionError of that item; Internal when the server skips or
+    repeats an index."""
+
+    def __init__(self, errors: str):
+        if errors not in ("return", "raise"):
+            raise ValueError(f"errors must be 'return' or 'raise' (got {errors!r})")
+        self.raise_errors = errors == "raise"
+        self.expected = 0
+        self.pending = {}
+
+    def add(self, item):
+        if item.index < self.expected or item.index in self.pending:
+            raise Internal(f"the stream answered item {item.index} twice")
+        self.pending[item.index] = item
+        while self.expected in self.pending:
+            it = self.pending.pop(self.expected)
+            self.expected += 1
+            if it.HasField("result"):
+                yield _types.strategy_result(it.result)
+            else:
+                err = from_status(it.error)
+                if self.raise_errors:
+                    raise err
+                yield err
+
+    def finish(self, sent: int, failure):
+        if self.pending or self.expected != sent:
+            raise Internal(f"the stream ended after {self.expected} of {sent} items")
+        if failure:
+            index, e = failure
+            if isinstance(e, EvasionError):
+                raise type(e)(f"scenario {index}: {e.message}", e.field, code=e.code)
+            raise e
+
+
+class _Requests:
+    """The scenarios as requests, converted one at a time as the stream pulls them. A
+    scenario that cannot be converted (or an iterable that raises) ends the stream there;
+    the error is raised after the answers to the scenarios before it."""
+
+    def __init__(self, scenarios):
+        self.scenarios = scenarios
+        self.sent = 0
+        self.failure = None
+
+    def _next(self, item):
+        try:
+            return _types.scenario_request(item)
+        except Exception as e:  # noqa: BLE001 - re-raised by _BatchOrder.finish
+            self.failure = (self.sent, e)
+            return None
+
+    def __iter__(self):
+        try:
+            for item in self.scenarios:
+                request = self._next(item)
+                if request is None:
+                    return
+                self.sent += 1
+                yield request
+        except Exception as e:  # noqa: BLE001 - the caller's iterable raised
+            self.failure = (self.sent, e)
+
+    async def __aiter__(self):
+        try:
+            if hasattr(self.scenarios, "__aiter__"):
+                async for item in self.scenarios:
+                    request = self._next(item)
+                    if request is None:
+                        return
+                    self.sent += 1
+                    yield request
+            else:
+                for item in self.scenarios:
+                    request = self._next(item)
+                    if request is None:
+                        return
+                    self.sent += 1
+                    yield request
+        except Exception as e:  # noqa: BLE001 - the caller's iterable raised
+            self.failure = (self.sent, e)
+
+
+class Client:
+    """A connection to the evasion service.
+
+    target: "host:port". token: the bearer token (--auth-token-file on the server), sent
+    as "authorization: Bearer <token>". tls: None (plaintext), True (system roots), a CA
+    file path or PEM bytes, or a TLS(...) for mutual TLS. timeout: each unary call's
+    deadline in seconds. retry: the service config's retry of UNAVAILABLE (a dict of
+    service_config()'s keyword arguments). max_receive_bytes: the largest answer.
+    """
+
+    def __init__(self, target: str, token: Optional[str] = None, tls=None,
+                 timeout: float = _channel.DEFAULT_TIMEOUT, retry: Optional[dict] = None,
+                 max_receive_bytes: int = 64 << 20):
+        if not isinstance(target, str) or not target:
+            raise ValueError("target must be 'host:port'")
+        if not (isinstance(timeout, (int, float)) and timeout > 0):
+            raise ValueError(f"timeout must be > 0 seconds (got {timeout!r})")
+        self.target = target
+        self.timeout = float(timeout)
+        self.service_config = _channel.service_config(**(retry or {}))
+        self._metadata = _channel.metadata(token)
+        self._tls = _channel.as_tls(tls)
+        self.channel_options = _channel.channel_options(self.service_config, self._tls,
+                                                        max_receive_bytes)
+        self._channel = self._make_channel()
+        self._stub = evasion_pb2_grpc.EvasionServiceStub(self._channel)
+        self._health = health_pb2_grpc.HealthStub(self._channel)
+
+    def _make_channel(self):
+        if self._tls is None:
+            return grpc.insecure_channel(self.target, options=self.channel_options)
+        return grpc.secure_channel(self.target, self._tls.credentials(),
+                                   options=self.channel_options)
+
+    def close(self) -> None:
+        self._channel.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def _call(self, method, request, timeout):
+        try:
+            return method(request, timeout=self.timeout if timeout is None else timeout,
+                          metadata=self._metadata)
+        except grpc.RpcError as e:
+            raise from_rpc_error(e) from e
+
+    def compute_strategy(self, evaders, u_min: float, u_max: float, *, pursuer=(0.0, 0.0),
+                         algorithm: Union[_types.Algorithm, str] = _types.Algorithm.EXACT,
+                         pursuit: Union[_types.Pursuit, str] = _types.Pursuit.MANHATTAN,
+                         delta: float = 0.0, seed: int = 0, seq_grec_max_passes: int = 0,
+                         include_intercepts: bool = True,
+                         timeout: Optional[float] = None) -> _types.StrategyResult:
+        """The evaders' speeds (captured in the given order) and the capture time."""
+        request = _types.strategy_request(evaders, u_min, u_max, pursuer, algorithm, pursuit,
+                                          delta, seed, seq_grec_max_passes,
+                                          include_intercepts)
+        return _types.strategy_result(self._call(self._stub.ComputeStrategy, request, timeout))
+
+    def intercept_time(self, evaders, speeds, *, pursuer=(0.0, 0.0),
+                       pursuit: Union[_types.Pursuit, str] = _types.Pursuit.MANHATTAN,
+                       u_min: Optional[float] = None, u_max: Optional[float] = None,
+                       include_intercepts: bool = True,
+                       timeout: Optional[float] = None) -> _types.InterceptTimeResult:
+        """The capture time of evaders moving at the given speeds (one per evader)."""
+        request = _types.intercept_time_request(evaders, speeds, pursuer, pursuit, u_min,
+                                                u_max, include_intercepts)
+        return _types.intercept_time_result(
+            self._call(self._stub.InterceptTime, request, timeout))
+
+    def upper_bound(self, n: int, u_min: float, u_max: float, area: float, *,
+                    delta_x: float = 0.0, delta_y: float = 0.0, n_max: Optional[int] = None,
+                    area_max: Optional[float] = None, area_min: Optional[float] = None,
+                    include_curve: bool = False, curve_points: int = 0,
+                    timeout: Optional[float] = None) -> _types.UpperBoundResult:
+        """The large-n upper bound on the capture time (docs/upper-bound.md)."""
+        request = _types.upper_bound_request(n, u_min, u_max, area, delta_x, delta_y, n_max,
+                                             area_max, area_min, include_curve, curve_points)
+        return _types.upper_bound_result(self._call(self._stub.UpperBound, request, timeout))
+
+    def capture_tour(self, evaders, u_min: float, u_max: float, fast, *, pursuer=(0.0, 0.0),
+                     max_passes: int = 0, include_intercepts: bool = True,
+                     timeout: Optional[float] = None) -> _types.CaptureTourResult:
+        """The bound's capture tour: the u_max group, a crossing, then the u_min group."""
+        request = _types.capture_tour_request(evaders, u_min, u_max, fast, pursuer,
+                                              max_passes, include_intercepts)
+        return _types.capture_tour_result(self._call(self._stub.CaptureTour, request, timeout))
+
+    def plan_capture(self, pursuers, evaders, u_min: float, u_max: float, *,
+                     pursuit: Union[_types.Pursuit, str] = _types.Pursuit.MANHATTAN,
+                     speeds=(), method: Union[_types.PlanMethod, str] = _types.PlanMethod.AUTO,
+                     seed: int = 0, timeout: Optional[float] = None) -> _types.PlanResult:
+        """Which pursuer takes which evader, in which order (docs/plan.md)."""
+        request = _types.plan_capture_request(pursuers, evaders, u_min, u_max, pursuit,
+                                              speeds, method, seed)
+        return _types.plan_result(self._call(self._stub.PlanCapture, request, timeout))
+
+    def health(self, service: str = "", *, timeout: Optional[float] = None) -> str:
+        """grpc.health.v1 Check: "SERVING", "NOT_SERVING", ... ("" is the whole server)."""
+        r = self._call(self._health.Check, health_pb2.HealthCheckRequest(service=service),
+                       timeout)
+        return health_pb2.HealthCheckResponse.ServingStatus.Name(r.status)
+
+    def compute_many(self, scenarios: Iterable, *, timeout: Optional[float] = None,
+                     errors: str = "return") -> Iterator[
+                         Union[_types.StrategyResult, EvasionError]]:
+        """Many ComputeStrategy scenarios on one ComputeStrategyBatch stream.
+
+        scenarios: an iterable of Scenario(...) or dicts of compute_strategy's arguments,
+        consumed lazily as the stream's flow control admits requests. Yields one value per
+        scenario, in order: its StrategyResult, or (errors="return", the default) the
+        EvasionError of that scenario alone; errors="raise" raises it and ends the stream.
+        A call-level failure (UNAVAILABLE, UNAUTHENTICATED, DEADLINE_EXCEEDED) raises.
+        timeout: the whole stream's deadline in seconds (None: no deadline). Closing the
+        iterator early cancels the stream.
+        """
+        order = _BatchOrder(errors)
+        requests = _Requests(scenarios)
+        call = self._stub.ComputeStrategyBatch(iter(requests), timeout=timeout,
+                                               metadata=self._metadata)
+        return self._batch(call, order, requests)
+
+    @staticmethod
+    def _batch(call, order, requests):
+        try:
+            for item in call:
+                yield from order.add(item)
+        except grpc.RpcError as e:
+            raise from_rpc_error(e) from e
+        finally:
+            call.cancel()
+        order.finish(requests.sent, requests.failure)

@@ -1,0 +1,145 @@
+"""The exceptions evasion_client raises: one class per gRPC status code, under EvasionError.
+
+Every error carries the gRPC code (grpc.StatusCode), the server's one-line message and the
+request field it is about (from the google.rpc.BadRequest detail the server attaches in
+grpc-status-details-bin, server/status_mapping.cc), or "" when the error is not about one
+field (deadline, overload, authentication). Thread-safe: instances are immutable values.
+"""
+
+from typing import Dict, Optional, Type
+
+import grpc
+
+from evasion_client._proto.google.rpc import error_details_pb2, status_pb2
+
+
+class EvasionError(Exception):
+    """A failed call (or one failed item of compute_many): code, message and field."""
+
+    code = grpc.StatusCode.UNKNOWN
+
+    def __init__(self, message: str, field: str = "", code: Optional[grpc.StatusCode] = None):
+        super().__init__(message)
+        self.message = message
+        self.field = field
+        if code is not None:
+            self.code = code
+
+    def __str__(self) -> str:
+        name = self.code.name if isinstance(self.code, grpc.StatusCode) else str(self.code)
+        where = f" (field {self.field})" if self.field else ""
+        return f"{name}: {self.message}{where}"
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.message!r}, field={self.field!r})"
+
+    def __eq__(self, other) -> bool:
+        return (type(self) is type(other) and self.code == other.code
+                and self.message == other.message and self.field == other.field)
+
+    def __hash__(self) -> int:
+        return hash((type(self), self.code, self.message, self.field))
+
+
+class InvalidArgument(EvasionError, ValueError):
+    """A bad field value (the field names it), also raised before sending bad input."""
+    code = grpc.StatusCode.INVALID_ARGUMENT
+
+
+class FailedPrecondition(EvasionError, ValueError):
+    code = grpc.StatusCode.FAILED_PRECONDITION
+
+
+class OutOfRange(EvasionError, ValueError):
+    code = grpc.StatusCode.OUT_OF_RANGE
+
+
+class ResourceExhausted(EvasionError):
+    """Over a server limit (--max-evaders, message size, ...) or its load budget."""
+    code = grpc.StatusCode.RESOURCE_EXHAUSTED
+
+
+class Unauthenticated(EvasionError):
+    """A missing or unknown bearer token."""
+    code = grpc.StatusCode.UNAUTHENTICATED
+
+
+class PermissionDenied(EvasionError):
+    code = grpc.StatusCode.PERMISSION_DENIED
+
+
+class Unavailable(EvasionError):
+    """No server (after the retries of the service config), or it shed the call."""
+    code = grpc.StatusCode.UNAVAILABLE
+
+
+class DeadlineExceeded(EvasionError):
+    code = grpc.StatusCode.DEADLINE_EXCEEDED
+
+
+class Cancelled(EvasionError):
+    code = grpc.StatusCode.CANCELLED
+
+
+class Unimplemented(EvasionError):
+    """The server does not have the method (e.g. compute_many against an older server)."""
+    code = grpc.StatusCode.UNIMPLEMENTED
+
+
+class NotFound(EvasionError):
+    code = grpc.StatusCode.NOT_FOUND
+
+
+class Internal(EvasionError):
+    """A fault in the server, or a malformed answer (the client checks the stream's order)."""
+    code = grpc.StatusCode.INTERNAL
+
+
+_BY_CODE: Dict[grpc.StatusCode, Type[EvasionError]] = {
+    cls.code: cls for cls in (InvalidArgument, FailedPrecondition, OutOfRange,
+                              ResourceExhausted, Unauthenticated, PermissionDenied,
+                              Unavailable, DeadlineExceeded, Cancelled, Unimplemented,
+                              NotFound, Internal)}
+_BY_NUMBER = {c.value[0]: c for c in grpc.StatusCode}
+
+
+def error_for(code: grpc.StatusCode, message: str, field: str = "") -> EvasionError:
+    """The EvasionError subclass for `code` (EvasionError itself for the others)."""
+    cls = _BY_CODE.get(code, EvasionError)
+    return cls(message, field, code=code)
+
+
+def _field_of(status: status_pb2.Status) -> str:
+    for detail in status.details:
+        if detail.Is(error_details_pb2.BadRequest.DESCRIPTOR):
+            bad = error_details_pb2.BadRequest()
+            detail.Unpack(bad)
+            for violation in bad.field_violations:
+                if violation.field:
+                    return violation.field
+    return ""
+
+
+def from_status(status: status_pb2.Status) -> EvasionError:
+    """The error a google.rpc.Status stands for (a compute_many error item)."""
+    code = _BY_NUMBER.get(status.code, grpc.StatusCode.UNKNOWN)
+    return error_for(code, status.message, _field_of(status))
+
+
+def from_rpc_error(e: grpc.RpcError) -> EvasionError:
+    """The error a failed call stands for; the field from grpc-status-details-bin."""
+    code = e.code() if hasattr(e, "code") else grpc.StatusCode.UNKNOWN
+    message = (e.details() if hasattr(e, "details") else str(e)) or ""
+    field = ""
+    trailing = e.trailing_metadata() if hasattr(e, "trailing_metadata") else None
+    for key, value in trailing or ():
+        if key == "grpc-status-details-bin":
+            status = status_pb2.Status()
+            try:
+                status.ParseFromString(value)
+            except Exception:  # a malformed detail still leaves code and message
+                break
+            field = _field_of(status)
+    err = error_for(code, message, field)
+    err.__cause__ = e
+    return err
