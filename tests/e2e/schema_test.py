@@ -1,18 +1,16 @@
 """The schema stands alone (ctest e2e_schema_standalone).
 
-1. Plain protoc, from a copy of proto/ in a temporary directory (so no file of the tree or
-   of any Debian -dev package but protoc's own well-known types can be found), with the two
-   include folders proto and proto/third_party: --descriptor_set_out --include_imports and
-   --python_out both work, and the descriptor set holds every rpc with its google.api.http
-   annotation.
-2. The README's Python recipe, taken from README.md itself (the ```sh block that runs
-   protoc --python_out, then the ```python block), generates stubs into a temporary
-   directory and its snippet calls a real evasion-server and prints the README's answer.
+Plain protoc, from a copy of proto/ in a temporary directory (so no file of the tree or of
+any Debian -dev package but protoc's own well-known types can be found), with the two
+include folders proto and proto/third_party: --descriptor_set_out --include_imports and
+--python_out both work, and the descriptor set holds every rpc with its google.api.http
+annotation. (README.md's Python section is the package clients/python, whose install and
+snippet the ctest pyclient_install runs; its modules are protoc's with the same two
+include folders, clients/python/gen_protos.py, checked by pyclient_protos_committed.)
 Run with /usr/bin/python3 (grpcio, protobuf).
 """
 
 import os
-import re
 import shutil
 import subprocess
 import sys
@@ -20,7 +18,6 @@ import tempfile
 
 import harness
 
-README = os.path.join(harness.REPO, "README.md")
 METHODS = ["ComputeStrategy", "InterceptTime", "UpperBound", "CaptureTour", "PlanCapture"]
 HTTP_EXTENSION = 72295728  # google.api.http on MethodOptions (google/api/annotations.proto)
 
@@ -71,40 +68,10 @@ def plain_protoc(work):
           f"{len(METHODS)} rpcs with google.api.http, python_out OK")
 
 
-def readme_recipe(work):
-    text = open(README, encoding="utf-8").read()
-    blocks = re.findall(r"^```(\w*)\n(.*?)^```", text, re.S | re.M)
-    idx = next((i for i, (tag, body) in enumerate(blocks)
-                if tag == "sh" and "--python_out" in body), None)
-    check(idx is not None, "README.md has no ```sh block running protoc --python_out")
-    sh = blocks[idx][1]
-    py = next((body for tag, body in blocks[idx + 1:] if tag == "python"), None)
-    check(py is not None, "README.md has no ```python block after the protoc recipe")
-    check("-Iproto/third_party" in sh, "README's protoc recipe lacks -Iproto/third_party")
-    stubs = os.path.join(work, "stubs")
-    sh = sh.replace("/tmp/stubs", stubs)
-    r = subprocess.run(["bash", "-euo", "pipefail", "-c", sh], cwd=harness.REPO,
-                       capture_output=True, text=True, timeout=60)
-    check(r.returncode == 0, f"README's protoc recipe failed ({r.returncode}): {r.stderr}")
-    with harness.Server() as server:
-        snippet = py.replace("/tmp/stubs", stubs).replace(
-            "localhost:50051", f"127.0.0.1:{server.grpc_port}")
-        r = subprocess.run(["/usr/bin/python3", "-c", snippet], cwd=work,
-                           capture_output=True, text=True, timeout=60)
-    check(r.returncode == 0, f"README's Python snippet failed ({r.returncode}): {r.stderr}")
-    m = re.fullmatch(r"(\S+) \[(\S+), (\S+)\] (True|False)\n", r.stdout)
-    check(m is not None, f"README's Python snippet printed {r.stdout!r}")
-    check(abs(float(m.group(1)) - 15) < 1e-9, f"total_time {m.group(1)}, want 15")
-    check([float(m.group(2)), float(m.group(3))] == [0.6, 0.6], f"speeds {m.groups()[1:3]}")
-    check(m.group(4) == "True", "proven_optimal is not True")
-    print(f"README recipe: stubs generated, snippet printed {r.stdout.strip()}")
-
-
 def main():
     work = tempfile.mkdtemp(prefix="evasion-schema-")
     try:
         plain_protoc(work)
-        readme_recipe(work)
     except AssertionError as e:
         print(f"schema_standalone: FAILED: {e}")
         return 1
