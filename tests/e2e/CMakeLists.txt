@@ -57,8 +57,8 @@ set_tests_properties(e2e_soak PROPERTIES
   RUN_SERIAL TRUE
   LABELS "e2e;soak")
 
-# The schema stands alone (plain protoc with proto/ and proto/third_party/, the README's
-# Python recipe against the server), and the docs' commands run as shown
+# The schema stands alone (plain protoc with proto/ and proto/third_party/; the README's Python
+# section, the package clients/python, has its own ctests), and the docs' commands run as shown
 # (scripts/doctest.py: every shell block of README.md and docs/*.md, docs/service.md).
 add_test(NAME e2e_schema_standalone
   COMMAND ${EVASION_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/schema_test.py)
