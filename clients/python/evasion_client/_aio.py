@@ -122,14 +122,13 @@ class AsyncClient:
                      errors: str = "return") -> AsyncIterator[
                          Union[_types.StrategyResult, EvasionError]]:
         """Client.compute_many as an async iterator (`async for r in client.compute_many(..)`)."""
-        order = _BatchOrder(errors)
+        order = _BatchOrder(errors)  # checks `errors` now, not at the first answer
+        return self._batch(scenarios, order, timeout)
+
+    async def _batch(self, scenarios, order, timeout):
         requests = _Requests(scenarios)
         call = self._stub.ComputeStrategyBatch(requests.__aiter__(), timeout=timeout,
                                                metadata=self._metadata)
-        return self._batch(call, order, requests)
-
-    @staticmethod
-    async def _batch(call, order, requests):
         try:
             async for item in call:
                 for value in order.add(item):

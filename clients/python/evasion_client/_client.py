@@ -222,16 +222,15 @@ class Client:
         EvasionError of that scenario alone; errors="raise" raises it and ends the stream.
         A call-level failure (UNAVAILABLE, UNAUTHENTICATED, DEADLINE_EXCEEDED) raises.
         timeout: the whole stream's deadline in seconds (None: no deadline). Closing the
-        iterator early cancels the stream.
+        iterator early cancels the stream. The call starts at the first next().
         """
-        order = _BatchOrder(errors)
+        order = _BatchOrder(errors)  # checks `errors` now, not at the first answer
+        return self._batch(scenarios, order, timeout)
+
+    def _batch(self, scenarios, order, timeout):
         requests = _Requests(scenarios)
         call = self._stub.ComputeStrategyBatch(iter(requests), timeout=timeout,
                                                metadata=self._metadata)
-        return self._batch(call, order, requests)
-
-    @staticmethod
-    def _batch(call, order, requests):
         try:
             for item in call:
                 yield from order.add(item)

@@ -85,7 +85,7 @@ def test_the_iterable_is_consumed_lazily_and_closing_cancels(client):
     answers.close()  # cancels the stream
     assert len(first) == 200 and pulled >= 200
     # Bounded by flow control (HTTP/2 windows and the server's read-ahead), not the input.
-    assert pulled < 200_000, pulled
+    assert pulled < 20_000, pulled
     assert [len(r.speeds) for r in first] == [1 + i % 5 for i in range(200)]
 
 
