@@ -19,7 +19,8 @@ set_tests_properties(pyclient_protos_committed PROPERTIES TIMEOUT 60 LABELS pycl
 # The package from the source tree against the real server (pytest).
 add_test(NAME pyclient
   COMMAND ${EVASION_PYCLIENT_PYTHON3} -m pytest -q -p no:cacheprovider -s
-    ${_pyclient_dir}/tests/test_client.py ${_pyclient_dir}/tests/test_batch.py
+    ${_pyclient_dir}/tests/test_units.py ${_pyclient_dir}/tests/test_client.py
+    ${_pyclient_dir}/tests/test_batch.py
     ${_pyclient_dir}/tests/test_example.py
   WORKING_DIRECTORY ${_pyclient_dir})
 set_tests_properties(pyclient PROPERTIES

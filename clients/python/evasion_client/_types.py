@@ -48,7 +48,10 @@ class _NamedEnum(str, enum.Enum):
     def from_wire(cls, number: int, proto_enum, unspecified):
         """The member for a wire number; `unspecified` for 0 (or a newer server's value)."""
         name = proto_enum.Name(number) if number in proto_enum.values() else ""
-        return cls.__members__.get(name[len(_PREFIX[cls]) + 1:], unspecified)
+        short = name[len(_PREFIX[cls]) + 1:]
+        if short == "UNSPECIFIED" and "AUTO" in cls.__members__:
+            return cls.AUTO  # PlanMethod: the schema's 0 means automatic
+        return cls.__members__.get(short, unspecified)
 
 
 class Algorithm(_NamedEnum):
