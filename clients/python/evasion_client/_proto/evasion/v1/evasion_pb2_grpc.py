@@ -34,6 +34,11 @@ class EvasionServiceStub(object):
                 request_serializer=evasion_dot_v1_dot_evasion__pb2.CaptureTourRequest.SerializeToString,
                 response_deserializer=evasion_dot_v1_dot_evasion__pb2.CaptureTourResponse.FromString,
                 )
+        self.ComputeStrategyBatch = channel.stream_stream(
+                '/evasion.v1.EvasionService/ComputeStrategyBatch',
+                request_serializer=evasion_dot_v1_dot_evasion__pb2.ComputeStrategyRequest.SerializeToString,
+                response_deserializer=evasion_dot_v1_dot_evasion__pb2.ComputeStrategyBatchItem.FromString,
+                )
         self.PlanCapture = channel.unary_unary(
                 '/evasion.v1.EvasionService/PlanCapture',
                 request_serializer=evasion_dot_v1_dot_evasion__pb2.PlanCaptureRequest.SerializeToString,
@@ -68,6 +73,20 @@ class EvasionServiceServicer(object):
         context.set_details('Method not implemented!')
         raise NotImplementedError('Method not implemented!')
 
+    def ComputeStrategyBatch(self, request_iterator, context):
+        """Many scenarios on one call (docs/service.md, "Batch stream"): the server reads a
+        bounded number of requests ahead (--batch-read-ahead), runs each with the same limits,
+        budgets and load shedding as ComputeStrategy, and answers one item per request, in
+        request order; the item past --batch-max-items ends the call (RESOURCE_EXHAUSTED).
+        Over HTTP the body is a JSON array of requests, or ndjson (Content-Type
+        application/x-ndjson), and the 200 answer the items in order as a JSON array (or
+        ndjson); there an item's `error` is the evasion.v1.Error shape {code, message, field}
+        of every HTTP error, not a google.rpc.Status.
+        """
+        context.set_code(grpc.StatusCode.UNIMPLEMENTED)
+        context.set_details('Method not implemented!')
+        raise NotImplementedError('Method not implemented!')
+
     def PlanCapture(self, request, context):
         """Missing associated documentation comment in .proto file."""
         context.set_code(grpc.StatusCode.UNIMPLEMENTED)
@@ -96,6 +115,11 @@ def add_EvasionServiceServicer_to_server(servicer, server):
                     servicer.CaptureTour,
                     request_deserializer=evasion_dot_v1_dot_evasion__pb2.CaptureTourRequest.FromString,
                     response_serializer=evasion_dot_v1_dot_evasion__pb2.CaptureTourResponse.SerializeToString,
+            ),
+            'ComputeStrategyBatch': grpc.stream_stream_rpc_method_handler(
+                    servicer.ComputeStrategyBatch,
+                    request_deserializer=evasion_dot_v1_dot_evasion__pb2.ComputeStrategyRequest.FromString,
+                    response_serializer=evasion_dot_v1_dot_evasion__pb2.ComputeStrategyBatchItem.SerializeToString,
             ),
             'PlanCapture': grpc.unary_unary_rpc_method_handler(
                     servicer.PlanCapture,
@@ -177,6 +201,23 @@ class EvasionService(object):
         return grpc.experimental.unary_unary(request, target, '/evasion.v1.EvasionService/CaptureTour',
             evasion_dot_v1_dot_evasion__pb2.CaptureTourRequest.SerializeToString,
             evasion_dot_v1_dot_evasion__pb2.CaptureTourResponse.FromString,
+            options, channel_credentials,
+            insecure, call_credentials, compression, wait_for_ready, timeout, metadata)
+
+    @staticmethod
+    def ComputeStrategyBatch(request_iterator,
+            target,
+            options=(),
+            channel_credentials=None,
+            call_credentials=None,
+            insecure=False,
+            compression=None,
+            wait_for_ready=None,
+            timeout=None,
+            metadata=None):
+        return grpc.experimental.stream_stream(request_iterator, target, '/evasion.v1.EvasionService/ComputeStrategyBatch',
+            evasion_dot_v1_dot_evasion__pb2.ComputeStrategyRequest.SerializeToString,
+            evasion_dot_v1_dot_evasion__pb2.ComputeStrategyBatchItem.FromString,
             options, channel_credentials,
             insecure, call_credentials, compression, wait_for_ready, timeout, metadata)
 
