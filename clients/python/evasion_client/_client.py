@@ -13,8 +13,7 @@ from typing import Iterable, Iterator, Optional, Union
 import grpc
 
 from evasion_client import _channel, _types
-from evasion_client._errors import (EvasionError, Internal, InvalidArgument, from_rpc_error,
-                                    from_status)
+from evasion_client._errors import EvasionError, Internal, from_rpc_error, from_status
 from evasion_client._proto.evasion.v1 import evasion_pb2_grpc
 from evasion_client._proto.grpc.health.v1 import health_pb2, health_pb2_grpc
 

@@ -7,7 +7,6 @@ import json
 import os
 import random
 import subprocess
-import time
 from concurrent import futures
 
 import grpc

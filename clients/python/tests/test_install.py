@@ -16,8 +16,6 @@ import re
 import shutil
 import subprocess
 
-import pytest
-
 HERE = os.path.dirname(os.path.abspath(__file__))
 PKG = os.path.dirname(HERE)
 REPO = os.path.dirname(os.path.dirname(PKG))
@@ -80,8 +78,9 @@ def test_the_documented_install_and_examples_work(server, tmp_path):
     venv_python = str(repo / ".venv" / "bin" / "python")
     # The package README's blocks in order: the install first, then the examples.
     ran = run_blocks(pkg_blocks, str(repo), venv_python, server.grpc_target(), env)
-    where = subprocess.run([venv_python, "-c", "import evasion_client; print(evasion_client.__file__)"],
-                           cwd=str(tmp_path), capture_output=True, text=True, env=env)
+    where = subprocess.run(
+        [venv_python, "-c", "import evasion_client; print(evasion_client.__file__)"],
+        cwd=str(tmp_path), capture_output=True, text=True, env=env)
     assert where.stdout.startswith(str(repo / ".venv")), where.stdout + where.stderr
     shown = [b for b in root_blocks if b not in root_install]
     ran += run_blocks(shown, str(repo), venv_python, server.grpc_target(), env)
