@@ -118,3 +118,15 @@ def test_async_compute_many_in_order_from_an_async_iterable(client, target):
     a, b = asyncio.run(main())
     want = list(client.compute_many(scenario(i) for i in range(500)))
     assert [strip(r) for r in a] == [strip(r) for r in b] == [strip(r) for r in want]
+
+
+def test_past_the_servers_item_cap_the_answers_held_come_then_resource_exhausted(client):
+    import harness  # tests/e2e/harness.py (conftest puts it on the path)
+    with harness.Server("--batch-max-items", "5") as small:
+        with ec.Client(small.grpc_target()) as c:
+            got = []
+            with pytest.raises(ec.ResourceExhausted) as e:
+                for r in c.compute_many(scenario(i) for i in range(8)):
+                    got.append(r)
+    assert [len(r.speeds) for r in got] == [1 + i % 5 for i in range(5)]
+    assert "--batch-max-items" in e.value.message
