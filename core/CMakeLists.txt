@@ -1,5 +1,6 @@
 # evasion_core: pure C++20 mathematics of the paper; no RPC, JSON or logging.
 add_library(evasion_core
+  src/checks.cc
   src/field_error.cc
   src/model.cc
   src/strategy.cc
@@ -18,6 +19,7 @@ add_subdirectory(src/experiments)
 add_subdirectory(src/plan)
 
 if(EVASION_BUILD_TESTS)
+  evasion_test(checks_test src/checks_test.cc evasion_core)
   evasion_test(model_test src/model_test.cc evasion_core)
   evasion_test(strategy_test src/strategy_test.cc evasion_core)
   evasion_test(exact_test src/exact_test.cc evasion_core)
