@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "evasion/checks.h"
 #include "evasion/field_error.h"
 #include "internal/solvers.h"
 
@@ -45,7 +46,7 @@ absl::StatusOr<FrontierResult> FrontierSweep(const Scenario& sc, const StrategyO
     const Point e = sc.evaders[k];
     candidates.clear();
     for (uint32_t i = 0; i < frontier.size(); ++i) {
-      if (auto st = poller.Tick(); !st.ok()) return st;
+      EVASION_RETURN_IF_ERROR(poller.Tick());
       const double t = frontier[i].t;
       const double p = frontier[i].p;
       for (uint8_t bit = 0; bit < 2; ++bit) {

@@ -5,25 +5,16 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
+#include "evasion/checks.h"
 #include "evasion/field_error.h"
 
 namespace evasion {
-namespace {
-
-absl::Status RequireFinite(double value, absl::string_view field) {
-  if (!std::isfinite(value)) {
-    return InvalidFieldError(field, absl::StrCat(field, " must be finite (got ", value, ")"));
-  }
-  return absl::OkStatus();
-}
-
-}  // namespace
 
 absl::Status ValidatePoint(Point p, absl::string_view field) {
   // The field names are built only for an error: this runs once per evader per call.
   if (std::isfinite(p.x) && std::isfinite(p.y)) return absl::OkStatus();
-  if (auto s = RequireFinite(p.x, absl::StrCat(field, ".x")); !s.ok()) return s;
-  return RequireFinite(p.y, absl::StrCat(field, ".y"));
+  EVASION_RETURN_IF_ERROR(RequireFinite(absl::StrCat(field, ".x"), p.x));
+  return RequireFinite(absl::StrCat(field, ".y"), p.y);
 }
 
 absl::Status ValidatePoints(absl::Span<const Point> points, absl::string_view field) {
@@ -41,8 +32,8 @@ absl::Status ValidateNotEmpty(std::size_t count, absl::string_view field, absl::
 }
 
 absl::Status ValidatePositions(Point pursuer, absl::Span<const Point> evaders) {
-  if (auto s = ValidateNotEmpty(evaders.size(), "evaders", "evader"); !s.ok()) return s;
-  if (auto s = ValidatePoint(pursuer, "pursuer"); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(ValidateNotEmpty(evaders.size(), "evaders", "evader"));
+  EVASION_RETURN_IF_ERROR(ValidatePoint(pursuer, "pursuer"));
   return ValidatePoints(evaders, "evaders");
 }
 
@@ -57,14 +48,10 @@ const char* PursuitName(Pursuit p) {
 }
 
 absl::Status ValidateSpeedRange(double u_min, double u_max) {
-  if (auto s = RequireFinite(u_min, "u_min"); !s.ok()) return s;
-  if (auto s = RequireFinite(u_max, "u_max"); !s.ok()) return s;
-  if (!(u_min > 0.0)) {
-    return InvalidFieldError("u_min", absl::StrCat("u_min must be > 0 (got ", u_min, ")"));
-  }
-  if (!(u_max < 1.0)) {
-    return InvalidFieldError("u_max", absl::StrCat("u_max must be < 1 (got ", u_max, ")"));
-  }
+  EVASION_RETURN_IF_ERROR(RequireFinite("u_min", u_min));
+  EVASION_RETURN_IF_ERROR(RequireFinite("u_max", u_max));
+  EVASION_RETURN_IF_ERROR(RequireGreater("u_min", u_min, 0));
+  EVASION_RETURN_IF_ERROR(RequireLess("u_max", u_max, 1));
   if (!(u_min < u_max)) {
     return InvalidFieldError(
         "u_min", absl::StrCat("u_min must be < u_max (got u_min=", u_min, ", u_max=", u_max, ")"));
@@ -72,8 +59,14 @@ absl::Status ValidateSpeedRange(double u_min, double u_max) {
   return absl::OkStatus();
 }
 
+absl::Status RequireSpeedInRange(absl::string_view field, double v, SpeedRange range) {
+  if (v >= range.u_min && v <= range.u_max) return absl::OkStatus();  // the text only for errors
+  return RequireInRange(field, v, range.u_min, range.u_max,
+                        absl::StrCat("[u_min, u_max] = [", range.u_min, ", ", range.u_max, "]"));
+}
+
 absl::Status Scenario::Validate() const {
-  if (auto s = ValidatePositions(pursuer, evaders); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(ValidatePositions(pursuer, evaders));
   return ValidateSpeedRange(u_min, u_max);
 }
 
@@ -125,26 +118,18 @@ absl::StatusOr<Schedule> Evaluate(Point pursuer, absl::Span<const Point> evaders
         "speeds", absl::StrCat("speeds must have one entry per evader (got ", speeds.size(),
                                " speeds for ", evaders.size(), " evaders)"));
   }
-  if (auto s = ValidatePositions(pursuer, evaders); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(ValidatePositions(pursuer, evaders));
   if (range) {
-    if (auto s = ValidateSpeedRange(range->u_min, range->u_max); !s.ok()) return s;
+    EVASION_RETURN_IF_ERROR(ValidateSpeedRange(range->u_min, range->u_max));
   }
   for (std::size_t i = 0; i < speeds.size(); ++i) {
     const double v = speeds[i];
     const bool in_range = !range || (v >= range->u_min && v <= range->u_max);
     if (std::isfinite(v) && in_range && v > 0.0 && v < 1.0) continue;  // names only for errors
     const std::string field = absl::StrCat("speeds[", i, "]");
-    if (!std::isfinite(v)) {
-      return InvalidFieldError(field, absl::StrCat(field, " must be finite (got ", v, ")"));
-    }
-    if (range && !(v >= range->u_min && v <= range->u_max)) {
-      return InvalidFieldError(
-          field, absl::StrCat(field, " must be in [u_min, u_max] = [", range->u_min, ", ",
-                              range->u_max, "] (got ", v, ")"));
-    }
-    if (!(v > 0.0 && v < 1.0)) {
-      return InvalidFieldError(field, absl::StrCat(field, " must be in (0, 1) (got ", v, ")"));
-    }
+    EVASION_RETURN_IF_ERROR(RequireFinite(field, v));
+    if (range) EVASION_RETURN_IF_ERROR(RequireSpeedInRange(field, v, *range));
+    EVASION_RETURN_IF_ERROR(RequireInOpenRange(field, v, 0, 1));
   }
   Schedule schedule;
   schedule.intercepts.reserve(evaders.size());

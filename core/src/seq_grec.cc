@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "evasion/checks.h"
 #include "internal/solvers.h"
 
 namespace evasion::internal {
@@ -45,7 +46,7 @@ absl::StatusOr<SeqGreCResult> SeqGreC(const Scenario& sc, const StrategyOptions&
     bool previous_cooperated = false;
     PursuerState state{0.0, sc.pursuer};
     for (std::size_t k = 0; k + 1 < n; ++k) {
-      if (auto st = poller.Tick(); !st.ok()) return st;
+      EVASION_RETURN_IF_ERROR(poller.Tick());
       const Point ek = sc.evaders[k];
       const Point ek1 = sc.evaders[k + 1];
       double vk = v[k];

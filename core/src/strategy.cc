@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "evasion/checks.h"
 #include "evasion/field_error.h"
 #include "internal/solvers.h"
 
@@ -53,7 +54,7 @@ absl::StatusOr<std::vector<uint8_t>> RandomSampling(const Scenario& sc, const St
   std::vector<uint8_t> bits(n), best;
   double best_total = -1.0;
   for (uint64_t s = 0; s < samples; ++s) {
-    if (auto st = poller.Tick(n); !st.ok()) return st;
+    EVASION_RETURN_IF_ERROR(poller.Tick(n));
     uint64_t word = 0;
     for (std::size_t i = 0; i < n; ++i) {
       if (i % 64 == 0) word = rng();
@@ -98,7 +99,7 @@ absl::StatusOr<std::vector<uint8_t>> Exhaustive(const Scenario& sc, const Strate
       --depth;
       continue;
     }
-    if (auto st = poller.Tick(); !st.ok()) return st;
+    EVASION_RETURN_IF_ERROR(poller.Tick());
     const uint8_t bit = next[depth]++;
     bits[depth] = bit;
     stack[depth + 1] =
@@ -130,27 +131,11 @@ const char* AlgorithmName(Algorithm a) {
 }
 
 absl::Status StrategyOptions::Validate() const {
-  if (!std::isfinite(delta)) {
-    return InvalidFieldError("delta", absl::StrCat("delta must be finite (got ", delta, ")"));
-  }
-  if (!(delta > 0.0 && delta < 1.0)) {
-    return InvalidFieldError("delta", absl::StrCat("delta must be in (0, 1) (got ", delta, ")"));
-  }
-  if (max_exhaustive_n < 1 || max_exhaustive_n > 40) {
-    return InvalidFieldError(
-        "max_exhaustive_n",
-        absl::StrCat("max_exhaustive_n must be in [1, 40] (got ", max_exhaustive_n, ")"));
-  }
-  if (seq_grec_max_passes < 1) {
-    return InvalidFieldError(
-        "seq_grec_max_passes",
-        absl::StrCat("seq_grec_max_passes must be >= 1 (got ", seq_grec_max_passes, ")"));
-  }
-  if (max_frontier < 2) {
-    return InvalidFieldError("max_frontier",
-                             absl::StrCat("max_frontier must be >= 2 (got ", max_frontier, ")"));
-  }
-  return absl::OkStatus();
+  EVASION_RETURN_IF_ERROR(RequireFinite("delta", delta));
+  EVASION_RETURN_IF_ERROR(RequireInOpenRange("delta", delta, 0, 1));
+  EVASION_RETURN_IF_ERROR(RequireInRange("max_exhaustive_n", max_exhaustive_n, 1, 40));
+  EVASION_RETURN_IF_ERROR(RequireAtLeast("seq_grec_max_passes", seq_grec_max_passes, 1));
+  return RequireAtLeast("max_frontier", max_frontier, 2);
 }
 
 uint64_t RandomSampleCount(std::size_t n, double delta) {
@@ -162,8 +147,8 @@ uint64_t RandomSampleCount(std::size_t n, double delta) {
 }
 
 absl::StatusOr<StrategyResult> ComputeStrategy(const Scenario& sc, const StrategyOptions& opt) {
-  if (auto s = sc.Validate(); !s.ok()) return s;
-  if (auto s = opt.Validate(); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(sc.Validate());
+  EVASION_RETURN_IF_ERROR(opt.Validate());
   const std::size_t n = sc.evaders.size();
   const bool manhattan = opt.pursuit == Pursuit::kManhattan;
 

@@ -61,6 +61,10 @@ struct SpeedRange {
   double u_max = 0.0;
 };
 
+// InvalidArgument "FIELD must be in [u_min, u_max] = [LO, HI] (got V)" carrying `field`
+// unless range.u_min <= v <= range.u_max (NaN is not).
+absl::Status RequireSpeedInRange(absl::string_view field, double v, SpeedRange range);
+
 // Pursuer state right after a capture (or at the start): time, position.
 struct PursuerState {
   double time = 0.0;

@@ -4,35 +4,19 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "evasion/checks.h"
 #include "evasion/field_error.h"
 #include "evasion/model.h"
 #include "internal/solvers.h"
 
 namespace evasion {
-namespace {
-
-absl::Status PositiveFinite(double value, const char* field) {
-  if (!std::isfinite(value) || !(value > 0.0)) {
-    return InvalidFieldError(field,
-                             absl::StrCat(field, " must be finite and > 0 (got ", value, ")"));
-  }
-  return absl::OkStatus();
-}
-
-}  // namespace
-
 absl::Status UpperBoundParams::Validate() const {
-  if (n < 2) return InvalidFieldError("n", absl::StrCat("n must be >= 2 (got ", n, ")"));
-  if (absl::Status s = ValidateSpeedRange(u_min, u_max); !s.ok()) return s;
-  if (absl::Status s = PositiveFinite(area_max, "area_max"); !s.ok()) return s;
-  if (absl::Status s = PositiveFinite(area_min, "area_min"); !s.ok()) return s;
-  if (!std::isfinite(delta_x)) {
-    return InvalidFieldError("delta_x", absl::StrCat("delta_x must be finite (got ", delta_x, ")"));
-  }
-  if (!std::isfinite(delta_y)) {
-    return InvalidFieldError("delta_y", absl::StrCat("delta_y must be finite (got ", delta_y, ")"));
-  }
-  return absl::OkStatus();
+  EVASION_RETURN_IF_ERROR(RequireAtLeast("n", n, 2));
+  EVASION_RETURN_IF_ERROR(ValidateSpeedRange(u_min, u_max));
+  EVASION_RETURN_IF_ERROR(RequireFiniteAndGreater("area_max", area_max, 0));
+  EVASION_RETURN_IF_ERROR(RequireFiniteAndGreater("area_min", area_min, 0));
+  EVASION_RETURN_IF_ERROR(RequireFinite("delta_x", delta_x));
+  return RequireFinite("delta_y", delta_y);
 }
 
 BoundTerms EvaluateUpperBound(const UpperBoundParams& p, uint32_t n_max) {
@@ -67,7 +51,7 @@ double PaperNMaxStar(const UpperBoundParams& p) {
 absl::StatusOr<UpperBoundResult> ComputeUpperBound(const UpperBoundParams& params,
                                                    std::optional<uint32_t> n_max,
                                                    bool include_curve, const Interrupt& interrupt) {
-  if (absl::Status s = params.Validate(); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(params.Validate());
   if (n_max.has_value() && *n_max > params.n) {
     return InvalidFieldError("n_max",
                              absl::StrCat("n_max must be <= n (", params.n, ", got ", *n_max, ")"));
@@ -83,7 +67,7 @@ absl::StatusOr<UpperBoundResult> ComputeUpperBound(const UpperBoundParams& param
   internal::InterruptPoller poller(interrupt, 1 << 16);
   bool first = true;
   for (uint32_t k = 0;; ++k) {
-    if (absl::Status s = poller.Tick(); !s.ok()) return s;
+    EVASION_RETURN_IF_ERROR(poller.Tick());
     const BoundTerms t = EvaluateUpperBound(params, k);
     if (!std::isfinite(t.total)) {
       return absl::OutOfRangeError(
@@ -98,9 +82,9 @@ absl::StatusOr<UpperBoundResult> ComputeUpperBound(const UpperBoundParams& param
 }
 
 absl::StatusOr<double> EmhpLengthBound(double l, double h, uint64_t m) {
-  if (absl::Status s = PositiveFinite(l, "l"); !s.ok()) return s;
-  if (absl::Status s = PositiveFinite(h, "h"); !s.ok()) return s;
-  if (m < 1) return InvalidFieldError("m", "m must be >= 1 (got 0)");
+  EVASION_RETURN_IF_ERROR(RequireFiniteAndGreater("l", l, 0));
+  EVASION_RETURN_IF_ERROR(RequireFiniteAndGreater("h", h, 0));
+  EVASION_RETURN_IF_ERROR(RequireAtLeast("m", m, 1));
   return std::sqrt(2.0 * l * h * static_cast<double>(m)) + h + 2.5 * l;
 }
 

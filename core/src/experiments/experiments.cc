@@ -14,6 +14,7 @@
 #include "Eigen/Core"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "evasion/checks.h"
 #include "evasion/model.h"
 #include "evasion/strategy.h"
 #include "evasion/tour.h"
@@ -88,29 +89,18 @@ bool SameTotal(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1
 }  // namespace
 
 absl::Status ExperimentOptions::Validate() const {
-  if (n_min < 1)
-    return absl::InvalidArgumentError(absl::StrCat("n_min must be >= 1 (got ", n_min, ")"));
+  EVASION_RETURN_IF_ERROR(RequireAtLeast("n_min", n_min, 1));
   if (n_max < n_min) {
     return absl::InvalidArgumentError(
         absl::StrCat("n_max must be >= n_min (got n_min=", n_min, ", n_max=", n_max, ")"));
   }
-  if (n_step < 1)
-    return absl::InvalidArgumentError(absl::StrCat("n_step must be >= 1 (got ", n_step, ")"));
-  if (trials < 1)
-    return absl::InvalidArgumentError(absl::StrCat("trials must be >= 1 (got ", trials, ")"));
-  if (absl::Status s = ValidateSpeedRange(u_min, u_max); !s.ok()) return s;
-  if (!std::isfinite(side) || !(side > 0.0)) {
-    return absl::InvalidArgumentError(absl::StrCat("side must be finite and > 0 (got ", side, ")"));
-  }
-  if (!(delta > 0.0 && delta < 1.0)) {
-    return absl::InvalidArgumentError(absl::StrCat("delta must be in (0, 1) (got ", delta, ")"));
-  }
-  if (!std::isfinite(delta_x)) {
-    return absl::InvalidArgumentError(absl::StrCat("delta_x must be finite (got ", delta_x, ")"));
-  }
-  if (!std::isfinite(delta_y)) {
-    return absl::InvalidArgumentError(absl::StrCat("delta_y must be finite (got ", delta_y, ")"));
-  }
+  EVASION_RETURN_IF_ERROR(RequireAtLeast("n_step", n_step, 1));
+  EVASION_RETURN_IF_ERROR(RequireAtLeast("trials", trials, 1));
+  EVASION_RETURN_IF_ERROR(ValidateSpeedRange(u_min, u_max));
+  EVASION_RETURN_IF_ERROR(RequireFiniteAndGreater("side", side, 0));
+  EVASION_RETURN_IF_ERROR(RequireInOpenRange("delta", delta, 0, 1));
+  EVASION_RETURN_IF_ERROR(RequireFinite("delta_x", delta_x));
+  EVASION_RETURN_IF_ERROR(RequireFinite("delta_y", delta_y));
   for (auto [name, value] :
        {std::pair<const char*, double>{"area_max", area_max}, {"area_min", area_min}}) {
     if (!std::isfinite(value) || value < 0.0) {
@@ -118,15 +108,8 @@ absl::Status ExperimentOptions::Validate() const {
           absl::StrCat(name, " must be finite and >= 0 (0: side^2) (got ", value, ")"));
     }
   }
-  if (seq_grec_max_passes < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("seq_grec_max_passes must be >= 1 (got ", seq_grec_max_passes, ")"));
-  }
-  if (!(kicks_per_point >= 0.0 && kicks_per_point <= 100.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("kicks_per_point must be in [0, 100] (got ", kicks_per_point, ")"));
-  }
-  return absl::OkStatus();
+  EVASION_RETURN_IF_ERROR(RequireAtLeast("seq_grec_max_passes", seq_grec_max_passes, 1));
+  return RequireInRange("kicks_per_point", kicks_per_point, 0.0, 100.0);
 }
 
 absl::Status Shard::Validate() const {
@@ -154,7 +137,7 @@ absl::Status ForEachOwnedTrial(const ExperimentOptions& o, const Shard& shard,
   for (std::size_t i = 0; i < ns.size(); ++i) {
     for (uint32_t t = 0; t < o.trials; ++t) {
       if (!shard.Owns(i * o.trials + t)) continue;
-      if (absl::Status s = fn(i, ns[i], t); !s.ok()) return s;
+      EVASION_RETURN_IF_ERROR(fn(i, ns[i], t));
       if (o.progress) o.progress(++done, owned);
     }
   }
@@ -193,8 +176,8 @@ absl::Status SortAndCheck(const ExperimentOptions& o, const std::vector<uint32_t
 
 absl::StatusOr<std::vector<SimsTrial>> RunSimsTrials(const ExperimentOptions& o,
                                                      const Shard& shard) {
-  if (absl::Status s = o.Validate(); !s.ok()) return s;
-  if (absl::Status s = shard.Validate(); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(o.Validate());
+  EVASION_RETURN_IF_ERROR(shard.Validate());
   std::vector<SimsTrial> out;
   const absl::Status status =
       ForEachOwnedTrial(o, shard, Ns(o), [&](std::size_t, uint32_t n, uint32_t t) {
@@ -238,9 +221,9 @@ absl::StatusOr<std::vector<SimsTrial>> RunSimsTrials(const ExperimentOptions& o,
 
 absl::StatusOr<std::vector<SimsRow>> SummariseSims(const ExperimentOptions& o,
                                                    std::vector<SimsTrial> trials) {
-  if (absl::Status s = o.Validate(); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(o.Validate());
   const std::vector<uint32_t> ns = Ns(o);
-  if (absl::Status s = SortAndCheck(o, ns, trials); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(SortAndCheck(o, ns, trials));
   std::vector<SimsRow> rows;
   auto it = trials.begin();
   for (uint32_t n : ns) {
@@ -275,7 +258,7 @@ absl::StatusOr<std::vector<SimsRow>> RunSimsExperiment(const ExperimentOptions& 
 namespace {
 
 absl::Status ValidateUpperBound(const ExperimentOptions& o) {
-  if (absl::Status s = o.Validate(); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(o.Validate());
   if (o.n_min < 2) {
     return absl::InvalidArgumentError(
         absl::StrCat("n_min must be >= 2 for the upper bound (got ", o.n_min, ")"));
@@ -333,8 +316,8 @@ double InstanceBound(const ExperimentOptions& o, const Instance& in, const std::
 
 absl::StatusOr<std::vector<UpperBoundTrial>> RunUpperBoundTrials(const ExperimentOptions& o,
                                                                  const Shard& shard) {
-  if (absl::Status s = ValidateUpperBound(o); !s.ok()) return s;
-  if (absl::Status s = shard.Validate(); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(ValidateUpperBound(o));
+  EVASION_RETURN_IF_ERROR(shard.Validate());
   TourOptions tour;
   tour.kicks_per_point = o.kicks_per_point;
   tour.interrupt = o.interrupt;
@@ -378,9 +361,9 @@ absl::StatusOr<std::vector<UpperBoundTrial>> RunUpperBoundTrials(const Experimen
 
 absl::StatusOr<std::vector<UpperBoundRow>> SummariseUpperBound(
     const ExperimentOptions& o, std::vector<UpperBoundTrial> trials) {
-  if (absl::Status s = ValidateUpperBound(o); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(ValidateUpperBound(o));
   const std::vector<uint32_t> ns = Ns(o);
-  if (absl::Status s = SortAndCheck(o, ns, trials); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(SortAndCheck(o, ns, trials));
   std::vector<UpperBoundRow> rows;
   auto it = trials.begin();
   for (uint32_t n : ns) {

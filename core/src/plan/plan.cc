@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "evasion/checks.h"
 #include "evasion/field_error.h"
 #include "evasion/strategy.h"
 #include "plan/plan_internal.h"
@@ -62,10 +63,7 @@ absl::StatusOr<ExactOutcome> RunExact(const Instance& inst, const PlanOptions& o
   if (k == 1) {
     dpo.lookahead = true;
     plan_internal::SubsetDpResult r;
-    if (absl::Status s = plan_internal::SubsetDp(inst, inst.pursuers[0], dpo, poller, &r);
-        !s.ok()) {
-      return s;
-    }
+    EVASION_RETURN_IF_ERROR(plan_internal::SubsetDp(inst, inst.pursuers[0], dpo, poller, &r));
     out.nodes = r.nodes;
     out.kept = r.back.size();
     if (r.best_gid != plan_internal::kNone) {
@@ -104,7 +102,7 @@ absl::StatusOr<ExactOutcome> RunExact(const Instance& inst, const PlanOptions& o
   for (std::size_t j = 1; j < k; ++j) {
     const std::vector<double>& oj = dps[dp_of[j]].opt;
     for (std::size_t s = 0; s < masks; ++s) {
-      if (absl::Status st = poller.Tick(); !st.ok()) return st;
+      EVASION_RETURN_IF_ERROR(poller.Tick());
       double best = g[j - 1][s];  // T = {}: pursuer j takes nothing
       uint32_t arg = 0;
       for (std::size_t t = s; t != 0; t = (t - 1) & s) {
@@ -150,11 +148,11 @@ const char* PlanMethodName(PlanMethod m) {
 }
 
 absl::Status PlanProblem::Validate() const {
-  if (absl::Status s = ValidateNotEmpty(pursuers.size(), "pursuers", "pursuer"); !s.ok()) return s;
-  if (absl::Status s = ValidateNotEmpty(evaders.size(), "evaders", "evader"); !s.ok()) return s;
-  if (absl::Status s = ValidatePoints(pursuers, "pursuers"); !s.ok()) return s;
-  if (absl::Status s = ValidatePoints(evaders, "evaders"); !s.ok()) return s;
-  if (absl::Status s = ValidateSpeedRange(u_min, u_max); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(ValidateNotEmpty(pursuers.size(), "pursuers", "pursuer"));
+  EVASION_RETURN_IF_ERROR(ValidateNotEmpty(evaders.size(), "evaders", "evader"));
+  EVASION_RETURN_IF_ERROR(ValidatePoints(pursuers, "pursuers"));
+  EVASION_RETURN_IF_ERROR(ValidatePoints(evaders, "evaders"));
+  EVASION_RETURN_IF_ERROR(ValidateSpeedRange(u_min, u_max));
   if (!speeds.empty()) {
     if (speeds.size() != evaders.size()) {
       return InvalidFieldError(
@@ -163,37 +161,22 @@ absl::Status PlanProblem::Validate() const {
                                  speeds.size(), " for ", evaders.size(), " evaders)"));
     }
     for (std::size_t i = 0; i < speeds.size(); ++i) {
-      if (!(speeds[i] >= u_min && speeds[i] <= u_max)) {
-        const std::string field = absl::StrCat("speeds[", i, "]");
-        return InvalidFieldError(field, absl::StrCat(field, " must be in [u_min, u_max] = [", u_min,
-                                                     ", ", u_max, "] (got ", speeds[i], ")"));
-      }
+      if (speeds[i] >= u_min && speeds[i] <= u_max) continue;  // the field only for an error
+      return RequireSpeedInRange(absl::StrCat("speeds[", i, "]"), speeds[i], {u_min, u_max});
     }
   }
   return absl::OkStatus();
 }
 
 absl::Status PlanOptions::Validate() const {
-  if (max_exact_evaders < 1 || max_exact_evaders > 24) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_exact_evaders must be in [1, 24] (got ", max_exact_evaders, ")"));
-  }
-  if (max_exact_evaders_multi < 1 || max_exact_evaders_multi > 20) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "max_exact_evaders_multi must be in [1, 20] (got ", max_exact_evaders_multi, ")"));
-  }
-  if (max_exact_frontiers < 1 || max_exact_frontiers > 0xfffffff0u) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "max_exact_frontiers must be in [1, 2^32 - 16] (got ", max_exact_frontiers, ")"));
-  }
-  if (max_pursuers < 1) return absl::InvalidArgumentError("max_pursuers must be >= 1");
-  if (max_heuristic_evaders < 1)
-    return absl::InvalidArgumentError("max_heuristic_evaders must be >= 1");
-  if (neighbours < 2 || neighbours > 64) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("neighbours must be in [2, 64] (got ", neighbours, ")"));
-  }
-  return absl::OkStatus();
+  EVASION_RETURN_IF_ERROR(RequireInRange("max_exact_evaders", max_exact_evaders, 1, 24));
+  EVASION_RETURN_IF_ERROR(
+      RequireInRange("max_exact_evaders_multi", max_exact_evaders_multi, 1, 20));
+  EVASION_RETURN_IF_ERROR(
+      RequireInRange("max_exact_frontiers", max_exact_frontiers, 1, 0xfffffff0u, "[1, 2^32 - 16]"));
+  EVASION_RETURN_IF_ERROR(RequireAtLeast("max_pursuers", max_pursuers, 1));
+  EVASION_RETURN_IF_ERROR(RequireAtLeast("max_heuristic_evaders", max_heuristic_evaders, 1));
+  return RequireInRange("neighbours", neighbours, 2, 64);
 }
 
 namespace plan_internal {
@@ -235,7 +218,7 @@ std::vector<std::size_t> NearestNeighbourOrder(Point start, absl::Span<const Poi
 
 absl::StatusOr<double> RouteTime(const PlanProblem& problem, std::size_t pursuer,
                                  absl::Span<const std::size_t> order) {
-  if (absl::Status s = problem.Validate(); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(problem.Validate());
   if (pursuer >= problem.pursuers.size()) {
     return absl::InvalidArgumentError(absl::StrCat("pursuer index ", pursuer, " out of range"));
   }
@@ -251,8 +234,8 @@ absl::StatusOr<double> RouteTime(const PlanProblem& problem, std::size_t pursuer
 }
 
 absl::StatusOr<PlanResult> PlanCapture(const PlanProblem& problem, const PlanOptions& options) {
-  if (absl::Status s = problem.Validate(); !s.ok()) return s;
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(problem.Validate());
+  EVASION_RETURN_IF_ERROR(options.Validate());
   const std::size_t n = problem.evaders.size();
   const std::size_t k = problem.pursuers.size();
   if (k > options.max_pursuers) {
@@ -279,7 +262,7 @@ absl::StatusOr<PlanResult> PlanCapture(const PlanProblem& problem, const PlanOpt
   }
   const Instance inst = plan_internal::MakeInstance(problem);
   internal::InterruptPoller poller(options.interrupt, 1024);
-  if (absl::Status s = poller.Check(); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(poller.Check());
 
   PlanResult result;
   result.method_used = method;

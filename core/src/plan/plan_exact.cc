@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "evasion/checks.h"
 #include "evasion/field_error.h"
 #include "plan/plan_internal.h"
 
@@ -128,7 +129,7 @@ absl::Status SubsetDp(const Instance& inst, Point start, const SubsetDpOptions& 
             const int i = std::countr_zero(rest);
             const uint64_t st = pr * n + static_cast<uint64_t>(i);
             for (uint32_t f = cur.state_begin[st]; f < cur.state_begin[st + 1]; ++f) {
-              if (absl::Status ps = poller.Tick(); !ps.ok()) return ps;
+              EVASION_RETURN_IF_ERROR(poller.Tick());
               consider(absl::Span<const TP>(cur.nodes.data() + cur.front_begin[f],
                                             cur.front_begin[f + 1] - cur.front_begin[f]),
                        inst.evaders[i].x, cur.front_gid[f]);

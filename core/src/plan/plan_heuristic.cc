@@ -15,6 +15,7 @@
 #include <random>
 #include <vector>
 
+#include "evasion/checks.h"
 #include "evasion/tour.h"
 #include "plan/plan_internal.h"
 
@@ -162,17 +163,17 @@ class Search {
   absl::StatusOr<HeuristicResult> Run(std::size_t kicks) {
     HeuristicResult res;
     const auto t0 = Clock::now();
-    if (absl::Status s = Construct(); !s.ok()) return s;
+    EVASION_RETURN_IF_ERROR(Construct());
     res.construction_makespan = Makespan();
     res.construction_seconds = Seconds(t0);
     const auto t1 = Clock::now();
     active_.assign(inst_.evaders.size(), 1);
-    if (absl::Status s = LocalSearch(); !s.ok()) return s;
+    EVASION_RETURN_IF_ERROR(LocalSearch());
     std::vector<std::vector<std::size_t>> best = Orders();
     double best_m = Makespan(), best_sum = Sum();
     for (std::size_t round = 0; round < kicks && work_ < opt_.heuristic_work; ++round) {
       Kick();
-      if (absl::Status s = LocalSearch(); !s.ok()) return s;
+      EVASION_RETURN_IF_ERROR(LocalSearch());
       const double m = Makespan(), sum = Sum();
       if (Better(m, best_m) || (!Better(best_m, m) && Better(sum, best_sum))) {
         best = Orders();
@@ -274,7 +275,7 @@ class Search {
       sets[best].push_back(e);
     }
     for (std::size_t j = 0; j < k; ++j) {
-      if (absl::Status s = ConstructRoute(j, sets[j]); !s.ok()) return s;
+      EVASION_RETURN_IF_ERROR(ConstructRoute(j, sets[j]));
     }
     return absl::OkStatus();
   }
@@ -346,7 +347,7 @@ class Search {
     };
     for (std::size_t i = 0; i < L && work_ < opt_.heuristic_work; ++i) {
       if (!Active(r.order()[i])) continue;
-      if (absl::Status s = poller_.Tick(L); !s.ok()) return s;
+      EVASION_RETURN_IF_ERROR(poller_.Tick(L));
       improved_i = false;
       const std::size_t elem = r.order()[i];
       const std::vector<std::size_t>& o = r.order();
@@ -412,7 +413,7 @@ class Search {
     std::vector<std::size_t> ca, cb;
     for (std::size_t e = 0; e < n && work_ < opt_.heuristic_work; ++e) {
       if (!Active(e)) continue;
-      if (absl::Status s = poller_.Tick(n); !s.ok()) return s;
+      EVASION_RETURN_IF_ERROR(poller_.Tick(n));
       Index();
       Route& a = *route_of_[e];
       bool moved_e = false;

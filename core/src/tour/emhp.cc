@@ -13,6 +13,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "evasion/checks.h"
 #include "evasion/tour.h"
 #include "internal/solvers.h"
 #include "tour/emhp_internal.h"
@@ -30,8 +31,8 @@ absl::Status ValidatePoints(absl::Span<const Point> points) {
 }  // namespace
 
 absl::Status ValidateEmhp(absl::Span<const Point> points, const EmhpOptions& options) {
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
-  if (absl::Status s = ValidatePoints(points); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(options.Validate());
+  EVASION_RETURN_IF_ERROR(ValidatePoints(points));
   if (options.start >= points.size()) {
     return absl::InvalidArgumentError(absl::StrCat("start must be < the number of points (",
                                                    points.size(), ", got ", options.start, ")"));
@@ -108,26 +109,11 @@ absl::Status EmhpOptions::Validate() const {
 }
 
 absl::Status TourOptions::Validate() const {
-  if (exact_max_points > kHeldKarpMaxPoints) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "exact_max_points must be <= ", kHeldKarpMaxPoints, " (got ", exact_max_points, ")"));
-  }
-  if (neighbours < 2 || neighbours > 64) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("neighbours must be in [2, 64] (got ", neighbours, ")"));
-  }
-  if (!std::isfinite(kicks_per_point) || kicks_per_point < 0.0 ||
-      kicks_per_point > kMaxKicksPerPoint) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "kicks_per_point must be in [0, ", kMaxKicksPerPoint, "] (got ", kicks_per_point, ")"));
-  }
-  if (!std::isfinite(time_limit_seconds) || time_limit_seconds < 0.0 ||
-      time_limit_seconds > kMaxTourTimeLimitSeconds) {
-    return absl::InvalidArgumentError(absl::StrCat("time_limit_seconds must be in [0, ",
-                                                   kMaxTourTimeLimitSeconds, "] (got ",
-                                                   time_limit_seconds, ")"));
-  }
-  return absl::OkStatus();
+  EVASION_RETURN_IF_ERROR(RequireAtMost("exact_max_points", exact_max_points, kHeldKarpMaxPoints));
+  EVASION_RETURN_IF_ERROR(RequireInRange("neighbours", neighbours, 2, 64));
+  EVASION_RETURN_IF_ERROR(
+      RequireInRange("kicks_per_point", kicks_per_point, 0.0, kMaxKicksPerPoint));
+  return RequireInRange("time_limit_seconds", time_limit_seconds, 0.0, kMaxTourTimeLimitSeconds);
 }
 
 double PathLength(absl::Span<const Point> points, absl::Span<const std::size_t> order) {
@@ -139,14 +125,14 @@ double PathLength(absl::Span<const Point> points, absl::Span<const std::size_t> 
 }
 
 absl::StatusOr<EmhpPath> SolveEmhp(absl::Span<const Point> points, const EmhpOptions& options) {
-  if (absl::Status s = ValidateEmhp(points, options); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(ValidateEmhp(points, options));
   if (points.size() <= options.exact_max_points) return HeldKarpEmhp(points, options);
   return HeuristicEmhp(points, options);
 }
 
 absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points, const EmhpOptions& options) {
   const auto started = std::chrono::steady_clock::now();
-  if (absl::Status s = ValidateEmhp(points, options); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(ValidateEmhp(points, options));
   const std::size_t m = points.size();
   if (m <= 3) return tour_internal::TinyEmhp(points, options);
   const bool timed = options.time_limit_seconds > 0.0;
@@ -158,7 +144,7 @@ absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points, const Emh
                      " kicks exceeds max_kicks (", options.max_kicks, ")"));
   }
   internal::InterruptPoller poller(options.interrupt, 1024);
-  if (absl::Status s = poller.Check(); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(poller.Check());
   tour_internal::Deadline deadline;
   if (timed) {
     deadline = tour_internal::Deadline(
@@ -178,15 +164,15 @@ absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points, const Emh
   search.Load(*initial);
   // A cheap 2-opt + Or-opt descent first, then Lin-Kernighan from every node.
   search.QueueAll();
-  if (absl::Status s = search.Optimize(false, poller, deadline); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(search.Optimize(false, poller, deadline));
   search.QueueAll();
-  if (absl::Status s = search.Optimize(true, poller, deadline); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(search.Optimize(true, poller, deadline));
 
   const std::size_t kicks =
       timed ? std::numeric_limits<std::size_t>::max() : static_cast<std::size_t>(planned);
   std::mt19937_64 rng(options.seed);
   for (std::size_t i = 0; i < kicks && !deadline.Expired(); ++i) {
-    if (absl::Status s = search.Kick(rng, poller, deadline); !s.ok()) return s;
+    EVASION_RETURN_IF_ERROR(search.Kick(rng, poller, deadline));
   }
   EmhpPath path = tour_internal::FinishEmhp(points, search.Path(), options, false);
   path.construction_length = PathLength(points, *initial);

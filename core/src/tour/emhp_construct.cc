@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "evasion/checks.h"
 #include "nanoflann.hpp"
 #include "tour/emhp_internal.h"
 
@@ -100,7 +101,7 @@ absl::StatusOr<std::vector<std::size_t>> GreedyPath(const std::vector<Point>& pt
   edges.erase(std::unique(edges.begin(), edges.end(),
                           [](const Edge& x, const Edge& y) { return x.a == y.a && x.b == y.b; }),
               edges.end());
-  if (absl::Status s = poller.Tick(edges.size()); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(poller.Tick(edges.size()));
 
   std::vector<std::array<std::size_t, 2>> adj(m, {kNone, kNone});
   std::vector<uint8_t> deg(m, 0);
@@ -165,7 +166,7 @@ absl::StatusOr<std::vector<std::size_t>> GreedyPath(const std::vector<Point>& pt
     return r != end_root || fragments_left == 1;
   };
   while (fragments_left > 0) {
-    if (absl::Status s = poller.Tick(64); !s.ok()) return s;
+    EVASION_RETURN_IF_ERROR(poller.Tick(64));
     const Point tail = pts[path.back()];
     const double q[2] = {tail.x, tail.y};
     std::size_t best = kNone;

@@ -6,6 +6,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "evasion/checks.h"
 #include "tour/emhp_internal.h"
 
 namespace evasion {
@@ -17,7 +18,7 @@ using tour_internal::TinyEmhp;
 using tour_internal::ValidateEmhp;
 
 absl::StatusOr<EmhpPath> HeldKarpEmhp(absl::Span<const Point> points, const EmhpOptions& options) {
-  if (absl::Status s = ValidateEmhp(points, options); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(ValidateEmhp(points, options));
   const std::size_t m = points.size();
   if (m > kHeldKarpMaxPoints) {
     return absl::ResourceExhaustedError(
@@ -41,7 +42,7 @@ absl::StatusOr<EmhpPath> HeldKarpEmhp(absl::Span<const Point> points, const Emhp
                   : r;
   internal::InterruptPoller poller(options.interrupt, 1 << 14);
   for (std::size_t mask = 1; mask <= full; ++mask) {
-    if (absl::Status s = poller.Tick(r * r); !s.ok()) return s;
+    EVASION_RETURN_IF_ERROR(poller.Tick(r * r));
     for (std::size_t j = 0; j < r; ++j) {
       if (!(mask >> j & 1)) continue;
       const double base = dp[mask * r + j];

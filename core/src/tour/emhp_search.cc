@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "evasion/checks.h"
 #include "tour/emhp_internal.h"
 
 namespace evasion::tour_internal {
@@ -336,7 +337,7 @@ bool PathSearch::LinKernighan(std::size_t t1) {
 
 absl::Status PathSearch::Optimize(bool lk, internal::InterruptPoller& poller, Deadline& deadline) {
   while (head_ < queue_.size()) {
-    if (absl::Status s = poller.Tick(); !s.ok()) return s;
+    EVASION_RETURN_IF_ERROR(poller.Tick());
     if (deadline.Expired()) return absl::OkStatus();
     const std::size_t t1 = queue_[head_++];
     queued_[t1] = 0;

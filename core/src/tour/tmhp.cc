@@ -5,6 +5,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "evasion/checks.h"
 #include "evasion/field_error.h"
 #include "evasion/tour.h"
 
@@ -12,10 +13,7 @@ namespace evasion {
 namespace {
 
 absl::Status ValidateSpeed(double v, const char* field) {
-  if (!std::isfinite(v) || !(v > 0.0) || !(v < 1.0)) {
-    return InvalidFieldError(field, absl::StrCat(field, " must be in (0, 1) (got ", v, ")"));
-  }
-  return absl::OkStatus();
+  return RequireInOpenRange(field, v, 0, 1);  // NaN and the infinities fail too
 }
 
 EmhpOptions ToEmhp(const TourOptions& options, double v) {
@@ -51,10 +49,10 @@ double TmhpTime(Point start, absl::Span<const Point> targets, absl::Span<const s
 
 absl::StatusOr<TmhpPath> SolveTmhp(Point start, absl::Span<const Point> targets, double v,
                                    const TourOptions& options) {
-  if (absl::Status s = ValidateSpeed(v, "v"); !s.ok()) return s;
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
-  if (absl::Status s = ValidatePoint(start, "start"); !s.ok()) return s;
-  if (absl::Status s = ValidatePoints(targets, "targets"); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(ValidateSpeed(v, "v"));
+  EVASION_RETURN_IF_ERROR(options.Validate());
+  EVASION_RETURN_IF_ERROR(ValidatePoint(start, "start"));
+  EVASION_RETURN_IF_ERROR(ValidatePoints(targets, "targets"));
   TmhpPath out;
   if (targets.empty()) {
     out.optimal = true;
@@ -116,13 +114,13 @@ absl::StatusOr<CaptureTourResult> ComputeCaptureTour(Point pursuer, absl::Span<c
   scenario.evaders.assign(evaders.begin(), evaders.end());
   scenario.u_min = u_min;
   scenario.u_max = u_max;
-  if (absl::Status s = scenario.Validate(); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(scenario.Validate());
   if (fast.size() != evaders.size()) {
     return InvalidFieldError(
         "fast", absl::StrCat("fast must have one entry per evader (got ", fast.size(), " for ",
                              evaders.size(), " evaders)"));
   }
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(options.Validate());
 
   std::vector<std::size_t> fast_idx, slow_idx;
   std::vector<Point> fast_pts, slow_pts;
