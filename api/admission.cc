@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "api/budget.h"
+#include "evasion/checks.h"
 
 namespace evasion::api {
 namespace {
@@ -140,10 +141,7 @@ absl::Status AdmitWire<v1::PlanCaptureRequest>(absl::string_view wire, const Lim
 
 absl::Status Admit(const v1::ComputeStrategyRequest& request, const Limits& limits) {
   const int n = request.evaders_size();
-  if (absl::Status s = CheckLimit("evaders", Count(n), limits.max_evaders, " per request");
-      !s.ok()) {
-    return s;
-  }
+  EVASION_RETURN_IF_ERROR(CheckLimit("evaders", Count(n), limits.max_evaders, " per request"));
   if (absl::Status s = Budget(
           BudgetOf(request), limits, "evaders", [n] { return EvadersField(n); },
           InterceptsRemedy(request));
@@ -156,20 +154,14 @@ absl::Status Admit(const v1::ComputeStrategyRequest& request, const Limits& limi
 
 absl::Status Admit(const v1::InterceptTimeRequest& request, const Limits& limits) {
   const int n = request.evaders_size();
-  if (absl::Status s = CheckLimit("evaders", Count(n), limits.max_evaders, " per request");
-      !s.ok()) {
-    return s;
-  }
+  EVASION_RETURN_IF_ERROR(CheckLimit("evaders", Count(n), limits.max_evaders, " per request"));
   return Budget(
       BudgetOf(request), limits, "evaders", [n] { return EvadersField(n); },
       InterceptsRemedy(request));
 }
 
 absl::Status Admit(const v1::UpperBoundRequest& request, const Limits& limits) {
-  if (absl::Status s = CheckLimit("n", request.n(), limits.max_bound_n, " for UpperBound");
-      !s.ok()) {
-    return s;
-  }
+  EVASION_RETURN_IF_ERROR(CheckLimit("n", request.n(), limits.max_bound_n, " for UpperBound"));
   if (request.curve_points() == 1 || (request.curve_points() != 0 && !request.include_curve())) {
     return absl::OkStatus();  // InvalidArgument in the handler
   }
@@ -185,10 +177,8 @@ absl::Status Admit(const v1::UpperBoundRequest& request, const Limits& limits) {
 
 absl::Status Admit(const v1::CaptureTourRequest& request, const Limits& limits) {
   const int n = request.evaders_size();
-  if (absl::Status s = CheckLimit("evaders", Count(n), limits.max_tour_points, " for CaptureTour");
-      !s.ok()) {
-    return s;
-  }
+  EVASION_RETURN_IF_ERROR(
+      CheckLimit("evaders", Count(n), limits.max_tour_points, " for CaptureTour"));
   return Budget(
       BudgetOf(request), limits, "evaders", [n] { return EvadersField(n); },
       InterceptsRemedy(request));
@@ -196,15 +186,10 @@ absl::Status Admit(const v1::CaptureTourRequest& request, const Limits& limits) 
 
 absl::Status Admit(const v1::PlanCaptureRequest& request, const Limits& limits) {
   const int n = request.evaders_size();
-  if (absl::Status s = CheckLimit("evaders", Count(n), limits.max_plan_evaders, " for PlanCapture");
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s = CheckLimit("pursuers", Count(request.pursuers_size()),
-                                  limits.max_plan_pursuers, " for PlanCapture");
-      !s.ok()) {
-    return s;
-  }
+  EVASION_RETURN_IF_ERROR(
+      CheckLimit("evaders", Count(n), limits.max_plan_evaders, " for PlanCapture"));
+  EVASION_RETURN_IF_ERROR(CheckLimit("pursuers", Count(request.pursuers_size()),
+                                     limits.max_plan_pursuers, " for PlanCapture"));
   return Budget(
       BudgetOf(request), limits, "evaders", [n] { return EvadersField(n); },
       "split the evaders across several calls");

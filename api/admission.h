@@ -8,7 +8,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
-#include "api/handlers.h"
+#include "api/limits.h"
 #include "evasion/v1/evasion.pb.h"
 
 namespace evasion::api {

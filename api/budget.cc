@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "absl/strings/str_cat.h"
-#include "api/handlers.h"
+#include "api/limits.h"
 #include "evasion/field_error.h"
 
 namespace evasion::api {

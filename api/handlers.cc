@@ -1,5 +1,5 @@
-// ComputeStrategy and InterceptTime handlers and Limits::Validate. UpperBound and
-// CaptureTour live in handlers_bound.cc.
+// ComputeStrategy and InterceptTime handlers. UpperBound and CaptureTour live in
+// handlers_bound.cc, PlanCapture in handlers_plan.cc, Limits in limits.cc.
 #include "api/handlers.h"
 
 #include <chrono>
@@ -11,69 +11,10 @@
 #include "api/admission.h"
 #include "api/budget.h"
 #include "api/convert.h"
+#include "evasion/checks.h"
 #include "evasion/field_error.h"
 
 namespace evasion::api {
-absl::Status CheckLimit(absl::string_view field, uint64_t value, uint64_t limit,
-                        absl::string_view context) {
-  if (value <= limit) return absl::OkStatus();
-  return FieldError(absl::StatusCode::kResourceExhausted, field,
-                    absl::StrCat(field, ": ", value, " exceeds the limit of ", limit, context));
-}
-
-absl::Status Limits::Validate() const {
-  if (max_evaders < 1) {
-    return InvalidFieldError("max_evaders",
-                             absl::StrCat("max_evaders must be >= 1 (got ", max_evaders, ")"));
-  }
-  StrategyOptions options;
-  options.max_exhaustive_n = max_exhaustive_n;
-  if (absl::Status s = options.Validate(); !s.ok()) return s;
-  if (max_sampling_work < 1) {
-    return InvalidFieldError(
-        "max_sampling_work",
-        absl::StrCat("max_sampling_work must be >= 1 (got ", max_sampling_work, ")"));
-  }
-  if (max_bound_n < 2) {
-    return InvalidFieldError("max_bound_n",
-                             absl::StrCat("max_bound_n must be >= 2 (got ", max_bound_n, ")"));
-  }
-  if (max_tour_points < 1) {
-    return InvalidFieldError("max_tour_points", absl::StrCat("max_tour_points must be >= 1 (got ",
-                                                             max_tour_points, ")"));
-  }
-  if (max_seq_grec_passes < 1) {
-    return InvalidFieldError(
-        "max_seq_grec_passes",
-        absl::StrCat("max_seq_grec_passes must be >= 1 (got ", max_seq_grec_passes, ")"));
-  }
-  if (max_response_bytes < 1024) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_response_bytes must be >= 1024 (got ", max_response_bytes, ")"));
-  }
-  if (max_call_memory_bytes < (uint64_t{1} << 20)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_call_memory_bytes must be >= 1 MiB (got ", max_call_memory_bytes, ")"));
-  }
-  if (max_plan_exact_evaders < 1 || max_plan_exact_evaders > 24) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "max_plan_exact_evaders must be in [1, 24] (got ", max_plan_exact_evaders, ")"));
-  }
-  if (max_plan_exact_evaders_multi < 1 || max_plan_exact_evaders_multi > 20) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_plan_exact_evaders_multi must be in [1, 20] (got ",
-                     max_plan_exact_evaders_multi, ")"));
-  }
-  if (max_plan_evaders < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_plan_evaders must be >= 1 (got ", max_plan_evaders, ")"));
-  }
-  if (max_plan_pursuers < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_plan_pursuers must be >= 1 (got ", max_plan_pursuers, ")"));
-  }
-  return absl::OkStatus();
-}
 
 absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
     const v1::ComputeStrategyRequest& request, const Limits& limits, const Interrupt& interrupt) {
@@ -84,7 +25,7 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
   // The server ran these when the call arrived (api/admission.h); the CLI has not.
-  if (absl::Status s = Admit(request, limits); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(Admit(request, limits));
   const bool with_intercepts = WantsIntercepts(request);
   if (request.seq_grec_max_passes() != 0) {
     options.seq_grec_max_passes = static_cast<int>(request.seq_grec_max_passes());
@@ -121,7 +62,7 @@ absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeR
                                                         const Limits& limits,
                                                         const Interrupt& interrupt) {
   v1::InterceptTimeResponse response;
-  if (absl::Status s = InterceptTime(request, limits, interrupt, &response); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(InterceptTime(request, limits, interrupt, &response));
   return response;
 }
 
@@ -129,7 +70,7 @@ absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits
                            const Interrupt& interrupt, v1::InterceptTimeResponse* response) {
   response->Clear();
   InterceptTimeResult result;
-  if (absl::Status s = InterceptTime(request, limits, interrupt, &result); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(InterceptTime(request, limits, interrupt, &result));
   ToProto(result, response);
   return absl::OkStatus();
 }
@@ -139,7 +80,7 @@ absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
-  if (absl::Status s = Admit(request, limits); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(Admit(request, limits));
   const bool with_intercepts = WantsIntercepts(request);
   absl::StatusOr<std::optional<SpeedRange>> range = SpeedRangeFromProto(request);
   if (!range.ok()) return range.status();
@@ -151,7 +92,7 @@ absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits
   if (!schedule.ok()) return schedule.status();
   // Evaluation is O(n) and does not poll; honour a deadline that has already passed.
   if (interrupt) {
-    if (absl::Status s = interrupt(); !s.ok()) return s;
+    EVASION_RETURN_IF_ERROR(interrupt());
   }
 
   result->schedule = *std::move(schedule);

@@ -11,6 +11,7 @@
 #include "api/budget.h"
 #include "api/convert.h"
 #include "api/handlers.h"
+#include "evasion/checks.h"
 #include "evasion/field_error.h"
 #include "evasion/tour.h"
 #include "evasion/upper_bound.h"
@@ -45,15 +46,10 @@ absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& r
                                                   const Limits& limits,
                                                   const Interrupt& interrupt) {
   const auto start = std::chrono::steady_clock::now();
-  if (absl::Status s = CheckLimit("n", request.n(), limits.max_bound_n, " for UpperBound");
-      !s.ok()) {
-    return s;
-  }
+  EVASION_RETURN_IF_ERROR(CheckLimit("n", request.n(), limits.max_bound_n, " for UpperBound"));
   // `area` is required unless both per-group areas are given.
-  if (!(request.has_area_max() && request.has_area_min()) &&
-      !(std::isfinite(request.area()) && request.area() > 0.0)) {
-    return InvalidFieldError(
-        "area", absl::StrCat("area must be finite and > 0 (got ", request.area(), ")"));
+  if (!(request.has_area_max() && request.has_area_min())) {
+    EVASION_RETURN_IF_ERROR(RequireFiniteAndGreater("area", request.area(), 0));
   }
   if (request.curve_points() != 0 && !request.include_curve()) {
     return InvalidFieldError(
@@ -65,7 +61,7 @@ absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& r
                              "curve_points must be 0 (every n_max) or >= 2 (got 1)");
   }
   // The response budget; the server ran this when the call arrived (api/admission.h).
-  if (absl::Status s = Admit(request, limits); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(Admit(request, limits));
   UpperBoundParams params;
   params.n = request.n();
   params.u_min = request.u_min();
@@ -84,7 +80,7 @@ absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& r
     result->curve.reserve(at.size());
     for (std::size_t i = 0; i < at.size(); ++i) {
       if (interrupt && (i & 0xffff) == 0) {
-        if (absl::Status s = interrupt(); !s.ok()) return s;
+        EVASION_RETURN_IF_ERROR(interrupt());
       }
       result->curve.push_back(EvaluateUpperBound(params, at[i]));
     }
@@ -111,12 +107,9 @@ absl::StatusOr<v1::CaptureTourResponse> CaptureTour(const v1::CaptureTourRequest
   const auto start = std::chrono::steady_clock::now();
   const int n = request.evaders_size();
   // The server ran these when the call arrived (api/admission.h); the CLI has not.
-  if (absl::Status s = Admit(request, limits); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(Admit(request, limits));
   const bool with_intercepts = WantsIntercepts(request);
-  if (request.max_passes() > kMaxKicksPerPoint) {
-    return InvalidFieldError("max_passes", absl::StrCat("max_passes must be <= ", kMaxKicksPerPoint,
-                                                        " (got ", request.max_passes(), ")"));
-  }
+  EVASION_RETURN_IF_ERROR(RequireAtMost("max_passes", request.max_passes(), kMaxKicksPerPoint));
 
   TourOptions options;
   if (request.max_passes() > 0) options.kicks_per_point = request.max_passes();

@@ -8,7 +8,7 @@
 #include "api/budget.h"
 #include "api/convert.h"
 #include "api/handlers.h"
-#include "api/json.h"
+#include "evasion/checks.h"
 #include "evasion/field_error.h"
 #include "evasion/plan.h"
 
@@ -51,7 +51,7 @@ absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(const v1::PlanCaptureRequest
   const auto start = std::chrono::steady_clock::now();
   // Empty pursuers or evaders are refused by PlanProblem::Validate, the one check.
   // The server ran these when the call arrived (api/admission.h); the CLI has not.
-  if (absl::Status s = Admit(request, limits); !s.ok()) return s;
+  EVASION_RETURN_IF_ERROR(Admit(request, limits));
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
   absl::StatusOr<PlanMethod> method = PlanMethodFromProto(request.method());

@@ -12,6 +12,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "evasion/checks.h"
 #include "evasion/testing/status_matchers.h"
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/message.h"
@@ -75,10 +76,7 @@ inline absl::Status CheckFiniteRec(const Message& message, const std::string& pr
         break;
       }
       case FieldDescriptor::CPPTYPE_MESSAGE:
-        if (absl::Status s = CheckFiniteRec(reflection->GetMessage(message, field), name);
-            !s.ok()) {
-          return s;
-        }
+        EVASION_RETURN_IF_ERROR(CheckFiniteRec(reflection->GetMessage(message, field), name));
         break;
       default:
         break;

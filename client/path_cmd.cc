@@ -14,7 +14,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
 #include "absl/strings/strip.h"
-#include "api/json.h"
+#include "api/json/object_writer.h"
 #include "client/table.h"
 #include "client/util.h"
 #include "evasion/tour.h"

@@ -8,7 +8,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
-#include "api/json.h"
+#include "api/json/object_writer.h"
 #include "grpc/support/log.h"
 #include "server/status_mapping.h"
 #include "spdlog/sinks/stdout_sinks.h"

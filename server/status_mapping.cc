@@ -1,6 +1,6 @@
 #include "server/status_mapping.h"
 
-#include "api/json.h"
+#include "api/json/object_writer.h"
 #include "evasion/field_error.h"
 #include "google/rpc/error_details.pb.h"
 #include "google/rpc/status.pb.h"
