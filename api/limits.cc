@@ -25,7 +25,8 @@ absl::Status Limits::Validate() const {
   EVASION_RETURN_IF_ERROR(RequireAtLeast("max_response_bytes", max_response_bytes, 1024));
   EVASION_RETURN_IF_ERROR(
       RequireAtLeast("max_call_memory_bytes", max_call_memory_bytes, uint64_t{1} << 20, "1 MiB"));
-  EVASION_RETURN_IF_ERROR(RequireInRange("max_plan_exact_evaders", max_plan_exact_evaders, 1u, 24u));
+  EVASION_RETURN_IF_ERROR(
+      RequireInRange("max_plan_exact_evaders", max_plan_exact_evaders, 1u, 24u));
   EVASION_RETURN_IF_ERROR(
       RequireInRange("max_plan_exact_evaders_multi", max_plan_exact_evaders_multi, 1u, 20u));
   EVASION_RETURN_IF_ERROR(RequireAtLeast("max_plan_evaders", max_plan_evaders, 1));

@@ -47,9 +47,9 @@ TEST(AppendDouble, PrintsAsProtobufsSimpleDtoa) {
 }
 
 TEST(AppendDouble, NonFiniteValuesAreLeftToTheCaller) {
-  for (double v : {std::numeric_limits<double>::infinity(),
-                   -std::numeric_limits<double>::infinity(),
-                   std::numeric_limits<double>::quiet_NaN()}) {
+  for (double v :
+       {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+        std::numeric_limits<double>::quiet_NaN()}) {
     std::string out = "x";
     EXPECT_FALSE(AppendDouble(&out, v));
     EXPECT_EQ(out, "x");

@@ -7,6 +7,21 @@ namespace evasion::api::json_internal {
 
 using google::protobuf::FieldDescriptor;
 
+namespace {
+
+// The Kind of each FieldDescriptor::CppType, by its number (strings, enums and messages
+// are refined in Fill).
+static_assert(FieldDescriptor::CPPTYPE_INT32 == 1 && FieldDescriptor::CPPTYPE_UINT64 == 4 &&
+              FieldDescriptor::CPPTYPE_DOUBLE == 5 && FieldDescriptor::CPPTYPE_BOOL == 7 &&
+              FieldDescriptor::CPPTYPE_MESSAGE == 10 && FieldDescriptor::MAX_CPPTYPE == 10);
+constexpr Kind kKindOfCppType[] = {
+    Kind::kDouble,  // (no CppType 0)
+    Kind::kInt32,  Kind::kInt64, Kind::kUInt32, Kind::kUInt64, Kind::kDouble,
+    Kind::kFloat,  Kind::kBool,  Kind::kEnum,   Kind::kString, Kind::kMessage,
+};
+
+}  // namespace
+
 const MessageTable* TableSet::Build(const google::protobuf::Descriptor* d) {
   auto it = tables_.find(d);
   if (it != tables_.end()) return it->second.get();
@@ -47,28 +62,8 @@ void TableSet::Fill(const FieldDescriptor* f, FieldTable* out) {
       f->containing_oneof() != nullptr && f->cpp_type() != FieldDescriptor::CPPTYPE_MESSAGE;
   out->real_oneof = f->real_containing_oneof();
   out->key = absl::StrCat("\"", f->name(), "\":");
+  out->kind = kKindOfCppType[f->cpp_type()];
   switch (f->cpp_type()) {
-    case FieldDescriptor::CPPTYPE_DOUBLE:
-      out->kind = Kind::kDouble;
-      break;
-    case FieldDescriptor::CPPTYPE_FLOAT:
-      out->kind = Kind::kFloat;
-      break;
-    case FieldDescriptor::CPPTYPE_INT32:
-      out->kind = Kind::kInt32;
-      break;
-    case FieldDescriptor::CPPTYPE_INT64:
-      out->kind = Kind::kInt64;
-      break;
-    case FieldDescriptor::CPPTYPE_UINT32:
-      out->kind = Kind::kUInt32;
-      break;
-    case FieldDescriptor::CPPTYPE_UINT64:
-      out->kind = Kind::kUInt64;
-      break;
-    case FieldDescriptor::CPPTYPE_BOOL:
-      out->kind = Kind::kBool;
-      break;
     case FieldDescriptor::CPPTYPE_STRING:
       out->kind = f->type() == FieldDescriptor::TYPE_BYTES ? Kind::kBytes : Kind::kString;
       break;
@@ -102,6 +97,8 @@ void TableSet::Fill(const FieldDescriptor* f, FieldTable* out) {
         out->well_known_name = f->message_type()->full_name();
       }
       out->message = Build(f->message_type());
+      break;
+    default:  // numbers and bools: kKindOfCppType's
       break;
   }
 }

@@ -53,7 +53,7 @@ struct FieldTable {
   // fields, by number, when set. (A message in a oneof keeps its place.)
   bool appended = false;
   const google::protobuf::OneofDescriptor* real_oneof = nullptr;
-  std::string key;                       // "name": as printed
+  std::string key;                        // "name": as printed
   const MessageTable* message = nullptr;  // kMessage: the table of its type
   // kMessage of a google.protobuf.* type: that type's full name (the reader rejects it).
   std::string well_known_name;
@@ -65,7 +65,7 @@ struct FieldTable {
 
 struct MessageTable {
   const google::protobuf::Descriptor* descriptor = nullptr;
-  bool well_known = false;        // a google.protobuf well-known type: left to protobuf
+  bool well_known = false;         // a google.protobuf well-known type: left to protobuf
   std::vector<FieldTable> fields;  // declaration order
   // protobuf's printing order: the fields in declaration order except the `appended`
   // ones, then (from first_oneof on) those by field number, printed when set.
@@ -134,7 +134,7 @@ class TableCache {
 
   std::atomic<const MessageTable*> slots_[kSlots] = {};
   std::mutex mu_;
-  TableSet set_;                // guarded by mu_
+  TableSet set_;               // guarded by mu_
   std::size_t published_ = 0;  // guarded by mu_
 };
 

@@ -3,11 +3,6 @@
 // checked through the reader and the printer against protobuf.
 
 #include <atomic>
-#include <charconv>
-#include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -17,7 +12,6 @@
 #include "api/json.h"
 #include "api/json/json_test_util.h"
 #include "api/test_util.h"
-#include "evasion/field_error.h"
 #include "evasion/v1/evasion.pb.h"
 #include "gmock/gmock.h"
 #include "google/protobuf/descriptor.h"
@@ -31,12 +25,10 @@
 namespace evasion::api {
 namespace {
 
-using ::evasion::api::testing::AwkwardDouble;
 using ::evasion::api::testing::FillRandomly;
 using ::evasion::api::testing::PositiveZeros;
 using ::evasion::testing::StatusIs;
 using ::testing::HasSubstr;
-using ::testing::Not;
 
 // A schema outside the generated pool with every kind of field the printer and the reader
 // know (and the kinds they leave to protobuf): the tables of such types are built for the
@@ -308,7 +300,6 @@ TEST(ToJson, TablesAreSharedSafelyByConcurrentCallers) {
   EXPECT_EQ(mismatches.load(), 0);
   EXPECT_GT(cases.size(), 30u);
 }
-
 
 }  // namespace
 }  // namespace evasion::api

@@ -48,7 +48,8 @@ inline double AwkwardDouble(std::mt19937_64& rng) {
 // awkward values: doubles of every magnitude, 64-bit integers, enum names and unknown
 // enum numbers, plain strings and, with `escapes`, strings protobuf must escape; fields
 // with presence and sub-messages sometimes unset, repeated fields of 0 to 4 elements.
-inline void FillRandomly(google::protobuf::Message* m, std::mt19937_64& rng, bool escapes, int depth = 0) {
+inline void FillRandomly(google::protobuf::Message* m, std::mt19937_64& rng, bool escapes,
+                         int depth = 0) {
   const google::protobuf::Descriptor* d = m->GetDescriptor();
   const google::protobuf::Reflection* r = m->GetReflection();
   using F = google::protobuf::FieldDescriptor;

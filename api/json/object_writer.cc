@@ -66,21 +66,21 @@ JsonObject& JsonObject::Add(std::string_view key, bool value) {
 }
 
 JsonObject& JsonObject::AddDouble(std::string_view key, double value, int digits) {
-  Key(key);
-  if (std::isfinite(value)) {
-    absl::StrAppendFormat(&out_, "%.*g", digits, value);
-  } else {
-    out_ += "null";
-  }
-  return *this;
+  return AddNumber(key, value, digits, /*fixed=*/false);
 }
 
 JsonObject& JsonObject::AddFixed(std::string_view key, double value, int decimals) {
+  return AddNumber(key, value, decimals, /*fixed=*/true);
+}
+
+JsonObject& JsonObject::AddNumber(std::string_view key, double value, int precision, bool fixed) {
   Key(key);
-  if (std::isfinite(value)) {
-    absl::StrAppendFormat(&out_, "%.*f", decimals, value);
-  } else {
+  if (!std::isfinite(value)) {
     out_ += "null";
+  } else if (fixed) {
+    absl::StrAppendFormat(&out_, "%.*f", precision, value);
+  } else {
+    absl::StrAppendFormat(&out_, "%.*g", precision, value);
   }
   return *this;
 }

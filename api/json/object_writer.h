@@ -55,6 +55,8 @@ class JsonObject {
 
  private:
   void Key(std::string_view key);
+  // `value` as %.<precision>f (`fixed`) or %.<precision>g; null when not finite.
+  JsonObject& AddNumber(std::string_view key, double value, int precision, bool fixed);
   Style style_;
   std::string out_ = "{";
   bool first_ = true;

@@ -17,7 +17,8 @@ TEST(JsonObject, WritesTheThreeStyles) {
   };
   EXPECT_EQ(fill(JsonObject::Style::kSpaced), R"({"code": "X", "n": -3, "ok": true})");
   EXPECT_EQ(fill(JsonObject::Style::kCompact), R"({"code":"X","n":-3,"ok":true})");
-  EXPECT_EQ(fill(JsonObject::Style::kPretty), "{\n  \"code\": \"X\",\n  \"n\": -3,\n  \"ok\": true\n}");
+  EXPECT_EQ(fill(JsonObject::Style::kPretty),
+            "{\n  \"code\": \"X\",\n  \"n\": -3,\n  \"ok\": true\n}");
   EXPECT_EQ(JsonObject().Finish(), "{}");
   EXPECT_EQ(JsonObject(JsonObject::Style::kPretty).Finish(), "{}");
 }

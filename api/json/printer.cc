@@ -44,13 +44,14 @@ bool AppendPlainString(std::string* out, const std::string& s) {
 bool AppendMessage(std::string* out, const Message& m, const MessageTable& table, int depth);
 
 template <class Int>
-void AppendInteger(std::string* out, Int v, bool quoted) {
+bool AppendInteger(std::string* out, Int v, bool quoted) {
   char buf[24];
   char* p = buf;
   if (quoted) *p++ = '"';
   p = std::to_chars(p, buf + sizeof(buf), v).ptr;
   if (quoted) *p++ = '"';
   out->append(buf, p);
+  return true;
 }
 
 // Element `index` of repeated `f.field` in `m` (whose reflection is `r`), or singular
@@ -63,17 +64,14 @@ bool AppendValue(std::string* out, const Message& m, const Reflection* r, const 
     case Kind::kDouble:
       return AppendDouble(out, rep ? r->GetRepeatedDouble(m, d, index) : r->GetDouble(m, d));
     case Kind::kUInt32:
-      AppendInteger(out, rep ? r->GetRepeatedUInt32(m, d, index) : r->GetUInt32(m, d), false);
-      return true;
+      return AppendInteger(out, rep ? r->GetRepeatedUInt32(m, d, index) : r->GetUInt32(m, d),
+                           false);
     case Kind::kInt32:
-      AppendInteger(out, rep ? r->GetRepeatedInt32(m, d, index) : r->GetInt32(m, d), false);
-      return true;
+      return AppendInteger(out, rep ? r->GetRepeatedInt32(m, d, index) : r->GetInt32(m, d), false);
     case Kind::kUInt64:
-      AppendInteger(out, rep ? r->GetRepeatedUInt64(m, d, index) : r->GetUInt64(m, d), true);
-      return true;
+      return AppendInteger(out, rep ? r->GetRepeatedUInt64(m, d, index) : r->GetUInt64(m, d), true);
     case Kind::kInt64:
-      AppendInteger(out, rep ? r->GetRepeatedInt64(m, d, index) : r->GetInt64(m, d), true);
-      return true;
+      return AppendInteger(out, rep ? r->GetRepeatedInt64(m, d, index) : r->GetInt64(m, d), true);
     case Kind::kBool:
       out->append((rep ? r->GetRepeatedBool(m, d, index) : r->GetBool(m, d)) ? "true" : "false");
       return true;
@@ -157,7 +155,8 @@ bool PrintJson(const google::protobuf::Message& message, const MessageTable& tab
   // One allocation for the usual answer: the longest text of this type so far.
   out->reserve(table.size_hint.load(std::memory_order_relaxed));
   if (!AppendMessage(out, message, table, 0)) return false;
-  if (out->size() > table.size_hint.load(std::memory_order_relaxed) && out->size() <= kMaxSizeHint) {
+  if (out->size() > table.size_hint.load(std::memory_order_relaxed) &&
+      out->size() <= kMaxSizeHint) {
     table.size_hint.store(out->size(), std::memory_order_relaxed);
   }
   return true;

@@ -2,30 +2,21 @@
 // printed, and the same text as protobuf's own printer on seeded random messages of every
 // response type.
 
-#include <atomic>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <random>
 #include <string>
-#include <thread>
-#include <vector>
 
 #include "api/json.h"
 #include "api/json/json_test_util.h"
 #include "api/test_util.h"
-#include "evasion/field_error.h"
 #include "evasion/v1/evasion.pb.h"
 #include "gmock/gmock.h"
 #include "google/protobuf/descriptor.h"
-#include "google/protobuf/descriptor.pb.h"
-#include "google/protobuf/dynamic_message.h"
 #include "google/protobuf/message.h"
-#include "google/protobuf/text_format.h"
-#include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
 
 namespace evasion::api {
@@ -34,7 +25,6 @@ namespace {
 using ::evasion::api::testing::AwkwardDouble;
 using ::evasion::api::testing::DoublesOfEveryKind;
 using ::evasion::api::testing::FillRandomly;
-using ::evasion::api::testing::PositiveZeros;
 using ::evasion::testing::StatusIs;
 using ::testing::HasSubstr;
 using ::testing::Not;

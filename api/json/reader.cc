@@ -17,9 +17,9 @@
 #include "absl/strings/string_view.h"
 #include "api/json/object_writer.h"
 #include "api/shorten.h"
+#include "evasion/checks.h"
 #include "evasion/field_error.h"
 #include "google/protobuf/descriptor.h"
-#include "evasion/checks.h"
 
 namespace evasion::api::json_internal {
 namespace {

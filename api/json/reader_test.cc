@@ -2,17 +2,9 @@
 // NaN/Infinity, the proto3 mapping's number and enum forms, error paths, and agreement
 // with protobuf's own parser on everything it accepts.
 
-#include <atomic>
-#include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <limits>
-#include <memory>
 #include <random>
 #include <string>
-#include <thread>
-#include <vector>
 
 #include "api/handlers.h"
 #include "api/json.h"
@@ -21,11 +13,6 @@
 #include "evasion/field_error.h"
 #include "evasion/v1/evasion.pb.h"
 #include "gmock/gmock.h"
-#include "google/protobuf/descriptor.h"
-#include "google/protobuf/descriptor.pb.h"
-#include "google/protobuf/dynamic_message.h"
-#include "google/protobuf/message.h"
-#include "google/protobuf/text_format.h"
 #include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
 
@@ -33,7 +20,6 @@ namespace evasion::api {
 namespace {
 
 using ::evasion::api::testing::AwkwardDouble;
-using ::evasion::api::testing::FillRandomly;
 using ::evasion::api::testing::PositiveZeros;
 using ::evasion::testing::StatusIs;
 using ::testing::HasSubstr;

@@ -9,7 +9,8 @@ namespace checks_internal {
 
 absl::Status Violation(absl::string_view field, absl::string_view requirement,
                        absl::string_view value) {
-  return InvalidFieldError(field, absl::StrCat(field, " must be ", requirement, " (got ", value, ")"));
+  return InvalidFieldError(field,
+                           absl::StrCat(field, " must be ", requirement, " (got ", value, ")"));
 }
 
 }  // namespace checks_internal

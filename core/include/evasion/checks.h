@@ -18,11 +18,11 @@
 
 // Evaluates `expr` (an absl::Status) once and returns it from the enclosing function
 // (which returns absl::Status or absl::StatusOr<T>) when it is not OK.
-#define EVASION_RETURN_IF_ERROR(expr)                                         \
-  do {                                                                        \
-    if (::absl::Status evasion_status_ = (expr); !evasion_status_.ok()) {     \
-      return evasion_status_;                                                 \
-    }                                                                         \
+#define EVASION_RETURN_IF_ERROR(expr)                                     \
+  do {                                                                    \
+    if (::absl::Status evasion_status_ = (expr); !evasion_status_.ok()) { \
+      return evasion_status_;                                             \
+    }                                                                     \
   } while (false)
 
 namespace evasion {
@@ -96,7 +96,8 @@ absl::Status RequireLess(absl::string_view field, T value, B max) {
 template <class T, class L, class H>
 absl::Status RequireInRange(absl::string_view field, T value, L lo, H hi,
                             absl::string_view shown_range = {}) {
-  if (!checks_internal::Less(value, lo) && !checks_internal::Less(hi, value) && !checks_internal::IsNaN(value)) {
+  if (!checks_internal::Less(value, lo) && !checks_internal::Less(hi, value) &&
+      !checks_internal::IsNaN(value)) {
     return absl::OkStatus();
   }
   return checks_internal::Violation(
