@@ -214,7 +214,7 @@ TEST(CaptureTourHandler, RejectsBadTimeLimits) {
     r.set_time_limit_seconds(bad);
     EXPECT_THAT(CaptureTour(r, Limits{}),
                 StatusIs(absl::StatusCode::kInvalidArgument,
-                         HasSubstr("time_limit_seconds must be finite and in [0, 86400]")))
+                         HasSubstr("time_limit_seconds must be in [0, 86400]")))
         << bad;
     EXPECT_THAT(CaptureTour(r, Limits{}), HasErrorField("time_limit_seconds")) << bad;
   }

@@ -495,7 +495,7 @@ TEST_F(ServerTest, UpperBoundAndCaptureTourAreTheSameInProcessAndRemote) {
   const Result untimed = local;
   local = RunCli(dir_, "capture-tour --time-limit -1 --input " + tour);
   remote = RunCli(dir_, "capture-tour --time-limit -1 --server " + target_ + " --input " + tour);
-  ExpectOneLineError(local, 2, "time_limit_seconds must be finite and in [0, 86400] (got -1)");
+  ExpectOneLineError(local, 2, "time_limit_seconds must be in [0, 86400] (got -1)");
   EXPECT_EQ(local.err, remote.err);
   EXPECT_EQ(local.code, remote.code);
   const Result timed = RunCli(dir_, "capture-tour --time-limit 0.5 --input " + tour);

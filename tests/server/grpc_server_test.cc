@@ -171,8 +171,7 @@ TEST_F(GrpcServerTest, CaptureTourTimeLimitReachesTheHandler) {
   v1::CaptureTourResponse response;
   grpc::Status s = Call(&v1::EvasionService::Stub::CaptureTour, request, &response);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(s.error_message(),
-              HasSubstr("time_limit_seconds must be finite and in [0, 86400] (got 86401)"));
+  EXPECT_THAT(s.error_message(), HasSubstr("time_limit_seconds must be in [0, 86400] (got 86401)"));
   request.set_time_limit_seconds(0.5);  // 9 evaders: both groups exact, the budget unused
   s = Call(&v1::EvasionService::Stub::CaptureTour, request, &response);
   ASSERT_TRUE(s.ok()) << s.error_message();

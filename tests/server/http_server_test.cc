@@ -123,7 +123,7 @@ TEST_F(HttpServerTest, BadValueIs400NamingTheField) {
   res = Post("/v1/capture-tour", json);
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 400);
-  EXPECT_THAT(res->body, HasSubstr("time_limit_seconds must be finite and in [0, 86400] (got -2)"));
+  EXPECT_THAT(res->body, HasSubstr("time_limit_seconds must be in [0, 86400] (got -2)"));
   EXPECT_THAT(res->body, HasSubstr("\"field\": \"time_limit_seconds\""));
 }
 
