@@ -23,7 +23,7 @@ add_custom_command(
   COMMENT "Embedding the OpenAPI description into evasion-server"
   VERBATIM)
 
-# Library for the in-process tests in tests/server; the binary only adds main.cc.
+# Library for the in-process unit tests below; the binary only adds main.cc.
 add_library(evasion_server_lib
   compute_pool.cc
   dispatch.cc
@@ -66,3 +66,26 @@ target_compile_definitions(evasion_server_lib PRIVATE
 
 add_executable(evasion-server main.cc)
 target_link_libraries(evasion-server PRIVATE evasion_server_lib evasion_warnings)
+
+if(EVASION_BUILD_TESTS)
+  # In-process tests beside the code they test (EvasionServer on free loopback ports).
+  evasion_test(status_mapping_test status_mapping_test.cc evasion_server_lib)
+  evasion_test(interrupt_test interrupt_test.cc evasion_server_lib)
+  evasion_test(listener_check_test listener_check_test.cc evasion_server_lib)
+  evasion_test(grpc_server_test grpc_server_test.cc evasion_server_lib)
+  evasion_test(http_server_test http_server_test.cc evasion_server_lib OpenSSL::SSL)
+  evasion_test(options_test options_test.cc evasion_server_lib)
+  evasion_test(memory_release_test memory_release_test.cc evasion_server_lib)
+  evasion_test(auth_test auth_test.cc evasion_server_lib)
+  evasion_test(http_security_test http_security_test.cc evasion_server_lib OpenSSL::SSL)
+  evasion_test(openapi_test openapi_test.cc evasion_server_lib)
+  # docs/openapi.json is the generated OpenAPI description (proto/CMakeLists.txt), not stale.
+  add_test(NAME openapi_committed
+    COMMAND ${CMAKE_COMMAND} -DCOMMITTED=${PROJECT_SOURCE_DIR}/docs/openapi.json
+      -DGENERATED=${EVASION_OPENAPI_JSON} -P ${CMAKE_CURRENT_SOURCE_DIR}/openapi_committed.cmake)
+  # The embedded bytes are the files of web/, with their content types and security headers
+  # (the same through the real server's HTTP port: tests/web/serving_test.py).
+  evasion_test(web_assets_test web_assets_test.cc evasion_web_assets)
+  target_compile_definitions(web_assets_test PRIVATE
+    EVASION_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
+endif()

@@ -1,6 +1,6 @@
-# Cross-cutting and end-to-end tests; each owner adds a subdirectory.
+# Cross-cutting and end-to-end tests against the real binaries; each owner adds a
+# subdirectory. Unit tests live beside their code (core/, api/, client/, server/).
 add_subdirectory(cli)
-add_subdirectory(server)
 add_subdirectory(e2e)
 add_subdirectory(reflection)
 add_subdirectory(node)

@@ -1,13 +1,8 @@
-# The web playground (web/, served by evasion-server at GET /).
-# web_assets_test: the embedded bytes are the files of web/, with their content types and
-# security headers. e2e_web_serving: the same through the real server's HTTP port, and the
-# API's 404/405 answers kept. e2e_web_playground: the page in Debian's headless Chromium (selenium +
-# chromedriver) against the real server; exit code 77 (ctest: skipped) only when Chromium
-# cannot start on the machine.
-evasion_test(web_assets_test web_assets_test.cc evasion_web_assets)
-target_compile_definitions(web_assets_test PRIVATE
-  EVASION_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
-
+# The web playground (web/, served by evasion-server at GET /). The embedded bytes are
+# checked in-process by server/web_assets_test.cc. e2e_web_serving: the same through the real
+# server's HTTP port, and the API's 404/405 answers kept. e2e_web_playground: the page in
+# Debian's headless Chromium (selenium + chromedriver) against the real server; exit code 77
+# (ctest: skipped) only when Chromium cannot start on the machine.
 find_program(EVASION_WEB_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT EVASION_WEB_PYTHON3)
   message(WARNING "tests/web: /usr/bin/python3 not found; browser test not registered")

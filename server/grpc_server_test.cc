@@ -16,7 +16,7 @@
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/support/error_details.h"
 #include "gtest/gtest.h"
-#include "server_test_util.h"
+#include "server/server_test_util.h"
 
 namespace evasion::server {
 namespace {

@@ -9,8 +9,8 @@
 #include "api/json.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "http_test_client.h"
-#include "server_test_util.h"
+#include "server/http_test_client.h"
+#include "server/server_test_util.h"
 
 namespace evasion::server {
 namespace {

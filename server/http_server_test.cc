@@ -7,8 +7,8 @@
 #include "gmock/gmock.h"
 #include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
-#include "http_test_client.h"
-#include "server_test_util.h"
+#include "server/http_test_client.h"
+#include "server/server_test_util.h"
 
 namespace evasion::server {
 namespace {
