@@ -5,6 +5,9 @@ add_library(evasion_cli_lib STATIC
   generate.cc
   path_cmd.cc
   render.cc
+  render_experiments.cc
+  render_figure.cc
+  svg.cc
   table.cc
   util.cc)
 target_include_directories(evasion_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -13,7 +16,7 @@ target_link_libraries(evasion_cli_lib
     absl::status absl::statusor absl::strings absl::str_format
   PRIVATE evasion_warnings)
 
-add_executable(evasion main.cc experiment_cmd.cc)
+add_executable(evasion main.cc experiment_cmd.cc experiment_plan.cc)
 target_link_libraries(evasion PRIVATE evasion_cli_lib evasion_warnings)
 set_target_properties(evasion PROPERTIES OUTPUT_NAME evasion)
 

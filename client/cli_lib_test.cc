@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/string_view.h"
 #include "api/handlers.h"
 #include "client/generate.h"
 #include "client/render.h"
@@ -153,6 +155,31 @@ TEST(Table, HasOneRowPerInterceptAndTheTotals) {
   EXPECT_THAT(t, HasSubstr("algorithm_used   EXACT"));
   EXPECT_THAT(t, HasSubstr(Num(r.intercepts(0).point().y())));
   EXPECT_THAT(t, HasSubstr(Num(r.intercepts(0).time())));
+}
+
+TEST(CsvTable, WritesTheColumnsThenOneLinePerRowWithItsFieldsInOrder) {
+  CsvTable csv("n,name,ratio");
+  EXPECT_EQ(csv.text(), "n,name,ratio\n");
+  csv.Row(3, "seq_grec", 0.25);
+  csv.Row(uint32_t{40}, std::string("tie"), absl::string_view("1e-9"));
+  csv.Row("a,b,c");  // a pre-joined row, as `experiment merge` copies a shard's lines
+  EXPECT_EQ(csv.text(), "n,name,ratio\n3,seq_grec,0.25\n40,tie,1e-9\na,b,c\n");
+}
+
+TEST(CsvTable, SimsCsvHasAsManyFieldsInEveryRowAsColumns) {
+  SimsRow row;
+  row.n = 5;
+  row.seq_grec = {1.5, 0.25};
+  ExperimentOptions o;
+  const std::string text = SimsCsv({row, row}, o);
+  std::vector<std::string> lines = absl::StrSplit(text, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 3u);
+  const auto fields = [](const std::string& line) {
+    return std::count(line.begin(), line.end(), ',') + 1;
+  };
+  EXPECT_EQ(fields(lines[1]), fields(lines[0]));
+  EXPECT_EQ(fields(lines[2]), fields(lines[0]));
+  EXPECT_THAT(lines[1], ::testing::StartsWith("5,0,0,0,0,1.5,0.25,"));
 }
 
 TEST(Render, DrawsOneMarkerPerEvaderAndAManhattanPath) {

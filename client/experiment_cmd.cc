@@ -22,6 +22,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
 #include "absl/strings/strip.h"
+#include "client/experiment_flags.h"
 #include "client/render.h"
 #include "client/util.h"
 #include "evasion/experiments.h"
@@ -31,25 +32,54 @@
 #include "evasion/upper_bound.h"
 
 namespace evasion::cli {
-namespace {
 
-struct Flags {
-  ExperimentOptions options;
-  double area = 0.0;                  // overrides side when > 0
-  std::string pursuit = "manhattan";  // sims: --pursuit
-  std::string out_dir = ".";
-  std::vector<std::size_t> tsp_m{1000, 10000, 100000};
-  std::string shard;  // "I/N"; empty: the whole sweep
-  // experiment plan
-  std::vector<std::size_t> plan_n{5, 10, 20, 50, 100};
-  std::vector<double> plan_spreads{0.05, 0.1, 0.2, 0.4};
-  std::vector<std::size_t> quality_n{9, 10, 11, 12};
-  std::size_t plan_trials = 10;
-  // experiment crossover
-  std::vector<std::string> speeds{"0.01:0.99", "0.1:0.9", "0.2:0.8", "0.5:0.9",
-                                  "0.1:0.5",   "0.4:0.6", "0.2:0.3", "0.05:0.1"};
-  std::vector<double> sides{10.0};
-};
+// "\r[#####.....]  45% (450/1000)" on a terminal; nothing otherwise.
+Progress MakeProgress(const char* label) {
+  if (!isatty(fileno(stderr))) return nullptr;
+  return [label](std::size_t done, std::size_t total) {
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(kWidth * done / std::max<std::size_t>(total, 1));
+    std::fprintf(stderr, "\r%s [%s%s] %3d%% (%zu/%zu)", label, std::string(filled, '#').c_str(),
+                 std::string(kWidth - filled, '.').c_str(),
+                 static_cast<int>(100 * done / std::max<std::size_t>(total, 1)), done, total);
+    if (done == total) std::fputc('\n', stderr);
+    std::fflush(stderr);
+  };
+}
+
+absl::Status Prepare(Flags& f) {
+  if (f.pursuit == "manhattan") {
+    f.options.pursuit = Pursuit::kManhattan;
+  } else if (f.pursuit == "euclidean") {
+    f.options.pursuit = Pursuit::kEuclidean;
+  } else {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--pursuit must be one of manhattan, euclidean (got '", f.pursuit, "')"));
+  }
+  if (f.area != 0.0) {
+    if (!std::isfinite(f.area) || !(f.area > 0.0)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--area must be finite and > 0 (got ", f.area, ")"));
+    }
+    f.options.side = std::sqrt(f.area);
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(f.out_dir, ec);
+  if (ec) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--out-dir: cannot create ", f.out_dir, ": ", ec.message()));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status Write(const Flags& f, const std::string& name, const std::string& contents) {
+  const std::string path = (std::filesystem::path(f.out_dir) / name).string();
+  if (absl::Status s = WriteOutput(path, contents); !s.ok()) return s;
+  std::printf("wrote %s\n", path.c_str());
+  return absl::OkStatus();
+}
+
+namespace {
 
 // ---- Shards (`--shard I/N` and `experiment merge`) -------------------------------------
 // A shard file is "<kind>.shard-I-of-N.csv": one header line
@@ -57,8 +87,6 @@ struct Flags {
 // then the shard's raw trials (sims, upperbound) or finished rows (tsp), with numbers in
 // %.17g so they read back bit for bit. `merge` checks that the files are shards 0..N-1 of
 // one sweep and writes what the unsharded run writes.
-
-absl::Status Write(const Flags& f, const std::string& name, const std::string& contents);
 
 std::string Exact(double v) { return absl::StrFormat("%.17g", v); }
 
@@ -206,52 +234,6 @@ absl::StatusOr<std::vector<absl::string_view>> CsvFields(absl::string_view line,
   return v;
 }
 
-// "\r[#####.....]  45% (450/1000)" on a terminal; nothing otherwise.
-Progress MakeProgress(const char* label) {
-  if (!isatty(fileno(stderr))) return nullptr;
-  return [label](std::size_t done, std::size_t total) {
-    constexpr int kWidth = 30;
-    const int filled = static_cast<int>(kWidth * done / std::max<std::size_t>(total, 1));
-    std::fprintf(stderr, "\r%s [%s%s] %3d%% (%zu/%zu)", label, std::string(filled, '#').c_str(),
-                 std::string(kWidth - filled, '.').c_str(),
-                 static_cast<int>(100 * done / std::max<std::size_t>(total, 1)), done, total);
-    if (done == total) std::fputc('\n', stderr);
-    std::fflush(stderr);
-  };
-}
-
-absl::Status Prepare(Flags& f) {
-  if (f.pursuit == "manhattan") {
-    f.options.pursuit = Pursuit::kManhattan;
-  } else if (f.pursuit == "euclidean") {
-    f.options.pursuit = Pursuit::kEuclidean;
-  } else {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--pursuit must be one of manhattan, euclidean (got '", f.pursuit, "')"));
-  }
-  if (f.area != 0.0) {
-    if (!std::isfinite(f.area) || !(f.area > 0.0)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("--area must be finite and > 0 (got ", f.area, ")"));
-    }
-    f.options.side = std::sqrt(f.area);
-  }
-  std::error_code ec;
-  std::filesystem::create_directories(f.out_dir, ec);
-  if (ec) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--out-dir: cannot create ", f.out_dir, ": ", ec.message()));
-  }
-  return absl::OkStatus();
-}
-
-absl::Status Write(const Flags& f, const std::string& name, const std::string& contents) {
-  const std::string path = (std::filesystem::path(f.out_dir) / name).string();
-  if (absl::Status s = WriteOutput(path, contents); !s.ok()) return s;
-  std::printf("wrote %s\n", path.c_str());
-  return absl::OkStatus();
-}
-
 void AddCommon(CLI::App* cmd, Flags& f) {
   ExperimentOptions& o = f.options;
   cmd->add_option("--trials", o.trials, "Monte Carlo trials per n")->capture_default_str();
@@ -292,13 +274,12 @@ void RunSims(Flags& f) {
   absl::StatusOr<std::vector<SimsTrial>> trials = RunSimsTrials(f.options, *shard);
   ThrowIfError(trials.status());
   if (!f.shard.empty()) {
-    std::string body = "n,trial,seq_grec,random_sampling,greedy,exact,samples\n";
+    CsvTable body("n,trial,seq_grec,random_sampling,greedy,exact,samples");
     for (const SimsTrial& t : *trials) {
-      absl::StrAppend(&body, t.n, ",", t.trial, ",", Exact(t.seq_grec), ",",
-                      Exact(t.random_sampling), ",", Exact(t.greedy), ",", Exact(t.exact), ",",
-                      t.samples, "\n");
+      body.Row(t.n, t.trial, Exact(t.seq_grec), Exact(t.random_sampling), Exact(t.greedy),
+               Exact(t.exact), t.samples);
     }
-    ThrowIfError(WriteShard(f, "sims", *shard, body));
+    ThrowIfError(WriteShard(f, "sims", *shard, body.text()));
     return;
   }
   absl::StatusOr<std::vector<SimsRow>> rows = SummariseSims(f.options, *std::move(trials));
@@ -314,14 +295,13 @@ void RunUpperBound(Flags& f) {
   absl::StatusOr<std::vector<UpperBoundTrial>> trials = RunUpperBoundTrials(f.options, *shard);
   ThrowIfError(trials.status());
   if (!f.shard.empty()) {
-    std::string body =
-        "n,trial,n_max_random,random_nmax,at_star,at_argmax,max_rel_sim_gap,instance_bound\n";
+    CsvTable body(
+        "n,trial,n_max_random,random_nmax,at_star,at_argmax,max_rel_sim_gap,instance_bound");
     for (const UpperBoundTrial& t : *trials) {
-      absl::StrAppend(&body, t.n, ",", t.trial, ",", t.n_max_random, ",", Exact(t.random_nmax), ",",
-                      Exact(t.at_star), ",", Exact(t.at_argmax), ",", Exact(t.max_rel_sim_gap), ",",
-                      Exact(t.instance_bound), "\n");
+      body.Row(t.n, t.trial, t.n_max_random, Exact(t.random_nmax), Exact(t.at_star),
+               Exact(t.at_argmax), Exact(t.max_rel_sim_gap), Exact(t.instance_bound));
     }
-    ThrowIfError(WriteShard(f, "upperbound", *shard, body));
+    ThrowIfError(WriteShard(f, "upperbound", *shard, body.text()));
     return;
   }
   absl::StatusOr<std::vector<UpperBoundRow>> rows =
@@ -375,9 +355,9 @@ void RunCrossover(Flags& f) {
   ThrowIfError(Write(f, "crossover.svg", CrossoverSvg(cells, f.options)));
 }
 
-constexpr char kTspHeader[] =
+constexpr char kTspColumns[] =
     "m,kicks_per_point,greedy_per_sqrt_mA,final_per_sqrt_mA,seconds,improving_moves,kicks,"
-    "lemma41_bound_per_sqrt_mA\n";
+    "lemma41_bound_per_sqrt_mA";
 
 // EMHP quality and time on uniform points in the unit square (A = 1), free end, beside
 // Lemma 4.1's bound sqrt(2 l h m) + h + 2.5 l (l = h = 1; EmhpLengthBound). A shard
@@ -386,7 +366,7 @@ void RunTsp(Flags& f) {
   ThrowIfError(Prepare(f));
   const absl::StatusOr<Shard> shard = ShardOf(f);
   ThrowIfError(shard.status());
-  std::string csv = f.shard.empty() ? kTspHeader : absl::StrCat("index,", kTspHeader);
+  CsvTable csv(f.shard.empty() ? kTspColumns : absl::StrCat("index,", kTspColumns));
   const Progress progress = MakeProgress("tsp");
   std::size_t done = 0, owned = 0;
   for (std::size_t i = 0; i < f.tsp_m.size(); ++i) owned += shard->Owns(i);
@@ -416,19 +396,24 @@ void RunTsp(Flags& f) {
     const absl::StatusOr<double> bound = EmhpLengthBound(1.0, 1.0, m);
     ThrowIfError(bound.status());
     const double norm = std::sqrt(static_cast<double>(m));
-    if (!f.shard.empty()) absl::StrAppend(&csv, i, ",");
-    absl::StrAppend(&csv, m, ",", f.options.kicks_per_point, ",",
-                    absl::StrFormat("%.5f", path->construction_length / norm), ",",
-                    absl::StrFormat("%.5f", path->length / norm), ",",
-                    absl::StrFormat("%.3f", seconds), ",", path->improving_moves, ",", path->kicks,
-                    ",", absl::StrFormat("%.5f", *bound / norm), "\n");
+    auto row = [&](auto... index) {
+      csv.Row(index..., m, f.options.kicks_per_point,
+              absl::StrFormat("%.5f", path->construction_length / norm),
+              absl::StrFormat("%.5f", path->length / norm), absl::StrFormat("%.3f", seconds),
+              path->improving_moves, path->kicks, absl::StrFormat("%.5f", *bound / norm));
+    };
+    if (f.shard.empty()) {
+      row();
+    } else {
+      row(i);
+    }
     if (progress) progress(++done, owned);
   }
   if (!f.shard.empty()) {
-    ThrowIfError(WriteShard(f, "tsp", *shard, csv));
+    ThrowIfError(WriteShard(f, "tsp", *shard, csv.text()));
     return;
   }
-  ThrowIfError(Write(f, "tsp.csv", csv));
+  ThrowIfError(Write(f, "tsp.csv", csv.text()));
 }
 
 struct ShardFile {
@@ -576,133 +561,16 @@ void RunMerge(Flags& f, const std::vector<std::string>& paths) {
         rows[i] = kv.second;
       }
     }
-    std::string csv = kTspHeader;
+    CsvTable csv(kTspColumns);
     for (std::size_t i = 0; i < rows.size(); ++i) {
       if (!seen[i]) {
         ThrowIfError(absl::InvalidArgumentError(
             absl::StrCat("merge: tsp row ", i, " (m=", f.tsp_m[i], ") is missing")));
       }
-      absl::StrAppend(&csv, rows[i], "\n");
+      csv.Row(rows[i]);
     }
-    ThrowIfError(Write(f, "tsp.csv", csv));
+    ThrowIfError(Write(f, "tsp.csv", csv.text()));
   }
-}
-
-// PlanCapture (docs/plan.md): how much the planned order saves over the given order and
-// a nearest-neighbour order (all three scored by EXACT, one pursuer), as n and
-// u_max - u_min grow; and HEURISTIC against EXACT for n in quality_n, one and two
-// pursuers. Instances: pursuer(s) and evaders uniform in [0, side]^2.
-void RunPlan(Flags& f) {
-  ThrowIfError(Prepare(f));
-  const ExperimentOptions& o = f.options;
-  auto instance = [&](std::size_t n, std::size_t k, double u_max, uint64_t salt) {
-    std::mt19937_64 rng(o.seed * 1000003 + salt);
-    std::uniform_real_distribution<double> c(0.0, o.side);
-    PlanProblem p;
-    for (std::size_t j = 0; j < k; ++j) p.pursuers.push_back({c(rng), c(rng)});
-    for (std::size_t i = 0; i < n; ++i) p.evaders.push_back({c(rng), c(rng)});
-    p.u_min = o.u_min;
-    p.u_max = u_max;
-    return p;
-  };
-  std::string csv =
-      "n,u_min,u_max,trials,geomean_given_over_plan,geomean_nn_over_plan,mean_saving_vs_given,"
-      "mean_saving_vs_nn,strictly_better_than_both,method,mean_seconds\n";
-  Plot plot;
-  plot.title = "PlanCapture: given and nearest-neighbour orders over the planned order";
-  plot.x_label = "n (evaders, one pursuer)";
-  plot.y_label = "geometric mean of T(order) / T(plan), EXACT worst case";
-  plot.log_y = true;
-  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
-  const Progress progress = MakeProgress("plan");
-  const std::size_t total = f.plan_spreads.size() * f.plan_n.size() + 2 * f.quality_n.size();
-  std::size_t done = 0;
-  for (std::size_t si = 0; si < f.plan_spreads.size(); ++si) {
-    const double u_max = o.u_min + f.plan_spreads[si];
-    PlotSeries given{absl::StrFormat("given, u_max - u_min = %g", f.plan_spreads[si]),
-                     colours[si % 6],
-                     {},
-                     {},
-                     {},
-                     false};
-    PlotSeries nn{absl::StrFormat("nearest neighbour, u_max - u_min = %g", f.plan_spreads[si]),
-                  colours[si % 6],
-                  {},
-                  {},
-                  {},
-                  true};
-    for (std::size_t n : f.plan_n) {
-      double lg = 0.0, ln = 0.0, sg = 0.0, sn = 0.0, secs = 0.0;
-      std::size_t better = 0;
-      std::string method;
-      for (std::size_t t = 0; t < f.plan_trials; ++t) {
-        const PlanProblem p = instance(n, 1, u_max, n * 7919 + t * 104729 + si);
-        PlanOptions po;
-        po.seed = o.seed;
-        po.max_exact_evaders = 12;
-        const auto t0 = std::chrono::steady_clock::now();
-        absl::StatusOr<PlanResult> r = PlanCapture(p, po);
-        secs += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ThrowIfError(r.status());
-        method = PlanMethodName(r->method_used);
-        std::vector<std::size_t> order(n);
-        for (std::size_t q = 0; q < n; ++q) order[q] = q;
-        absl::StatusOr<double> g = RouteTime(p, 0, order);
-        absl::StatusOr<double> m = RouteTime(p, 0, NearestNeighbourOrder(p.pursuers[0], p.evaders));
-        ThrowIfError(g.status());
-        ThrowIfError(m.status());
-        lg += std::log(*g / r->makespan);
-        ln += std::log(*m / r->makespan);
-        sg += 1.0 - r->makespan / *g;
-        sn += 1.0 - r->makespan / *m;
-        if (r->makespan < *g && r->makespan < *m) ++better;
-      }
-      const double tr = static_cast<double>(f.plan_trials);
-      absl::StrAppend(&csv, n, ",", o.u_min, ",", u_max, ",", f.plan_trials, ",",
-                      absl::StrFormat("%.6g,%.6g,%.6g,%.6g", std::exp(lg / tr), std::exp(ln / tr),
-                                      sg / tr, sn / tr),
-                      ",", better, ",", method, ",", absl::StrFormat("%.4g", secs / tr), "\n");
-      given.x.push_back(static_cast<double>(n));
-      given.y.push_back(std::exp(lg / tr));
-      nn.x.push_back(static_cast<double>(n));
-      nn.y.push_back(std::exp(ln / tr));
-      if (progress) progress(++done, total);
-    }
-    plot.series.push_back(std::move(given));
-    plot.series.push_back(std::move(nn));
-  }
-  std::string quality =
-      "n,pursuers,u_min,u_max,trials,mean_heuristic_over_exact,"
-      "max_heuristic_over_exact,heuristic_optimal_trials\n";
-  const double u_max = o.u_max;
-  for (std::size_t k = 1; k <= 2; ++k) {
-    for (std::size_t n : f.quality_n) {
-      double sum = 0.0, worst = 0.0;
-      std::size_t optimal = 0;
-      for (std::size_t t = 0; t < f.plan_trials; ++t) {
-        const PlanProblem p = instance(n, k, u_max, 31 * n + 1009 * t + 7 * k);
-        PlanOptions po;
-        po.seed = o.seed;
-        po.method = PlanMethod::kHeuristic;
-        absl::StatusOr<PlanResult> h = PlanCapture(p, po);
-        po.method = PlanMethod::kExact;
-        absl::StatusOr<PlanResult> e = PlanCapture(p, po);
-        ThrowIfError(h.status());
-        ThrowIfError(e.status());
-        const double ratio = h->makespan / e->makespan;
-        sum += ratio;
-        worst = std::max(worst, ratio);
-        if (ratio <= 1.0 + 1e-9) ++optimal;
-      }
-      absl::StrAppend(&quality, n, ",", k, ",", o.u_min, ",", u_max, ",", f.plan_trials, ",",
-                      absl::StrFormat("%.6f,%.6f", sum / static_cast<double>(f.plan_trials), worst),
-                      ",", optimal, "\n");
-      if (progress) progress(++done, total);
-    }
-  }
-  ThrowIfError(Write(f, "plan.csv", csv));
-  ThrowIfError(Write(f, "plan_quality.csv", quality));
-  ThrowIfError(Write(f, "plan.svg", RenderSvg(plot)));
 }
 
 }  // namespace

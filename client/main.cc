@@ -127,6 +127,21 @@ absl::Status RunGenerate(const GlobalFlags& flags, GenerateFlags g) {
   return WriteOutput(g.out, Json(*request, flags.pretty));
 }
 
+// `evasion render`'s one path: parses `text` as the method's request, asks the backend,
+// draws the answer with `render` and writes the SVG to `out`.
+template <typename Request, typename Response, typename Render>
+absl::Status Draw(const std::string& text, Backend& backend,
+                  absl::StatusOr<Response> (Backend::*method)(const Request&),
+                  const RenderOptions& options, const std::string& out, Render render) {
+  Request request;
+  if (absl::Status s = api::ParseJson(text, &request); !s.ok()) return s;
+  absl::StatusOr<Response> response = (backend.*method)(request);
+  if (!response.ok()) return response.status();
+  absl::StatusOr<std::string> svg = render(request, *response, options);
+  if (!svg.ok()) return svg.status();
+  return WriteOutput(out, *svg);
+}
+
 absl::Status RunRender(const GlobalFlags& flags, const std::string& input, const std::string& out,
                        const std::string& y_scale) {
   if (absl::Status s = CheckFlags(flags); !s.ok()) return s;
@@ -139,21 +154,14 @@ absl::Status RunRender(const GlobalFlags& flags, const std::string& input, const
   std::unique_ptr<Backend> backend = *std::move(made);
   // A PlanCaptureRequest (it has "pursuers") draws the plan; else a strategy.
   if (text->find("\"pursuers\"") != std::string::npos) {
-    v1::PlanCaptureRequest plan;
-    if (absl::Status s = api::ParseJson(*text, &plan); !s.ok()) return s;
-    absl::StatusOr<v1::PlanCaptureResponse> response = backend->PlanCapture(plan);
-    if (!response.ok()) return response.status();
-    absl::StatusOr<std::string> svg = RenderPlanSvg(plan, *response, options);
-    if (!svg.ok()) return svg.status();
-    return WriteOutput(out, *svg);
+    return Draw(*text, *backend, &Backend::PlanCapture, options, out,
+                [](const auto& q, const auto& r, const RenderOptions& o) {
+                  return RenderPlanSvg(q, r, o);
+                });
   }
-  v1::ComputeStrategyRequest request;
-  if (absl::Status s = api::ParseJson(*text, &request); !s.ok()) return s;
-  absl::StatusOr<v1::ComputeStrategyResponse> response = backend->ComputeStrategy(request);
-  if (!response.ok()) return response.status();
-  absl::StatusOr<std::string> svg = RenderSvg(request, *response, options);
-  if (!svg.ok()) return svg.status();
-  return WriteOutput(out, *svg);
+  return Draw(
+      *text, *backend, &Backend::ComputeStrategy, options, out,
+      [](const auto& q, const auto& r, const RenderOptions& o) { return RenderSvg(q, r, o); });
 }
 
 int Fail(int code, const std::string& message) {
@@ -162,16 +170,8 @@ int Fail(int code, const std::string& message) {
   return code;
 }
 
-int Main(int argc, char** argv) {
-  CLI::App app{
-      "evasion: cooperative evasion strategies for evaders translating in +Y at speeds in "
-      "[u_min, u_max] against one unit-speed pursuer. JSON (proto3 mapping of evasion.v1) "
-      "in, JSON out. Exit status: 0 ok, 2 bad input, 1 other failures.",
-      "evasion"};
-  app.require_subcommand(1);
-  app.fallthrough();  // global flags may follow the subcommand
-
-  GlobalFlags flags;
+// The flags every subcommand reads (they may follow the subcommand).
+void AddGlobalFlags(CLI::App& app, GlobalFlags& flags) {
   app.add_option("--server", flags.server,
                  "HOST:PORT of an evasion-server; without it everything runs in-process");
   app.add_option("--tls-ca", flags.tls_ca,
@@ -193,6 +193,34 @@ int Main(int argc, char** argv) {
                  "UNAVAILABLE on another; pick_first uses one address")
       ->check(CLI::IsMember({"pick_first", "round_robin"}))
       ->capture_default_str();
+}
+
+// CLI11 reports a mistyped subcommand only as "A subcommand is required"; this names it
+// and the known ones. Empty when argv[1] is a flag or a known subcommand.
+std::string UnknownSubcommand(CLI::App& app, int argc, char** argv) {
+  if (argc <= 1 || argv[1][0] == '-') return "";
+  const std::string word = argv[1];
+  std::string names;
+  bool known = false;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+    known = known || sub->check_name(word);
+  }
+  if (known) return "";
+  return absl::StrCat("unknown subcommand '", word, "' (one of: ", names, ")");
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{
+      "evasion: cooperative evasion strategies for evaders translating in +Y at speeds in "
+      "[u_min, u_max] against one unit-speed pursuer. JSON (proto3 mapping of evasion.v1) "
+      "in, JSON out. Exit status: 0 ok, 2 bad input, 1 other failures.",
+      "evasion"};
+  app.require_subcommand(1);
+  app.fallthrough();  // global flags may follow the subcommand
+
+  GlobalFlags flags;
+  AddGlobalFlags(app, flags);
 
   std::function<absl::Status()> action;
   auto add_rpc = [&](const std::string& name, const std::string& help, auto method) {
@@ -283,19 +311,8 @@ int Main(int argc, char** argv) {
 
   RegisterExperimentCommands(app);
 
-  // CLI11 reports a mistyped subcommand only as "A subcommand is required"; name it.
-  if (argc > 1 && argv[1][0] != '-') {
-    const std::string word = argv[1];
-    std::string names;
-    bool known = false;
-    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
-      names += (names.empty() ? "" : ", ") + sub->get_name();
-      known = known || sub->check_name(word);
-    }
-    if (!known) {
-      return Fail(kExitBadInput,
-                  absl::StrCat("unknown subcommand '", word, "' (one of: ", names, ")"));
-    }
+  if (const std::string unknown = UnknownSubcommand(app, argc, argv); !unknown.empty()) {
+    return Fail(kExitBadInput, unknown);
   }
   try {
     app.parse(argc, argv);

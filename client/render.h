@@ -2,8 +2,10 @@
 // evaders' start points and vertical tracks up to their capture, the pursuer's path
 // (Manhattan: X leg then Y leg; Euclidean: straight segments), numbered intercept points
 // and a legend with the total time and the algorithm; world y points up, the viewBox is
-// fitted to the data. `evasion experiment`: CSV tables and SVG line plots of the rows of
-// evasion/experiments.h. Pure functions; thread-safe.
+// fitted to the data. `evasion experiment`: CSV tables (CsvTable, the one CSV writer) and
+// SVG line plots of the rows of evasion/experiments.h. Pure functions; thread-safe.
+// Files: render.cc (the maps), render_experiments.cc (CSV tables, the crossover grid, line
+// plots), render_figure.cc (Fig. 2), svg.h (the drawing primitives).
 #ifndef EVASION_CLIENT_RENDER_H_
 #define EVASION_CLIENT_RENDER_H_
 
@@ -11,6 +13,8 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 #include "evasion/closed_form.h"
 #include "evasion/experiments.h"
 #include "evasion/v1/evasion.pb.h"
@@ -31,6 +35,24 @@ struct RenderOptions {
 absl::StatusOr<std::string> RenderSvg(const v1::ComputeStrategyRequest& request,
                                       const v1::ComputeStrategyResponse& response,
                                       const RenderOptions& options = {});
+
+// The CLI's one CSV writer: a line of column names, then one line per Row with its fields
+// joined by ',' (numbers as absl::StrCat writes them; strings as they are: none of ours
+// holds a ',' or a '"', so nothing is quoted).
+class CsvTable {
+ public:
+  explicit CsvTable(absl::string_view columns) : text_(absl::StrCat(columns, "\n")) {}
+  template <typename... Fields>
+  void Row(const Fields&... fields) {
+    const char* separator = "";
+    ((absl::StrAppend(&text_, separator, fields), separator = ","), ...);
+    text_ += '\n';
+  }
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string text_;
+};
 
 // Every row ends with the sweep's parameters (the same in every row), so a CSV says how
 // it was made.
