@@ -30,6 +30,7 @@
 #include "server/openapi.h"
 #include "server/request_log.h"
 #include "server/status_mapping.h"
+#include "server/string_view.h"
 #include "server/web_assets.h"
 
 namespace evasion::server {
@@ -48,8 +49,6 @@ using Strand = asio::strand<asio::io_context::executor_type>;
 using StrandSocket = tcp::socket::rebind_executor<Strand>::other;
 using PlainStream = beast::basic_stream<tcp, Strand>;
 using TlsStream = beast::ssl_stream<PlainStream>;
-
-std::string_view S(beast::string_view s) { return std::string_view(s.data(), s.size()); }
 
 HttpResponse ErrorResponse(const absl::Status& status) {
   HttpResponse r;
@@ -405,9 +404,9 @@ class Connection final : public HttpService::Impl::ConnectionBase,
   void OnHeader() {
     started_ = Clock::now();
     auto& req = parser_->get();
-    const std::string_view target = S(req.target());
+    const std::string_view target = ViewAs<std::string_view>(req.target());
     path_ = std::string(target.substr(0, target.find('?')));
-    method_ = std::string(S(req.method_string()));
+    method_ = std::string(ViewAs<std::string_view>(req.method_string()));
     keep_alive_ = req.keep_alive();
     const bool has_body =
         parser_->chunked() || (parser_->content_length() && *parser_->content_length() > 0);
@@ -439,7 +438,7 @@ class Connection final : public HttpService::Impl::ConnectionBase,
     // Every /v1 route needs the token except the API's description, which holds no data
     // (docs/security.md).
     if (authorize && path_.rfind("/v1/", 0) == 0 && path_ != kOpenApiPath) {
-      const absl::Status s = authorize(S(req[http::field::authorization]));
+      const absl::Status s = authorize(ViewAs<std::string_view>(req[http::field::authorization]));
       if (!s.ok()) {
         const absl::Status refused = absl::UnauthenticatedError(s.message());
         if (!route_->api_method.empty()) {
@@ -528,7 +527,7 @@ class Connection final : public HttpService::Impl::ConnectionBase,
     request_.path = path_;
     request_.body = parser_->get().body();
     request_.header = [this](std::string_view name) {
-      return S(parser_->get()[beast::string_view(name.data(), name.size())]);
+      return ViewAs<std::string_view>(parser_->get()[ViewAs<beast::string_view>(name)]);
     };
     request_.client_gone = &client_gone_;
     // A reply given before the handler returns (a cheap call computed inline, a fixed

@@ -11,6 +11,7 @@
 #include "api/json.h"
 #include "grpc/support/log.h"
 #include "server/status_mapping.h"
+#include "server/string_view.h"
 #include "spdlog/sinks/stdout_sinks.h"
 
 namespace evasion::server {
@@ -19,13 +20,11 @@ namespace {
 // Written once by ConfigureLogging before request threads start.
 std::atomic<bool> g_json{false};
 
-absl::string_view A(std::string_view s) { return absl::string_view(s.data(), s.size()); }
-
 constexpr int kDecimals = 3;  // doubles (latencies in ms) print with three decimals
 
 // text: key=value, with the value quoted (and escaped) when it holds a space, '"' or '='.
 void AppendText(std::string& out, const LogField& f) {
-  absl::StrAppend(&out, " ", A(f.key), "=");
+  absl::StrAppend(&out, " ", ViewAs<absl::string_view>(f.key), "=");
   if (const auto* s = std::get_if<std::string_view>(&f.value)) {
     const bool quote = s->empty() || s->find_first_of(" \"=") != s->npos;
     absl::StrAppend(&out, quote ? api::JsonQuote(*s) : std::string(*s));
@@ -62,12 +61,13 @@ void GrpcLogToSpdlog(gpr_log_func_args* args) {
 
 absl::Status ConfigureLogging(std::string_view format, std::string_view level) {
   if (format != "json" && format != "text") {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--log-format must be json or text (got ", A(format), ")"));
+    return absl::InvalidArgumentError(absl::StrCat("--log-format must be json or text (got ",
+                                                   ViewAs<absl::string_view>(format), ")"));
   }
   const auto lvl = spdlog::level::from_str(std::string(level));
   if (lvl == spdlog::level::off && level != "off") {
-    return absl::InvalidArgumentError(absl::StrCat("--log-level is unknown (got ", A(level), ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("--log-level is unknown (got ", ViewAs<absl::string_view>(level), ")"));
   }
   g_json.store(format == "json");
   auto logger = std::make_shared<spdlog::logger>("evasion",
@@ -93,12 +93,12 @@ void LogEvent(spdlog::level::level_enum level, std::string_view event,
     const spdlog::string_view_t name = spdlog::level::to_string_view(level);
     api::JsonObject json(api::JsonObject::Style::kCompact);
     json.Add("ts", absl::FormatTime("%Y-%m-%dT%H:%M:%E3S%Ez", absl::Now(), absl::LocalTimeZone()))
-        .Add("level", std::string_view(name.data(), name.size()))
+        .Add("level", ViewAs<std::string_view>(name))
         .Add("event", event);
     for (const auto& f : fields) AddJson(json, f);
     line = json.Finish();
   } else {
-    absl::StrAppend(&line, "event=", A(event));
+    absl::StrAppend(&line, "event=", ViewAs<absl::string_view>(event));
     for (const auto& f : fields) AppendText(line, f);
   }
   spdlog::default_logger_raw()->log(level, "{}", line);

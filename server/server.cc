@@ -53,6 +53,47 @@ void Knock(const std::string& address, int port) {
   freeaddrinfo(found);
 }
 
+// The gRPC port's transport settings: message sizes, streams per connection, keepalive,
+// compression, the memory quota and the sync pool of the reflection service.
+void ConfigureGrpcTransport(const ServerOptions& options, int workers,
+                            grpc::ServerBuilder& builder) {
+  builder.SetMaxReceiveMessageSize(static_cast<int>(options.max_message_bytes));
+  // The handlers refuse, before any work, a response that could pass this (api/budget.h);
+  // this is the backstop.
+  builder.SetMaxSendMessageSize(static_cast<int>(options.max_message_bytes));
+  // The service uses the callback API: no gRPC thread waits for a computation, the
+  // dispatcher queues up to --max-queued calls and sheds the rest with UNAVAILABLE.
+  // Advertising workers + max_queued streams per connection, plus kHealthStreamHeadroom
+  // for health checks and reflection, lets a client on one connection hold itself back
+  // before the server would shed its calls, and leaves a health check on a connection
+  // full of computing calls a stream of its own (docs/service.md, "Sizing a client").
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS,
+                             workers + options.max_queued + kHealthStreamHeadroom);
+  // Keepalive: clients may ping every 10 s (Kubernetes' common advice), with or without
+  // calls in flight; 5 s leaves room for timer jitter. A client pinging faster still gets
+  // GOAWAY after GRPC_ARG_HTTP2_MAX_PING_STRIKES bad pings.
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS, 5000);
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PING_STRIKES, 2);
+  // Compression: grpc 1.51 inflates a whole message before it checks the size limit (a
+  // 1 MB gzip bomb cost 1 GB of RSS and 5.6 s of CPU), so by default only identity is
+  // enabled and a compressed message is refused, by its grpc-encoding header, before it
+  // is read (UNIMPLEMENTED "Compression algorithm 'gzip' is disabled.").
+  if (!options.grpc_accept_compression) {
+    builder.AddChannelArgument(GRPC_COMPRESSION_CHANNEL_ENABLED_ALGORITHMS_BITSET,
+                               1 << GRPC_COMPRESS_NONE);
+  }
+  // Transport memory (read buffers, frames, messages in flight). grpc 1.51 has no cap on
+  // the number of connections; under this quota's pressure it drops new ones.
+  grpc::ResourceQuota quota("evasion-grpc");
+  quota.Resize(static_cast<std::size_t>(options.ResolvedGrpcMemoryBytes()));
+  builder.SetResourceQuota(quota);
+  // The reflection service is synchronous; it alone uses gRPC's sync thread pool.
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::NUM_CQS, 1);
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MIN_POLLERS, 1);
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, 2);
+}
+
 }  // namespace
 
 EvasionServer::EvasionServer(ServerOptions options) : options_(std::move(options)) {}
@@ -109,41 +150,7 @@ absl::Status EvasionServer::Start() {
   grpc::ServerBuilder builder;
   builder.AddListeningPort(absl::StrCat(options_.bind_address, ":", options_.grpc_port),
                            GrpcServerCredentials(tls_.get()), &grpc_port_);
-  builder.SetMaxReceiveMessageSize(static_cast<int>(options_.max_message_bytes));
-  // The handlers refuse, before any work, a response that could pass this (api/budget.h);
-  // this is the backstop.
-  builder.SetMaxSendMessageSize(static_cast<int>(options_.max_message_bytes));
-  // The service uses the callback API: no gRPC thread waits for a computation, the
-  // dispatcher queues up to --max-queued calls and sheds the rest with UNAVAILABLE.
-  // Advertising workers + max_queued streams per connection, plus kHealthStreamHeadroom
-  // for health checks and reflection, lets a client on one connection hold itself back
-  // before the server would shed its calls, and leaves a health check on a connection
-  // full of computing calls a stream of its own (docs/service.md, "Sizing a client").
-  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS,
-                             workers + options_.max_queued + kHealthStreamHeadroom);
-  // Keepalive: clients may ping every 10 s (Kubernetes' common advice), with or without
-  // calls in flight; 5 s leaves room for timer jitter. A client pinging faster still gets
-  // GOAWAY after GRPC_ARG_HTTP2_MAX_PING_STRIKES bad pings.
-  builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS, 5000);
-  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
-  builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PING_STRIKES, 2);
-  // Compression: grpc 1.51 inflates a whole message before it checks the size limit (a
-  // 1 MB gzip bomb cost 1 GB of RSS and 5.6 s of CPU), so by default only identity is
-  // enabled and a compressed message is refused, by its grpc-encoding header, before it
-  // is read (UNIMPLEMENTED "Compression algorithm 'gzip' is disabled.").
-  if (!options_.grpc_accept_compression) {
-    builder.AddChannelArgument(GRPC_COMPRESSION_CHANNEL_ENABLED_ALGORITHMS_BITSET,
-                               1 << GRPC_COMPRESS_NONE);
-  }
-  // Transport memory (read buffers, frames, messages in flight). grpc 1.51 has no cap on
-  // the number of connections; under this quota's pressure it drops new ones.
-  grpc::ResourceQuota quota("evasion-grpc");
-  quota.Resize(static_cast<std::size_t>(options_.ResolvedGrpcMemoryBytes()));
-  builder.SetResourceQuota(quota);
-  // The reflection service is synchronous; it alone uses gRPC's sync thread pool.
-  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::NUM_CQS, 1);
-  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MIN_POLLERS, 1);
-  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, 2);
+  ConfigureGrpcTransport(options_, workers, builder);
   builder.RegisterService(grpc_service_.get());
   builder.RegisterService(health_.get());
   grpc_server_ = builder.BuildAndStart();
