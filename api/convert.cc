@@ -63,6 +63,34 @@ v1::Pursuit PursuitToProto(Pursuit pursuit) {
   return v1::PURSUIT_UNSPECIFIED;
 }
 
+absl::StatusOr<PlanMethod> PlanMethodFromProto(int value, absl::string_view field) {
+  switch (value) {
+    case v1::PLAN_METHOD_UNSPECIFIED:
+      return PlanMethod::kAuto;
+    case v1::PLAN_METHOD_EXACT:
+      return PlanMethod::kExact;
+    case v1::PLAN_METHOD_HEURISTIC:
+      return PlanMethod::kHeuristic;
+    default:
+      return InvalidFieldError(
+          field, absl::StrCat(field, " must be one of PLAN_METHOD_UNSPECIFIED..",
+                              "PLAN_METHOD_HEURISTIC (0..", static_cast<int>(v1::PlanMethod_MAX),
+                              ", got ", value, ")"));
+  }
+}
+
+v1::PlanMethod PlanMethodToProto(PlanMethod m) {
+  switch (m) {
+    case PlanMethod::kExact:
+      return v1::PLAN_METHOD_EXACT;
+    case PlanMethod::kHeuristic:
+      return v1::PLAN_METHOD_HEURISTIC;
+    case PlanMethod::kAuto:
+      break;
+  }
+  return v1::PLAN_METHOD_UNSPECIFIED;
+}
+
 Point FromProto(const v1::Point& point) { return Point{point.x(), point.y()}; }
 
 void ToProto(Point point, v1::Point* out) {

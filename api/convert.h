@@ -1,6 +1,6 @@
 // Conversions between evasion.v1 messages and the core value types (evasion/model.h,
-// evasion/strategy.h). Enum conversions reject values outside the schema (proto3 enums are
-// open, so a client can send any integer); UNSPECIFIED maps to the documented default.
+// evasion/strategy.h, evasion/plan.h). Enum conversions reject values outside the schema (proto3
+// enums are open, so a client can send any integer); UNSPECIFIED maps to the documented default.
 // Pure functions; thread-safe.
 #ifndef EVASION_API_CONVERT_H_
 #define EVASION_API_CONVERT_H_
@@ -15,6 +15,7 @@
 #include "absl/strings/string_view.h"
 #include "absl/types/span.h"
 #include "evasion/model.h"
+#include "evasion/plan.h"
 #include "evasion/strategy.h"
 #include "evasion/v1/evasion.pb.h"
 #include "google/protobuf/repeated_ptr_field.h"
@@ -33,6 +34,10 @@ v1::Algorithm AlgorithmToProto(Algorithm algorithm);
 // PURSUIT_UNSPECIFIED means MANHATTAN.
 absl::StatusOr<Pursuit> PursuitFromProto(int value, absl::string_view field = "pursuit");
 v1::Pursuit PursuitToProto(Pursuit pursuit);
+
+// PLAN_METHOD_UNSPECIFIED means AUTO (PlanOptions::method).
+absl::StatusOr<PlanMethod> PlanMethodFromProto(int value, absl::string_view field = "method");
+v1::PlanMethod PlanMethodToProto(PlanMethod method);
 
 Point FromProto(const v1::Point& point);
 void ToProto(Point point, v1::Point* out);

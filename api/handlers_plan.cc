@@ -13,37 +13,6 @@
 #include "evasion/plan.h"
 
 namespace evasion::api {
-namespace {
-
-absl::StatusOr<PlanMethod> PlanMethodFromProto(int value) {
-  switch (value) {
-    case v1::PLAN_METHOD_UNSPECIFIED:
-      return PlanMethod::kAuto;
-    case v1::PLAN_METHOD_EXACT:
-      return PlanMethod::kExact;
-    case v1::PLAN_METHOD_HEURISTIC:
-      return PlanMethod::kHeuristic;
-    default:
-      return InvalidFieldError(
-          "method", absl::StrCat("method must be one of PLAN_METHOD_UNSPECIFIED..",
-                                 "PLAN_METHOD_HEURISTIC (0..", static_cast<int>(v1::PlanMethod_MAX),
-                                 ", got ", value, ")"));
-  }
-}
-
-v1::PlanMethod PlanMethodToProto(PlanMethod m) {
-  switch (m) {
-    case PlanMethod::kExact:
-      return v1::PLAN_METHOD_EXACT;
-    case PlanMethod::kHeuristic:
-      return v1::PLAN_METHOD_HEURISTIC;
-    case PlanMethod::kAuto:
-      break;
-  }
-  return v1::PLAN_METHOD_UNSPECIFIED;
-}
-
-}  // namespace
 
 absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(const v1::PlanCaptureRequest& request,
                                                     const Limits& limits,
