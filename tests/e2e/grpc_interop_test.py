@@ -17,19 +17,8 @@ pb = STUBS["evasion_pb2"]
 SERVICE = "evasion.v1.EvasionService"
 
 
-class GrpcInteropTest(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.server = harness.Server(log_format="text").__enter__()
-        cls.channel = grpc.insecure_channel(cls.server.grpc_target())
-        grpc.channel_ready_future(cls.channel).result(timeout=20)
-        cls.stub = STUBS["evasion_pb2_grpc"].EvasionServiceStub(cls.channel)
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.channel.close()
-        cls.server.__exit__(None, None, None)
-        assert cls.server.proc.returncode == 0, cls.server.read_log()
+class GrpcInteropTest(harness.GrpcServerTest):
+    SERVER_LOG_FORMAT = "text"
 
     def strategy(self, n, algorithm):
         d = harness.strategy_request(n, algorithm)

@@ -23,6 +23,9 @@ import time
 
 import hpack
 
+import proc_util
+from proc_util import rss_bytes
+
 PREFACE = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n"
 DATA, HEADERS, RST_STREAM, SETTINGS, PING, GOAWAY, WINDOW_UPDATE, CONTINUATION = (
     0x0, 0x1, 0x3, 0x4, 0x6, 0x7, 0x8, 0x9)
@@ -190,6 +193,17 @@ class _Conn:
             pass
 
 
+def _open(host, port, source, result, **counts):
+    """A _Conn counted in result (connections=1 and `counts`), or None counted as refused."""
+    try:
+        conn = _Conn(host, port, source, result)
+    except OSError:
+        result.add(refused=1)
+        return None
+    result.add(connections=1, **counts)
+    return conn
+
+
 def _run_threads(target, connections):
     threads = [threading.Thread(target=target, args=(i,), daemon=True) for i in range(connections)]
     for t in threads:
@@ -216,13 +230,10 @@ def rapid_reset(host, port, connections=4, seconds=10.0, max_streams=20_000_000,
     def worker(_):
         sent = 0
         while time.monotonic() < end and sent < per_conn:
-            try:
-                conn = _Conn(host, port, source, result)
-            except OSError:
-                result.add(refused=1)
+            conn = _open(host, port, source, result)
+            if conn is None:
                 time.sleep(0.05)
                 continue
-            result.add(connections=1)
             sid = 1
             while time.monotonic() < end and sent < per_conn and not conn.peer_closed:
                 # The batch's HEADERS in one write, then their RST_STREAMs in another, so
@@ -266,12 +277,9 @@ def continuation_flood(host, port, connections=2, seconds=10.0, max_bytes=256 <<
     cont = frame(CONTINUATION, 0, 1, b"\x80" * frame_bytes)
 
     def worker(_):
-        try:
-            conn = _Conn(host, port, source, result)
-        except OSError:
-            result.add(refused=1)
+        conn = _open(host, port, source, result, streams=1)
+        if conn is None:
             return
-        result.add(connections=1, streams=1)
         sent = 0
         # After the peer's SETTINGS, as a client would: sent at once with the preface, a
         # burst of 3 MB was sometimes refused (the connection closed) by grpc 1.51.
@@ -316,12 +324,9 @@ def incomplete_messages(host, port, connections=4, streams=120, seconds=10.0,
             return n
 
     def worker(_):
-        try:
-            conn = _Conn(host, port, source, result)
-        except OSError:
-            result.add(refused=1)
+        conn = _open(host, port, source, result)
+        if conn is None:
             return
-        result.add(connections=1)
         conn.poll(0.2)
         left = {}
         for i in range(streams):
@@ -370,21 +375,17 @@ def incomplete_messages(host, port, connections=4, streams=120, seconds=10.0,
 # --------------------------------------------------------------------------- measuring
 
 def rss_mb(pid):
+    """VmRSS in MiB; 0 once the process is gone."""
     try:
-        with open(f"/proc/{pid}/status") as f:
-            for line in f:
-                if line.startswith("VmRSS:"):
-                    return int(line.split()[1]) / 1024.0
-    except OSError:
-        pass
-    return 0.0
+        return rss_bytes(pid) / float(1 << 20)
+    except (OSError, RuntimeError):
+        return 0.0
 
 
 def cpu_seconds(pid):
+    """utime + stime; 0 once the process is gone."""
     try:
-        with open(f"/proc/{pid}/stat") as f:
-            fields = f.read().rsplit(")", 1)[1].split()
-        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+        return proc_util.cpu_seconds(pid)
     except OSError:
         return 0.0
 

@@ -26,45 +26,21 @@ import h2.connection
 import h2.events
 
 import harness
+from proc_util import cpu_seconds, rss_and_hwm
 from rss_guard import RssGuard
 
-STUBS = harness.load_stubs()
-pb = STUBS["evasion_pb2"]
-pb_grpc = STUBS["evasion_pb2_grpc"]
-health_pb = STUBS["health_pb2"]
-health_grpc = STUBS["health_pb2_grpc"]
+pb, pb_grpc, health_pb, health_grpc = harness.stub_modules(
+    "evasion_pb2", "evasion_pb2_grpc", "health_pb2", "health_pb2_grpc")
 
 MIB = 1 << 20
 RSS_KILL = 3 << 30  # the watchdog's bound: no test here may take the server past 3 GiB
-CLK_TCK = os.sysconf("SC_CLK_TCK")
-
-
-def proc_status(pid):
-    """(VmRSS, VmHWM) in bytes."""
-    fields = {}
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            k, _, v = line.partition(":")
-            fields[k] = v.strip()
-    return int(fields["VmRSS"].split()[0]) * 1024, int(fields["VmHWM"].split()[0]) * 1024
-
-
-def cpu_seconds(pid):
-    """utime + stime of the whole process."""
-    with open(f"/proc/{pid}/stat") as f:
-        rest = f.read().rsplit(")", 1)[1].split()
-    return (int(rest[11]) + int(rest[12])) / CLK_TCK
 
 
 class Watchdog(RssGuard):
-    """rss_guard's RssGuard at RSS_KILL (sampled every 50 ms), with `killed` for asserts."""
+    """rss_guard's RssGuard at RSS_KILL (sampled every 50 ms)."""
 
     def __init__(self, proc, limit=RSS_KILL):
         super().__init__(proc, limit)
-
-    @property
-    def killed(self):
-        return self.tripped is not None
 
 
 class LimitedServer(harness.Server):
@@ -273,7 +249,7 @@ class CompressionBomb(unittest.TestCase):
         self.assertLess(len(bomb), 2 * MIB)
         with harness.Server() as server, Watchdog(server.proc) as dog:
             pid = server.proc.pid
-            rss0, _ = proc_status(pid)
+            rss0, _ = rss_and_hwm(pid)
             cpu0 = cpu_seconds(pid)
             results = []
             with HealthProber(server.grpc_target()) as health:
@@ -285,7 +261,7 @@ class CompressionBomb(unittest.TestCase):
                 for t in threads:
                     t.join(30)
                 time.sleep(0.5)  # a few probes after the bombs too
-            _, hwm = proc_status(pid)
+            _, hwm = rss_and_hwm(pid)
             cpu = cpu_seconds(pid) - cpu0
             self.assertFalse(dog.killed)
             self.assertEqual(len(results), 3)
@@ -335,7 +311,7 @@ class AdmissionBeforeTheQueue(unittest.TestCase):
                 raw = ch.unary_unary("/evasion.v1.EvasionService/ComputeStrategy")
                 busy = occupy(stub, 1, timeout=60)
                 time.sleep(0.3)
-                rss0, _ = proc_status(pid)
+                rss0, _ = rss_and_hwm(pid)
                 refused = []
                 health = HealthProber(server.grpc_target()).__enter__()
                 attack = time.monotonic()
@@ -352,7 +328,7 @@ class AdmissionBeforeTheQueue(unittest.TestCase):
                 attack = time.monotonic() - attack
                 health.__exit__()
                 self.assertFalse(dog.killed, f"RSS passed {RSS_KILL >> 20} MiB")
-                _, hwm = proc_status(pid)
+                _, hwm = rss_and_hwm(pid)
                 self.assertFalse(busy[0].done(), "the slot was not busy during the attack")
                 for f in busy:
                     f.cancel()
@@ -380,7 +356,7 @@ class AdmissionBeforeTheQueue(unittest.TestCase):
             pid = server.proc.pid
             with grpc.insecure_channel(server.grpc_target()) as ch:
                 raw = ch.unary_unary("/evasion.v1.EvasionService/InterceptTime")
-                rss0, _ = proc_status(pid)
+                rss0, _ = rss_and_hwm(pid)
                 cpu0 = cpu_seconds(pid)
                 refused = []
                 with HealthProber(server.grpc_target()) as health:
@@ -391,7 +367,7 @@ class AdmissionBeforeTheQueue(unittest.TestCase):
                                 f.result()
                             refused.append(e.exception)
                     time.sleep(0.3)
-                _, hwm = proc_status(pid)
+                _, hwm = rss_and_hwm(pid)
                 cpu = cpu_seconds(pid) - cpu0
             self.assertFalse(dog.killed)
             for e in refused:

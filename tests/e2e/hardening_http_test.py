@@ -19,6 +19,8 @@ import time
 import unittest
 
 import harness
+from proc_util import rss_bytes
+from rss_guard import RssGuard
 
 MiB = 1 << 20
 GUARD_RSS = 1536 * MiB    # the server is killed past it (a broken bound must not OOM CI)
@@ -30,35 +32,6 @@ HEADER_TIMEOUT_MS = 1000  # small timeouts keep the file well under 60 s
 BODY_BUDGET = int(os.environ.get("EVASION_D2_BUDGET_MIB", "24")) * MiB
 D2_CONNECTIONS = int(os.environ.get("EVASION_D2_CONNECTIONS", "40"))
 HEALTH_P99_S = 0.5        # /healthz on another connection while an attack runs
-
-
-def rss(pid):
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) * 1024
-    raise RuntimeError("no VmRSS")
-
-
-class RssGuard(threading.Thread):
-    """Samples the server's RSS every 20 ms; kills it past GUARD_RSS. peak is the highest."""
-
-    def __init__(self, proc):
-        super().__init__(daemon=True)
-        self.proc, self.peak, self.killed = proc, 0, False
-        self.stop = threading.Event()
-
-    def run(self):
-        while not self.stop.wait(0.02) and self.proc.poll() is None:
-            try:
-                now = rss(self.proc.pid)
-            except (OSError, RuntimeError):
-                return
-            self.peak = max(self.peak, now)
-            if now > GUARD_RSS:
-                self.killed = True
-                self.proc.kill()
-                return
 
 
 class HealthProbe(threading.Thread):
@@ -179,8 +152,8 @@ class Attacked:
         self.test, self.server, self.context = test, server, context
 
     def __enter__(self):
-        self.base = rss(self.server.proc.pid)
-        self.guard = RssGuard(self.server.proc)
+        self.base = rss_bytes(self.server.proc.pid)
+        self.guard = RssGuard(self.server.proc, GUARD_RSS, period=0.02)
         self.probe = HealthProbe(self.server.http_port, self.context)
         self.guard.start()
         self.probe.start()
@@ -188,13 +161,12 @@ class Attacked:
 
     def __exit__(self, *exc):
         self.probe.stop.set()
-        self.guard.stop.set()
         self.probe.join(10)
-        self.guard.join(10)
+        self.guard.stop(10)
         self.test.assertFalse(self.guard.killed, f"RSS passed {GUARD_RSS} bytes")
 
     def growth(self):
-        return max(self.guard.peak, rss(self.server.proc.pid)) - self.base
+        return max(self.guard.peak, rss_bytes(self.server.proc.pid)) - self.base
 
     def check_health(self):
         harness.wait_for(lambda: len(self.probe.latencies) >= 5, timeout=5)
@@ -357,7 +329,7 @@ class HardeningHttpTest(unittest.TestCase):
             self.assertEqual(read_response(s, 20)[0], 400)
             s.close()
             time.sleep(0.3)
-            a.base, a.guard.peak = rss(self.server.proc.pid), 0
+            a.base, a.guard.peak = rss_bytes(self.server.proc.pid), 0
             conns, statuses, refusals = self.hold_bodies(D2_CONNECTIONS, chunked)
             held = statuses.count(None)
             growth = a.growth()
@@ -365,7 +337,7 @@ class HardeningHttpTest(unittest.TestCase):
                 s.close()
             # The bodies are freed and malloc_trim gives the pages back (L4).
             time.sleep(0.5)
-            after = rss(self.server.proc.pid) - a.base
+            after = rss_bytes(self.server.proc.pid) - a.base
             elapsed = time.monotonic() - start
             p99 = a.check_health()
         self.assertGreater(held, 0)

@@ -16,6 +16,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import unittest
 import urllib.error
 import urllib.request
 
@@ -141,6 +142,36 @@ class Server:
 
     def grpc_target(self):
         return f"127.0.0.1:{self.grpc_port}"
+
+
+def stub_modules(*names):
+    """The modules load_stubs() generated, by name: `pb, pb_grpc = stub_modules("evasion_pb2",
+    "evasion_pb2_grpc")`."""
+    stubs = load_stubs()
+    return tuple(stubs[name] for name in names)
+
+
+class GrpcServerTest(unittest.TestCase):
+    """One evasion-server for the test class (started with SERVER_ARGS and SERVER_LOG_FORMAT),
+    a gRPC channel to it (cls.channel) and its EvasionService stub (cls.stub); the server must
+    exit 0 when the class is done."""
+
+    SERVER_ARGS = ()
+    SERVER_LOG_FORMAT = "json"
+
+    @classmethod
+    def setUpClass(cls):
+        import grpc  # here, so that the HTTP-only users of this module need no grpcio
+        cls.server = Server(*cls.SERVER_ARGS, log_format=cls.SERVER_LOG_FORMAT).__enter__()
+        cls.channel = grpc.insecure_channel(cls.server.grpc_target())
+        grpc.channel_ready_future(cls.channel).result(timeout=20)
+        cls.stub = load_stubs()["evasion_pb2_grpc"].EvasionServiceStub(cls.channel)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.channel.close()
+        cls.server.__exit__(None, None, None)
+        assert cls.server.proc.returncode == 0, cls.server.read_log()
 
 
 def http(method, url, body=None, headers=None, timeout=30):

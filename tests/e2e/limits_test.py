@@ -18,12 +18,10 @@ import grpc
 from google.protobuf import json_format
 
 import harness
+from proc_util import rss_and_hwm
 
-STUBS = harness.load_stubs()
-pb = STUBS["evasion_pb2"]
-pb_grpc = STUBS["evasion_pb2_grpc"]
-health_pb = STUBS["health_pb2"]
-health_grpc = STUBS["health_pb2_grpc"]
+pb, pb_grpc, health_pb, health_grpc = harness.stub_modules(
+    "evasion_pb2", "evasion_pb2_grpc", "health_pb2", "health_pb2_grpc")
 
 MIB = 1 << 20
 MAX_MESSAGE = 4 * MIB       # --max-message-bytes default = the gRPC client default
@@ -166,15 +164,6 @@ CASES = [
 ]
 
 
-def rss(pid):
-    fields = {}
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            k, _, v = line.partition(":")
-            fields[k] = v.strip()
-    return int(fields["VmRSS"].split()[0]) * 1024, int(fields["VmHWM"].split()[0]) * 1024
-
-
 class LimitsTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -189,7 +178,7 @@ class LimitsTest(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         cls.channel.close()
-        _, peak = rss(cls.server.proc.pid)
+        _, peak = rss_and_hwm(cls.server.proc.pid)
         cls.server.__exit__(None, None, None)
         for line in cls.report:
             print(line, file=sys.stderr)
@@ -203,7 +192,7 @@ class LimitsTest(unittest.TestCase):
         ok = self.stub.InterceptTime(pb.InterceptTimeRequest(
             evaders=[pb.Point(x=3, y=4)], speeds=[0.5]), timeout=5)
         self.assertAlmostEqual(ok.total_time, 14.0, delta=1e-12)
-        current, _ = rss(self.server.proc.pid)
+        current, _ = rss_and_hwm(self.server.proc.pid)
         self.assertLess(current, RSS_BOUND)
 
     def call_grpc(self, method, body):

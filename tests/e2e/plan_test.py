@@ -34,20 +34,8 @@ def plan_request(d, **kw):
         speeds=d.get("speeds", []), **kw)
 
 
-class PlanE2eTest(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.server = harness.Server("--max-plan-exact-evaders", "8",
-                                    "--max-plan-pursuers", "3").__enter__()
-        cls.channel = grpc.insecure_channel(cls.server.grpc_target())
-        grpc.channel_ready_future(cls.channel).result(timeout=20)
-        cls.stub = STUBS["evasion_pb2_grpc"].EvasionServiceStub(cls.channel)
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.channel.close()
-        cls.server.__exit__(None, None, None)
-        assert cls.server.proc.returncode == 0, cls.server.read_log()
+class PlanE2eTest(harness.GrpcServerTest):
+    SERVER_ARGS = ("--max-plan-exact-evaders", "8", "--max-plan-pursuers", "3")
 
     def worst_case_time(self, pursuer, evaders, order):
         """An order's worst case, by the ComputeStrategy RPC (an independent path)."""

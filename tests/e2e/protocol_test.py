@@ -23,11 +23,8 @@ import grpc
 import harness
 from rss_guard import RssGuard
 
-STUBS = harness.load_stubs()
-pb = STUBS["evasion_pb2"]
-pb_grpc = STUBS["evasion_pb2_grpc"]
-status_pb = STUBS["status_pb2"]
-details_pb = STUBS["error_details_pb2"]
+pb, pb_grpc, status_pb, details_pb = harness.stub_modules(
+    "evasion_pb2", "evasion_pb2_grpc", "status_pb2", "error_details_pb2")
 RSS_BOUND = 1 << 30
 
 P = pb.Point

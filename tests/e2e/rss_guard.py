@@ -1,18 +1,13 @@
 """RssGuard: a thread that SIGKILLs a test's server when its resident memory passes a bound,
 so that a test which makes the server grow cannot take the machine with it; the test then
-fails on the guard's `tripped` message. Use as a context manager around the load."""
+fails on the guard's `tripped` message. Use as a context manager around the load, or
+start() and stop() around it; `peak` is the highest RSS seen (a test may reset it)."""
 
 import os
 import signal
 import threading
 
-
-def rss_bytes(pid):
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) * 1024
-    return 0
+from proc_util import rss_bytes
 
 
 class RssGuard:
@@ -27,7 +22,7 @@ class RssGuard:
         while not self._stop.wait(self.period) and self.proc.poll() is None:
             try:
                 rss = rss_bytes(self.proc.pid)
-            except OSError:
+            except (OSError, RuntimeError):
                 return
             self.peak = max(self.peak, rss)
             if rss > self.limit:
@@ -35,11 +30,21 @@ class RssGuard:
                 os.kill(self.proc.pid, signal.SIGKILL)
                 return
 
-    def __enter__(self):
+    @property
+    def killed(self):
+        return self.tripped is not None
+
+    def start(self):
         self._thread.start()
+
+    def stop(self, timeout=None):
+        self._stop.set()
+        self._thread.join(timeout)
+
+    def __enter__(self):
+        self.start()
         return self
 
     def __exit__(self, *exc):
-        self._stop.set()
-        self._thread.join()
+        self.stop()
         return False

@@ -27,6 +27,7 @@ import grpc
 from google.protobuf import json_format
 
 import harness
+from proc_util import rss_bytes
 
 STUBS = harness.load_stubs()
 pb = STUBS["evasion_pb2"]
@@ -43,14 +44,6 @@ BURST_LOCK = threading.Lock()  # one burst at a time keeps gRPC's thread quota i
 MAX_MESSAGE = 256 * 1024
 PATHS = {"ComputeStrategy": "/v1/strategy", "InterceptTime": "/v1/intercept-time",
          "UpperBound": "/v1/upper-bound", "CaptureTour": "/v1/capture-tour"}
-
-
-def rss(pid):
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) * 1024
-    raise RuntimeError("no VmRSS")
 
 
 def points(rnd, n):
@@ -311,7 +304,7 @@ class SoakTest(unittest.TestCase):
             self.assertEqual(errors, [])
             self.assertTrue(harness.wait_for(lambda: harness.metric(
                 harness.scrape(server), "evasion_requests_in_flight") == 0))
-            rss_warm = rss(server.proc.pid)
+            rss_warm = rss_bytes(server.proc.pid)
             start = time.monotonic()
             errors = run_phase(server, tally, MAIN_S, seed=2)
             main_seconds = time.monotonic() - start
@@ -322,7 +315,7 @@ class SoakTest(unittest.TestCase):
             total_sent = sum(tally.sent.values())
             harness.wait_for(lambda: harness.metric(
                 harness.scrape(server), "evasion_requests_total") >= total_sent, timeout=10)
-            rss_end = rss(server.proc.pid)
+            rss_end = rss_bytes(server.proc.pid)
             samples = harness.scrape(server)
 
             codes = collections.Counter()
