@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Admission: every count and size limit of a request (evaders, pursuers, n, the response
 // and memory budgets of api/budget.h, seq_grec_max_passes), checked from the request's
 // sizes alone, so that the server refuses an over-limit call when it arrives, before it

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Admission (api/admission.h): each request type is refused past each of its count and
 // size limits with the handler's own status (the same code and message, compared with the
 // handler's answer to the same request), admitted just inside them, and never refused for

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bounded work per request: the size of a response and the memory of a call, known from
 // the request alone before any work starts. Each handler checks its request against
 // Limits::max_response_bytes (the server sets it to --max-message-bytes) and

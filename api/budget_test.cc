@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bounded work per request (api/budget.h): every response's encoded size is at most its
 // budget (seeded random requests of every type, measured with ByteSizeLong), requests
 // just inside the limits are answered and those just past them are refused before any

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Conversions between evasion.v1 messages and the core value types (evasion/model.h,
 // evasion/strategy.h, evasion/plan.h). Enum conversions reject values outside the schema (proto3
 // enums are open, so a client can send any integer); UNSPECIFIED maps to the documented default.

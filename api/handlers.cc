@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ComputeStrategy and InterceptTime handlers and Limits::Validate. UpperBound and
 // CaptureTour live in handlers_bound.cc.
 #include "api/handlers.h"

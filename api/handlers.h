@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The single binding between the evasion.v1 schema and the core: each handler applies
 // the service limits, converts the request, runs the core (which validates its input
 // once, at its entry point) and builds the response. Both the CLI (in-process) and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // UpperBound and CaptureTour handlers (api/handlers.h): the upper-bound theorem and the
 // capture tour of its proof (evasion/upper_bound.h, evasion/tour.h).
 #include <chrono>

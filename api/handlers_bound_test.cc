@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // UpperBound and CaptureTour handlers: validation, limits, interrupts and agreement with
 // the core.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // PlanCapture handler (api/handlers.h): the pursuers' side, evasion/plan.h.
 #include <chrono>
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // PlanCapture handler: validation, limits, conversion, interrupts and agreement with the
 // core.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The binding's validation, limits, defaults and conversion, against the core directly.
 #include "api/handlers.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Strict proto3 JSON for evasion.v1 messages: unknown fields and malformed JSON are
 // InvalidArgument errors; output uses the proto3 JSON mapping with original field names
 // and always prints fields that hold default values (so "total_time": 0 is visible).

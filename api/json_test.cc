@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Strict proto3 JSON: unknown fields, malformed input, NaN/Infinity, defaults, output names.
 #include "api/json.h"
 

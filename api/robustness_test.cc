@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Seeded mutation loop over the JSON -> handler path: whatever bytes arrive, parsing and
 // the handlers either answer with finite numbers or return a field-naming error of an
 // expected code. Nothing crashes, hangs or prints inf/nan. (A cheap, deterministic stand-in

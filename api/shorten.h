@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shortened(): how any input a client sent is echoed in an error message or a log line
 // (JSON keys and strings, paths, methods, header values), so that a 4 MiB key cannot
 // become a 4 MiB error body and log line. Pure function; thread-safe.

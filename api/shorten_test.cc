@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shortened() and the JSON reader's messages: echoed input is cut to a short prefix.
 #include "api/shorten.h"
 

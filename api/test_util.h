@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test-only helpers of the api tests: the oracle that every double of a response is
 // finite (the core guarantees it at its entry points; this checks that guarantee from
 // outside, by reflection over any message), and seeded random positions for requests.

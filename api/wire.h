@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The protobuf wire encoding of an InterceptTimeResponse written straight from an
 // api::InterceptTimeResult, without building its 2n messages: byte for byte what
 // ToProto(result) then SerializeToString gives (fields in number order; a proto3 scalar

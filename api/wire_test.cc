@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // api/wire.h against protobuf itself: the encoder's bytes equal ToProto(result) serialized
 // by protobuf, and protobuf's parser reads them back to the same message, over seeded
 // random results with every kind of double (zeros of both signs, subnormals, infinities,

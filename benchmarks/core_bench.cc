@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Google Benchmark programs for the core (paper Sec. III): Evaluate, EXACT, GREEDY,
 // SEQ_GREC and EXHAUSTIVE on seeded random scenarios. Prints, after the usual lines,
 // per-n time ratios measured in this one run (see docs/benchmarks.md).

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The service-edge throughput table of docs/benchmarks.md, in one run: starts a real
 # evasion-server (default flags, --log-level warn) on free loopback ports and drives it
 # with h2load (Debian's nghttp2-client): the library's own grpc.health.v1 Check (the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Google Benchmark of the request boundary's JSON reader: api::ParseJson (strict, one
 // pass over the text) against protobuf's own lenient JsonStringToMessage on the same
 // InterceptTime bodies, n = 10 and 100 evaders. Ratios within one run are printed last.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // evasion-loadgen: closed-loop load generator for evasion-server, one tool for the three
 // things the service edge is measured by: gRPC calls (--mode grpc: ComputeStrategy or
 // InterceptTime), the same calls as HTTP/1.1 keep-alive POSTs (--mode http), and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A console reporter that, after the usual per-benchmark lines, prints what these
 // machines can measure reliably: ratios of times taken within the same run (t(n)/t(n')
 // per family, and each family against a reference family at equal n).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Seeded random scenarios for the benchmarks: a pursuer at the origin and n evaders
 // uniform in [-side, side]^2. Pure functions; thread-safe. Not part of the paper; the
 // distribution matches `evasion generate` in spirit (uniform positions, fixed speeds).

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Functional smoke test of the benchmark programs (no timing is asserted):
 #   smoke_test.sh core BIN_DIR     every core benchmark runs once, none reports an error,
 #                                  and the ratio tables are printed;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Where the CLI's requests are answered: in-process through the api handlers, or remotely
 // over gRPC (evasion.v1.EvasionService). Both return the api's absl::Status codes and
 // messages unchanged, so output and exit codes match. Every call carries a deadline

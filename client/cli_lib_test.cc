@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Unit tests for the CLI's pure pieces: generate determinism, tables, SVG structure.
 #include <algorithm>
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `evasion experiment ...` (client/experiment_cmd.h).
 #include "client/experiment_cmd.h"
 

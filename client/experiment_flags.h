@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The flags and helpers that the `evasion experiment` subcommands share
 // (client/experiment_cmd.cc registers them; client/experiment_plan.cc is `experiment plan`).
 // Internal to the CLI binary. Not thread-safe (CLI only).

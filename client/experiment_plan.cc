@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `evasion experiment plan` (client/experiment_flags.h): PlanCapture's savings and
 // HEURISTIC against EXACT, as CSV + SVG.
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `evasion generate`: a random ComputeStrategyRequest for demos and benchmarks. The pursuer
 // and the evaders are uniform in the square [0, side]^2. Deterministic and portable for a
 // seed: std::mt19937_64 (fully specified by the standard) with our own mapping of 53 bits

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // evasion: command-line client. Runs the api handlers in-process, or sends the same request
 // to an evasion-server over gRPC with --server HOST:PORT; output and exit codes are the
 // same either way (see util.h for the exit-code and one-line-error convention).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `evasion path`: a Hamiltonian path through a point set (the EMHP solver behind
 // CaptureTour and the upper bound's tours) from a fixed start, with a free or fixed end,
 // under a time limit or a kick count. Input: JSON {"points": [{"x":..,"y":..}, ...]} or a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // client/render.h: the strategy and plan maps (`evasion render`).
 #include "client/render.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The CLI's one SVG/CSV module. `evasion render`: a hand-written SVG of one strategy: the
 // evaders' start points and vertical tracks up to their capture, the pursuer's path
 // (Manhattan: X leg then Y leg; Euclidean: straight segments), numbered intercept points

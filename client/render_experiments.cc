@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // client/render.h: the experiments' output (evasion/experiments.h rows): CSV tables, the
 // crossover grid and line plots.
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // client/render.h: the paper's Fig. 2 as a map (`evasion render --figure fig2`).
 #include <cmath>
 #include <string>

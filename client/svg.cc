@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // client/svg.h: the render module's drawing primitives.
 #include "client/svg.h"
 

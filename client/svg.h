@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The SVG and number-formatting primitives the render module (client/render.h) draws
 // with: fixed and %g number forms, XML escaping, padded ranges and round ticks, the
 // world -> page frame of one plot, the document's start. Internal to client/render*.cc.

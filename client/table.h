@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `--format table`: aligned, human-readable text for each response type (intercepts one
 // row each, then totals). Pure functions; thread-safe.
 #ifndef EVASION_CLIENT_TABLE_H_

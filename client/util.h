@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared CLI plumbing: reading --input, exit codes, the one-line error convention and an
 // exception that carries an absl::Status out of a CLI11 callback. Thread-compatible.
 // Exit codes: 0 ok, 2 bad input (InvalidArgument, OutOfRange, malformed JSON, usage),

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Builds docker.io/library/debian:bookworm-slim locally with debootstrap and imports it
 # into podman, for machines that cannot reach a container registry. The Dockerfile stays
 # unchanged: with a real registry the same name is simply pulled.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared by the libFuzzer targets (fuzz/*_fuzzer.cc): small service limits and a time
 // budget per input, so that one execution stays in milliseconds while still reaching every
 // branch of validation and of the core, and the one call into the api handlers for each

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: raw bytes sent to the real HTTP listener (server/http_service.h) of an
 // in-process server on a loopback port: the HTTP parser, routing, headers (deadline,
 // Content-Length), body limits, JSON, the dispatcher and the handlers. Each input is one

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: proto3 JSON request text -> strict parsing -> validation -> the core,
 // for every request type. The first byte picks the type ('0' ComputeStrategy,
 // '1' InterceptTime, '2' UpperBound, '3' CaptureTour, '4' PlanCapture); the rest is the JSON body.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: binary protobuf request (what gRPC hands the service) -> parsing ->
 // validation -> the core, for every request type. The first byte picks the type as in
 // json_request_fuzzer.cc; the rest is the encoded message.

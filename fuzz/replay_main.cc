@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Replays files through a fuzz target's LLVMFuzzerTestOneInput without libFuzzer, so the
 // corpus (fuzz/corpus/<target>) and every crash found (fuzz/regressions/<target>) run as
 // ordinary ctest tests in every build. Usage: fuzz_replay_X DIR_OR_FILE...

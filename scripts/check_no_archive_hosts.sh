@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Fails when a file of the repository names the host of a package archive (Debian and its
 # mirrors, npm, PyPI, crates, Go proxy, Maven Central): the archives come from the
 # machine's own configuration (apt sources, npm config), never from the tree.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs .ci/run as CI does, on a FRESH Debian 12 (a new debian:bookworm-slim container with
 # nothing installed), from the committed tree (git archive HEAD). Proves that the package
 # list in scripts/deps.sh is complete. The container test is skipped inside (no nested

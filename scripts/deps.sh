@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The one list of Debian 12 packages needed to build, test and benchmark the project.
 # Sourced by scripts/test.sh, scripts/run.sh and .ci/run; run directly to install them.
 # Installs only when something is missing (or EVASION_DEPS_FORCE=1), so repeated local

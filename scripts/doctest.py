@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Runs the shell command blocks of README.md and docs/*.md and compares their shown output.
 
 Usage: scripts/doctest.py [--build-dir DIR] [--keep] [--list] [FILE.md ...]

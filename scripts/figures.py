@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Regenerates every committed figure and table under docs/figures/ and the numbers the
 docs quote from them; with --check, verifies instead of writing (scripts/figures.sh).
 

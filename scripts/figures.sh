@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: Apache-2.0
 # Regenerates every committed figure and table under docs/figures/ and the numbers the docs
 # quote from them; `--check` writes nothing and fails naming file, row and column
 # (`--check --quick`: a deterministic subset of the rows, as CI runs it). Details:

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The numbers the docs quote, for scripts/figures.py: CLAIMS lists (doc file, text
 template, value per placeholder); a value (V) is a function of the committed data (a
 figures.Data: its CSVs and closed_form_test's counts), a formatter and where it comes from.

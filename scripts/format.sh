@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The one code format (.clang-format: Google style at 100 columns) over every C++ file the
 # repository tracks, with Debian's clang-format-14.
 #   scripts/format.sh          rewrite the files in place

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Prints N distinct TCP ports on 127.0.0.1 that were free a moment ago (default N=3).
 # Holds all N sockets open together so the kernel cannot hand out the same port twice.
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Builds the libFuzzer targets (clang 14, EVASION_FUZZ=ON, ASan + UBSan) into build-fuzz/
 # and runs each for SECONDS (default 60), seeded from fuzz/corpus/<target>. Prints, per
 # target, the time, executions and coverage (libFuzzer's "cov" edges and "ft" features).

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Hunts a rare hang in a GoogleTest binary: repeats the tests matching a filter with the
 # CPUs kept busy (preemption widens race windows), and when the output stops growing for
 # 10 s prints every thread's stack (gdb) and stops. Bounded by a time limit.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The README's main command: install missing packages, build, start evasion-server on free
 # loopback ports, wait until GET /readyz answers, ask it for the strategy of a random
 # 8-evader scenario through the CLI, check that GET / serves the web playground, then keep

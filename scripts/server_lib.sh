@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Sourced by the scripts that start a real evasion-server (scripts/run.sh,
 # benchmarks/smoke_test.sh, benchmarks/edge_h2load.sh): the one start-and-wait routine.
 #

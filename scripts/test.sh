@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The README's test command: install missing packages, configure with warnings as errors,
 # build, and run every ctest-registered test (unit, property, service and interop tests).
 # Environment: EVASION_BUILD_DIR (default build), EVASION_JOBS (default 2),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bearer-token authentication (--auth-token-file): the set of accepted tokens, read from a
 // file (one per line) at start and again on SIGHUP, and the check of an `authorization`
 // header value against it in constant time (SHA-256 of each side, compared with

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // TokenSet (server/auth.h): the token file format, the Bearer check, reloads that keep
 // the old set on error, and messages that never hold a token.
 #include "server/auth.h"

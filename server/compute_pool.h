@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ComputePool: the compute slots of the server as `workers` threads and a bounded queue.
 // Transports submit a call and return at once; a worker runs it, or the queue's watcher
 // ends it with its deadline, cancellation or shutdown status while it waits, or Submit

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "server/dispatch.h"
 
 #include "server/request_log.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The per-request pipeline shared by the gRPC and HTTP transports: admit the call (every
 // count and size limit, api/admission.h, checked before it waits), queue it for a compute
 // slot (ComputePool: `workers` threads, at most `max_queued` calls and `max_queued_bytes`

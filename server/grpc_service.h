@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // evasion.v1.EvasionService over gRPC (callback API): each RPC builds a CallControl from
 // its CallbackServerContext (deadline, IsCancelled), submits the request to the
 // Dispatcher's compute queue and returns; the worker that computes it finishes the call.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // grpc.health.v1.Health over the callback API, in place of gRPC's default service so that
 // shutdown can end Watch streams: Shutdown() sends NOT_SERVING to every open Watch, then
 // finishes it with OK, so an idle Watch does not hold the server for the whole drain.

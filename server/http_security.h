@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // HttpSecurity: TLS (optionally mutual) and an authorization hook for the HTTP/JSON port.
 // A plain value type filled by whoever reads the security flags; HttpService reads it once
 // at Start(). `authorize` must be thread-safe: it runs on the HTTP I/O threads.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // In-process tests of the HTTP port's security hooks (server/http_security.h) with
 // certificates made by openssl at test time: TLS, mutual TLS (no certificate or one from
 // another CA fails the handshake), a plaintext client on a TLS port, and the authorize

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // In-process HTTP/JSON tests against a real EvasionServer on free loopback ports: each
 // endpoint answers like its api handler, every error status with a JSON body, deadlines,
 // a client that hangs up, health endpoints and the drain-deadline path.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // HTTP/JSON transport on Boost.Beast/Asio (event-driven: a few I/O threads serve every
 // connection; computations run on the Dispatcher's compute slots). Routes come from one
 // table (Routes() in http_service.cc): POST /v1/strategy, /v1/intercept-time,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A small blocking HTTP/1.1 client for the in-process server tests: one connection per
 // request (Connection: close), a read timeout, optional TLS with a client certificate
 // (OpenSSL). Deliberately independent of the server's HTTP stack (Beast) so the tests

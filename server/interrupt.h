@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Turns a call's deadline, the client's cancellation and the server's forced shutdown into
 // the evasion::Interrupt that long computations poll (EXHAUSTIVE, RANDOM_SAMPLING, tours).
 // An Interrupt made here is safe to call from the computing thread while the transport

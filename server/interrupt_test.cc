@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // CallControl -> Interrupt, and the compute pool a queued call waits in.
 #include "server/interrupt.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ListenerCheck: proves, every interval, that the gRPC listener still accepts. A TCP
 // connect alone proves nothing (the kernel completes it from the listen backlog even when
 // the process no longer calls accept: grpc 1.51 stops accepting for good after one

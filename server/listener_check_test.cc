@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The gRPC listener's self-check (server/listener_check.h) against local sockets: a
 // listener that never calls accept() (the CVE-2023-4785 state: the kernel still completes
 // the connect from the backlog) fails the probe, one that answers with HTTP/2 SETTINGS

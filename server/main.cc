@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // evasion-server: the gRPC + HTTP/JSON strategy service. SIGTERM/SIGINT are received by
 // a sigwait loop in main (never handled inside a signal handler) and start the graceful
 // shutdown; the process then exits 0. SIGHUP reloads --auth-token-file.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Gives the heap memory of large requests back to the kernel: after a request whose body
 // or message was over kReleaseAfterBytes, glibc's malloc_trim(0) runs on a background
 // thread of its own, at most once per kReleaseInterval (a flood of large requests cannot

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ReleaseMemoryAfter: a trim after a large request only, and at most one per interval.
 #include "server/memory_release.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Prometheus metrics of the server (prometheus-cpp): request counts by method, code and
 // transport, latency by method and algorithm, in-flight calls, evaders per request and a
 // build-info gauge, and calls shed by the compute queue. Thread-safe. Per-call recording

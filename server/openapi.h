@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The OpenAPI (swagger 2.0) description of the HTTP/JSON API: generated at build time from
 // the google.api.http annotations in proto/evasion/v1/evasion.proto by protoc-gen-swagger
 // (proto/CMakeLists.txt) and compiled into the binary; served at GET /v1/openapi.json.

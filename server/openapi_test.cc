@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The HTTP mapping has one source, the google.api.http annotations in evasion.proto: the
 // three views of it must agree. (1) the annotations, read from the compiled descriptor;
 // (2) the embedded OpenAPI document that protoc-gen-swagger generated from them; (3) the

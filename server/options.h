@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Server configuration: ports, limits, deadlines, logging and shutdown policy, each with a
 // command-line flag (CLI11). A plain value type; Validate() names the offending flag.
 // Thread-safe to read after construction.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Server flags: every limit flag reaches api::Limits, and Validate() names the flag.
 #include "server/options.h"
 

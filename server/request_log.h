@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Structured logging for the server on top of spdlog: one line per event with key=value
 // fields (text) or one JSON object per line (json). Configure once at startup, before any
 // request thread exists; afterwards every function is thread-safe (spdlog _mt sink).

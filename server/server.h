@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // EvasionServer: owns the three listeners (gRPC with health and reflection, HTTP/JSON,
 // Prometheus /metrics), the dispatcher and the metrics, and runs the graceful shutdown
 // (stop accepting, drain for --drain-seconds, then cancel what is left). Start() and

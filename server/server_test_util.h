@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Helpers for the in-process server tests: start an EvasionServer on free loopback ports,
 // read its Prometheus metrics, build requests, wait (bounded) for a condition.
 // Not thread-safe beyond what the server itself guarantees.

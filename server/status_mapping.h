@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one place where errors change representation: absl::Status (from the api handlers)
 // -> grpc::Status -> HTTP status and JSON error body. The field an error is about comes
 // from the status payload (evasion/field_error.h), never from its text. Pure functions;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one error mapping: absl code -> gRPC code -> HTTP status, names and JSON bodies.
 #include "server/status_mapping.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ViewAs<To>(s): the same bytes as another string_view type. Three meet in the server:
 // std::string_view, absl::string_view (its own type in Debian's abseil, whose
 // ABSL_OPTION_USE_STD_STRING_VIEW is 0) and Boost.Beast's string_view. No copy; the view

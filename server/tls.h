@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // TLS for the gRPC and HTTP listeners (--tls-cert, --tls-key, --tls-client-ca): the PEM
 // files are read and checked once at start (the key matches the certificate, the CA
 // parses), then handed to gRPC's SSL server credentials and to the HTTP server. They are

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The web playground's static files (web/), compiled into the binary: the HTTP front
 // registers one GET route per asset of AllWebAssets() at start. Immutable data
 // built at compile time; thread-safe. No mathematics: the page calls the /v1 JSON API.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The playground's files as evasion-server embeds them: the same bytes as web/, the right
 // content types, the security headers, and no path outside the explicit list.
 #include "server/web_assets.h"

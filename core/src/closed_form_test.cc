@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The paper's closed forms (evasion/closed_form.h) against exact stage-by-stage
 // evaluation (evasion/model.h). Every loop is seeded; counts are printed so that
 // docs/paper-notes.md can quote them. Cases within kMargin of a decision boundary (where

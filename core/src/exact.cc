@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // EXACT: forward sweep over the Pareto frontier of reachable pursuer states.
 //
 // After capture k write the state as (a, b) = (T - P, T + P). One Manhattan stage at speed

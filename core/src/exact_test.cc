@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // EXACT (Pareto-frontier sweep) against EXHAUSTIVE search and against a continuous speed
 // grid; the (a, b) stage map of docs/exact.md against the stage formulas.
 #include <algorithm>

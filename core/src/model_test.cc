@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Closed forms of the intercept-time lemmas against the stage evaluator, and the stage
 // evaluator against an independent step-by-step simulation of Manhattan pursuit.
 #include "evasion/model.h"

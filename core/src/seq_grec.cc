@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // SEQ_GREC: Algorithm 1 of the paper (Sequential Greedy-Cooperation), read as in
 // docs/paper-notes.md. Step 1 assigns greedy speeds (Lemma "Evader k's greedy strategy").
 // Step 2 walks the consecutive pairs (E_k, E_k+1) in order; with the speeds before E_k

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "evasion/strategy.h"
 
 #include <cmath>

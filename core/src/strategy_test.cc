@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GREEDY against the paper's closed-form thresholds, SEQ_GREC's pair decisions,
 // RANDOM_SAMPLING's sample count and reproducibility, limits, interrupts and bad input.
 #include "evasion/strategy.h"

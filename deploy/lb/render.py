@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Renders deploy/lb/haproxy.cfg (the compose balancer) for the other places it runs, with
 every limit unchanged: only the listen addresses and the backends differ.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Runs the real `evasion` binary: exit codes 0/1/2 with exactly one stderr line and empty
 // stdout on error, generate determinism, a well-formed SVG with one intercept marker per
 // evader, tables, and identical answers in-process and through a real evasion-server.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test-only helpers of the CLI end-to-end tests: a temporary directory, running the real
 // `evasion` binary (EVASION_CLI_BIN, defined by the test target) through the shell, and
 // the one-line error check of docs/cli.md. Header-only; not thread-safe (popen per call).

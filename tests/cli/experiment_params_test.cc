@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `evasion experiment sims|upperbound` against the real binary: every model parameter is a
 // flag, changes the result where the model says it must, and is written into every row of
 // the CSV (docs/experiments.md, "Parameters").

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # `evasion experiment ... --shard I/N` + `experiment merge`: three shards run as three
 # concurrent processes, are merged, and must equal the unsharded run byte for byte (sims and
 # upperbound: CSV and SVG; tsp: every column but the measured `seconds`). Bad merges (a

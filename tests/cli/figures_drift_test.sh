@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: Apache-2.0
 # scripts/figures.sh --check fails, naming file, row and column, when a committed figure or
 # a quoted number drifts, and passes when only a timing column changes. Works on copies of
 # docs/ (--root), so the tree is never touched.

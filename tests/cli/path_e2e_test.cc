@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Runs the real `evasion path` binary: JSON and TSPLIB input (same answer), stdin, a fixed
 // end, Held-Karp-optimal answers on small sets checked against brute force, lengths checked
 // against a recomputation from the printed order, the generator's output piped in with a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The compose integration suite: runs in the `tests` service of deploy/compose.yaml, next
 to three server replicas (DNS name `server`), the HAProxy balancer (`lb`) and Prometheus.
 

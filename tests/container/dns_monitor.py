@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Watches the compose network's DNS server (podman's aardvark-dns, at the network's
 gateway address) during the container test and logs every outage: when it began and
 ended, and what the kernel said of the DNS listener meanwhile. It changes nothing.

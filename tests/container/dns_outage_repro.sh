@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Reproduces the podman DNS fault of docs/deploy.md ("Limits found on the way"): after a
 # container on the network starts or stops, the other containers often get no answer from
 # the network's DNS server (aardvark-dns, at the bridge's gateway address) for tens of

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Container test: builds the image with podman (the unchanged Dockerfile), runs it with
 # ports published on loopback, queries it from the host (HTTP, gRPC via the host CLI when
 # built, metrics, health check), checks the recorded revision, non-root user and SIGTERM

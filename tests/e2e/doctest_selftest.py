@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """scripts/doctest.py fails when a doc drifts (ctest e2e_doctest_selftest).
 
 Writes small Markdown files into a temporary directory and runs the doc-test runner on

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """The service edge against the real evasion-server binary: HTTP keep-alive latency, slow
 and idle HTTP clients, the connection limit, 50 concurrent gRPC calls on one connection,
 and load shedding (--max-queued). Every loop is bounded in count and time; the time bounds

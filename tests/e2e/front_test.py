@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The hardened front (deploy/lb/haproxy.cfg) against the HTTP/2 attacks Debian 12's
 grpc 1.51.1 cannot defend (issue 17: D6 rapid reset, D7 CONTINUATION flood, D9 incomplete
 4 MiB messages), with the real evasion-server and Debian's /usr/sbin/haproxy on loopback.

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Interop test: an independent client (Python grpcio, stubs generated from proto/ at test
 time) against the real evasion-server binary: all four RPCs, error codes, deadlines,
 grpc.health.v1 Check and reflection's ListServices / FileContainingSymbol."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """HTTP/2 attacks on a gRPC port, and a harness that measures what they do to the server.
 
 The attacks (each bounded in connections, streams, bytes and seconds):

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Attacks on the gRPC front and the compute queue (issue 17, rows D8, D10, D11, D12, L3)
 against the real evasion-server binary, each bounded in count and time, each asserting the
 bound that now holds: the server's RSS growth (VmHWM from /proc/PID/status), its CPU time

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Issue 17's HTTP rows (D1-D5, L1, L2, L4) as bounded attacks on the real evasion-server
 binary, with raw sockets, ssl and openssl s_client as clients. Each test asserts its bound:
 the server's RSS growth (VmRSS from /proc), the time until the server closes, the status

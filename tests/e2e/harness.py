@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Shared helpers for the end-to-end tests against the real evasion-server binary.
 
 Starts the binary on free ports (port 0; the bound ports are read back from the startup

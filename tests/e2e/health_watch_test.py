@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Health.Watch and shutdown against the real evasion-server binary, with Python grpcio as
 the client: on SIGTERM every open Watch stream (on "" and on evasion.v1.EvasionService)
 receives NOT_SERVING and then ends with OK, and the server exits in under 2 s although the

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """HTTP/JSON and /metrics against the real evasion-server binary: every endpoint, every
 error status with its JSON body, and Prometheus counters that move by exactly the number
 of requests sent (HTTP and gRPC)."""

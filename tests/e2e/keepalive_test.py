@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """gRPC keepalive policy against the real evasion-server binary: a client that pings every
 10 s (Kubernetes' common advice), idle for 60 s, is never sent GOAWAY "too_many_pings"; its
 connection stays READY and serves the next call. Takes about 65 s (bounded)."""

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Bounded work per request against the real evasion-server binary at its default limits:
 for every RPC, over gRPC and HTTP, the largest request that each limit allows and one just
 past it. Each answer or refusal must come within the deadline (an allowed request may end

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """One client on one gRPC connection against the real evasion-server binary, with Python
 grpcio and python3-h2 (raw HTTP/2) as clients:
 

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """GET /v1/openapi.json against the real evasion-server binary: the served description is
 docs/openapi.json; every path and method in it answers 200 to a small valid request whose
 body uses only the schema's property names (with the schema's types and enum values), and

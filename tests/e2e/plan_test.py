@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """PlanCapture through the real evasion-server binary: gRPC (Python grpcio) and HTTP/JSON
 (POST /v1/plan), success in both modes, and the error statuses: INVALID_ARGUMENT naming
 the field (gRPC) / 400 (HTTP), RESOURCE_EXHAUSTED over a limit (gRPC) / 413 (HTTP), and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """What /proc says about a test's server process: its resident memory (VmRSS), its peak
 (VmHWM) and its CPU time. The one place the e2e tests, rss_guard.py and h2_attacks.py read
 /proc/PID/status and /proc/PID/stat."""

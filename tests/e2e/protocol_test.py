@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """The protocol cases real clients meet, against the real evasion-server binary, with Python
 grpcio (raw bytes through identity serializers, and generated stubs) and urllib as clients:
 

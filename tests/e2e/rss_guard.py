@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """RssGuard: a thread that SIGKILLs a test's server when its resident memory passes a bound,
 so that a test which makes the server grow cannot take the machine with it; the test then
 fails on the guard's `tripped` message. Use as a context manager around the load, or

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The schema stands alone (ctest e2e_schema_standalone).
 
 1. Plain protoc, from a copy of proto/ in a temporary directory (so no file of the tree or

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """TLS, mutual TLS and bearer tokens against the real evasion-server binary, with Python
 grpcio, urllib (HTTPS) and the evasion CLI as clients. The certificates are made at test
 time with openssl: a CA, a server certificate for 127.0.0.1 and localhost, a client

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Graceful shutdown of the real evasion-server binary: SIGTERM during a slow request
 (HTTP and gRPC) lets it finish with its answer, new connections are refused meanwhile,
 and the process exits 0; past --drain-seconds the request is cut short (503) and the

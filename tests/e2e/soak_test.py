@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """A CI-sized soak against the real evasion-server binary: about two minutes of mixed
 traffic from several client threads, bounded in count and in time. It mixes valid calls
 of every RPC over gRPC and HTTP, invalid ones, calls cancelled mid-way (gRPC cancel, HTTP

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """TLS session resumption against the real evasion-server binary, with openssl s_client
 (-sess_out, then -sess_in), curl (two requests on two connections in one invocation) and
 Python's ssl module (session=...) as clients: with mutual TLS (a verified client

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A client in another language, from the schema alone: @grpc/proto-loader loads
 // proto/evasion/v1/evasion.proto with the include folders proto and proto/third_party and
 // nothing else, and @grpc/grpc-js calls the real evasion-server at EVASION_GRPC_TARGET.

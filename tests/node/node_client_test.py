@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Node's @grpc/proto-loader + @grpc/grpc-js against the real evasion-server (ctest e2e_node_client).
 
 Installs the pinned packages of tests/node/package-lock.json with `npm ci --offline` (after

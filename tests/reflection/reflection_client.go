@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // reflection_client: an independent gRPC reflection client (grpc-go's
 // grpc_reflection_v1alpha, from Debian's golang-google-grpc-dev), built offline. It lists
 // the services of the server at -addr, then resolves every listed service, the input and

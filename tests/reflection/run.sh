@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # ctest reflection_resolves_every_service: builds the Go reflection client offline
 # (GO111MODULE=off, Debian's GOPATH /usr/share/gocode), starts build/bin/evasion-server on
 # free loopback ports, and requires the client to list and resolve every service and method,

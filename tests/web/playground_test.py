@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """The web playground (GET / of evasion-server) in a real browser: Debian's headless
 Chromium driven by chromedriver through python3-selenium, against the real server binary
 started on free loopback ports. Every number the page shows is checked against the same

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """GET / and the playground's files from the real evasion-server binary, without a
 browser: the embedded bytes, content types, the Content-Security-Policy and nosniff, and
 JSON 404/405 answers for every other path (so the page does not shadow the API)."""

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The paper's closed-form results for Manhattan pursuit, transcribed literally (Sec. III):
 // the intercept-time lemmas for E_1, E_2 and E_k, the greedy thresholds (Theorem "Single
 // evader optimal strategy", Lemmas "E_2's greedy strategy" and "Evader k's greedy

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The paper's Monte Carlo experiments (Sec. V): "sims" (SEQ_GREC vs RANDOM_SAMPLING, plus
 // GREEDY and EXACT, the paper's Fig. 3) and "upperbound" (capture-tour time with n_max
 // uniform at random vs the theorem's bound, the paper's Fig. 4). Their CSV and SVG output is

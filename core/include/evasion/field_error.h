@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Errors that name the request field they are about as structure, not only as text: the
 // field path ("u_max", "evaders[3].y") travels as an absl::Status payload, so the service
 // boundary builds google.rpc.BadRequest and the HTTP body's "field" without parsing

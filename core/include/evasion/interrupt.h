@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Interrupt: the one hook by which long computations of the core are stopped from outside
 // (a call's deadline or cancellation, a server's drain). Header-only; an Interrupt must be
 // safe to call from the computing thread, and is polled every few thousand steps.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The evasion model: one unit-speed pursuer, evaders translating in +Y, and the
 // stage-by-stage evaluation of a fixed capture order (paper Sec. II-III).
 // Implements Lemma "Time to intercept a single evader", "Time to intercept E_2" and

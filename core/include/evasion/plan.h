@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // PlanCapture: the pursuers' side. Chooses which pursuer takes which evader and in which
 // order, minimising the makespan when the evaders best-respond with constant speeds in
 // [u_min, u_max] (max_j EXACT(order_j), docs/exact.md) or move at known speeds. EXACT is a

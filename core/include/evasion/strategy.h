@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Evader speed strategies for a fixed capture order (paper Sec. III): GREEDY (Lemma
 // "Evader k's greedy strategy"), SEQ_GREC (Algorithm 1 with the cooperation lemmas),
 // RANDOM_SAMPLING (the paper's baseline), EXHAUSTIVE (all 2^n extreme assignments) and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Euclidean and translational minimum Hamiltonian paths (paper Sec. IV, Lemma "Length of
 // TMHP tour", after Hammar & Nilsson) and the capture tour of the upper-bound proof.
 // EMHP: exact Held-Karp DP for small m, otherwise greedy-edge construction, then

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The paper's Theorem "Upper bound on intercept time" (Sec. IV): T(n_max) = T_nmax +
 // T_transition + T_nmin, the closed-form n_max* (rounded to the nearest integer) and the
 // true integer argmax of the same T over 0..n, which can differ a lot (docs/upper-bound.md);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The upper-bound theorem (evasion/upper_bound.h).
 #include "evasion/upper_bound.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The paper's experiments (evasion/experiments.h); their CSV/SVG output is the CLI's
 // (client/render.h).
 #include "evasion/experiments.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Can history-dependent speeds beat the best constant speeds under Manhattan pursuit?
 // (docs/model.md, "Constant speeds lose nothing".) The pursuer is deterministic, so any
 // history-dependent strategy produces one speed profile v_i(t) per evader; this test

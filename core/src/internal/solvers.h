@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Internal solvers and helpers shared by the strategy implementations: the EXACT
 // Pareto-frontier sweep (docs/exact.md) and SEQ_GREC (the paper's Algorithm 1), plus
 // stepping the pursuer one capture at a time, the greedy extreme-speed choice (Lemma

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test-only helpers: seeded random scenarios and uniform points; the status matcher is
 // evasion/testing/status_matchers.h. Header-only.
 #ifndef EVASION_INTERNAL_TEST_UTIL_H_

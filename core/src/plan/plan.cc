@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // PlanCapture: validation, method choice, EXACT for one and for several pursuers, the
 // lower bound, and the per-route schedules (docs/plan.md).
 #include "evasion/plan.h"

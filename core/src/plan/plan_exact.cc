@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // EXACT planning for one pursuer position: a DP over (captured set S, last evader j) whose
 // value at each state is a set of Pareto frontiers, one per surviving order class.
 // Lemma 1 (docs/plan.md): if every state of frontier A is dominated by a state of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // HEURISTIC planning: construction (given order, nearest neighbour, and the TMHP order of
 // the upper bound's proof at u_min and u_max, each per pursuer after a nearest-pursuer
 // assignment), then first-improvement local search scored by EXACT: Or-opt segment moves

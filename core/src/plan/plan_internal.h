@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Internal pieces of PlanCapture shared by the EXACT DP and the heuristic: one capture
 // stage applied to a whole Pareto frontier of pursuer states (docs/exact.md's sweep, one
 // step), the frontier-containment test behind the DP's dominance rule (docs/plan.md,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // PlanCapture against brute force over every capture order and every assignment to
 // pursuers (each order scored independently by ComputeStrategy(EXACT) or Evaluate), the
 // heuristic against EXACT, determinism, bounds and errors.

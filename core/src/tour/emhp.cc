@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // EMHP entry points (evasion/tour.h): option checks, dispatch to Held-Karp
 // (emhp_held_karp.cc) or the heuristic: greedy-edge construction (emhp_construct.cc), a
 // 2-opt + Or-opt descent, then Lin-Kernighan with chained double-bridge kicks

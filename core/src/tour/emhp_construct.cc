@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // EMHP construction (emhp_internal.h): k-d tree neighbour lists and the greedy-edge path.
 #include <algorithm>
 #include <array>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fixed-end and fixed-start paths on large sets: the regression test of the greedy
 // construction's fallback that once dropped the held-back end fragment (SIGSEGV for many
 // m >= 3000), and a seeded property test over random m up to 20,000.

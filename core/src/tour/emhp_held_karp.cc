@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Held-Karp dynamic programme for the EMHP (evasion/tour.h): O(2^(m-1) (m-1)^2) time,
 // proven optimal, with the fixed end allowed only as the last point. Thread-safe.
 #include <algorithm>

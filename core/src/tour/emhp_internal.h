@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Internals of the EMHP solver (evasion/tour.h), shared by its files: validation and
 // result helpers (emhp.cc), k-d tree neighbour lists and the greedy-edge construction
 // (emhp_construct.cc). Pure functions on value types; thread-safe.

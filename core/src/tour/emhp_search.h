@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Local search for the EMHP heuristic (evasion/tour.h): Lin-Kernighan-style variable-depth
 // moves (chains of sequential 2-opt steps, with breadth at the first two levels), Or-opt
 // segment insertion, k-nearest neighbour lists and don't-look bits (a work queue), and

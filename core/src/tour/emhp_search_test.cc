@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The Lin-Kernighan path search (emhp_search.h) directly: after every phase and during
 // the kicks the tour cost recomputed from the array equals the start cost plus the
 // search's own bookkeeping, the path keeps its fixed ends, and it never gets longer than

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Translational minimum Hamiltonian paths, the capture tour of the upper-bound proof and
 // the direct simulation used to check them (evasion/tour.h).
 #include <cmath>

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # CI step: validates deploy/k8s offline. Installs the pinned validator (npm ci, from
 # package-lock.json) into deploy/k8s/validate/node_modules, checks every manifest against the
 # Kubernetes OpenAPI schemas and the kustomization's file list, and renders the

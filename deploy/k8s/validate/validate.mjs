@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Offline validation of deploy/k8s: every YAML document of every manifest is checked
 // against the Kubernetes OpenAPI schema of its apiVersion/kind (the npm package
 // kubernetes-models, pinned in package-lock.json); kustomization.yaml must list exactly the

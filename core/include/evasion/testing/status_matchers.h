@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test-only gMock matchers for absl::Status and absl::StatusOr, after abseil's
 // absl/status/status_matchers.h (not in Debian 12's abseil): the one status assertion of
 // every test, EXPECT_THAT(s, StatusIs(code, HasSubstr("u_max"))). Header-only.
