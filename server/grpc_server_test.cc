@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // In-process gRPC tests against a real EvasionServer on free loopback ports: every RPC
 // matches the api handler it wraps, every error code reaches the client, deadlines and
 // cancellation stop the server's work, health, metrics and the graceful shutdown.
@@ -48,6 +49,19 @@ class GrpcServerTest : public ::testing::Test {
     grpc::ClientContext ctx;
     SetDeadline(&ctx, ms);
     return (stub_.get()->*method)(&ctx, request, response);
+  }
+
+  // Restarts the server with `o` and starts, on another thread, an EXHAUSTIVE call of n
+  // evaders with a 2 min deadline.
+  std::future<grpc::Status> RestartAndCallExhaustive(const ServerOptions& o, int n,
+                                                     grpc::ClientContext* ctx,
+                                                     v1::ComputeStrategyResponse* response) {
+    server_.reset();
+    StartWith(o);
+    SetDeadline(ctx, 120'000);
+    return std::async(std::launch::async, [this, n, ctx, response] {
+      return stub_->ComputeStrategy(ctx, StrategyRequest(n, v1::ALGORITHM_EXHAUSTIVE), response);
+    });
   }
 
   double InFlight() const {
@@ -348,14 +362,9 @@ TEST_F(GrpcServerTest, ShutdownLetsAnInFlightCallFinish) {
   ServerOptions o = TestOptions();
   o.drain_seconds = 60;
   o.limits.max_exhaustive_n = 26;
-  server_.reset();
-  StartWith(o);
   grpc::ClientContext ctx;
-  SetDeadline(&ctx, 120'000);
   v1::ComputeStrategyResponse response;
-  std::future<grpc::Status> call = std::async(std::launch::async, [&] {
-    return stub_->ComputeStrategy(&ctx, StrategyRequest(n, v1::ALGORITHM_EXHAUSTIVE), &response);
-  });
+  std::future<grpc::Status> call = RestartAndCallExhaustive(o, n, &ctx, &response);
   ASSERT_TRUE(WaitFor([&] { return InFlight() == 1.0; }));
   server_->Shutdown();
   const grpc::Status s = call.get();
@@ -372,14 +381,9 @@ TEST_F(GrpcServerTest, ShutdownCancelsCallsStillRunningAfterTheDrain) {
   ServerOptions o = TestOptions();
   o.drain_seconds = 0.2;
   o.limits.max_exhaustive_n = 32;
-  server_.reset();
-  StartWith(o);
   grpc::ClientContext ctx;
-  SetDeadline(&ctx, 120'000);
   v1::ComputeStrategyResponse response;
-  std::future<grpc::Status> call = std::async(std::launch::async, [&] {
-    return stub_->ComputeStrategy(&ctx, StrategyRequest(32, v1::ALGORITHM_EXHAUSTIVE), &response);
-  });
+  std::future<grpc::Status> call = RestartAndCallExhaustive(o, 32, &ctx, &response);
   ASSERT_TRUE(WaitFor([&] { return InFlight() == 1.0; }));
   server_->Shutdown();  // returns only once the computation has stopped
   EXPECT_THAT(call.get().error_code(),
