@@ -8,4 +8,6 @@ add_subdirectory(node)
 # The repository names no package-archive host (deploy/make-base-image.sh reads apt's).
 add_test(NAME repo_names_no_archive_host
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_no_archive_hosts.sh ${PROJECT_SOURCE_DIR})
+# Every C++, proto, Python and shell source of ours carries the SPDX licence line.
+add_test(NAME repo_spdx_lines COMMAND ${PROJECT_SOURCE_DIR}/scripts/spdx.py --check)
 add_subdirectory(web)
