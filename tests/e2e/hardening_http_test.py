@@ -52,12 +52,7 @@ class HealthProbe(threading.Thread):
                 if self.context is not None:
                     s = self.context.wrap_socket(s, server_hostname="localhost")
                 s.sendall(b"GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
-                data = b""
-                while True:
-                    chunk = s.recv(4096)
-                    if not chunk:
-                        break
-                    data += chunk
+                data = harness.read_until_eof(s, 4096)
                 s.close()
                 if not data.startswith(b"HTTP/1.1 200"):
                     self.failures.append(data[:80])

@@ -175,6 +175,16 @@ class GrpcServerTest(unittest.TestCase):
         assert cls.server.proc.returncode == 0, cls.server.read_log()
 
 
+def read_until_eof(sock, bufsize=65536):
+    """Every byte the peer sends until it closes the connection."""
+    data = b""
+    while True:
+        chunk = sock.recv(bufsize)
+        if not chunk:
+            return data
+        data += chunk
+
+
 def http(method, url, body=None, headers=None, timeout=30):
     """Returns (status, body_text, headers) without raising on HTTP errors."""
     data = body.encode() if isinstance(body, str) else body

@@ -228,12 +228,7 @@ class Client:
             for i in range(len(body)):
                 s.sendall(body[i:i + 1])
                 time.sleep(0.002)
-            answer = b""
-            while True:
-                chunk = s.recv(65536)
-                if not chunk:
-                    break
-                answer += chunk
+            answer = harness.read_until_eof(s)
         status = int(answer.split(b" ", 2)[1])
         if status == 500:
             with self.tally.lock:
