@@ -93,13 +93,7 @@ class Front:
         return self
 
     def __exit__(self, *exc):
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGUSR1)  # soft stop
-            try:
-                self.proc.wait(timeout=5)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
+        harness.stop_process(self.proc, signal.SIGUSR1, 5)  # soft stop
         self.log.close()
         return False
 

@@ -75,6 +75,18 @@ def load_stubs():
     return {short: importlib.import_module(full) for short, full in names.items()}
 
 
+def stop_process(proc, sig, timeout):
+    """Sends `sig` to a running process and waits up to `timeout` s, then SIGKILLs it."""
+    if proc.poll() is not None:
+        return
+    proc.send_signal(sig)
+    try:
+        proc.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
 class Server:
     """The evasion-server binary on free loopback ports; use as a context manager."""
 
@@ -104,13 +116,8 @@ class Server:
         raise RuntimeError("server did not log its ports within 30 s:\n" + self.read_log())
 
     def __exit__(self, *exc):
-        if self.proc and self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGTERM)
-            try:
-                self.proc.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
+        if self.proc:
+            stop_process(self.proc, signal.SIGTERM, 30)
         self.log.close()
         return False
 
