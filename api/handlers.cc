@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ComputeStrategy and InterceptTime handlers. UpperBound and CaptureTour live in
 // handlers_bound.cc, PlanCapture in handlers_plan.cc, Limits in limits.cc.
 #include "api/handlers.h"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Shared helpers for the end-to-end tests against the real evasion-server binary.
 
 Starts the binary on free ports (port 0; the bound ports are read back from the startup
@@ -16,6 +17,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import unittest
 import urllib.error
 import urllib.request
 
@@ -73,6 +75,18 @@ def load_stubs():
     return {short: importlib.import_module(full) for short, full in names.items()}
 
 
+def stop_process(proc, sig, timeout):
+    """Sends `sig` to a running process and waits up to `timeout` s, then SIGKILLs it."""
+    if proc.poll() is not None:
+        return
+    proc.send_signal(sig)
+    try:
+        proc.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
 class Server:
     """The evasion-server binary on free loopback ports; use as a context manager."""
 
@@ -102,13 +116,8 @@ class Server:
         raise RuntimeError("server did not log its ports within 30 s:\n" + self.read_log())
 
     def __exit__(self, *exc):
-        if self.proc and self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGTERM)
-            try:
-                self.proc.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
+        if self.proc:
+            stop_process(self.proc, signal.SIGTERM, 30)
         self.log.close()
         return False
 
@@ -141,6 +150,46 @@ class Server:
 
     def grpc_target(self):
         return f"127.0.0.1:{self.grpc_port}"
+
+
+def stub_modules(*names):
+    """The modules load_stubs() generated, by name: `pb, pb_grpc = stub_modules("evasion_pb2",
+    "evasion_pb2_grpc")`."""
+    stubs = load_stubs()
+    return tuple(stubs[name] for name in names)
+
+
+class GrpcServerTest(unittest.TestCase):
+    """One evasion-server for the test class (started with SERVER_ARGS and SERVER_LOG_FORMAT),
+    a gRPC channel to it (cls.channel) and its EvasionService stub (cls.stub); the server must
+    exit 0 when the class is done."""
+
+    SERVER_ARGS = ()
+    SERVER_LOG_FORMAT = "json"
+
+    @classmethod
+    def setUpClass(cls):
+        import grpc  # here, so that the HTTP-only users of this module need no grpcio
+        cls.server = Server(*cls.SERVER_ARGS, log_format=cls.SERVER_LOG_FORMAT).__enter__()
+        cls.channel = grpc.insecure_channel(cls.server.grpc_target())
+        grpc.channel_ready_future(cls.channel).result(timeout=20)
+        cls.stub = load_stubs()["evasion_pb2_grpc"].EvasionServiceStub(cls.channel)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.channel.close()
+        cls.server.__exit__(None, None, None)
+        assert cls.server.proc.returncode == 0, cls.server.read_log()
+
+
+def read_until_eof(sock, bufsize=65536):
+    """Every byte the peer sends until it closes the connection."""
+    data = b""
+    while True:
+        chunk = sock.recv(bufsize)
+        if not chunk:
+            return data
+        data += chunk
 
 
 def http(method, url, body=None, headers=None, timeout=30):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // In-process tests of the HTTP port's security hooks (server/http_security.h) with
 // certificates made by openssl at test time: TLS, mutual TLS (no certificate or one from
 // another CA fails the handshake), a plaintext client on a TLS port, and the authorize
@@ -9,8 +10,8 @@
 #include "api/json.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "http_test_client.h"
-#include "server_test_util.h"
+#include "server/http_test_client.h"
+#include "server/server_test_util.h"
 
 namespace evasion::server {
 namespace {

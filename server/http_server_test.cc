@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // In-process HTTP/JSON tests against a real EvasionServer on free loopback ports: each
 // endpoint answers like its api handler, every error status with a JSON body, deadlines,
 // a client that hangs up, health endpoints and the drain-deadline path.
@@ -7,8 +8,8 @@
 #include "gmock/gmock.h"
 #include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
-#include "http_test_client.h"
-#include "server_test_util.h"
+#include "server/http_test_client.h"
+#include "server/server_test_util.h"
 
 namespace evasion::server {
 namespace {
