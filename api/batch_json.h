@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The framing of a JSON batch of requests (POST /v1/strategy:batch, `evasion strategy
 // --input`): a JSON array of objects, or newline-delimited JSON (one object a line). This
 // only finds where each item's text starts and ends (strings, escapes and nesting are

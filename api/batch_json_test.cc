@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The batch framing: explicit cases, and seeded random arrays whose elements the
 // generator knows (split back exactly), with every proper prefix refused.
 #include "api/batch_json.h"

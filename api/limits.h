@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The service's policy limits (Limits) and the one wording of going over one
 // (CheckLimit): plain values and pure functions; thread-safe. The handlers apply them
 // (api/admission.h, api/budget.h); the server fills them from its flags. Implements no

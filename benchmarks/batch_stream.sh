@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The batch stream's throughput target of issue 19 (docs/benchmarks.md, "The batch
 # stream"), in one run on one server: n = 10 ComputeStrategy scenarios through one
 # ComputeStrategyBatch stream against unary calls with 64 in flight on one connection,

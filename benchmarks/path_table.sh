@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The Hamiltonian-path table of issue 21 from one run: `evasion path --time-limit` on the
 # seeded uniform point sets of docs/benchmarks.md (`evasion generate --side 1 --seed 1`),
 # for m = 10^4 and 10^5 at the issue's budgets, free end from point 0 and fixed ends

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ComputeStrategyBatch: the flow control (BatchWindow) against a brute-force model under
 // seeded random completion orders, and the gRPC stream in process against a real
 // EvasionServer on loopback: order, error items with their BadRequest field, the count

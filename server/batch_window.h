@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The flow control of one ComputeStrategyBatch call (docs/service.md, "Batch stream"),
 // apart from its transport: items are numbered as they are read, at most `read_ahead` of
 // them are held at once (read and not yet answered), they complete in any order and are

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Doubles as protobuf 3.21's JSON printer writes them (SimpleDtoa: %.15g when that reads
 // back as the value, else %.17g), the same text without printf: by exact 128-bit integer
 // arithmetic for normal doubles with 10^-11 <= |v| < 2^127, elsewhere from std::to_chars.

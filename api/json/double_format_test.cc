@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The double formatting on its own: AppendDouble against printf and strtod (the oracle of
 // protobuf 3.21's SimpleDtoa) on seeded doubles of every kind, and AppendDoubleExactly,
 // the 128-bit integer method, on its whole range and at its edges.

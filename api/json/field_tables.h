@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The field tables of the JSON reader and printer: what they need of a message type,
 // resolved once per Descriptor instead of once per field per call (each field's kind,
 // presence and oneof, its key quoted for printing, the table of its message type, enum

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The field tables: types outside the generated pool (tables built for the call, every
 // kind of field, both field names, oneofs) and the shared cache under concurrent first use,
 // checked through the reader and the printer against protobuf.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test-only helpers of the api/json tests: seeded random messages of any type, filled by
 // reflection with awkward values, and the normalisations the comparisons with protobuf
 // need. Header-only; thread-safe (the caller owns the generator).

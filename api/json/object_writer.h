@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The small JSON writer of everything the project prints that is not an evasion.v1
 // message: HTTP error bodies, JSON log lines, the CLI's health answer. A flat object
 // built key by key; strings escaped as RFC 8259 asks. A JsonObject is a value used by one

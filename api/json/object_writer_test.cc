@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The small writer: the three styles, escaping (RFC 8259), numbers and non-finite values.
 #include "api/json/object_writer.h"
 

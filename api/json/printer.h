@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Printing of responses in protobuf's own JSON format without protobuf's printer: a
 // reflection walk over the message's field tables that writes the same text as protobuf
 // 3.21's compact output (original field names, default values printed), or declines.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The printer (through ToJson and ToJsonWithoutProtobuf): proto field names, defaults
 // printed, and the same text as protobuf's own printer on seeded random messages of every
 // response type.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one reader of request JSON: a strict RFC 8259 parser driven by the message's field
 // tables, writing each value through Reflection as it is read (one pass over the text, no
 // intermediate tree). Stateless functions; thread-safe for distinct messages.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The reader (through ParseJson): strict RFC 8259, unknown fields, malformed input,
 // NaN/Infinity, the proto3 mapping's number and enum forms, error paths, and agreement
 // with protobuf's own parser on everything it accepts.

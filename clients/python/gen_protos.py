@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Generates evasion_client/_proto/ (the package's message and stub modules) from the schema.
 
 Usage: clients/python/gen_protos.py [--check] [--protoc PATH] [--grpc-plugin PATH]

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The range checks: both sides of every boundary, NaN and infinities, integers of mixed
 // signedness, the message text and the field each error carries, and the early return.
 #include "evasion/checks.h"

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """ComputeStrategyBatch through the real evasion-server binary (docs/service.md, "Batch
 stream"): the gRPC stream (Python grpcio) answers 1,000 items in order, each the same as
 the unary call; a bad item in the middle is an error item (code, message, BadRequest field,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """evasion_client: the Python client of the evasion service (evasion.v1.EvasionService).
 
     from evasion_client import Client

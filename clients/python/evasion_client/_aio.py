@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """AsyncClient: Client's methods as coroutines over grpc.aio (one channel per client).
 
 The same arguments, answers, errors, deadlines, token, TLS and retry service config as

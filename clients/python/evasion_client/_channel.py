@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """What Client and AsyncClient share: the service config, TLS credentials, call metadata.
 
 The service config (gRPC's JSON "methodConfig") retries UNAVAILABLE with exponential

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Client: the blocking client of evasion.v1.EvasionService (one method per RPC).
 
 A Client owns one gRPC channel (HTTP/2 connection) made with the retry service config

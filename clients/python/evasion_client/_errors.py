@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The exceptions evasion_client raises: one class per gRPC status code, under EvasionError.
 
 Every error carries the gRPC code (grpc.StatusCode), the server's one-line message and the

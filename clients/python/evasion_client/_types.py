@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Plain Python values in and out of the service: enums, frozen dataclasses, conversions.
 
 Requests are built from plain values: points as (x, y) pairs (tuples, lists, or a numpy

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Seq-GreC vs random sampling through the service, plotted into a PNG (matplotlib, Agg).
 
 The paper's Fig. 3 experiment in small (docs/experiments.md has the full one, by the CLI):

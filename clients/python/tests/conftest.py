@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """pytest fixtures: the real evasion-server on free loopback ports, and certificates.
 
 The server is tests/e2e/harness.py's Server (the binary of $EVASION_SERVER started with

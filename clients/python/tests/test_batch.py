@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """compute_many on the ComputeStrategyBatch stream, against the real server: 10,000
 scenarios in order, an error item that does not end the stream, laziness on an endless
 iterable, local input errors, the async variant. Skipped only when the server answers

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """evasion_client against the real server: answers, errors with their field, numpy input,
 TLS and tokens, the async client, the retry service config, and compute_many."""
 

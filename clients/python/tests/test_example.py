@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """examples/sweep.py runs through the real server on a small size and writes a PNG."""
 
 import os

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The documented install and the READMEs' examples, run as a user runs them (ctest
 pyclient_install).
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The pieces without a server: the stream's reordering and its checks, enum names, the
 mapping of a google.rpc.Status to its exception."""
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one form of a range check: RequireAtLeast(field, value, min) and its siblings return
 // OK, or InvalidArgument "FIELD must be >= MIN (got VALUE)" carrying FIELD as its
 // FieldError field (evasion/field_error.h), the wording every validator of the core, the
