@@ -30,6 +30,7 @@ add_library(evasion_server_lib
   grpc_service.cc
   health_service.cc
   http_service.cc
+  http_routes.cc
   interrupt.cc
   listener_check.cc
   memory_release.cc
