@@ -98,9 +98,11 @@ class AsyncClient:
     async def capture_tour(self, evaders, u_min: float, u_max: float, fast, *,
                            pursuer=(0.0, 0.0), max_passes: int = 0,
                            include_intercepts: bool = True,
+                           time_limit_seconds: float = 0.0,
                            timeout: Optional[float] = None) -> _types.CaptureTourResult:
         request = _types.capture_tour_request(evaders, u_min, u_max, fast, pursuer,
-                                              max_passes, include_intercepts)
+                                              max_passes, include_intercepts,
+                                              time_limit_seconds)
         return _types.capture_tour_result(
             await self._call(self._stub.CaptureTour, request, timeout))
 

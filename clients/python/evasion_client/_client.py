@@ -190,10 +190,16 @@ class Client:
 
     def capture_tour(self, evaders, u_min: float, u_max: float, fast, *, pursuer=(0.0, 0.0),
                      max_passes: int = 0, include_intercepts: bool = True,
+                     time_limit_seconds: float = 0.0,
                      timeout: Optional[float] = None) -> _types.CaptureTourResult:
-        """The bound's capture tour: the u_max group, a crossing, then the u_min group."""
+        """The bound's capture tour: the u_max group, a crossing, then the u_min group.
+
+        time_limit_seconds > 0 is one wall budget for both path searches (split by their
+        point counts; docs/service.md); 0 lets max_passes decide the effort.
+        """
         request = _types.capture_tour_request(evaders, u_min, u_max, fast, pursuer,
-                                              max_passes, include_intercepts)
+                                              max_passes, include_intercepts,
+                                              time_limit_seconds)
         return _types.capture_tour_result(self._call(self._stub.CaptureTour, request, timeout))
 
     def plan_capture(self, pursuers, evaders, u_min: float, u_max: float, *,

@@ -202,14 +202,15 @@ def upper_bound_request(n, u_min, u_max, area, delta_x=0.0, delta_y=0.0, n_max=N
 
 
 def capture_tour_request(evaders, u_min, u_max, fast, pursuer=(0.0, 0.0), max_passes=0,
-                         include_intercepts=True):
+                         include_intercepts=True, time_limit_seconds=0.0):
     if isinstance(fast, (str, bytes)) or not isinstance(fast, Iterable):
         raise InvalidArgument("fast must be a sequence of booleans, one per evader", "fast")
     return pb.CaptureTourRequest(
         pursuer=_point(pursuer, "pursuer"), evaders=_points(evaders, "evaders"),
         u_min=_number(u_min, "u_min"), u_max=_number(u_max, "u_max"),
         fast=[bool(f) for f in fast], max_passes=_count(max_passes, "max_passes"),
-        include_intercepts=bool(include_intercepts))
+        include_intercepts=bool(include_intercepts),
+        time_limit_seconds=_number(time_limit_seconds, "time_limit_seconds"))
 
 
 def plan_capture_request(pursuers, evaders, u_min, u_max, pursuit=Pursuit.MANHATTAN,

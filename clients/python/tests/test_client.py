@@ -147,6 +147,23 @@ def test_input_that_is_not_points_is_refused_before_sending(evaders, field):
     c.close()
 
 
+def test_capture_tour_time_limit_is_sent_and_checked_by_the_server(target):
+    evaders = layout(8, seed=3)
+    fast = [i % 3 == 0 for i in range(8)]
+    with ec.Client(target) as c:
+        budgeted = c.capture_tour(evaders, 0.2, 0.6, fast, time_limit_seconds=2.0)
+        with pytest.raises(ec.InvalidArgument) as e:
+            c.capture_tour(evaders, 0.2, 0.6, fast, time_limit_seconds=-1.0)
+    assert e.value.field == "time_limit_seconds"
+    assert "time_limit_seconds must be in [0, 86400] (got -1)" in e.value.message
+    # 8 evaders: both groups are small enough for the exact solver, which ignores the
+    # budget, so the tour is the CLI's without one.
+    want = cli("capture-tour", {"evaders": as_json_points(evaders), "u_min": 0.2,
+                                "u_max": 0.6, "fast": fast})
+    assert list(budgeted.order) == want["order"]
+    assert budgeted.total_time == want["total_time"]
+
+
 # --- errors carry the code, the message and the field -------------------------------------
 
 def test_u_max_over_one_is_invalid_argument_naming_u_max(target):
