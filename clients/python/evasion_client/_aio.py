@@ -25,17 +25,7 @@ class AsyncClient:
     def __init__(self, target: str, token: Optional[str] = None, tls=None,
                  timeout: float = _channel.DEFAULT_TIMEOUT, retry: Optional[dict] = None,
                  max_receive_bytes: int = 64 << 20):
-        if not isinstance(target, str) or not target:
-            raise ValueError("target must be 'host:port'")
-        if not (isinstance(timeout, (int, float)) and timeout > 0):
-            raise ValueError(f"timeout must be > 0 seconds (got {timeout!r})")
-        self.target = target
-        self.timeout = float(timeout)
-        self.service_config = _channel.service_config(**(retry or {}))
-        self._metadata = _channel.metadata(token)
-        tls = _channel.as_tls(tls)
-        self.channel_options = _channel.channel_options(self.service_config, tls,
-                                                        max_receive_bytes)
+        tls = _channel.configure(self, target, token, tls, timeout, retry, max_receive_bytes)
         if tls is None:
             self._channel = grpc.aio.insecure_channel(target, options=self.channel_options)
         else:

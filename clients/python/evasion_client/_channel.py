@@ -96,3 +96,21 @@ def metadata(token: Optional[str]) -> Tuple[Tuple[str, str], ...]:
     if not isinstance(token, str) or not token or any(c in token for c in "\r\n"):
         raise ValueError("token must be a non-empty string on one line")
     return (("authorization", f"Bearer {token}"),)
+
+
+def configure(client, target: str, token: Optional[str], tls, timeout: float,
+              retry: Optional[dict], max_receive_bytes: int) -> Optional[TLS]:
+    """The constructor arguments Client and AsyncClient share, checked and set on `client`
+    (target, timeout, service_config, channel_options, _metadata); returns the TLS, or None
+    for plaintext, for the caller's own (blocking or grpc.aio) channel."""
+    if not isinstance(target, str) or not target:
+        raise ValueError("target must be 'host:port'")
+    if not (isinstance(timeout, (int, float)) and timeout > 0):
+        raise ValueError(f"timeout must be > 0 seconds (got {timeout!r})")
+    client.target = target
+    client.timeout = float(timeout)
+    client.service_config = service_config(**(retry or {}))
+    client._metadata = metadata(token)
+    tls = as_tls(tls)
+    client.channel_options = channel_options(client.service_config, tls, max_receive_bytes)
+    return tls

@@ -94,11 +94,7 @@ class _Requests:
                     self.sent += 1
                     yield request
             else:
-                for item in self.scenarios:
-                    request = self._next(item)
-                    if request is None:
-                        return
-                    self.sent += 1
+                for request in self:  # records its own failure
                     yield request
         except Exception as e:  # noqa: BLE001 - the caller's iterable raised
             self.failure = (self.sent, e)
@@ -117,17 +113,8 @@ class Client:
     def __init__(self, target: str, token: Optional[str] = None, tls=None,
                  timeout: float = _channel.DEFAULT_TIMEOUT, retry: Optional[dict] = None,
                  max_receive_bytes: int = 64 << 20):
-        if not isinstance(target, str) or not target:
-            raise ValueError("target must be 'host:port'")
-        if not (isinstance(timeout, (int, float)) and timeout > 0):
-            raise ValueError(f"timeout must be > 0 seconds (got {timeout!r})")
-        self.target = target
-        self.timeout = float(timeout)
-        self.service_config = _channel.service_config(**(retry or {}))
-        self._metadata = _channel.metadata(token)
-        self._tls = _channel.as_tls(tls)
-        self.channel_options = _channel.channel_options(self.service_config, self._tls,
-                                                        max_receive_bytes)
+        self._tls = _channel.configure(self, target, token, tls, timeout, retry,
+                                       max_receive_bytes)
         self._channel = self._make_channel()
         self._stub = evasion_pb2_grpc.EvasionServiceStub(self._channel)
         self._health = health_pb2_grpc.HealthStub(self._channel)
