@@ -10,4 +10,9 @@ add_test(NAME repo_names_no_archive_host
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_no_archive_hosts.sh ${PROJECT_SOURCE_DIR})
 # Every C++, proto, Python and shell source of ours carries the SPDX licence line.
 add_test(NAME repo_spdx_lines COMMAND ${PROJECT_SOURCE_DIR}/scripts/spdx.py --check)
+# No source file outside the tests over 800 lines, no function over 150 (issue 22); the
+# scanner's own cases first.
+add_test(NAME repo_house_limits_scanner
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/house_limits.py --self-test)
+add_test(NAME repo_house_limits COMMAND ${PROJECT_SOURCE_DIR}/scripts/house_limits.py)
 add_subdirectory(web)
