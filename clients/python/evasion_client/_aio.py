@@ -15,8 +15,7 @@ import grpc.aio
 from evasion_client import _channel, _types
 from evasion_client._client import _BatchOrder, _Requests
 from evasion_client._errors import EvasionError, from_rpc_error
-from evasion_client._proto.evasion.v1 import evasion_pb2_grpc
-from evasion_client._proto.grpc.health.v1 import health_pb2, health_pb2_grpc
+from evasion_client._proto import Stub, health
 
 
 class AsyncClient:
@@ -31,8 +30,8 @@ class AsyncClient:
         else:
             self._channel = grpc.aio.secure_channel(target, tls.credentials(),
                                                     options=self.channel_options)
-        self._stub = evasion_pb2_grpc.EvasionServiceStub(self._channel)
-        self._health = health_pb2_grpc.HealthStub(self._channel)
+        self._stub = Stub(self._channel, _channel.SERVICE)
+        self._health = Stub(self._channel, _channel.HEALTH)
 
     async def close(self) -> None:
         await self._channel.close()
@@ -108,8 +107,8 @@ class AsyncClient:
 
     async def health(self, service: str = "", *, timeout: Optional[float] = None) -> str:
         r = await self._call(self._health.Check,
-                             health_pb2.HealthCheckRequest(service=service), timeout)
-        return health_pb2.HealthCheckResponse.ServingStatus.Name(r.status)
+                             health.HealthCheckRequest(service=service), timeout)
+        return health.HealthCheckResponse.ServingStatus.Name(r.status)
 
     def compute_many(self, scenarios, *, timeout: Optional[float] = None,
                      errors: str = "return") -> AsyncIterator[

@@ -16,6 +16,7 @@ import grpc
 
 DEFAULT_TIMEOUT = 30.0  # seconds, each unary call unless its timeout= says otherwise
 SERVICE = "evasion.v1.EvasionService"
+HEALTH = "grpc.health.v1.Health"
 
 
 def service_config(max_attempts: int = 5, initial_backoff: float = 0.1,
@@ -25,7 +26,7 @@ def service_config(max_attempts: int = 5, initial_backoff: float = 0.1,
         raise ValueError(f"max_attempts must be in [2, 5] (got {max_attempts})")
     return {
         "methodConfig": [{
-            "name": [{"service": SERVICE}, {"service": "grpc.health.v1.Health"}],
+            "name": [{"service": SERVICE}, {"service": HEALTH}],
             "retryPolicy": {
                 "maxAttempts": max_attempts,
                 "initialBackoff": f"{initial_backoff:g}s",

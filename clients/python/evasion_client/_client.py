@@ -15,8 +15,7 @@ import grpc
 
 from evasion_client import _channel, _types
 from evasion_client._errors import EvasionError, Internal, from_rpc_error, from_status
-from evasion_client._proto.evasion.v1 import evasion_pb2_grpc
-from evasion_client._proto.grpc.health.v1 import health_pb2, health_pb2_grpc
+from evasion_client._proto import Stub, health
 
 
 class _BatchOrder:
@@ -116,8 +115,8 @@ class Client:
         self._tls = _channel.configure(self, target, token, tls, timeout, retry,
                                        max_receive_bytes)
         self._channel = self._make_channel()
-        self._stub = evasion_pb2_grpc.EvasionServiceStub(self._channel)
-        self._health = health_pb2_grpc.HealthStub(self._channel)
+        self._stub = Stub(self._channel, _channel.SERVICE)
+        self._health = Stub(self._channel, _channel.HEALTH)
 
     def _make_channel(self):
         if self._tls is None:
@@ -200,9 +199,9 @@ class Client:
 
     def health(self, service: str = "", *, timeout: Optional[float] = None) -> str:
         """grpc.health.v1 Check: "SERVING", "NOT_SERVING", ... ("" is the whole server)."""
-        r = self._call(self._health.Check, health_pb2.HealthCheckRequest(service=service),
+        r = self._call(self._health.Check, health.HealthCheckRequest(service=service),
                        timeout)
-        return health_pb2.HealthCheckResponse.ServingStatus.Name(r.status)
+        return health.HealthCheckResponse.ServingStatus.Name(r.status)
 
     def compute_many(self, scenarios: Iterable, *, timeout: Optional[float] = None,
                      errors: str = "return") -> Iterator[

@@ -11,7 +11,7 @@ from typing import Dict, Optional, Type
 
 import grpc
 
-from evasion_client._proto.google.rpc import error_details_pb2, status_pb2
+from evasion_client._proto import error_details, status as rpc_status
 
 
 class EvasionError(Exception):
@@ -110,10 +110,10 @@ def error_for(code: grpc.StatusCode, message: str, field: str = "") -> EvasionEr
     return cls(message, field, code=code)
 
 
-def _field_of(status: status_pb2.Status) -> str:
+def _field_of(status: rpc_status.Status) -> str:
     for detail in status.details:
-        if detail.Is(error_details_pb2.BadRequest.DESCRIPTOR):
-            bad = error_details_pb2.BadRequest()
+        if detail.Is(error_details.BadRequest.DESCRIPTOR):
+            bad = error_details.BadRequest()
             detail.Unpack(bad)
             for violation in bad.field_violations:
                 if violation.field:
@@ -121,7 +121,7 @@ def _field_of(status: status_pb2.Status) -> str:
     return ""
 
 
-def from_status(status: status_pb2.Status) -> EvasionError:
+def from_status(status: rpc_status.Status) -> EvasionError:
     """The error a google.rpc.Status stands for (a compute_many error item)."""
     code = _BY_NUMBER.get(status.code, grpc.StatusCode.UNKNOWN)
     return error_for(code, status.message, _field_of(status))
@@ -135,7 +135,7 @@ def from_rpc_error(e: grpc.RpcError) -> EvasionError:
     trailing = e.trailing_metadata() if hasattr(e, "trailing_metadata") else None
     for key, value in trailing or ():
         if key == "grpc-status-details-bin":
-            status = status_pb2.Status()
+            status = rpc_status.Status()
             try:
                 status.ParseFromString(value)
             except Exception:  # a malformed detail still leaves code and message

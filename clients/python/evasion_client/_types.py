@@ -17,7 +17,7 @@ import numbers
 from typing import Any, Iterable, Mapping, Optional, Sequence, Tuple, Union
 
 from evasion_client._errors import InvalidArgument
-from evasion_client._proto.evasion.v1 import evasion_pb2 as pb
+from evasion_client._proto import evasion as pb
 
 
 class _NamedEnum(str, enum.Enum):

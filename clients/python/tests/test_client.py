@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 import evasion_client as ec
-from evasion_client._proto.evasion.v1 import evasion_pb2 as pb
-from evasion_client._proto.evasion.v1 import evasion_pb2_grpc
+from evasion_client import _proto
+from evasion_client._proto import evasion as pb
 
 from conftest import CLI, TOKEN
 
@@ -263,7 +263,19 @@ def test_the_channel_has_the_retry_service_config():
     c.close()
 
 
-class _Flaky(evasion_pb2_grpc.EvasionServiceServicer):
+def add_servicer(servicer, server, service="evasion.v1.EvasionService"):
+    """Serves the methods of `service` that `servicer` defines (gRPC answers UNIMPLEMENTED
+    for the others), with the schema's message classes."""
+    handlers = {}
+    for name, kind, request, response in _proto.methods(service):
+        if hasattr(servicer, name):
+            handlers[name] = getattr(grpc, f"{kind}_rpc_method_handler")(
+                getattr(servicer, name), request_deserializer=request.FromString,
+                response_serializer=response.SerializeToString)
+    server.add_generic_rpc_handlers((grpc.method_handlers_generic_handler(service, handlers),))
+
+
+class _Flaky:
     """Answers UNAVAILABLE `failures` times, then a fixed answer; INVALID_ARGUMENT for
     u_max >= 1 (never retried). Counts the attempts it sees."""
 
@@ -287,7 +299,7 @@ def test_unavailable_is_retried_with_backoff_and_other_codes_are_not(make):
     attempts; INVALID_ARGUMENT is one attempt."""
     flaky = _Flaky(failures=3)
     server = grpc.server(futures.ThreadPoolExecutor(max_workers=2))
-    evasion_pb2_grpc.add_EvasionServiceServicer_to_server(flaky, server)
+    add_servicer(flaky, server)
     port = server.add_insecure_port("127.0.0.1:0")
     server.start()
     try:

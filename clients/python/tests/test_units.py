@@ -8,8 +8,7 @@ import pytest
 import evasion_client as ec
 from evasion_client._client import _BatchOrder
 from evasion_client._errors import from_status
-from evasion_client._proto.evasion.v1 import evasion_pb2 as pb
-from evasion_client._proto.google.rpc import error_details_pb2, status_pb2
+from evasion_client._proto import error_details, evasion as pb, status as rpc_status
 
 
 class Item:
@@ -24,8 +23,8 @@ class Item:
 
 
 def bad_request(code, message, field):
-    status = status_pb2.Status(code=code.value[0], message=message)
-    bad = error_details_pb2.BadRequest()
+    status = rpc_status.Status(code=code.value[0], message=message)
+    bad = error_details.BadRequest()
     bad.field_violations.add(field=field, description=message)
     status.details.add().Pack(bad)
     return status
@@ -74,7 +73,7 @@ def test_each_code_has_its_class(code, cls):
     err = from_status(bad_request(code, "m", "evaders[3].y"))
     assert type(err) is cls and err.code == code and err.field == "evaders[3].y"
     assert isinstance(err, ec.EvasionError)
-    plain = from_status(status_pb2.Status(code=code.value[0], message="m"))
+    plain = from_status(rpc_status.Status(code=code.value[0], message="m"))
     assert plain.field == "" and type(plain) is cls
 
 
@@ -96,9 +95,10 @@ def test_enum_wire_names_round_trip():
     assert ec.Algorithm.from_wire(99, pb.Algorithm, ec.Algorithm.EXACT) is ec.Algorithm.EXACT
 
 
-def test_the_generated_modules_live_in_a_pool_of_their_own():
+def test_the_schema_lives_in_a_pool_of_its_own():
     from google.protobuf import descriptor_pool
-    from evasion_client._proto import _pool
-    assert pb.DESCRIPTOR.pool is _pool.POOL
+    from evasion_client import _proto
+    assert pb.DESCRIPTOR.pool is _proto.POOL
+    assert pb.ComputeStrategyRequest.DESCRIPTOR.file.pool is _proto.POOL
     with pytest.raises(KeyError):
         descriptor_pool.Default().FindFileByName("evasion/v1/evasion.proto")
