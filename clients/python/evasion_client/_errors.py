@@ -5,6 +5,21 @@ Every error carries the gRPC code (grpc.StatusCode), the server's one-line messa
 request field it is about (from the google.rpc.BadRequest detail the server attaches in
 grpc-status-details-bin, server/status_mapping.cc), or "" when the error is not about one
 field (deadline, overload, authentication). Thread-safe: instances are immutable values.
+
+The subclasses, one per gRPC code and named after it (made from one table below):
+  InvalidArgument      a bad field value (the field names it), also raised before sending
+                       bad input; like FailedPrecondition and OutOfRange, also a ValueError
+  ResourceExhausted    over a server limit (--max-evaders, message size, ...) or its load
+                       budget
+  Unauthenticated      a missing or unknown bearer token
+  Unavailable          no server (after the retries of the service config), or it shed
+                       the call
+  Unimplemented        the server does not have the method (e.g. compute_many against an
+                       older server)
+  Internal             a fault in the server, or a malformed answer (the client checks the
+                       stream's order)
+  PermissionDenied, DeadlineExceeded, Cancelled, NotFound
+Any other code is an EvasionError itself.
 """
 
 from typing import Dict, Optional, Type
@@ -42,65 +57,24 @@ class EvasionError(Exception):
         return hash((type(self), self.code, self.message, self.field))
 
 
-class InvalidArgument(EvasionError, ValueError):
-    """A bad field value (the field names it), also raised before sending bad input."""
-    code = grpc.StatusCode.INVALID_ARGUMENT
+def _class_name(code: grpc.StatusCode) -> str:
+    return "".join(word.capitalize() for word in code.name.split("_"))  # NOT_FOUND: NotFound
 
 
-class FailedPrecondition(EvasionError, ValueError):
-    code = grpc.StatusCode.FAILED_PRECONDITION
-
-
-class OutOfRange(EvasionError, ValueError):
-    code = grpc.StatusCode.OUT_OF_RANGE
-
-
-class ResourceExhausted(EvasionError):
-    """Over a server limit (--max-evaders, message size, ...) or its load budget."""
-    code = grpc.StatusCode.RESOURCE_EXHAUSTED
-
-
-class Unauthenticated(EvasionError):
-    """A missing or unknown bearer token."""
-    code = grpc.StatusCode.UNAUTHENTICATED
-
-
-class PermissionDenied(EvasionError):
-    code = grpc.StatusCode.PERMISSION_DENIED
-
-
-class Unavailable(EvasionError):
-    """No server (after the retries of the service config), or it shed the call."""
-    code = grpc.StatusCode.UNAVAILABLE
-
-
-class DeadlineExceeded(EvasionError):
-    code = grpc.StatusCode.DEADLINE_EXCEEDED
-
-
-class Cancelled(EvasionError):
-    code = grpc.StatusCode.CANCELLED
-
-
-class Unimplemented(EvasionError):
-    """The server does not have the method (e.g. compute_many against an older server)."""
-    code = grpc.StatusCode.UNIMPLEMENTED
-
-
-class NotFound(EvasionError):
-    code = grpc.StatusCode.NOT_FOUND
-
-
-class Internal(EvasionError):
-    """A fault in the server, or a malformed answer (the client checks the stream's order)."""
-    code = grpc.StatusCode.INTERNAL
-
-
-_BY_CODE: Dict[grpc.StatusCode, Type[EvasionError]] = {
-    cls.code: cls for cls in (InvalidArgument, FailedPrecondition, OutOfRange,
-                              ResourceExhausted, Unauthenticated, PermissionDenied,
-                              Unavailable, DeadlineExceeded, Cancelled, Unimplemented,
-                              NotFound, Internal)}
+# One subclass per code, named after it; the first three are also ValueErrors.
+_VALUE_ERRORS = (grpc.StatusCode.INVALID_ARGUMENT, grpc.StatusCode.FAILED_PRECONDITION,
+                 grpc.StatusCode.OUT_OF_RANGE)
+_BY_CODE: Dict[grpc.StatusCode, Type[EvasionError]] = {}
+for _code in _VALUE_ERRORS + (
+        grpc.StatusCode.RESOURCE_EXHAUSTED, grpc.StatusCode.UNAUTHENTICATED,
+        grpc.StatusCode.PERMISSION_DENIED, grpc.StatusCode.UNAVAILABLE,
+        grpc.StatusCode.DEADLINE_EXCEEDED, grpc.StatusCode.CANCELLED,
+        grpc.StatusCode.UNIMPLEMENTED, grpc.StatusCode.NOT_FOUND, grpc.StatusCode.INTERNAL):
+    _name = _class_name(_code)
+    _bases = (EvasionError, ValueError) if _code in _VALUE_ERRORS else (EvasionError,)
+    _BY_CODE[_code] = globals()[_name] = type(_name, _bases, {
+        "code": _code, "__module__": __name__, "__qualname__": _name,
+        "__doc__": f"The EvasionError of gRPC's {_code.name} (the module's docstring says when)."})
 _BY_NUMBER = {c.value[0]: c for c in grpc.StatusCode}
 
 
