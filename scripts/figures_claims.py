@@ -47,6 +47,12 @@ def cell(name, col, fmt, **key):
     return V(lambda d: d.cell(name, col, **key), fmt, f"{name} ({label}) column {col}")
 
 
+def cells(name, fmt, key, **columns):
+    """{placeholder: cell(name, column, fmt, **key)} for each placeholder=column: several
+    columns of one row, in one format."""
+    return {p: cell(name, col, fmt, **key) for p, col in columns.items()}
+
+
 def ratio(name, num, den, fmt, **key):
     label = ", ".join(f"{k}={v}" for k, v in key.items())
     return V(lambda d: d.cell(name, num, **key) / d.cell(name, den, **key), fmt,
@@ -60,6 +66,13 @@ def number(t):
 def count(pattern, group=1, fmt=thousands, label=None):
     label = label or f"/{pattern}/ group {group}"
     return V(lambda d: number(d.count(pattern, group)), fmt, f"{COUNTS_FILE} {label}")
+
+
+def groups(pattern, name, **placeholders):
+    """count(pattern, group) for each placeholder=(group, what), labelled "(name: what)":
+    several groups of one line of the counts file."""
+    return {p: count(pattern, group, label=f"({name}: {what})")
+            for p, (group, what) in placeholders.items()}
 
 
 def sims_rows(d):
@@ -167,42 +180,34 @@ CLAIMS = [
                  "sims.csv: greedy and seq_grec over exact at those n")}),
     # docs/experiments.md, the paper's Fig. 4
     (EXP, "at n = 100, {a} ± {b} against {c}; at n = 200, {d} ± {e} against {f}",
-     {"a": cell("upperbound.csv", "random_mean", fixed(1), n=100),
-      "b": cell("upperbound.csv", "random_sd", fixed(1), n=100),
-      "c": cell("upperbound.csv", "bound_star", fixed(1), n=100),
-      "d": cell("upperbound.csv", "random_mean", fixed(1), n=200),
-      "e": cell("upperbound.csv", "random_sd", fixed(1), n=200),
-      "f": cell("upperbound.csv", "bound_star", fixed(1), n=200)}),
+     {**cells("upperbound.csv", fixed(1), {"n": 100}, a="random_mean", b="random_sd",
+              c="bound_star"),
+      **cells("upperbound.csv", fixed(1), {"n": 200}, d="random_mean", e="random_sd",
+              f="bound_star")}),
     (EXP, "The bound at n_max* is {r} times the measured tours",
      {"r": V(ub_ratio_range, text, "upperbound.csv: bound_star / random_mean, all n")}),
     (EXP, "its tours ({a} ± {b} at\n  n = 200) are *shorter* than with random n_max ({c})",
-     {"a": cell("upperbound.csv", "star_tour_mean", fixed(1), n=200),
-      "b": cell("upperbound.csv", "star_tour_sd", fixed(1), n=200),
-      "c": cell("upperbound.csv", "random_mean", fixed(1), n=200)}),
+     cells("upperbound.csv", fixed(1), {"n": 200}, a="star_tour_mean", b="star_tour_sd",
+           c="random_mean")),
     (EXP, "Choosing the bound's true argmax\n  does ({a} ± {b}), and the bound at the argmax "
           "({c}) is {g}% above the bound at n_max*\n  ({e})",
-     {"a": cell("upperbound.csv", "argmax_tour_mean", fixed(1), n=200),
-      "b": cell("upperbound.csv", "argmax_tour_sd", fixed(1), n=200),
-      "c": cell("upperbound.csv", "bound_argmax", fixed(1), n=200),
+     {**cells("upperbound.csv", fixed(1), {"n": 200}, a="argmax_tour_mean",
+              b="argmax_tour_sd", c="bound_argmax", e="bound_star"),
       "g": V(lambda d: d.cell("upperbound.csv", "bound_argmax", n=200)
              / d.cell("upperbound.csv", "bound_star", n=200) - 1, pct(0),
-             "upperbound.csv (n=200) bound_argmax / bound_star - 1"),
-      "e": cell("upperbound.csv", "bound_star", fixed(1), n=200)}),
+             "upperbound.csv (n=200) bound_argmax / bound_star - 1")}),
     (EXP, "to ≤ {g} relative, column\n`max_rel_sim_gap`",
      {"g": V(lambda d: max(float(r["max_rel_sim_gap"]) for r in d.csv["upperbound.csv"]),
              lambda x: f"{x:.1e}", "upperbound.csv: max max_rel_sim_gap")}),
     (EXP, "moves the evaders' tour at n = 200 from {a} (random n_max)\n  to {b} (n_max*) or "
           "{c} (argmax), while the bound is {d} to {e}",
-     {"a": cell("upperbound.csv", "random_mean", fixed(1), n=200),
-      "b": cell("upperbound.csv", "star_tour_mean", fixed(1), n=200),
-      "c": cell("upperbound.csv", "argmax_tour_mean", fixed(1), n=200),
-      "d": cell("upperbound.csv", "bound_star", fixed(1), n=200),
-      "e": cell("upperbound.csv", "bound_argmax", fixed(1), n=200)}),
+     cells("upperbound.csv", fixed(1), {"n": 200}, a="random_mean", b="star_tour_mean",
+           c="argmax_tour_mean", d="bound_star", e="bound_argmax")),
     (EXP, "{a} times the tour at n = 10 and {b} at n = 200 ({c} against\n  {d})",
      {"a": ratio("upperbound.csv", "instance_bound_mean", "random_mean", fixed(2), n=10),
       "b": ratio("upperbound.csv", "instance_bound_mean", "random_mean", fixed(2), n=200),
-      "c": cell("upperbound.csv", "instance_bound_mean", fixed(1), n=200),
-      "d": cell("upperbound.csv", "random_mean", fixed(1), n=200)}),
+      **cells("upperbound.csv", fixed(1), {"n": 200}, c="instance_bound_mean",
+              d="random_mean")}),
     (EXP, "at n = 10, {a} of 50 tours took longer\n  than their own bound (none from n = {b} on)",
      {"a": cell("upperbound.csv", "trials_over_instance_bound", fixed(0), n=10),
       "b": V(lambda d: min(int(r["n"]) for r in d.csv["upperbound.csv"]
@@ -216,12 +221,12 @@ CLAIMS = [
     (EXP, "| 100 000 | {g} | {f} | {t_s} | {k} | {t_k} |", tsp_row(100000, 1)),
     (EXP, "divided by √m: {a} at m = 1 000, {b} at\nm = 100 000, tending to √2. The measured "
           "paths are at about half of it ({c} / {a2} and\n{d} / {b2})",
-     {"a": cell("tsp.csv", "lemma41_bound_per_sqrt_mA", fixed(5), m=1000),
-      "b": cell("tsp.csv", "lemma41_bound_per_sqrt_mA", fixed(5), m=100000),
-      "c": cell("tsp.csv", "final_per_sqrt_mA", fixed(4), m=1000),
-      "a2": cell("tsp.csv", "lemma41_bound_per_sqrt_mA", fixed(5), m=1000),
-      "d": cell("tsp.csv", "final_per_sqrt_mA", fixed(4), m=100000),
-      "b2": cell("tsp.csv", "lemma41_bound_per_sqrt_mA", fixed(5), m=100000)}),
+     {**cells("tsp.csv", fixed(5), {"m": 1000}, a="lemma41_bound_per_sqrt_mA",
+              a2="lemma41_bound_per_sqrt_mA"),
+      **cells("tsp.csv", fixed(5), {"m": 100000}, b="lemma41_bound_per_sqrt_mA",
+              b2="lemma41_bound_per_sqrt_mA"),
+      **cells("tsp.csv", fixed(4), {"m": 1000}, c="final_per_sqrt_mA"),
+      **cells("tsp.csv", fixed(4), {"m": 100000}, d="final_per_sqrt_mA")}),
     (EXP, "The 10-kick run at m = 10^5 is {p}% shorter than the 1-kick run",
      {"p": V(lambda d: 1 - d.cell("tsp_kicks10.csv", "final_per_sqrt_mA", m=100000)
              / d.cell("tsp.csv", "final_per_sqrt_mA", m=100000), pct(1),
@@ -420,25 +425,16 @@ CLAIMS += [
      {"a": count(r"Time to intercept E_k': (\d+) stages in 4000 instances agree",
                  label="(Time to intercept E_k: stages)")}),
     (PN, "| {a}/{b}, seed 201 |",
-     {"a": count(r"Single evader optimal strategy': (\d+)/(\d+) agree", 1,
-                 label="(Single evader: agree)"),
-      "b": count(r"Single evader optimal strategy': (\d+)/(\d+) agree", 2,
-                 label="(Single evader: instances)")}),
+     groups(r"Single evader optimal strategy': (\d+)/(\d+) agree", "Single evader",
+            a=(1, "agree"), b=(2, "instances"))),
     (PN, "| {a}/{b} ({c} u_max), seed 202 |",
-     {"a": count(r"E_2's greedy strategy\": (\d+)/(\d+) agree \((\d+) u_max", 1,
-                 label="(E_2's greedy: agree)"),
-      "b": count(r"E_2's greedy strategy\": (\d+)/(\d+) agree \((\d+) u_max", 2,
-                 label="(E_2's greedy: instances)"),
-      "c": count(r"E_2's greedy strategy\": (\d+)/(\d+) agree \((\d+) u_max", 3,
-                 label="(E_2's greedy: u_max)")}),
+     groups(r"E_2's greedy strategy\": (\d+)/(\d+) agree \((\d+) u_max", "E_2's greedy",
+            a=(1, "agree"), b=(2, "instances"), c=(3, "u_max"))),
     (PN, "| {a}/{b} stages, seed 203 |",
-     {"a": count(r"Evader k's greedy strategy\": (\d+)/(\d+) stages", 1,
-                 label="(Evader k's greedy: agree)"),
-      "b": count(r"Evader k's greedy strategy\": (\d+)/(\d+) stages", 2,
-                 label="(Evader k's greedy: stages)")}),
+     groups(r"Evader k's greedy strategy\": (\d+)/(\d+) stages", "Evader k's greedy",
+            a=(1, "agree"), b=(2, "stages"))),
     (PN, "| {a}/{b}, seed 301 |",
-     {"a": count(TWO, 2, label="(2 evaders: agree)"),
-      "b": count(TWO, 1, label="(2 evaders: scored)")}),
+     groups(TWO, "2 evaders", a=(2, "agree"), b=(1, "scored"))),
 ]
 for row, (label, skip) in enumerate((("none", ""), ("case 1", r".*\n"), ("case 2", r".*\n.*\n"))):
     pat = TWO_ROWS + skip + r".*formula \S+" + CELL
