@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # The one list of Debian 12 packages needed to build, test and benchmark the project.
-# Sourced by scripts/test.sh, scripts/run.sh and .ci/run; run directly to install them.
+# Sourced by scripts/test.sh, scripts/run.sh (evasion_command_setup) and .ci/run; run
+# directly to install them.
 # Installs only when something is missing (or EVASION_DEPS_FORCE=1), so repeated local
 # runs do not need the network; installing needs root (or sudo).
 
@@ -62,6 +63,16 @@ evasion_install_deps() {
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y \
     "${EVASION_APT_PACKAGES[@]}"
+}
+
+# How the README's two commands (scripts/run.sh, scripts/test.sh) begin: cd to the
+# repository root, install the missing packages, and set $build_dir (EVASION_BUILD_DIR,
+# default build) and $jobs (EVASION_JOBS, default 2).
+evasion_command_setup() {
+  cd "$(dirname "${BASH_SOURCE[0]}")/.."
+  evasion_install_deps
+  build_dir="${EVASION_BUILD_DIR:-build}"
+  jobs="${EVASION_JOBS:-2}"
 }
 
 if [[ "${BASH_SOURCE[0]}" == "$0" ]]; then

@@ -25,14 +25,9 @@ case "${1:-}" in
   *) echo "run.sh: unknown argument '$1'; $usage" >&2; exit 2 ;;
 esac
 
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$root"
 # shellcheck source=scripts/deps.sh
-source scripts/deps.sh
-evasion_install_deps
-
-build_dir="${EVASION_BUILD_DIR:-build}"
-jobs="${EVASION_JOBS:-2}"
+source "$(dirname "${BASH_SOURCE[0]}")/deps.sh"
+evasion_command_setup  # cd to the root, missing packages installed, $build_dir, $jobs
 cmake -S . -B "$build_dir" -G Ninja >/dev/null
 cmake --build "$build_dir" -j "$jobs" --target evasion evasion-server
 bin="$build_dir/bin"

@@ -8,14 +8,9 @@
 # EVASION_CMAKE_ARGS extra configure arguments (e.g. -DEVASION_BUILD_BENCHMARKS=OFF).
 set -euo pipefail
 
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$root"
 # shellcheck source=scripts/deps.sh
-source scripts/deps.sh
-evasion_install_deps
-
-build_dir="${EVASION_BUILD_DIR:-build}"
-jobs="${EVASION_JOBS:-2}"
+source "$(dirname "${BASH_SOURCE[0]}")/deps.sh"
+evasion_command_setup  # cd to the root, missing packages installed, $build_dir, $jobs
 timeout="${EVASION_TEST_TIMEOUT:-300}"
 
 start=$(date +%s)
