@@ -24,12 +24,9 @@ import grpc
 import harness
 from rss_guard import RssGuard, rss_bytes
 
-STUBS = harness.load_stubs()
-pb = STUBS["evasion_pb2"]
-pb_grpc = STUBS["evasion_pb2_grpc"]
-status_pb = STUBS["status_pb2"]
-details_pb = STUBS["error_details_pb2"]
-CLI = os.environ.get("EVASION_CLI", os.path.join(harness.REPO, "build", "bin", "evasion"))
+pb, pb_grpc, status_pb, details_pb = harness.stub_modules(
+    "evasion_pb2", "evasion_pb2_grpc", "status_pb2", "error_details_pb2")
+CLI = harness.CLI
 
 MAX_ITEMS = 12000
 READ_AHEAD = 4

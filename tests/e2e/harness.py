@@ -4,7 +4,8 @@
 Starts the binary on free ports (port 0; the bound ports are read back from the startup
 log line), generates Python gRPC stubs from proto/ into a temporary directory, scrapes
 Prometheus text, and stops the server with SIGTERM. Run with /usr/bin/python3 (grpcio).
-Environment: EVASION_SERVER (path to the binary), EVASION_PROTO_DIR (the repo's proto/).
+Environment: EVASION_SERVER (path to the binary), EVASION_CLI (the evasion CLI, for the
+tests that run it), EVASION_PROTO_DIR (the repo's proto/).
 """
 
 import importlib
@@ -24,6 +25,7 @@ import urllib.request
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
 SERVER = os.environ.get("EVASION_SERVER", os.path.join(REPO, "build", "bin", "evasion-server"))
+CLI = os.environ.get("EVASION_CLI", os.path.join(REPO, "build", "bin", "evasion"))
 PROTO_DIR = os.environ.get("EVASION_PROTO_DIR", os.path.join(REPO, "proto"))
 # google.rpc, google.api (evasion.proto's HTTP mapping) and protoc-gen-swagger's options,
 # vendored beside the schema: the files the server is built from (proto/third_party/README.md).

@@ -17,9 +17,7 @@ import grpc
 import harness
 from rss_guard import RssGuard
 
-STUBS = harness.load_stubs()
-health_pb = STUBS["health_pb2"]
-health_grpc = STUBS["health_pb2_grpc"]
+health_pb, health_grpc = harness.stub_modules("health_pb2", "health_pb2_grpc")
 SERVICE = "evasion.v1.EvasionService"
 ST = health_pb.HealthCheckResponse
 

@@ -26,11 +26,8 @@ import h2.settings
 import harness
 from rss_guard import RssGuard
 
-STUBS = harness.load_stubs()
-pb = STUBS["evasion_pb2"]
-pb_grpc = STUBS["evasion_pb2_grpc"]
-health_pb = STUBS["health_pb2"]
-health_grpc = STUBS["health_pb2_grpc"]
+pb, pb_grpc, health_pb, health_grpc = harness.stub_modules(
+    "evasion_pb2", "evasion_pb2_grpc", "health_pb2", "health_pb2_grpc")
 HEADROOM = 8
 RSS_BOUND = 1 << 30
 

@@ -22,12 +22,9 @@ import grpc
 
 import harness
 
-STUBS = harness.load_stubs()
-pb = STUBS["evasion_pb2"]
-pb_grpc = STUBS["evasion_pb2_grpc"]
-health_pb = STUBS["health_pb2"]
-health_grpc = STUBS["health_pb2_grpc"]
-CLI = os.environ.get("EVASION_CLI", os.path.join(harness.REPO, "build", "bin", "evasion"))
+pb, pb_grpc, health_pb, health_grpc = harness.stub_modules(
+    "evasion_pb2", "evasion_pb2_grpc", "health_pb2", "health_pb2_grpc")
+CLI = harness.CLI
 TOKENS = ["tok-alpha-0123456789", "tok-beta-9876543210"]
 NEW_TOKEN = "tok-gamma-after-sighup"
 

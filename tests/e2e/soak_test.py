@@ -30,11 +30,8 @@ from google.protobuf import json_format
 import harness
 from proc_util import rss_bytes
 
-STUBS = harness.load_stubs()
-pb = STUBS["evasion_pb2"]
-pb_grpc = STUBS["evasion_pb2_grpc"]
-health_pb = STUBS["health_pb2"]
-health_grpc = STUBS["health_pb2_grpc"]
+pb, pb_grpc, health_pb, health_grpc = harness.stub_modules(
+    "evasion_pb2", "evasion_pb2_grpc", "health_pb2", "health_pb2_grpc")
 
 WARMUP_S = float(os.environ.get("EVASION_SOAK_WARMUP_SECONDS", "20"))
 MAIN_S = float(os.environ.get("EVASION_SOAK_SECONDS", "100"))
