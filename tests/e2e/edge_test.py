@@ -56,16 +56,11 @@ def timed_get(port, path, timeout):
         c.close()
 
 
-class HttpEdgeTest(unittest.TestCase):
+class HttpEdgeTest(harness.ServerTest):
     @classmethod
     def setUpClass(cls):
         cls.fd_limit = raise_fd_limit()
-        cls.server = harness.Server().__enter__()
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.server.__exit__(None, None, None)
-        assert cls.server.proc.returncode == 0, cls.server.read_log()
+        super().setUpClass()
 
     def test_keep_alive_posts_are_not_delayed(self):
         # Nagle + delayed ACK would add ~40 ms to every call after the first.
@@ -136,19 +131,14 @@ class HttpEdgeTest(unittest.TestCase):
                 c.close()
 
 
-class HttpTimeoutsAndLimitsTest(unittest.TestCase):
+class HttpTimeoutsAndLimitsTest(harness.ServerTest):
+    SERVER_ARGS = ("--http-header-timeout-ms", "300", "--http-body-timeout-ms", "300",
+                   "--http-idle-timeout-ms", "600", "--http-max-connections", "8")
+
     @classmethod
     def setUpClass(cls):
         raise_fd_limit()
-        cls.server = harness.Server("--http-header-timeout-ms", "300",
-                                    "--http-body-timeout-ms", "300",
-                                    "--http-idle-timeout-ms", "600",
-                                    "--http-max-connections", "8").__enter__()
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.server.__exit__(None, None, None)
-        assert cls.server.proc.returncode == 0, cls.server.read_log()
+        super().setUpClass()
 
     def closed_within(self, s, seconds):
         """True when the server closes `s` within `seconds` (recv sees EOF or a reset)."""
@@ -199,21 +189,17 @@ class HttpTimeoutsAndLimitsTest(unittest.TestCase):
         c.close()
 
 
-class HttpConnectionLimitTest(unittest.TestCase):
+class HttpConnectionLimitTest(harness.ServerTest):
     """--http-max-connections on a server of its own: with the 600 ms idle timeout of the
     class above, a loaded machine could take that long to open the eight connections,
     and the first one was closed as idle before the ninth arrived (CI saw 200, not 503)."""
 
+    SERVER_ARGS = ("--http-idle-timeout-ms", "60000", "--http-max-connections", "8")
+
     @classmethod
     def setUpClass(cls):
         raise_fd_limit()
-        cls.server = harness.Server("--http-idle-timeout-ms", "60000",
-                                    "--http-max-connections", "8").__enter__()
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.server.__exit__(None, None, None)
-        assert cls.server.proc.returncode == 0, cls.server.read_log()
+        super().setUpClass()
 
     def test_connections_past_the_limit_get_503(self):
         held = []

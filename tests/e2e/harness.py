@@ -161,18 +161,31 @@ def stub_modules(*names):
     return tuple(stubs[name] for name in names)
 
 
-class GrpcServerTest(unittest.TestCase):
-    """One evasion-server for the test class (started with SERVER_ARGS and SERVER_LOG_FORMAT),
-    a gRPC channel to it (cls.channel) and its EvasionService stub (cls.stub); the server must
-    exit 0 when the class is done."""
+class ServerTest(unittest.TestCase):
+    """One evasion-server for the test class (cls.server, started with SERVER_ARGS and
+    SERVER_LOG_FORMAT); it must exit 0 (SIGTERM, drained) when the class is done."""
 
     SERVER_ARGS = ()
     SERVER_LOG_FORMAT = "json"
 
     @classmethod
     def setUpClass(cls):
-        import grpc  # here, so that the HTTP-only users of this module need no grpcio
         cls.server = Server(*cls.SERVER_ARGS, log_format=cls.SERVER_LOG_FORMAT).__enter__()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.server.__exit__(None, None, None)
+        assert cls.server.proc.returncode == 0, cls.server.read_log()
+
+
+class GrpcServerTest(ServerTest):
+    """ServerTest with a gRPC channel to the server (cls.channel) and its EvasionService
+    stub (cls.stub)."""
+
+    @classmethod
+    def setUpClass(cls):
+        import grpc  # here, so that the HTTP-only users of this module need no grpcio
+        super().setUpClass()
         cls.channel = grpc.insecure_channel(cls.server.grpc_target())
         grpc.channel_ready_future(cls.channel).result(timeout=20)
         cls.stub = load_stubs()["evasion_pb2_grpc"].EvasionServiceStub(cls.channel)
@@ -180,8 +193,7 @@ class GrpcServerTest(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         cls.channel.close()
-        cls.server.__exit__(None, None, None)
-        assert cls.server.proc.returncode == 0, cls.server.read_log()
+        super().tearDownClass()
 
 
 def read_until_eof(sock, bufsize=65536):

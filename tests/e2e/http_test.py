@@ -22,15 +22,8 @@ def post(server, path, body, headers=None):
     return harness.http("POST", server.url(path), body, headers)
 
 
-class HttpE2eTest(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.server = harness.Server("--max-message-bytes", "4096").__enter__()
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.server.__exit__(None, None, None)
-        assert cls.server.proc.returncode == 0, cls.server.read_log()
+class HttpE2eTest(harness.ServerTest):
+    SERVER_ARGS = ("--max-message-bytes", "4096")
 
     def assertError(self, result, status, code, *substrings, field=None):
         got_status, body, headers = result

@@ -20,15 +20,7 @@ FILES = {"/": ("index.html", "text/html"), "/index.html": ("index.html", "text/h
          "/favicon.svg": ("favicon.svg", "image/svg+xml")}
 
 
-class WebServingTest(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.server = harness.Server().__enter__()
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.server.__exit__(None, None, None)
-        assert cls.server.proc.returncode == 0, cls.server.read_log()
+class WebServingTest(harness.ServerTest):
 
     def test_every_file_is_served_byte_for_byte_with_a_strict_policy(self):
         for path, (name, content_type) in FILES.items():
