@@ -11,16 +11,12 @@
 # run (e.g. --cork 1: flush every message).
 # Performance numbers only: nothing is asserted. Traffic goes to 127.0.0.1 only.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bin="${1:-$root/build/bin}"
+# shellcheck source=benchmarks/lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 seconds="${2:-5}"
 rounds="${3:-3}"
-command -v jq >/dev/null || { echo "batch_stream.sh: jq not found (apt-get install jq)" >&2; exit 2; }
-# shellcheck source=scripts/server_lib.sh
-source "$root/scripts/server_lib.sh"
-trap 'evasion_stop_server' EXIT
-# shellcheck disable=SC2086  # EVASION_SERVER_FLAGS is a word list on purpose
-evasion_start_server "$bin" - --log-level warn ${EVASION_SERVER_FLAGS:-} || exit 1
+evasion_bench_require jq jq
+evasion_bench_server "${1:-}" || exit 1
 run() {
   "$bin/evasion-loadgen" --server "127.0.0.1:$grpc_port" --channels 1 --n 10 \
     --requests 100000000 --duration "$seconds" --json "$@"

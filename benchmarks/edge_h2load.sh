@@ -15,21 +15,17 @@
 # Usage: benchmarks/edge_h2load.sh [BIN_DIR] [CALLS] [ROUNDS]   (default build/bin, 20000, 3)
 # Performance numbers only: nothing is asserted. Traffic goes to 127.0.0.1 only.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bin="${1:-$root/build/bin}"
+# shellcheck source=benchmarks/lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 calls="${2:-20000}"
 rounds="${3:-3}"
-command -v h2load >/dev/null || { echo "edge_h2load.sh: h2load not found (apt-get install nghttp2-client)" >&2; exit 2; }
+evasion_bench_require h2load nghttp2-client
 work="$(mktemp -d)"
-# shellcheck source=scripts/server_lib.sh
-source "$root/scripts/server_lib.sh"
-trap 'evasion_stop_server; rm -rf "$work"' EXIT
-# shellcheck disable=SC2086  # EVASION_SERVER_FLAGS is a word list on purpose
-evasion_start_server "$bin" - --log-level warn ${EVASION_SERVER_FLAGS:-} || exit 1
+evasion_bench_server "${1:-}" 'rm -rf "$work"' || exit 1
 
 # Request bodies: InterceptTimeRequest with n seeded evaders at speed 0.4, as gRPC frames
 # (flag byte, 4-byte length, message) and as proto3 JSON; the health frame is empty.
-/usr/bin/python3 - "$root/tests/e2e" "$work" <<'PY'
+/usr/bin/python3 - "$bench_root/tests/e2e" "$work" <<'PY'
 import random, struct, sys
 sys.path.insert(0, sys.argv[1])
 import harness

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 # Sourced by the scripts that start a real evasion-server (scripts/run.sh,
-# benchmarks/smoke_test.sh, benchmarks/edge_h2load.sh): the one start-and-wait routine.
+# benchmarks/smoke_test.sh, benchmarks/lib.sh): the one start-and-wait routine.
 #
 #   evasion_start_server BIN_DIR LOG [server flags...]
 #     Starts BIN_DIR/evasion-server on $grpc_port, $http_port and $metrics_port (picks
