@@ -2,6 +2,10 @@
 """The pieces without a server: the stream's reordering and its checks, enum names, the
 mapping of a google.rpc.Status to its exception."""
 
+import os
+import subprocess
+import sys
+
 import grpc
 import pytest
 
@@ -93,6 +97,49 @@ def test_enum_wire_names_round_trip():
     assert ec.PlanMethod.AUTO.wire() == "PLAN_METHOD_UNSPECIFIED"
     assert ec.Algorithm.from_wire(0, pb.Algorithm, ec.Algorithm.EXACT) is ec.Algorithm.EXACT
     assert ec.Algorithm.from_wire(99, pb.Algorithm, ec.Algorithm.EXACT) is ec.Algorithm.EXACT
+
+
+# What evasion_client._proto builds from schema.binpb; run in this process and, in a
+# subprocess, with protobuf's pure-Python implementation (another code path of the
+# message classes and descriptors than Debian's default C++ one).
+SCHEMA_CHECKS = """
+from evasion_client import _proto
+kinds = {name: kind for name, kind, _, _ in _proto.methods("evasion.v1.EvasionService")}
+assert kinds == {"ComputeStrategy": "unary_unary", "InterceptTime": "unary_unary",
+                 "UpperBound": "unary_unary", "CaptureTour": "unary_unary",
+                 "ComputeStrategyBatch": "stream_stream", "PlanCapture": "unary_unary"}, kinds
+kinds = {name: kind for name, kind, _, _ in _proto.methods("grpc.health.v1.Health")}
+assert kinds == {"Check": "unary_unary", "Watch": "unary_stream"}, kinds
+r = _proto.health.HealthCheckResponse(status=_proto.health.HealthCheckResponse.SERVING)
+assert _proto.health.HealthCheckResponse.ServingStatus.Name(r.status) == "SERVING"
+assert _proto.evasion.Algorithm.Value("ALGORITHM_SEQ_GREC") == _proto.evasion.ALGORITHM_SEQ_GREC
+bad = _proto.error_details.BadRequest(field_violations=[
+    _proto.error_details.BadRequest.FieldViolation(field="u_max", description="d")])
+status = _proto.status.Status(code=3, message="m")
+status.details.add().Pack(bad)
+detail = _proto.status.Status.FromString(status.SerializeToString()).details[0]
+assert detail.Is(_proto.error_details.BadRequest.DESCRIPTOR)
+got = _proto.error_details.BadRequest()
+assert detail.Unpack(got) and got.field_violations[0].field == "u_max"
+request = _proto.evasion.ComputeStrategyRequest(u_min=0.2, u_max=0.6)
+request.evaders.add(x=1, y=2)
+assert _proto.evasion.ComputeStrategyRequest.FromString(request.SerializeToString()) == request
+"""
+
+
+def test_the_schema_builds_classes_and_stub_kinds():
+    exec(SCHEMA_CHECKS, {})
+
+
+def test_the_schema_builds_under_the_pure_python_protobuf():
+    env = dict(os.environ, PROTOCOL_BUFFERS_PYTHON_IMPLEMENTATION="python",
+               PYTHONPATH=os.pathsep.join(sys.path))
+    code = ("from google.protobuf.internal import api_implementation\n"
+            "assert api_implementation.Type() == 'python', api_implementation.Type()\n"
+            + SCHEMA_CHECKS)
+    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 0, r.stderr
 
 
 def test_the_schema_lives_in_a_pool_of_its_own():

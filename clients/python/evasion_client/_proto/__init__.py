@@ -26,9 +26,17 @@ from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
 from google.protobuf.internal import enum_type_wrapper
 
 POOL = descriptor_pool.DescriptorPool()
+# (service, method) -> (client_streaming, server_streaming), read from the set itself:
+# 4.21's MethodDescriptor has no such attributes, and its pure-Python CopyToProto cannot
+# serialize a descriptor of a pool built this way.
+_STREAMING = {}
 for _file in descriptor_pb2.FileDescriptorSet.FromString(
         pkgutil.get_data(__name__, "schema.binpb")).file:
     POOL.AddSerializedFile(_file.SerializeToString())  # protoc lists imports first
+    for _service in _file.service:
+        for _method in _service.method:
+            _STREAMING[(f"{_file.package}.{_service.name}", _method.name)] = (
+                _method.client_streaming, _method.server_streaming)
 
 if hasattr(message_factory, "GetMessageClass"):  # protobuf >= 4.22
     _message_class = message_factory.GetMessageClass
@@ -66,13 +74,9 @@ def methods(service: str):
     """(name, kind, request class, response class) of each method of `service` (a full
     name); kind is "unary_unary", "unary_stream", "stream_unary" or "stream_stream", the
     name of the grpc.Channel method that calls it."""
-    descriptor = POOL.FindServiceByName(service)
-    # 4.21's MethodDescriptor has no client_streaming/server_streaming: read the proto.
-    proto = descriptor_pb2.ServiceDescriptorProto()
-    descriptor.CopyToProto(proto)
-    for method, m in zip(descriptor.methods, proto.method):
-        kind = ("stream" if m.client_streaming else "unary") + "_" + (
-            "stream" if m.server_streaming else "unary")
+    for method in POOL.FindServiceByName(service).methods:
+        client, server = _STREAMING[(service, method.name)]
+        kind = ("stream" if client else "unary") + "_" + ("stream" if server else "unary")
         yield (method.name, kind, _message(method.input_type), _message(method.output_type))
 
 
