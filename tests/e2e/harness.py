@@ -4,7 +4,8 @@
 Starts the binary on free ports (port 0; the bound ports are read back from the startup
 log line), generates Python gRPC stubs from proto/ into a temporary directory, scrapes
 Prometheus text, and stops the server with SIGTERM. Run with /usr/bin/python3 (grpcio).
-Environment: EVASION_SERVER (path to the binary), EVASION_PROTO_DIR (the repo's proto/).
+Environment: EVASION_SERVER (path to the binary), EVASION_CLI (the evasion CLI, for the
+tests that run it), EVASION_PROTO_DIR (the repo's proto/).
 """
 
 import importlib
@@ -24,6 +25,7 @@ import urllib.request
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
 SERVER = os.environ.get("EVASION_SERVER", os.path.join(REPO, "build", "bin", "evasion-server"))
+CLI = os.environ.get("EVASION_CLI", os.path.join(REPO, "build", "bin", "evasion"))
 PROTO_DIR = os.environ.get("EVASION_PROTO_DIR", os.path.join(REPO, "proto"))
 # google.rpc, google.api (evasion.proto's HTTP mapping) and protoc-gen-swagger's options,
 # vendored beside the schema: the files the server is built from (proto/third_party/README.md).
@@ -159,18 +161,31 @@ def stub_modules(*names):
     return tuple(stubs[name] for name in names)
 
 
-class GrpcServerTest(unittest.TestCase):
-    """One evasion-server for the test class (started with SERVER_ARGS and SERVER_LOG_FORMAT),
-    a gRPC channel to it (cls.channel) and its EvasionService stub (cls.stub); the server must
-    exit 0 when the class is done."""
+class ServerTest(unittest.TestCase):
+    """One evasion-server for the test class (cls.server, started with SERVER_ARGS and
+    SERVER_LOG_FORMAT); it must exit 0 (SIGTERM, drained) when the class is done."""
 
     SERVER_ARGS = ()
     SERVER_LOG_FORMAT = "json"
 
     @classmethod
     def setUpClass(cls):
-        import grpc  # here, so that the HTTP-only users of this module need no grpcio
         cls.server = Server(*cls.SERVER_ARGS, log_format=cls.SERVER_LOG_FORMAT).__enter__()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.server.__exit__(None, None, None)
+        assert cls.server.proc.returncode == 0, cls.server.read_log()
+
+
+class GrpcServerTest(ServerTest):
+    """ServerTest with a gRPC channel to the server (cls.channel) and its EvasionService
+    stub (cls.stub)."""
+
+    @classmethod
+    def setUpClass(cls):
+        import grpc  # here, so that the HTTP-only users of this module need no grpcio
+        super().setUpClass()
         cls.channel = grpc.insecure_channel(cls.server.grpc_target())
         grpc.channel_ready_future(cls.channel).result(timeout=20)
         cls.stub = load_stubs()["evasion_pb2_grpc"].EvasionServiceStub(cls.channel)
@@ -178,8 +193,7 @@ class GrpcServerTest(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         cls.channel.close()
-        cls.server.__exit__(None, None, None)
-        assert cls.server.proc.returncode == 0, cls.server.read_log()
+        super().tearDownClass()
 
 
 def read_until_eof(sock, bufsize=65536):
