@@ -9,9 +9,8 @@ function over 150 lines.
   scripts/house_limits.py --self-test  check the C++ scanner on inline examples
 
 Sources: the C++ (.cc, .h) and Python files that git tracks, less tests (`*_test.*`,
-`test_*.py`, tests/, fuzz/), generated or vendored files (proto/third_party/,
-clients/python/evasion_client/_proto/) and web/ (served assets). The file limit counts
-lines. A Python function's length is its `def` line to its last line (ast). A C++
+`test_*.py`, tests/, fuzz/), the vendored protos (proto/third_party/) and web/ (served
+assets). The file limit counts lines. A Python function's length is its `def` line to its last line (ast). A C++
 function's length is the lines from its opening brace to its closing brace, found by a
 scanner that drops comments, strings and character literals and calls a brace a
 function's when the text before it ends in `)` (with const/override/noexcept/-> R after
@@ -28,7 +27,7 @@ import sys
 
 FILE_LIMIT = 800
 FUNCTION_LIMIT = 150
-SKIP_PREFIXES = ("proto/third_party/", "clients/python/evasion_client/_proto/", "web/",
+SKIP_PREFIXES = ("proto/third_party/", "web/",
                  "tests/", "fuzz/")
 _FN_TAIL = re.compile(r"[)\]]\s*(const|override|final|noexcept|mutable|\s)*"
                       r"(->\s*[\w:<>,\s*&]+)?$")
