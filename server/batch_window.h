@@ -4,7 +4,7 @@
 // them are held at once (read and not yet answered), they complete in any order and are
 // answered strictly in the order they were read; the item after `max_items` ends the
 // call. The gRPC stream (server/grpc_service.cc) and the HTTP batch route
-// (server/http_service.cc) both drive one. Not thread-safe: the caller holds its lock.
+// (server/http_routes.cc) both drive one. Not thread-safe: the caller holds its lock.
 #ifndef EVASION_SERVER_BATCH_WINDOW_H_
 #define EVASION_SERVER_BATCH_WINDOW_H_
 
