@@ -2,8 +2,9 @@
 // Admission: every count and size limit of a request (evaders, pursuers, n, the response
 // and memory budgets of api/budget.h, seq_grec_max_passes), checked from the request's
 // sizes alone, so that the server refuses an over-limit call when it arrives, before it
-// waits for a compute slot. The handlers run the same checks (same messages), so a call
-// admitted here may still be refused there only for an invalid field. Pure; thread-safe.
+// waits for a compute slot. It runs once a call: there on the server (which then tells
+// the handler Admission::kDone), in the handler for a direct caller such as the CLI.
+// Pure; thread-safe.
 #ifndef EVASION_API_ADMISSION_H_
 #define EVASION_API_ADMISSION_H_
 
@@ -24,6 +25,16 @@ absl::Status Admit(const v1::InterceptTimeRequest& request, const Limits& limits
 absl::Status Admit(const v1::UpperBoundRequest& request, const Limits& limits);
 absl::Status Admit(const v1::CaptureTourRequest& request, const Limits& limits);
 absl::Status Admit(const v1::PlanCaptureRequest& request, const Limits& limits);
+
+// Whether a handler (api/handlers.h) runs Admit on its request (kCheck) or its caller
+// already has, with the same limits (kDone: the server's Dispatcher, when the call arrived).
+enum class Admission { kCheck, kDone };
+
+// Admit, unless `admission` is kDone.
+template <class Request>
+absl::Status AdmitUnlessDone(const Request& request, const Limits& limits, Admission admission) {
+  return admission == Admission::kDone ? absl::OkStatus() : Admit(request, limits);
+}
 
 // The count limits of Admit (evaders, pursuers) from a request's encoded bytes, before
 // they are parsed: a message of empty sub-messages parses to ~17 times its wire size and

@@ -231,5 +231,24 @@ TEST(AdmitWire, BytesThatAreNotWireFormatAreLeftToTheParser) {
   EXPECT_TRUE(AdmitWire<v1::UpperBoundRequest>(std::string("\x12\x00", 2), l).ok());
 }
 
+// The server admits a call once, when it arrives (server/dispatch.h), and tells the
+// handler so: the handler then leaves the limits to that admission, and checks them
+// itself otherwise (the CLI).
+TEST(Admit, AHandlerToldTheCallWasAdmittedDoesNotAdmitAgain) {
+  Limits l;
+  l.max_evaders = 3;
+  v1::ComputeStrategyRequest r;
+  AddEvaders(&r, 4);
+  r.set_u_min(0.2);
+  r.set_u_max(0.6);
+  EXPECT_THAT(ComputeStrategy(r, l).status(),
+              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("exceeds the limit of 3")));
+  EXPECT_THAT(ComputeStrategy(r, l, nullptr, Admission::kCheck).status(),
+              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("exceeds the limit of 3")));
+  const auto done = ComputeStrategy(r, l, nullptr, Admission::kDone);
+  ASSERT_TRUE(done.ok()) << done.status();
+  EXPECT_EQ(done->speeds_size(), 4);
+}
+
 }  // namespace
 }  // namespace evasion::api

@@ -18,15 +18,15 @@
 namespace evasion::api {
 
 absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
-    const v1::ComputeStrategyRequest& request, const Limits& limits, const Interrupt& interrupt) {
+    const v1::ComputeStrategyRequest& request, const Limits& limits, const Interrupt& interrupt,
+    Admission admission) {
   const auto start = std::chrono::steady_clock::now();
   StrategyOptions options;  // its defaults stand for the request's zeros
   absl::StatusOr<Algorithm> algorithm = AlgorithmFromProto(request.algorithm());
   if (!algorithm.ok()) return algorithm.status();
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
-  // The server ran these when the call arrived (api/admission.h); the CLI has not.
-  EVASION_RETURN_IF_ERROR(Admit(request, limits));
+  EVASION_RETURN_IF_ERROR(AdmitUnlessDone(request, limits, admission));
   const bool with_intercepts = WantsIntercepts(request);
   if (request.seq_grec_max_passes() != 0) {
     options.seq_grec_max_passes = static_cast<int>(request.seq_grec_max_passes());
@@ -61,27 +61,30 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
 
 absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeRequest& request,
                                                         const Limits& limits,
-                                                        const Interrupt& interrupt) {
+                                                        const Interrupt& interrupt,
+                                                        Admission admission) {
   v1::InterceptTimeResponse response;
-  EVASION_RETURN_IF_ERROR(InterceptTime(request, limits, interrupt, &response));
+  EVASION_RETURN_IF_ERROR(InterceptTime(request, limits, interrupt, &response, admission));
   return response;
 }
 
 absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
-                           const Interrupt& interrupt, v1::InterceptTimeResponse* response) {
+                           const Interrupt& interrupt, v1::InterceptTimeResponse* response,
+                           Admission admission) {
   response->Clear();
   InterceptTimeResult result;
-  EVASION_RETURN_IF_ERROR(InterceptTime(request, limits, interrupt, &result));
+  EVASION_RETURN_IF_ERROR(InterceptTime(request, limits, interrupt, &result, admission));
   ToProto(result, response);
   return absl::OkStatus();
 }
 
 absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
-                           const Interrupt& interrupt, InterceptTimeResult* result) {
+                           const Interrupt& interrupt, InterceptTimeResult* result,
+                           Admission admission) {
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
-  EVASION_RETURN_IF_ERROR(Admit(request, limits));
+  EVASION_RETURN_IF_ERROR(AdmitUnlessDone(request, limits, admission));
   const bool with_intercepts = WantsIntercepts(request);
   absl::StatusOr<std::optional<SpeedRange>> range = SpeedRangeFromProto(request);
   if (!range.ok()) return range.status();

@@ -5,6 +5,10 @@
 // server call these, so both give the same answers and the same errors. Thread-safe; no
 // state. Errors are absl::Status with the most specific code, a message that names the
 // field and the limit, and the field as structure (evasion/field_error.h).
+//
+// Admission (api/admission.h) runs once a call: in the handler for a caller that calls
+// it directly (the CLI, the fuzzers, tests), or in the server's Dispatcher when the call
+// arrives, before it waits for a compute slot, which then passes Admission::kDone.
 #ifndef EVASION_API_HANDLERS_H_
 #define EVASION_API_HANDLERS_H_
 
@@ -12,6 +16,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "api/admission.h"
 #include "api/limits.h"
 #include "evasion/model.h"
 #include "evasion/strategy.h"
@@ -21,15 +26,17 @@ namespace evasion::api {
 
 absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
     const v1::ComputeStrategyRequest& request, const Limits& limits,
-    const Interrupt& interrupt = nullptr);
+    const Interrupt& interrupt = nullptr, Admission admission = Admission::kCheck);
 
 absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeRequest& request,
                                                         const Limits& limits,
-                                                        const Interrupt& interrupt = nullptr);
+                                                        const Interrupt& interrupt = nullptr,
+                                                        Admission admission = Admission::kCheck);
 // The same, written into `*response` (which may live on a protobuf Arena). On error
 // `*response` is left cleared. REQUIRES: response != nullptr.
 absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
-                           const Interrupt& interrupt, v1::InterceptTimeResponse* response);
+                           const Interrupt& interrupt, v1::InterceptTimeResponse* response,
+                           Admission admission = Admission::kCheck);
 
 // InterceptTime's answer before it becomes a message: the core's schedule (its
 // intercepts left empty when the request sets include_intercepts: false) and the
@@ -43,20 +50,24 @@ struct InterceptTimeResult {
 // The same handler, its answer left in `*result` (meaningful only when OK).
 // REQUIRES: result != nullptr.
 absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
-                           const Interrupt& interrupt, InterceptTimeResult* result);
+                           const Interrupt& interrupt, InterceptTimeResult* result,
+                           Admission admission = Admission::kCheck);
 void ToProto(const InterceptTimeResult& result, v1::InterceptTimeResponse* response);
 
 absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& request,
                                                   const Limits& limits,
-                                                  const Interrupt& interrupt = nullptr);
+                                                  const Interrupt& interrupt = nullptr,
+                                                  Admission admission = Admission::kCheck);
 
 absl::StatusOr<v1::CaptureTourResponse> CaptureTour(const v1::CaptureTourRequest& request,
                                                     const Limits& limits,
-                                                    const Interrupt& interrupt = nullptr);
+                                                    const Interrupt& interrupt = nullptr,
+                                                    Admission admission = Admission::kCheck);
 
 absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(const v1::PlanCaptureRequest& request,
                                                     const Limits& limits,
-                                                    const Interrupt& interrupt = nullptr);
+                                                    const Interrupt& interrupt = nullptr,
+                                                    Admission admission = Admission::kCheck);
 
 }  // namespace evasion::api
 

@@ -44,8 +44,8 @@ void ToProto(const BoundTerms& t, v1::BoundParts* out) {
 }  // namespace
 
 absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& request,
-                                                  const Limits& limits,
-                                                  const Interrupt& interrupt) {
+                                                  const Limits& limits, const Interrupt& interrupt,
+                                                  Admission admission) {
   const auto start = std::chrono::steady_clock::now();
   EVASION_RETURN_IF_ERROR(CheckLimit("n", request.n(), limits.max_bound_n, " for UpperBound"));
   // `area` is required unless both per-group areas are given.
@@ -61,8 +61,8 @@ absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& r
     return InvalidFieldError("curve_points",
                              "curve_points must be 0 (every n_max) or >= 2 (got 1)");
   }
-  // The response budget; the server ran this when the call arrived (api/admission.h).
-  EVASION_RETURN_IF_ERROR(Admit(request, limits));
+  // The response budget (api/admission.h).
+  EVASION_RETURN_IF_ERROR(AdmitUnlessDone(request, limits, admission));
   UpperBoundParams params;
   params.n = request.n();
   params.u_min = request.u_min();
@@ -104,11 +104,11 @@ absl::StatusOr<v1::UpperBoundResponse> UpperBound(const v1::UpperBoundRequest& r
 
 absl::StatusOr<v1::CaptureTourResponse> CaptureTour(const v1::CaptureTourRequest& request,
                                                     const Limits& limits,
-                                                    const Interrupt& interrupt) {
+                                                    const Interrupt& interrupt,
+                                                    Admission admission) {
   const auto start = std::chrono::steady_clock::now();
   const int n = request.evaders_size();
-  // The server ran these when the call arrived (api/admission.h); the CLI has not.
-  EVASION_RETURN_IF_ERROR(Admit(request, limits));
+  EVASION_RETURN_IF_ERROR(AdmitUnlessDone(request, limits, admission));
   const bool with_intercepts = WantsIntercepts(request);
   EVASION_RETURN_IF_ERROR(RequireAtMost("max_passes", request.max_passes(), kMaxKicksPerPoint));
   EVASION_RETURN_IF_ERROR(RequireInRange("time_limit_seconds", request.time_limit_seconds(), 0.0,

@@ -17,11 +17,11 @@ namespace evasion::api {
 
 absl::StatusOr<v1::PlanCaptureResponse> PlanCapture(const v1::PlanCaptureRequest& request,
                                                     const Limits& limits,
-                                                    const Interrupt& interrupt) {
+                                                    const Interrupt& interrupt,
+                                                    Admission admission) {
   const auto start = std::chrono::steady_clock::now();
   // Empty pursuers or evaders are refused by PlanProblem::Validate, the one check.
-  // The server ran these when the call arrived (api/admission.h); the CLI has not.
-  EVASION_RETURN_IF_ERROR(Admit(request, limits));
+  EVASION_RETURN_IF_ERROR(AdmitUnlessDone(request, limits, admission));
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
   absl::StatusOr<PlanMethod> method = PlanMethodFromProto(request.method());

@@ -41,13 +41,14 @@ struct MethodTraits;
 // and path and overrides only what differs.
 template <class Request, class ResponseType,
           absl::StatusOr<ResponseType> (*Handler)(const Request&, const api::Limits&,
-                                                  const Interrupt&)>
+                                                  const Interrupt&, api::Admission)>
 struct MethodTraitsBase {
   using Response = ResponseType;
-  // Runs the handler and leaves its response in `*out` (swapped in, not copied).
+  // Runs the handler on a request Submit has admitted and leaves its response in `*out`
+  // (swapped in, not copied).
   static absl::Status CallInto(const Request& r, const api::Limits& l, const Interrupt& i,
                                Response* out) {
-    absl::StatusOr<Response> result = Handler(r, l, i);
+    absl::StatusOr<Response> result = Handler(r, l, i, api::Admission::kDone);
     if (!result.ok()) return result.status();
     out->Swap(&*result);
     return absl::OkStatus();
@@ -96,13 +97,13 @@ struct MethodTraits<v1::InterceptTimeRequest>
   static bool Inline(const v1::InterceptTimeRequest& r) { return r.evaders_size() <= 256; }
   static absl::Status CallInto(const v1::InterceptTimeRequest& r, const api::Limits& l,
                                const Interrupt& i, Response* out) {
-    return api::InterceptTime(r, l, i, out);
+    return api::InterceptTime(r, l, i, out, api::Admission::kDone);
   }
   // The gRPC path: the result before it becomes a message, which api/wire.h encodes
   // without building the response's 2n messages (server/grpc_service.cc).
   static absl::Status CallInto(const v1::InterceptTimeRequest& r, const api::Limits& l,
                                const Interrupt& i, api::InterceptTimeResult* out) {
-    return api::InterceptTime(r, l, i, out);
+    return api::InterceptTime(r, l, i, out, api::Admission::kDone);
   }
 };
 
@@ -143,8 +144,8 @@ class Dispatcher final {
   Dispatcher(const Dispatcher&) = delete;
   Dispatcher& operator=(const Dispatcher&) = delete;
 
-  // Admits `request` (api::Admit: a call over a count or size limit ends at once with
-  // RESOURCE_EXHAUSTED, the handler's own message), queues it for a compute slot and
+  // Admits `request` (api::Admit, the call's one admission: a call over a count or size
+  // limit ends at once with RESOURCE_EXHAUSTED), queues it for a compute slot and
   // returns at once. The handler writes its
   // answer into `*response` (the method's Response, or another type its
   // MethodTraits::CallInto accepts), then `done(absl::Status)` is called exactly once: on
