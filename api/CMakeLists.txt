@@ -27,6 +27,7 @@ target_include_directories(evasion_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evasion_api PUBLIC evasion_proto evasion_core evasion_json_writer PRIVATE absl::str_format evasion_warnings)
 
 if(EVASION_BUILD_TESTS)
+  evasion_test(api_convert_test convert_test.cc evasion_api)
   evasion_test(api_handlers_test handlers_test.cc evasion_api)
   evasion_test(api_bound_test handlers_bound_test.cc evasion_api)
   evasion_test(api_plan_test handlers_plan_test.cc evasion_api)

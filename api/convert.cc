@@ -1,96 +1,87 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "api/convert.h"
 
+#include <cstddef>
+
 #include "absl/strings/str_cat.h"
 #include "evasion/field_error.h"
+#include "google/protobuf/descriptor.h"
+#include "google/protobuf/generated_enum_reflection.h"
 
 namespace evasion::api {
 
-absl::StatusOr<Algorithm> AlgorithmFromProto(int value, absl::string_view field) {
-  switch (value) {
-    case v1::ALGORITHM_UNSPECIFIED:
-    case v1::ALGORITHM_EXACT:
-      return Algorithm::kExact;
-    case v1::ALGORITHM_SEQ_GREC:
-      return Algorithm::kSeqGreC;
-    case v1::ALGORITHM_GREEDY:
-      return Algorithm::kGreedy;
-    case v1::ALGORITHM_RANDOM_SAMPLING:
-      return Algorithm::kRandomSampling;
-    case v1::ALGORITHM_EXHAUSTIVE:
-      return Algorithm::kExhaustive;
+namespace {
+
+// One enum's conversions: each row pairs a proto value with the domain value it stands
+// for. A domain value converts to the first row that names it; a proto value to its row,
+// and one no row names is refused with the enum's range (its values are 0..MAX, in order).
+template <class Proto, class Domain>
+struct EnumRow {
+  Proto proto;
+  Domain domain;
+};
+
+template <class Proto, class Domain, std::size_t N>
+absl::StatusOr<Domain> FromTable(const EnumRow<Proto, Domain> (&rows)[N], int value,
+                                 absl::string_view field) {
+  for (const EnumRow<Proto, Domain>& row : rows) {
+    if (static_cast<int>(row.proto) == value) return row.domain;
   }
+  const google::protobuf::EnumDescriptor* d = google::protobuf::GetEnumDescriptor<Proto>();
+  const google::protobuf::EnumValueDescriptor* last = d->value(d->value_count() - 1);
   return InvalidFieldError(
-      field, absl::StrCat(field, " must be one of ALGORITHM_UNSPECIFIED..ALGORITHM_EXHAUSTIVE (0..",
-                          static_cast<int>(v1::Algorithm_MAX), ", got ", value, ")"));
+      field, absl::StrCat(field, " must be one of ", d->value(0)->name(), "..", last->name(),
+                          " (0..", last->number(), ", got ", value, ")"));
 }
 
-v1::Algorithm AlgorithmToProto(Algorithm algorithm) {
-  switch (algorithm) {
-    case Algorithm::kExact:
-      return v1::ALGORITHM_EXACT;
-    case Algorithm::kSeqGreC:
-      return v1::ALGORITHM_SEQ_GREC;
-    case Algorithm::kGreedy:
-      return v1::ALGORITHM_GREEDY;
-    case Algorithm::kRandomSampling:
-      return v1::ALGORITHM_RANDOM_SAMPLING;
-    case Algorithm::kExhaustive:
-      return v1::ALGORITHM_EXHAUSTIVE;
+template <class Proto, class Domain, std::size_t N>
+Proto ToTable(const EnumRow<Proto, Domain> (&rows)[N], Domain domain) {
+  for (const EnumRow<Proto, Domain>& row : rows) {
+    if (row.domain == domain) return row.proto;
   }
-  return v1::ALGORITHM_UNSPECIFIED;
+  return Proto{};  // the enum's UNSPECIFIED
 }
+
+constexpr EnumRow<v1::Algorithm, Algorithm> kAlgorithms[] = {
+    {v1::ALGORITHM_EXACT, Algorithm::kExact},
+    {v1::ALGORITHM_SEQ_GREC, Algorithm::kSeqGreC},
+    {v1::ALGORITHM_GREEDY, Algorithm::kGreedy},
+    {v1::ALGORITHM_RANDOM_SAMPLING, Algorithm::kRandomSampling},
+    {v1::ALGORITHM_EXHAUSTIVE, Algorithm::kExhaustive},
+    {v1::ALGORITHM_UNSPECIFIED, Algorithm::kExact},
+};
+
+constexpr EnumRow<v1::Pursuit, Pursuit> kPursuits[] = {
+    {v1::PURSUIT_MANHATTAN, Pursuit::kManhattan},
+    {v1::PURSUIT_EUCLIDEAN, Pursuit::kEuclidean},
+    {v1::PURSUIT_UNSPECIFIED, Pursuit::kManhattan},
+};
+
+constexpr EnumRow<v1::PlanMethod, PlanMethod> kPlanMethods[] = {
+    {v1::PLAN_METHOD_UNSPECIFIED, PlanMethod::kAuto},
+    {v1::PLAN_METHOD_EXACT, PlanMethod::kExact},
+    {v1::PLAN_METHOD_HEURISTIC, PlanMethod::kHeuristic},
+};
+
+}  // namespace
+
+absl::StatusOr<Algorithm> AlgorithmFromProto(int value, absl::string_view field) {
+  return FromTable(kAlgorithms, value, field);
+}
+
+v1::Algorithm AlgorithmToProto(Algorithm algorithm) { return ToTable(kAlgorithms, algorithm); }
 
 absl::StatusOr<Pursuit> PursuitFromProto(int value, absl::string_view field) {
-  switch (value) {
-    case v1::PURSUIT_UNSPECIFIED:
-    case v1::PURSUIT_MANHATTAN:
-      return Pursuit::kManhattan;
-    case v1::PURSUIT_EUCLIDEAN:
-      return Pursuit::kEuclidean;
-  }
-  return InvalidFieldError(
-      field, absl::StrCat(field, " must be one of PURSUIT_UNSPECIFIED..PURSUIT_EUCLIDEAN (0..",
-                          static_cast<int>(v1::Pursuit_MAX), ", got ", value, ")"));
+  return FromTable(kPursuits, value, field);
 }
 
-v1::Pursuit PursuitToProto(Pursuit pursuit) {
-  switch (pursuit) {
-    case Pursuit::kManhattan:
-      return v1::PURSUIT_MANHATTAN;
-    case Pursuit::kEuclidean:
-      return v1::PURSUIT_EUCLIDEAN;
-  }
-  return v1::PURSUIT_UNSPECIFIED;
-}
+v1::Pursuit PursuitToProto(Pursuit pursuit) { return ToTable(kPursuits, pursuit); }
 
 absl::StatusOr<PlanMethod> PlanMethodFromProto(int value, absl::string_view field) {
-  switch (value) {
-    case v1::PLAN_METHOD_UNSPECIFIED:
-      return PlanMethod::kAuto;
-    case v1::PLAN_METHOD_EXACT:
-      return PlanMethod::kExact;
-    case v1::PLAN_METHOD_HEURISTIC:
-      return PlanMethod::kHeuristic;
-    default:
-      return InvalidFieldError(
-          field, absl::StrCat(field, " must be one of PLAN_METHOD_UNSPECIFIED..",
-                              "PLAN_METHOD_HEURISTIC (0..", static_cast<int>(v1::PlanMethod_MAX),
-                              ", got ", value, ")"));
-  }
+  return FromTable(kPlanMethods, value, field);
 }
 
-v1::PlanMethod PlanMethodToProto(PlanMethod m) {
-  switch (m) {
-    case PlanMethod::kExact:
-      return v1::PLAN_METHOD_EXACT;
-    case PlanMethod::kHeuristic:
-      return v1::PLAN_METHOD_HEURISTIC;
-    case PlanMethod::kAuto:
-      break;
-  }
-  return v1::PLAN_METHOD_UNSPECIFIED;
-}
+v1::PlanMethod PlanMethodToProto(PlanMethod method) { return ToTable(kPlanMethods, method); }
 
 Point FromProto(const v1::Point& point) { return Point{point.x(), point.y()}; }
 
