@@ -59,25 +59,6 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
   return response;
 }
 
-absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeRequest& request,
-                                                        const Limits& limits,
-                                                        const Interrupt& interrupt,
-                                                        Admission admission) {
-  v1::InterceptTimeResponse response;
-  EVASION_RETURN_IF_ERROR(InterceptTime(request, limits, interrupt, &response, admission));
-  return response;
-}
-
-absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
-                           const Interrupt& interrupt, v1::InterceptTimeResponse* response,
-                           Admission admission) {
-  response->Clear();
-  InterceptTimeResult result;
-  EVASION_RETURN_IF_ERROR(InterceptTime(request, limits, interrupt, &result, admission));
-  ToProto(result, response);
-  return absl::OkStatus();
-}
-
 absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
                            const Interrupt& interrupt, InterceptTimeResult* result,
                            Admission admission) {
@@ -111,6 +92,26 @@ void ToProto(const InterceptTimeResult& result, v1::InterceptTimeResponse* respo
   ToProto(result.schedule.intercepts, response->mutable_intercepts());
   response->set_pursuit(result.pursuit);
   response->set_compute_seconds(result.compute_seconds);
+}
+
+// The two message forms of the handler above.
+absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeRequest& request,
+                                                        const Limits& limits,
+                                                        const Interrupt& interrupt,
+                                                        Admission admission) {
+  v1::InterceptTimeResponse response;
+  EVASION_RETURN_IF_ERROR(InterceptTime(request, limits, interrupt, &response, admission));
+  return response;
+}
+
+absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
+                           const Interrupt& interrupt, v1::InterceptTimeResponse* response,
+                           Admission admission) {
+  response->Clear();
+  InterceptTimeResult result;
+  EVASION_RETURN_IF_ERROR(InterceptTime(request, limits, interrupt, &result, admission));
+  ToProto(result, response);
+  return absl::OkStatus();
 }
 
 }  // namespace evasion::api
