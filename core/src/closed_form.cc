@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "internal/enum_names.h"
+
 namespace evasion::paper {
 namespace {
 
@@ -138,15 +140,12 @@ double KEvaderGreedySpeed(Point e_prev, Point e_k, double v_prev, double elapsed
 }
 
 const char* CooperationName(Cooperation c) {
-  switch (c) {
-    case Cooperation::kNone:
-      return "none";
-    case Cooperation::kCase1:
-      return "case1(u_min,u_max)";
-    case Cooperation::kCase2:
-      return "case2(u_max,u_min)";
-  }
-  return "unknown";
+  static constexpr internal::EnumName<Cooperation> kNames[] = {
+      {Cooperation::kNone, "none"},
+      {Cooperation::kCase1, "case1(u_min,u_max)"},
+      {Cooperation::kCase2, "case2(u_max,u_min)"},
+  };
+  return internal::NameOf(kNames, c, "unknown");
 }
 
 std::pair<double, double> CooperativeSpeeds(Cooperation c, double u_min, double u_max) {

@@ -8,6 +8,7 @@
 #include "absl/strings/string_view.h"
 #include "evasion/checks.h"
 #include "evasion/field_error.h"
+#include "internal/enum_names.h"
 
 namespace evasion {
 
@@ -39,13 +40,11 @@ absl::Status ValidatePositions(Point pursuer, absl::Span<const Point> evaders) {
 }
 
 const char* PursuitName(Pursuit p) {
-  switch (p) {
-    case Pursuit::kManhattan:
-      return "MANHATTAN";
-    case Pursuit::kEuclidean:
-      return "EUCLIDEAN";
-  }
-  return "UNKNOWN";
+  static constexpr internal::EnumName<Pursuit> kNames[] = {
+      {Pursuit::kManhattan, "MANHATTAN"},
+      {Pursuit::kEuclidean, "EUCLIDEAN"},
+  };
+  return internal::NameOf(kNames, p, "UNKNOWN");
 }
 
 absl::Status ValidateSpeedRange(double u_min, double u_max) {

@@ -8,7 +8,10 @@
 #include <random>
 #include <vector>
 
+#include "evasion/closed_form.h"
 #include "evasion/field_error.h"
+#include "evasion/plan.h"
+#include "evasion/strategy.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "internal/test_util.h"
@@ -223,6 +226,28 @@ TEST(Scenario, ValidateNamesTheField) {
                        HasSubstr("evaders[0].y must be finite (got inf)")));
   EXPECT_THAT(with([](Scenario& s) { s.pursuer.x = NAN; }),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("pursuer.x must be finite")));
+}
+
+// The names logs, metrics and the CLI print (core/src/internal/enum_names.h), and the
+// fallback for a number cast into the enum.
+TEST(EnumNames, EveryValueHasItsNameAndAnUndefinedOneTheFallback) {
+  EXPECT_STREQ(PursuitName(Pursuit::kManhattan), "MANHATTAN");
+  EXPECT_STREQ(PursuitName(Pursuit::kEuclidean), "EUCLIDEAN");
+  EXPECT_STREQ(PursuitName(static_cast<Pursuit>(7)), "UNKNOWN");
+  EXPECT_STREQ(AlgorithmName(Algorithm::kExact), "EXACT");
+  EXPECT_STREQ(AlgorithmName(Algorithm::kSeqGreC), "SEQ_GREC");
+  EXPECT_STREQ(AlgorithmName(Algorithm::kGreedy), "GREEDY");
+  EXPECT_STREQ(AlgorithmName(Algorithm::kRandomSampling), "RANDOM_SAMPLING");
+  EXPECT_STREQ(AlgorithmName(Algorithm::kExhaustive), "EXHAUSTIVE");
+  EXPECT_STREQ(AlgorithmName(static_cast<Algorithm>(99)), "UNKNOWN");
+  EXPECT_STREQ(PlanMethodName(PlanMethod::kAuto), "AUTO");
+  EXPECT_STREQ(PlanMethodName(PlanMethod::kExact), "EXACT");
+  EXPECT_STREQ(PlanMethodName(PlanMethod::kHeuristic), "HEURISTIC");
+  EXPECT_STREQ(PlanMethodName(static_cast<PlanMethod>(99)), "?");
+  EXPECT_STREQ(paper::CooperationName(paper::Cooperation::kNone), "none");
+  EXPECT_STREQ(paper::CooperationName(paper::Cooperation::kCase1), "case1(u_min,u_max)");
+  EXPECT_STREQ(paper::CooperationName(paper::Cooperation::kCase2), "case2(u_max,u_min)");
+  EXPECT_STREQ(paper::CooperationName(static_cast<paper::Cooperation>(99)), "unknown");
 }
 
 }  // namespace

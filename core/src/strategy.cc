@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "evasion/checks.h"
 #include "evasion/field_error.h"
+#include "internal/enum_names.h"
 #include "internal/solvers.h"
 
 namespace evasion {
@@ -116,19 +117,12 @@ absl::StatusOr<std::vector<uint8_t>> Exhaustive(const Scenario& sc, const Strate
 }  // namespace
 
 const char* AlgorithmName(Algorithm a) {
-  switch (a) {
-    case Algorithm::kExact:
-      return "EXACT";
-    case Algorithm::kSeqGreC:
-      return "SEQ_GREC";
-    case Algorithm::kGreedy:
-      return "GREEDY";
-    case Algorithm::kRandomSampling:
-      return "RANDOM_SAMPLING";
-    case Algorithm::kExhaustive:
-      return "EXHAUSTIVE";
-  }
-  return "UNKNOWN";
+  static constexpr internal::EnumName<Algorithm> kNames[] = {
+      {Algorithm::kExact, "EXACT"},           {Algorithm::kSeqGreC, "SEQ_GREC"},
+      {Algorithm::kGreedy, "GREEDY"},         {Algorithm::kRandomSampling, "RANDOM_SAMPLING"},
+      {Algorithm::kExhaustive, "EXHAUSTIVE"},
+  };
+  return internal::NameOf(kNames, a, "UNKNOWN");
 }
 
 absl::Status StrategyOptions::Validate() const {

@@ -15,6 +15,7 @@
 #include "evasion/checks.h"
 #include "evasion/field_error.h"
 #include "evasion/strategy.h"
+#include "internal/enum_names.h"
 #include "plan/plan_internal.h"
 
 namespace evasion {
@@ -137,15 +138,12 @@ absl::StatusOr<ExactOutcome> RunExact(const Instance& inst, const PlanOptions& o
 }  // namespace
 
 const char* PlanMethodName(PlanMethod m) {
-  switch (m) {
-    case PlanMethod::kAuto:
-      return "AUTO";
-    case PlanMethod::kExact:
-      return "EXACT";
-    case PlanMethod::kHeuristic:
-      return "HEURISTIC";
-  }
-  return "?";
+  static constexpr internal::EnumName<PlanMethod> kNames[] = {
+      {PlanMethod::kAuto, "AUTO"},
+      {PlanMethod::kExact, "EXACT"},
+      {PlanMethod::kHeuristic, "HEURISTIC"},
+  };
+  return internal::NameOf(kNames, m, "?");
 }
 
 absl::Status PlanProblem::Validate() const {
