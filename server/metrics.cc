@@ -23,43 +23,36 @@ prometheus::Histogram::BucketBoundaries EvaderBuckets() {
 
 std::string_view CodeLabel(absl::StatusCode code) { return CodeName(code); }
 
+// A metric family of `builder`'s type (prometheus::BuildCounter(), ...) in `registry`.
+template <class Builder>
+auto* Family(Builder builder, const std::string& name, const std::string& help,
+             prometheus::Registry* registry) {
+  return &builder.Name(name).Help(help).Register(*registry);
+}
+
 }  // namespace
 
 Metrics::Metrics(std::string_view version, std::string_view revision)
     : registry_(std::make_shared<prometheus::Registry>()) {
-  requests_ = &prometheus::BuildCounter()
-                   .Name("evasion_requests_total")
-                   .Help("API requests by method, final status code and transport")
-                   .Register(*registry_);
-  latency_ = &prometheus::BuildHistogram()
-                  .Name("evasion_request_duration_seconds")
-                  .Help("Server-side request latency by method and algorithm")
-                  .Register(*registry_);
-  in_flight_ = &prometheus::BuildGauge()
-                    .Name("evasion_requests_in_flight")
-                    .Help("API requests being served, by transport")
-                    .Register(*registry_);
-  evaders_ = &prometheus::BuildHistogram()
-                  .Name("evasion_request_evaders")
-                  .Help("Evaders per request (UpperBound: its n), by method")
-                  .Register(*registry_);
-  build_info_ = &prometheus::BuildGauge()
-                     .Name("evasion_build_info")
-                     .Help("Always 1; labels carry the version and git revision")
-                     .Register(*registry_);
+  requests_ = Family(prometheus::BuildCounter(), "evasion_requests_total",
+                     "API requests by method, final status code and transport", registry_.get());
+  latency_ = Family(prometheus::BuildHistogram(), "evasion_request_duration_seconds",
+                    "Server-side request latency by method and algorithm", registry_.get());
+  in_flight_ = Family(prometheus::BuildGauge(), "evasion_requests_in_flight",
+                      "API requests being served, by transport", registry_.get());
+  evaders_ = Family(prometheus::BuildHistogram(), "evasion_request_evaders",
+                    "Evaders per request (UpperBound: its n), by method", registry_.get());
+  build_info_ = Family(prometheus::BuildGauge(), "evasion_build_info",
+                       "Always 1; labels carry the version and git revision", registry_.get());
   build_info_->Add({{"version", std::string(version)}, {"revision", std::string(revision)}}).Set(1);
-  shed_ = &prometheus::BuildCounter()
-               .Name("evasion_requests_shed_total")
-               .Help(
-                   "API calls refused at once because every compute slot was busy and "
-                   "--max-queued calls already waited, by method, transport and code")
-               .Register(*registry_);
-  batch_items_ = &prometheus::BuildCounter()
-                      .Name("evasion_batch_items_total")
-                      .Help(
-                          "Items of ComputeStrategyBatch calls answered, by transport and code "
-                          "(OK: a result; otherwise the item's error)")
-                      .Register(*registry_);
+  shed_ = Family(prometheus::BuildCounter(), "evasion_requests_shed_total",
+                 "API calls refused at once because every compute slot was busy and "
+                 "--max-queued calls already waited, by method, transport and code",
+                 registry_.get());
+  batch_items_ = Family(prometheus::BuildCounter(), "evasion_batch_items_total",
+                        "Items of ComputeStrategyBatch calls answered, by transport and code "
+                        "(OK: a result; otherwise the item's error)",
+                        registry_.get());
   // Create the in-flight series up front so a scrape shows 0 before the first call.
   for (int t = 0; t < kTransports; ++t) {
     in_flight_gauges_[t] = &in_flight_->Add({{"transport", std::string(TransportLabel(t))}});
