@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "server/status_mapping.h"
 
+#include <iterator>
+#include <string_view>
+
 #include "api/json/object_writer.h"
 #include "evasion/field_error.h"
 #include "google/rpc/error_details.pb.h"
@@ -9,46 +12,61 @@
 
 namespace evasion::server {
 
-grpc::StatusCode ToGrpcCode(absl::StatusCode code) {
-  switch (code) {
-    case absl::StatusCode::kOk:
-      return grpc::StatusCode::OK;
-    case absl::StatusCode::kCancelled:
-      return grpc::StatusCode::CANCELLED;
-    case absl::StatusCode::kUnknown:
-      return grpc::StatusCode::UNKNOWN;
-    case absl::StatusCode::kInvalidArgument:
-      return grpc::StatusCode::INVALID_ARGUMENT;
-    case absl::StatusCode::kDeadlineExceeded:
-      return grpc::StatusCode::DEADLINE_EXCEEDED;
-    case absl::StatusCode::kNotFound:
-      return grpc::StatusCode::NOT_FOUND;
-    case absl::StatusCode::kAlreadyExists:
-      return grpc::StatusCode::ALREADY_EXISTS;
-    case absl::StatusCode::kPermissionDenied:
-      return grpc::StatusCode::PERMISSION_DENIED;
-    case absl::StatusCode::kResourceExhausted:
-      return grpc::StatusCode::RESOURCE_EXHAUSTED;
-    case absl::StatusCode::kFailedPrecondition:
-      return grpc::StatusCode::FAILED_PRECONDITION;
-    case absl::StatusCode::kAborted:
-      return grpc::StatusCode::ABORTED;
-    case absl::StatusCode::kOutOfRange:
-      return grpc::StatusCode::OUT_OF_RANGE;
-    case absl::StatusCode::kUnimplemented:
-      return grpc::StatusCode::UNIMPLEMENTED;
-    case absl::StatusCode::kInternal:
-      return grpc::StatusCode::INTERNAL;
-    case absl::StatusCode::kUnavailable:
-      return grpc::StatusCode::UNAVAILABLE;
-    case absl::StatusCode::kDataLoss:
-      return grpc::StatusCode::DATA_LOSS;
-    case absl::StatusCode::kUnauthenticated:
-      return grpc::StatusCode::UNAUTHENTICATED;
-    default:
-      return grpc::StatusCode::UNKNOWN;
-  }
+namespace {
+
+// Each status code in its three forms and its HTTP status, a row a code in the order of
+// their numbers (absl's and gRPC's are the same, 0..16).
+struct CodeRow {
+  absl::StatusCode absl;
+  grpc::StatusCode grpc;
+  std::string_view name;
+  int http;
+};
+
+constexpr CodeRow kCodeRows[] = {
+    {absl::StatusCode::kOk, grpc::StatusCode::OK, "OK", 200},
+    {absl::StatusCode::kCancelled, grpc::StatusCode::CANCELLED, "CANCELLED", 499},
+    {absl::StatusCode::kUnknown, grpc::StatusCode::UNKNOWN, "UNKNOWN", 500},
+    {absl::StatusCode::kInvalidArgument, grpc::StatusCode::INVALID_ARGUMENT, "INVALID_ARGUMENT",
+     400},
+    {absl::StatusCode::kDeadlineExceeded, grpc::StatusCode::DEADLINE_EXCEEDED, "DEADLINE_EXCEEDED",
+     504},
+    {absl::StatusCode::kNotFound, grpc::StatusCode::NOT_FOUND, "NOT_FOUND", 404},
+    {absl::StatusCode::kAlreadyExists, grpc::StatusCode::ALREADY_EXISTS, "ALREADY_EXISTS", 409},
+    {absl::StatusCode::kPermissionDenied, grpc::StatusCode::PERMISSION_DENIED, "PERMISSION_DENIED",
+     403},
+    {absl::StatusCode::kResourceExhausted, grpc::StatusCode::RESOURCE_EXHAUSTED,
+     "RESOURCE_EXHAUSTED", 413},
+    {absl::StatusCode::kFailedPrecondition, grpc::StatusCode::FAILED_PRECONDITION,
+     "FAILED_PRECONDITION", 400},
+    {absl::StatusCode::kAborted, grpc::StatusCode::ABORTED, "ABORTED", 409},
+    {absl::StatusCode::kOutOfRange, grpc::StatusCode::OUT_OF_RANGE, "OUT_OF_RANGE", 400},
+    {absl::StatusCode::kUnimplemented, grpc::StatusCode::UNIMPLEMENTED, "UNIMPLEMENTED", 501},
+    {absl::StatusCode::kInternal, grpc::StatusCode::INTERNAL, "INTERNAL", 500},
+    {absl::StatusCode::kUnavailable, grpc::StatusCode::UNAVAILABLE, "UNAVAILABLE", 503},
+    {absl::StatusCode::kDataLoss, grpc::StatusCode::DATA_LOSS, "DATA_LOSS", 500},
+    {absl::StatusCode::kUnauthenticated, grpc::StatusCode::UNAUTHENTICATED, "UNAUTHENTICATED", 401},
+};
+
+// The row of the code numbered `code`, or UNKNOWN's for a number past them.
+constexpr const CodeRow& RowOf(int code) {
+  return code >= 0 && code < static_cast<int>(std::size(kCodeRows)) ? kCodeRows[code]
+                                                                    : kCodeRows[2];
 }
+
+constexpr bool RowsInOrder() {
+  for (int i = 0; i < static_cast<int>(std::size(kCodeRows)); ++i) {
+    if (static_cast<int>(kCodeRows[i].absl) != i || static_cast<int>(kCodeRows[i].grpc) != i) {
+      return false;
+    }
+  }
+  return kCodeRows[2].grpc == grpc::StatusCode::UNKNOWN;
+}
+static_assert(RowsInOrder());
+
+}  // namespace
+
+grpc::StatusCode ToGrpcCode(absl::StatusCode code) { return RowOf(static_cast<int>(code)).grpc; }
 
 google::rpc::Status ToRpcStatus(const absl::Status& status) {
   google::rpc::Status details;
@@ -73,83 +91,11 @@ grpc::Status ToGrpcStatus(const absl::Status& status) {
   return out;
 }
 
-int ToHttpStatus(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::OK:
-      return 200;
-    case grpc::StatusCode::CANCELLED:
-      return 499;
-    case grpc::StatusCode::INVALID_ARGUMENT:
-    case grpc::StatusCode::FAILED_PRECONDITION:
-    case grpc::StatusCode::OUT_OF_RANGE:
-      return 400;
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      return 504;
-    case grpc::StatusCode::NOT_FOUND:
-      return 404;
-    case grpc::StatusCode::ALREADY_EXISTS:
-    case grpc::StatusCode::ABORTED:
-      return 409;
-    case grpc::StatusCode::PERMISSION_DENIED:
-      return 403;
-    case grpc::StatusCode::UNAUTHENTICATED:
-      return 401;
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return 413;
-    case grpc::StatusCode::UNIMPLEMENTED:
-      return 501;
-    case grpc::StatusCode::UNAVAILABLE:
-      return 503;
-    case grpc::StatusCode::UNKNOWN:
-    case grpc::StatusCode::INTERNAL:
-    case grpc::StatusCode::DATA_LOSS:
-    default:
-      return 500;
-  }
-}
+int ToHttpStatus(grpc::StatusCode code) { return RowOf(static_cast<int>(code)).http; }
 
 int ToHttpStatus(const absl::Status& status) { return ToHttpStatus(ToGrpcCode(status.code())); }
 
-std::string_view CodeName(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::OK:
-      return "OK";
-    case grpc::StatusCode::CANCELLED:
-      return "CANCELLED";
-    case grpc::StatusCode::UNKNOWN:
-      return "UNKNOWN";
-    case grpc::StatusCode::INVALID_ARGUMENT:
-      return "INVALID_ARGUMENT";
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      return "DEADLINE_EXCEEDED";
-    case grpc::StatusCode::NOT_FOUND:
-      return "NOT_FOUND";
-    case grpc::StatusCode::ALREADY_EXISTS:
-      return "ALREADY_EXISTS";
-    case grpc::StatusCode::PERMISSION_DENIED:
-      return "PERMISSION_DENIED";
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return "RESOURCE_EXHAUSTED";
-    case grpc::StatusCode::FAILED_PRECONDITION:
-      return "FAILED_PRECONDITION";
-    case grpc::StatusCode::ABORTED:
-      return "ABORTED";
-    case grpc::StatusCode::OUT_OF_RANGE:
-      return "OUT_OF_RANGE";
-    case grpc::StatusCode::UNIMPLEMENTED:
-      return "UNIMPLEMENTED";
-    case grpc::StatusCode::INTERNAL:
-      return "INTERNAL";
-    case grpc::StatusCode::UNAVAILABLE:
-      return "UNAVAILABLE";
-    case grpc::StatusCode::DATA_LOSS:
-      return "DATA_LOSS";
-    case grpc::StatusCode::UNAUTHENTICATED:
-      return "UNAUTHENTICATED";
-    default:
-      return "UNKNOWN";
-  }
-}
+std::string_view CodeName(grpc::StatusCode code) { return RowOf(static_cast<int>(code)).name; }
 
 std::string_view CodeName(absl::StatusCode code) { return CodeName(ToGrpcCode(code)); }
 
