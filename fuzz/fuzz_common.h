@@ -71,17 +71,23 @@ inline void CheckWire(const api::InterceptTimeResult& result) {
   if (bytes != message.SerializeAsString()) std::abort();
 }
 
+// Parses a `Request` with `parse` and checks `handler`'s answer to it.
+template <class Request, class Parse, class Response>
+void ParseAndCheck(Parse& parse, const api::Limits& limits,
+                   absl::StatusOr<Response> (*handler)(const Request&, const api::Limits&,
+                                                       const Interrupt&, api::Admission)) {
+  Request r;
+  if (parse(&r)) CheckAnswer(handler(r, limits, Budget(), api::Admission::kCheck));
+}
+
 // Runs request type `(selector - '0') % 5` ('0' ComputeStrategy, '1' InterceptTime,
 // '2' UpperBound, '3' CaptureTour, '4' PlanCapture) on the bytes `parse` reads.
 template <class Parse>
 void RunOne(uint8_t selector, Parse parse) {
   const api::Limits limits = SmallLimits();
   switch (static_cast<uint8_t>(selector - '0') % 5) {
-    case 0: {
-      v1::ComputeStrategyRequest r;
-      if (parse(&r)) CheckAnswer(api::ComputeStrategy(r, limits, Budget()));
-      break;
-    }
+    case 0:
+      return ParseAndCheck(parse, limits, &api::ComputeStrategy);
     case 1: {
       v1::InterceptTimeRequest r;
       if (!parse(&r)) break;
@@ -90,21 +96,12 @@ void RunOne(uint8_t selector, Parse parse) {
       if (api::InterceptTime(r, limits, Budget(), &result).ok()) CheckWire(result);
       break;
     }
-    case 2: {
-      v1::UpperBoundRequest r;
-      if (parse(&r)) CheckAnswer(api::UpperBound(r, limits, Budget()));
-      break;
-    }
-    case 3: {
-      v1::CaptureTourRequest r;
-      if (parse(&r)) CheckAnswer(api::CaptureTour(r, limits, Budget()));
-      break;
-    }
-    default: {
-      v1::PlanCaptureRequest r;
-      if (parse(&r)) CheckAnswer(api::PlanCapture(r, limits, Budget()));
-      break;
-    }
+    case 2:
+      return ParseAndCheck(parse, limits, &api::UpperBound);
+    case 3:
+      return ParseAndCheck(parse, limits, &api::CaptureTour);
+    default:
+      return ParseAndCheck(parse, limits, &api::PlanCapture);
   }
 }
 
