@@ -21,6 +21,21 @@ std::string Normalise(const std::string& name) {
   return absl::StrReplaceAll(absl::AsciiStrToUpper(name), {{"-", "_"}});
 }
 
+// `name` in any case, '-' for '_', with or without `prefix`, as the value of the enum
+// `parse` reads; else `refusal` with the name.
+template <class Enum>
+absl::StatusOr<Enum> ParseEnumName(const std::string& name, const std::string& prefix,
+                                   bool (*parse)(const std::string&, Enum*),
+                                   absl::string_view refusal) {
+  std::string n = Normalise(name);
+  if (n.rfind(prefix, 0) != 0) n = prefix + n;
+  Enum value;
+  if (!parse(n, &value)) {
+    return absl::InvalidArgumentError(absl::StrCat(refusal, " (got '", name, "')"));
+  }
+  return value;
+}
+
 }  // namespace
 
 absl::StatusOr<v1::ComputeStrategyRequest> GenerateRequest(const GenerateOptions& options) {
@@ -53,26 +68,14 @@ absl::StatusOr<v1::ComputeStrategyRequest> GenerateRequest(const GenerateOptions
 }
 
 absl::StatusOr<v1::Algorithm> ParseAlgorithmName(const std::string& name) {
-  std::string n = Normalise(name);
-  if (n.rfind("ALGORITHM_", 0) != 0) n = "ALGORITHM_" + n;
-  v1::Algorithm value;
-  if (!v1::Algorithm_Parse(n, &value)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "--algorithm must be one of exact, seq-grec, greedy, random-sampling, exhaustive (got '",
-        name, "')"));
-  }
-  return value;
+  return ParseEnumName(name, "ALGORITHM_", &v1::Algorithm_Parse,
+                       "--algorithm must be one of exact, seq-grec, greedy, random-sampling, "
+                       "exhaustive");
 }
 
 absl::StatusOr<v1::Pursuit> ParsePursuitName(const std::string& name) {
-  std::string n = Normalise(name);
-  if (n.rfind("PURSUIT_", 0) != 0) n = "PURSUIT_" + n;
-  v1::Pursuit value;
-  if (!v1::Pursuit_Parse(n, &value)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--pursuit must be one of manhattan, euclidean (got '", name, "')"));
-  }
-  return value;
+  return ParseEnumName(name, "PURSUIT_", &v1::Pursuit_Parse,
+                       "--pursuit must be one of manhattan, euclidean");
 }
 
 }  // namespace evasion::cli
