@@ -4,8 +4,10 @@
 #include "evasion/model.h"
 
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "evasion/closed_form.h"
@@ -228,26 +230,36 @@ TEST(Scenario, ValidateNamesTheField) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("pursuer.x must be finite")));
 }
 
-// The names logs, metrics and the CLI print (core/src/internal/enum_names.h), and the
-// fallback for a number cast into the enum.
+// Each value of an enum prints as its row says, and a number cast into the enum as
+// `fallback`.
+template <class E, std::size_t N>
+void ExpectNames(const char* (*name)(E), const std::pair<E, const char*> (&rows)[N],
+                 const char* fallback) {
+  for (const auto& [value, expected] : rows) EXPECT_STREQ(name(value), expected);
+  EXPECT_STREQ(name(static_cast<E>(99)), fallback);
+}
+
+// The names logs, metrics and the CLI print (core/src/internal/enum_names.h).
 TEST(EnumNames, EveryValueHasItsNameAndAnUndefinedOneTheFallback) {
-  EXPECT_STREQ(PursuitName(Pursuit::kManhattan), "MANHATTAN");
-  EXPECT_STREQ(PursuitName(Pursuit::kEuclidean), "EUCLIDEAN");
-  EXPECT_STREQ(PursuitName(static_cast<Pursuit>(7)), "UNKNOWN");
-  EXPECT_STREQ(AlgorithmName(Algorithm::kExact), "EXACT");
-  EXPECT_STREQ(AlgorithmName(Algorithm::kSeqGreC), "SEQ_GREC");
-  EXPECT_STREQ(AlgorithmName(Algorithm::kGreedy), "GREEDY");
-  EXPECT_STREQ(AlgorithmName(Algorithm::kRandomSampling), "RANDOM_SAMPLING");
-  EXPECT_STREQ(AlgorithmName(Algorithm::kExhaustive), "EXHAUSTIVE");
-  EXPECT_STREQ(AlgorithmName(static_cast<Algorithm>(99)), "UNKNOWN");
-  EXPECT_STREQ(PlanMethodName(PlanMethod::kAuto), "AUTO");
-  EXPECT_STREQ(PlanMethodName(PlanMethod::kExact), "EXACT");
-  EXPECT_STREQ(PlanMethodName(PlanMethod::kHeuristic), "HEURISTIC");
-  EXPECT_STREQ(PlanMethodName(static_cast<PlanMethod>(99)), "?");
-  EXPECT_STREQ(paper::CooperationName(paper::Cooperation::kNone), "none");
-  EXPECT_STREQ(paper::CooperationName(paper::Cooperation::kCase1), "case1(u_min,u_max)");
-  EXPECT_STREQ(paper::CooperationName(paper::Cooperation::kCase2), "case2(u_max,u_min)");
-  EXPECT_STREQ(paper::CooperationName(static_cast<paper::Cooperation>(99)), "unknown");
+  const std::pair<Pursuit, const char*> pursuits[] = {{Pursuit::kManhattan, "MANHATTAN"},
+                                                      {Pursuit::kEuclidean, "EUCLIDEAN"}};
+  ExpectNames(&PursuitName, pursuits, "UNKNOWN");
+  const std::pair<Algorithm, const char*> algorithms[] = {
+      {Algorithm::kExact, "EXACT"},
+      {Algorithm::kSeqGreC, "SEQ_GREC"},
+      {Algorithm::kGreedy, "GREEDY"},
+      {Algorithm::kRandomSampling, "RANDOM_SAMPLING"},
+      {Algorithm::kExhaustive, "EXHAUSTIVE"}};
+  ExpectNames(&AlgorithmName, algorithms, "UNKNOWN");
+  const std::pair<PlanMethod, const char*> methods[] = {{PlanMethod::kAuto, "AUTO"},
+                                                        {PlanMethod::kExact, "EXACT"},
+                                                        {PlanMethod::kHeuristic, "HEURISTIC"}};
+  ExpectNames(&PlanMethodName, methods, "?");
+  const std::pair<paper::Cooperation, const char*> cooperations[] = {
+      {paper::Cooperation::kNone, "none"},
+      {paper::Cooperation::kCase1, "case1(u_min,u_max)"},
+      {paper::Cooperation::kCase2, "case2(u_max,u_min)"}};
+  ExpectNames(&paper::CooperationName, cooperations, "unknown");
 }
 
 }  // namespace
