@@ -56,6 +56,8 @@ class Reader {
 
  private:
   static constexpr int kMaxDepth = 64;
+  // JSON's one-letter escapes, each followed by the character it stands for.
+  static constexpr std::string_view kShortEscapes = "\"\"\\\\//b\bf\fn\nr\rt\t";
 
   absl::Status Error(absl::string_view what) const {
     return absl::InvalidArgumentError(absl::StrCat(what, " at offset ", pos_));
@@ -94,6 +96,28 @@ class Reader {
     }
     pos_ = static_cast<std::size_t>(p - text_.data());
   }
+  // Past `c` when it is next.
+  bool Consume(char c) {
+    if (Peek() != c) return false;
+    ++pos_;
+    return true;
+  }
+  // After an object's member or an array's element: past ',' and the space after it
+  // (`*more`: another one follows), or past `close` ('}' or ']', `*more` false).
+  absl::Status AfterElement(char close, bool* more) {
+    SkipSpace();
+    if (Consume(',')) {
+      SkipSpace();
+      if (Peek() == close) return Error("trailing comma");
+      *more = true;
+      return absl::OkStatus();
+    }
+    if (Consume(close)) {
+      *more = false;
+      return absl::OkStatus();
+    }
+    return Error(close == '}' ? "expected ',' or '}'" : "expected ',' or ']'");
+  }
   bool Literal(absl::string_view word) {
     if (Peek() != word[0] || text_.substr(pos_, word.size()) != word) return false;
     pos_ += word.size();
@@ -108,11 +132,8 @@ class Reader {
     const Reflection* r = message->GetReflection();
     absl::InlinedVector<int, 16> seen;  // field numbers read in this object
     SkipSpace();
-    if (Peek() == '}') {
-      ++pos_;
-      return absl::OkStatus();
-    }
-    while (true) {
+    if (Consume('}')) return absl::OkStatus();
+    for (bool more = true; more;) {
       SkipSpace();
       if (Peek() != '"') return Error("expected a quoted key");
       absl::string_view key;
@@ -137,19 +158,9 @@ class Reader {
       path_.push_back({field->field, -1});
       EVASION_RETURN_IF_ERROR(Member(message, r, *field, depth));
       path_.pop_back();
-      SkipSpace();
-      if (Peek() == ',') {
-        ++pos_;
-        SkipSpace();
-        if (Peek() == '}') return Error("trailing comma");
-        continue;
-      }
-      if (Peek() == '}') {
-        ++pos_;
-        return absl::OkStatus();
-      }
-      return Error("expected ',' or '}'");
+      EVASION_RETURN_IF_ERROR(AfterElement('}', &more));
     }
+    return absl::OkStatus();
   }
 
   // The value of `table.field` in `message` (whose reflection is `r`), at its first
@@ -170,30 +181,18 @@ class Reader {
     if (Peek() != '[') return Error("a repeated field needs a JSON array");
     ++pos_;
     SkipSpace();
-    if (Peek() == ']') {
-      ++pos_;
-      return absl::OkStatus();
-    }
-    for (int index = 0;; ++index) {
+    if (Consume(']')) return absl::OkStatus();
+    bool more = true;
+    for (int index = 0; more; ++index) {
       SkipSpace();
       if (!Literal("null")) {  // protobuf skips null elements
         path_.back().index = index;
         EVASION_RETURN_IF_ERROR(Single(message, r, table, depth));
         path_.back().index = -1;
       }
-      SkipSpace();
-      if (Peek() == ',') {
-        ++pos_;
-        SkipSpace();
-        if (Peek() == ']') return Error("trailing comma");
-        continue;
-      }
-      if (Peek() == ']') {
-        ++pos_;
-        return absl::OkStatus();
-      }
-      return Error("expected ',' or ']'");
+      EVASION_RETURN_IF_ERROR(AfterElement(']', &more));
     }
+    return absl::OkStatus();
   }
 
   // One value (singular, or appended to a repeated field), not null.
@@ -471,50 +470,27 @@ class Reader {
       ++pos_;
       const char e = text_[pos_];
       ++pos_;
-      switch (e) {
-        case '"':
-          buf.push_back('"');
-          break;
-        case '\\':
-          buf.push_back('\\');
-          break;
-        case '/':
-          buf.push_back('/');
-          break;
-        case 'b':
-          buf.push_back('\b');
-          break;
-        case 'f':
-          buf.push_back('\f');
-          break;
-        case 'n':
-          buf.push_back('\n');
-          break;
-        case 'r':
-          buf.push_back('\r');
-          break;
-        case 't':
-          buf.push_back('\t');
-          break;
-        case 'u': {
-          uint32_t cp = 0;
-          if (!Hex4(&cp)) return Error("bad \\u escape");
-          if (cp >= 0xD800 && cp <= 0xDBFF) {
-            uint32_t low = 0;
-            if (!Literal("\\u") || !Hex4(&low) || low < 0xDC00 || low > 0xDFFF) {
-              return Error("bad \\u escape (unpaired surrogate)");
-            }
-            cp = 0x10000 + ((cp - 0xD800) << 10) + (low - 0xDC00);
-          } else if (cp >= 0xDC00 && cp <= 0xDFFF) {
-            return Error("bad \\u escape (unpaired surrogate)");
-          }
-          AppendUtf8(cp, &buf);
-          break;
-        }
-        default:
-          --pos_;
-          return Error("bad escape");
+      if (const std::size_t at = kShortEscapes.find(e);
+          at != std::string_view::npos && at % 2 == 0) {
+        buf.push_back(kShortEscapes[at + 1]);
+        continue;
       }
+      if (e != 'u') {
+        --pos_;
+        return Error("bad escape");
+      }
+      uint32_t cp = 0;
+      if (!Hex4(&cp)) return Error("bad \\u escape");
+      if (cp >= 0xD800 && cp <= 0xDBFF) {
+        uint32_t low = 0;
+        if (!Literal("\\u") || !Hex4(&low) || low < 0xDC00 || low > 0xDFFF) {
+          return Error("bad \\u escape (unpaired surrogate)");
+        }
+        cp = 0x10000 + ((cp - 0xD800) << 10) + (low - 0xDC00);
+      } else if (cp >= 0xDC00 && cp <= 0xDFFF) {
+        return Error("bad \\u escape (unpaired surrogate)");
+      }
+      AppendUtf8(cp, &buf);
     }
     if (!IsUtf8(buf)) return Error("invalid UTF-8 in a string");
     ++pos_;  // '"'

@@ -219,13 +219,15 @@ TEST(ParseJson, StringsAreUnescapedAndMustBeUtf8) {
   v1::Error e;
   ASSERT_TRUE(ParseJson(R"({"message":"a\"b\\c\/d\n\u00e9\ud83d\ude00"})", &e).ok());
   EXPECT_EQ(e.message(), "a\"b\\c/d\n\xc3\xa9\xf0\x9f\x98\x80");
+  ASSERT_TRUE(ParseJson(R"({"message":"\b\f\r\t."})", &e).ok());
+  EXPECT_EQ(e.message(), "\b\f\r\t.");
   // An escaped key names the same field.
   ASSERT_TRUE(ParseJson(R"({"m\u0065ssage":"x"})", &e).ok());
   EXPECT_EQ(e.message(), "x");
   for (const char* bad :
        {"{\"message\":\"\xff\"}", "{\"message\":\"\xc0\xaf\"}", R"({"message":"\ud83d"})",
         R"({"message":"\ude00x"})", R"({"message":"\x"})", R"({"message":"\u12"})",
-        "{\"message\":\"a\nb\"}", R"({"message":1})"}) {
+        R"({"message":"\B"})", "{\"message\":\"a\nb\"}", R"({"message":1})"}) {
     EXPECT_THAT(ParseJson(bad, &e), StatusIs(absl::StatusCode::kInvalidArgument,
                                              HasSubstr("not valid JSON for evasion.v1.Error")))
         << bad;
