@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "absl/strings/str_cat.h"
+#include "evasion/checks.h"
 #include "grpcpp/security/server_credentials.h"
 #include "server/options.h"
 
@@ -40,6 +41,18 @@ std::unique_ptr<BIO, BioFree> Bio(const std::string& pem) {
   return std::unique_ptr<BIO, BioFree>(BIO_new_mem_buf(pem.data(), static_cast<int>(pem.size())));
 }
 
+// The certificate in `pem`, read from `path` for `flag`; else that flag's error.
+absl::StatusOr<std::unique_ptr<X509, X509Free>> ParseCertificate(const char* flag,
+                                                                 const std::string& path,
+                                                                 const std::string& pem) {
+  std::unique_ptr<X509, X509Free> x509(
+      PEM_read_bio_X509(Bio(pem).get(), nullptr, nullptr, nullptr));
+  if (!x509) {
+    return absl::InvalidArgumentError(absl::StrCat(flag, " ", path, " holds no PEM certificate"));
+  }
+  return x509;
+}
+
 }  // namespace
 
 absl::StatusOr<std::shared_ptr<const TlsFiles>> LoadTlsFiles(const ServerOptions& options) {
@@ -55,19 +68,16 @@ absl::StatusOr<std::shared_ptr<const TlsFiles>> LoadTlsFiles(const ServerOptions
   files->cert_pem = *std::move(cert);
   files->key_pem = *std::move(key);
 
-  std::unique_ptr<X509, X509Free> x509(
-      PEM_read_bio_X509(Bio(files->cert_pem).get(), nullptr, nullptr, nullptr));
-  if (!x509) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--tls-cert ", options.tls_cert, " holds no PEM certificate"));
-  }
+  absl::StatusOr<std::unique_ptr<X509, X509Free>> x509 =
+      ParseCertificate("--tls-cert", options.tls_cert, files->cert_pem);
+  if (!x509.ok()) return x509.status();
   std::unique_ptr<EVP_PKEY, KeyFree> pkey(
       PEM_read_bio_PrivateKey(Bio(files->key_pem).get(), nullptr, nullptr, nullptr));
   if (!pkey) {
     return absl::InvalidArgumentError(
         absl::StrCat("--tls-key ", options.tls_key, " holds no unencrypted PEM private key"));
   }
-  if (X509_check_private_key(x509.get(), pkey.get()) != 1) {
+  if (X509_check_private_key(x509->get(), pkey.get()) != 1) {
     return absl::InvalidArgumentError(absl::StrCat(
         "--tls-key ", options.tls_key, " does not match --tls-cert ", options.tls_cert));
   }
@@ -75,12 +85,8 @@ absl::StatusOr<std::shared_ptr<const TlsFiles>> LoadTlsFiles(const ServerOptions
     absl::StatusOr<std::string> ca = ReadPem("--tls-client-ca", options.tls_client_ca);
     if (!ca.ok()) return ca.status();
     files->client_ca_pem = *std::move(ca);
-    std::unique_ptr<X509, X509Free> ca_cert(
-        PEM_read_bio_X509(Bio(files->client_ca_pem).get(), nullptr, nullptr, nullptr));
-    if (!ca_cert) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("--tls-client-ca ", options.tls_client_ca, " holds no PEM certificate"));
-    }
+    EVASION_RETURN_IF_ERROR(
+        ParseCertificate("--tls-client-ca", options.tls_client_ca, files->client_ca_pem).status());
   }
   return std::shared_ptr<const TlsFiles>(std::move(files));
 }
