@@ -99,20 +99,24 @@ Counts CountOf(absl::string_view wire, uint64_t evaders_field, uint64_t pursuers
   return c;
 }
 
+// CheckLimit on the evaders of `wire`, a Request's bytes; OK when they are not wire format.
+template <class Request>
+absl::Status AdmitWireEvaders(absl::string_view wire, uint64_t limit, absl::string_view context) {
+  const Counts c = CountOf(wire, Request::kEvadersFieldNumber);
+  if (!c.valid) return absl::OkStatus();
+  return CheckLimit("evaders", c.evaders, limit, context);
+}
+
 }  // namespace
 
 template <>
 absl::Status AdmitWire<v1::ComputeStrategyRequest>(absl::string_view wire, const Limits& limits) {
-  const Counts c = CountOf(wire, v1::ComputeStrategyRequest::kEvadersFieldNumber);
-  if (!c.valid) return absl::OkStatus();
-  return CheckLimit("evaders", c.evaders, limits.max_evaders, " per request");
+  return AdmitWireEvaders<v1::ComputeStrategyRequest>(wire, limits.max_evaders, " per request");
 }
 
 template <>
 absl::Status AdmitWire<v1::InterceptTimeRequest>(absl::string_view wire, const Limits& limits) {
-  const Counts c = CountOf(wire, v1::InterceptTimeRequest::kEvadersFieldNumber);
-  if (!c.valid) return absl::OkStatus();
-  return CheckLimit("evaders", c.evaders, limits.max_evaders, " per request");
+  return AdmitWireEvaders<v1::InterceptTimeRequest>(wire, limits.max_evaders, " per request");
 }
 
 template <>
@@ -122,9 +126,7 @@ absl::Status AdmitWire<v1::UpperBoundRequest>(absl::string_view, const Limits&) 
 
 template <>
 absl::Status AdmitWire<v1::CaptureTourRequest>(absl::string_view wire, const Limits& limits) {
-  const Counts c = CountOf(wire, v1::CaptureTourRequest::kEvadersFieldNumber);
-  if (!c.valid) return absl::OkStatus();
-  return CheckLimit("evaders", c.evaders, limits.max_tour_points, " for CaptureTour");
+  return AdmitWireEvaders<v1::CaptureTourRequest>(wire, limits.max_tour_points, " for CaptureTour");
 }
 
 template <>
