@@ -5,6 +5,7 @@
 #include <random>
 
 #include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
 #include "evasion/model.h"
@@ -19,6 +20,10 @@ double RoundMicro(double v) { return std::round(v * 1e6) / 1e6; }
 
 std::string Normalise(const std::string& name) {
   return absl::StrReplaceAll(absl::AsciiStrToUpper(name), {{"-", "_"}});
+}
+
+std::string WithoutPrefix(const std::string& name, absl::string_view prefix) {
+  return absl::StartsWith(name, prefix) ? name.substr(prefix.size()) : name;
 }
 
 // `name` in any case, '-' for '_', with or without `prefix`, as the value of the enum
@@ -72,6 +77,10 @@ absl::StatusOr<v1::Algorithm> ParseAlgorithmName(const std::string& name) {
                        "--algorithm must be one of exact, seq-grec, greedy, random-sampling, "
                        "exhaustive");
 }
+
+std::string Name(v1::Algorithm a) { return WithoutPrefix(v1::Algorithm_Name(a), "ALGORITHM_"); }
+
+std::string Name(v1::Pursuit p) { return WithoutPrefix(v1::Pursuit_Name(p), "PURSUIT_"); }
 
 absl::StatusOr<v1::Pursuit> ParsePursuitName(const std::string& name) {
   return ParseEnumName(name, "PURSUIT_", &v1::Pursuit_Parse,

@@ -39,6 +39,10 @@ absl::StatusOr<v1::Algorithm> ParseAlgorithmName(const std::string& name);
 // Parses "manhattan", "euclidean", "PURSUIT_EUCLIDEAN", ... (case-insensitive).
 absl::StatusOr<v1::Pursuit> ParsePursuitName(const std::string& name);
 
+// The enum's name without its ALGORITHM_ / PURSUIT_ prefix, as tables and figures print it.
+std::string Name(v1::Algorithm a);
+std::string Name(v1::Pursuit p);
+
 }  // namespace evasion::cli
 
 #endif  // EVASION_CLIENT_GENERATE_H_

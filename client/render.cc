@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "client/generate.h"
 #include "client/svg.h"
 
 namespace evasion::cli {
@@ -21,7 +22,6 @@ using svg::kMaxLabels;
 using svg::kRight;
 using svg::kTop;
 using svg::kWidth;
-using svg::Name;
 using svg::NiceTicks;
 using svg::Range;
 using svg::SvgStart;

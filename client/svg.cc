@@ -84,15 +84,6 @@ std::vector<double> NiceTicks(const Range& r) {
   return ticks;
 }
 
-std::string Name(v1::Algorithm a) {
-  std::string n = v1::Algorithm_Name(a);
-  return n.rfind("ALGORITHM_", 0) == 0 ? n.substr(10) : n;
-}
-std::string Name(v1::Pursuit p) {
-  std::string n = v1::Pursuit_Name(p);
-  return n.rfind("PURSUIT_", 0) == 0 ? n.substr(8) : n;
-}
-
 absl::Status Frame::Add(const v1::Point& p, const std::string& what) {
   if (!std::isfinite(p.x()) || !std::isfinite(p.y())) {
     return absl::OutOfRangeError(absl::StrCat("render: ", what, " is not finite"));

@@ -51,10 +51,6 @@ Range Padded(Range r);
 // Round tick positions (1, 2 or 5 times a power of ten), at most about kTicks + 1 of them.
 std::vector<double> NiceTicks(const Range& r);
 
-// The enum's name without its ALGORITHM_ / PURSUIT_ prefix.
-std::string Name(v1::Algorithm a);
-std::string Name(v1::Pursuit p);
-
 // World -> SVG coordinates of one plot: y through the symmetric log of RenderOptions
 // (threshold c = max(1, |y| of the start points)), the points' ranges padded, and equal
 // scales on both axes unless that would squash one below a quarter of its room (the

@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "client/generate.h"
 
 namespace evasion::cli {
 namespace {
@@ -14,16 +15,6 @@ bool LooksNumeric(const std::string& cell) {
   if (cell.empty()) return false;
   const char c = cell[0];
   return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.';
-}
-
-std::string Algo(v1::Algorithm a) {
-  std::string name = v1::Algorithm_Name(a);
-  return name.rfind("ALGORITHM_", 0) == 0 ? name.substr(10) : name;
-}
-
-std::string Purs(v1::Pursuit p) {
-  std::string name = v1::Pursuit_Name(p);
-  return name.rfind("PURSUIT_", 0) == 0 ? name.substr(8) : name;
 }
 
 std::string Parts(const v1::BoundParts& p) {
@@ -90,8 +81,8 @@ std::string TableFor(const v1::ComputeStrategyResponse& r) {
   out += "\n";
   std::vector<std::vector<std::string>> totals = {
       {"total_time", Num(r.total_time())},
-      {"algorithm_used", Algo(r.algorithm_used())},
-      {"pursuit", Purs(r.pursuit())},
+      {"algorithm_used", Name(r.algorithm_used())},
+      {"pursuit", Name(r.pursuit())},
       {"proven_optimal", r.proven_optimal() ? "yes" : "no"},
   };
   if (!r.optimality_note().empty()) totals.push_back({"optimality_note", r.optimality_note()});
@@ -110,7 +101,7 @@ std::string TableFor(const v1::InterceptTimeResponse& r) {
   std::string out = InterceptsTable(r.intercepts());
   out += "\n";
   out += absl::StrCat("total_time       ", Num(r.total_time()), "\n");
-  out += absl::StrCat("pursuit          ", Purs(r.pursuit()), "\n");
+  out += absl::StrCat("pursuit          ", Name(r.pursuit()), "\n");
   out += absl::StrCat("compute_seconds  ", Num(r.compute_seconds()), "\n");
   return out;
 }
