@@ -21,6 +21,7 @@
 #include "server/metrics.h"
 #include "server/request_log.h"
 #include "server/server.h"
+#include "server/server_test_util.h"
 
 namespace evasion::server {
 namespace {
@@ -89,19 +90,12 @@ TEST(BatchWindow, TheItemPastMaxItemsClosesItNamingTheFlag) {
 class BatchStreamTest : public ::testing::Test {
  protected:
   void Start(int64_t max_items, int64_t default_deadline_ms = 0) {
-    ServerOptions o;
-    o.bind_address = "127.0.0.1";
-    o.grpc_port = 0;
-    o.http_port = 0;
-    o.metrics_port = -1;
-    o.workers = 2;
+    ServerOptions o = testing::TestOptions();
     o.batch_read_ahead = 3;
     o.batch_max_items = max_items;
     o.grpc_default_deadline_ms = default_deadline_ms;
-    o.log_level = "error";
-    ASSERT_TRUE(ConfigureLogging("text", o.log_level).ok());
-    server_ = std::make_unique<EvasionServer>(o);
-    ASSERT_TRUE(server_->Start().ok());
+    server_ = testing::StartServer(o);
+    ASSERT_FALSE(HasFailure());  // StartServer checks logging and Start
     stub_ = v1::EvasionService::NewStub(grpc::CreateChannel(
         "127.0.0.1:" + std::to_string(server_->grpc_port()), grpc::InsecureChannelCredentials()));
   }
