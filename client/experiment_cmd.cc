@@ -451,6 +451,33 @@ absl::StatusOr<ShardFile> ReadShardFile(const std::string& path) {
   return file;
 }
 
+// Line `line` of `file.lines` as the shard file's own line number, for an error.
+std::string Where(const ShardFile& file, std::size_t line) {
+  return absl::StrCat(file.path, " line ", line + 3);
+}
+
+// Every line of every shard as a Trial of `fields` numbers, which `parse` reads (false:
+// one is not a number).
+template <class Trial, class Parse>
+std::vector<Trial> ReadTrials(const std::vector<ShardFile>& files, std::size_t fields,
+                              Parse parse) {
+  std::vector<Trial> trials;
+  for (const ShardFile& file : files) {
+    for (std::size_t l = 0; l < file.lines.size(); ++l) {
+      absl::StatusOr<std::vector<absl::string_view>> v =
+          CsvFields(file.lines[l], fields, Where(file, l));
+      ThrowIfError(v.status());
+      Trial t;
+      if (!parse(*v, &t)) {
+        ThrowIfError(
+            absl::InvalidArgumentError(absl::StrCat(Where(file, l), ": a field is not a number")));
+      }
+      trials.push_back(t);
+    }
+  }
+  return trials;
+}
+
 void RunMerge(Flags& f, const std::vector<std::string>& paths) {
   ThrowIfError(Prepare(f));
   std::vector<ShardFile> files;
@@ -494,52 +521,28 @@ void RunMerge(Flags& f, const std::vector<std::string>& paths) {
   }
   ThrowIfError(OptionsFromHeader(common, files[0].path, f));
   const std::string& kind = common["kind"];
-  auto where = [](const ShardFile& file, std::size_t line) {
-    return absl::StrCat(file.path, " line ", line + 3);
-  };
-  auto bad_number = [&](const ShardFile& file, std::size_t line) {
-    return absl::InvalidArgumentError(absl::StrCat(where(file, line), ": a field is not a number"));
-  };
   if (kind == "sims") {
-    std::vector<SimsTrial> trials;
-    for (const ShardFile& file : files) {
-      for (std::size_t l = 0; l < file.lines.size(); ++l) {
-        absl::StatusOr<std::vector<absl::string_view>> v =
-            CsvFields(file.lines[l], 7, where(file, l));
-        ThrowIfError(v.status());
-        SimsTrial t;
-        if (!absl::SimpleAtoi((*v)[0], &t.n) || !absl::SimpleAtoi((*v)[1], &t.trial) ||
-            !absl::SimpleAtod((*v)[2], &t.seq_grec) ||
-            !absl::SimpleAtod((*v)[3], &t.random_sampling) ||
-            !absl::SimpleAtod((*v)[4], &t.greedy) || !absl::SimpleAtod((*v)[5], &t.exact) ||
-            !absl::SimpleAtoi((*v)[6], &t.samples)) {
-          ThrowIfError(bad_number(file, l));
-        }
-        trials.push_back(t);
-      }
-    }
+    std::vector<SimsTrial> trials =
+        ReadTrials<SimsTrial>(files, 7, [](const std::vector<absl::string_view>& v, SimsTrial* t) {
+          return absl::SimpleAtoi(v[0], &t->n) && absl::SimpleAtoi(v[1], &t->trial) &&
+                 absl::SimpleAtod(v[2], &t->seq_grec) &&
+                 absl::SimpleAtod(v[3], &t->random_sampling) &&
+                 absl::SimpleAtod(v[4], &t->greedy) && absl::SimpleAtod(v[5], &t->exact) &&
+                 absl::SimpleAtoi(v[6], &t->samples);
+        });
     absl::StatusOr<std::vector<SimsRow>> rows = SummariseSims(f.options, std::move(trials));
     ThrowIfError(rows.status());
     WriteSims(f, *rows);
   } else if (kind == "upperbound") {
-    std::vector<UpperBoundTrial> trials;
-    for (const ShardFile& file : files) {
-      for (std::size_t l = 0; l < file.lines.size(); ++l) {
-        absl::StatusOr<std::vector<absl::string_view>> v =
-            CsvFields(file.lines[l], 8, where(file, l));
-        ThrowIfError(v.status());
-        UpperBoundTrial t;
-        if (!absl::SimpleAtoi((*v)[0], &t.n) || !absl::SimpleAtoi((*v)[1], &t.trial) ||
-            !absl::SimpleAtoi((*v)[2], &t.n_max_random) ||
-            !absl::SimpleAtod((*v)[3], &t.random_nmax) || !absl::SimpleAtod((*v)[4], &t.at_star) ||
-            !absl::SimpleAtod((*v)[5], &t.at_argmax) ||
-            !absl::SimpleAtod((*v)[6], &t.max_rel_sim_gap) ||
-            !absl::SimpleAtod((*v)[7], &t.instance_bound)) {
-          ThrowIfError(bad_number(file, l));
-        }
-        trials.push_back(t);
-      }
-    }
+    std::vector<UpperBoundTrial> trials = ReadTrials<UpperBoundTrial>(
+        files, 8, [](const std::vector<absl::string_view>& v, UpperBoundTrial* t) {
+          return absl::SimpleAtoi(v[0], &t->n) && absl::SimpleAtoi(v[1], &t->trial) &&
+                 absl::SimpleAtoi(v[2], &t->n_max_random) &&
+                 absl::SimpleAtod(v[3], &t->random_nmax) && absl::SimpleAtod(v[4], &t->at_star) &&
+                 absl::SimpleAtod(v[5], &t->at_argmax) &&
+                 absl::SimpleAtod(v[6], &t->max_rel_sim_gap) &&
+                 absl::SimpleAtod(v[7], &t->instance_bound);
+        });
     absl::StatusOr<std::vector<UpperBoundRow>> rows =
         SummariseUpperBound(f.options, std::move(trials));
     ThrowIfError(rows.status());
@@ -555,7 +558,7 @@ void RunMerge(Flags& f, const std::vector<std::string>& paths) {
         std::size_t i = 0;
         if (!absl::SimpleAtoi(kv.first, &i) || i >= rows.size() || seen[i]) {
           ThrowIfError(absl::InvalidArgumentError(
-              absl::StrCat(where(file, l), ": the index must be a position of m, once (got \"",
+              absl::StrCat(Where(file, l), ": the index must be a position of m, once (got \"",
                            kv.first, "\")")));
         }
         seen[i] = true;
