@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "server/metrics.h"
 
+#include <array>
+#include <atomic>
+#include <cstddef>
 #include <string>
 
 #include "server/status_mapping.h"
@@ -28,6 +31,28 @@ template <class Builder>
 auto* Family(Builder builder, const std::string& name, const std::string& help,
              prometheus::Registry* registry) {
   return &builder.Name(name).Help(help).Register(*registry);
+}
+
+// The counter of `family` for `code` on `transport` (labelled with `method` too when it is
+// not null), from `cache` when it holds it, else made and cached. Family::Add returns the
+// same series for the same labels, so a race here only stores the same pointer twice.
+template <std::size_t kCodeCount, std::size_t kTransportCount>
+prometheus::Counter* CodeCounter(
+    std::array<std::array<std::atomic<prometheus::Counter*>, kCodeCount>, kTransportCount>& cache,
+    prometheus::Family<prometheus::Counter>* family, const std::string* method, int transport,
+    absl::StatusCode code) {
+  const int c = static_cast<int>(code);
+  const bool cached = c >= 0 && c < static_cast<int>(kCodeCount);
+  prometheus::Counter* counter =
+      cached ? cache[transport][c].load(std::memory_order_acquire) : nullptr;
+  if (counter == nullptr) {
+    prometheus::Labels labels = {{"code", std::string(CodeLabel(code))},
+                                 {"transport", std::string(Metrics::TransportLabel(transport))}};
+    if (method != nullptr) labels.emplace("method", *method);
+    counter = &family->Add(labels);
+    if (cached) cache[transport][c].store(counter, std::memory_order_release);
+  }
+  return counter;
 }
 
 }  // namespace
@@ -75,20 +100,7 @@ Metrics::Method::Method(Metrics* metrics, std::string_view name) : metrics_(metr
 
 void Metrics::Method::RecordRequest(int transport, absl::StatusCode code,
                                     std::string_view algorithm, double seconds) {
-  const int c = static_cast<int>(code);
-  prometheus::Counter* counter = nullptr;
-  if (c >= 0 && c < kCodes) {
-    counter = requests_[transport][c].load(std::memory_order_acquire);
-  }
-  if (counter == nullptr) {
-    // Family::Add returns the same series for the same labels, so a race here only
-    // stores the same pointer twice.
-    counter = &metrics_->requests_->Add({{"method", name_},
-                                         {"code", std::string(CodeLabel(code))},
-                                         {"transport", std::string(TransportLabel(transport))}});
-    if (c >= 0 && c < kCodes) requests_[transport][c].store(counter, std::memory_order_release);
-  }
-  counter->Increment();
+  CodeCounter(requests_, metrics_->requests_, &name_, transport, code)->Increment();
 
   prometheus::Histogram* histogram = nullptr;
   {
@@ -114,29 +126,11 @@ void Metrics::Method::RecordEvaders(std::size_t evaders) {
 }
 
 void Metrics::Method::RecordShed(int transport, absl::StatusCode code) {
-  const int c = static_cast<int>(code);
-  prometheus::Counter* counter =
-      c >= 0 && c < kCodes ? shed_[transport][c].load(std::memory_order_acquire) : nullptr;
-  if (counter == nullptr) {
-    counter = &metrics_->shed_->Add({{"method", name_},
-                                     {"code", std::string(CodeLabel(code))},
-                                     {"transport", std::string(TransportLabel(transport))}});
-    if (c >= 0 && c < kCodes) shed_[transport][c].store(counter, std::memory_order_release);
-  }
-  counter->Increment();
+  CodeCounter(shed_, metrics_->shed_, &name_, transport, code)->Increment();
 }
 
 void Metrics::RecordBatchItem(int transport, absl::StatusCode code) {
-  const int c = static_cast<int>(code);
-  const bool cached = c >= 0 && c < static_cast<int>(batch_item_series_[0].size());
-  prometheus::Counter* counter =
-      cached ? batch_item_series_[transport][c].load(std::memory_order_acquire) : nullptr;
-  if (counter == nullptr) {
-    counter = &batch_items_->Add({{"code", std::string(CodeLabel(code))},
-                                  {"transport", std::string(TransportLabel(transport))}});
-    if (cached) batch_item_series_[transport][c].store(counter, std::memory_order_release);
-  }
-  counter->Increment();
+  CodeCounter(batch_item_series_, batch_items_, nullptr, transport, code)->Increment();
 }
 
 }  // namespace evasion::server
