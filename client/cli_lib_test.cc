@@ -12,6 +12,7 @@
 #include "api/handlers.h"
 #include "client/generate.h"
 #include "client/render.h"
+#include "client/svg.h"
 #include "client/table.h"
 #include "client/util.h"
 #include "evasion/closed_form.h"
@@ -110,6 +111,14 @@ TEST(ExitCode, BadInputIsTwoOthersOne) {
   EXPECT_EQ(ExitCodeFor(absl::ResourceExhaustedError("x")), 1);
   EXPECT_EQ(ExitCodeFor(absl::DeadlineExceededError("x")), 1);
   EXPECT_EQ(ExitCodeFor(absl::UnavailableError("x")), 1);
+}
+
+// SVG text and attribute values: the four characters XML gives meaning, each once, in
+// any order; the rest as it is.
+TEST(Svg, EscapeReplacesTheFourMarkupCharacters) {
+  EXPECT_EQ(svg::Escape("a<b & \"c\">&amp;"), "a&lt;b &amp; &quot;c&quot;&gt;&amp;amp;");
+  EXPECT_EQ(svg::Escape("plain 'text' 1.5"), "plain 'text' 1.5");
+  EXPECT_EQ(svg::Escape(""), "");
 }
 
 TEST(OneLine, CollapsesNewlines) {
