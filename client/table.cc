@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
@@ -76,10 +79,20 @@ std::string InterceptsTable(const google::protobuf::RepeatedPtrField<v1::Interce
   return FormatTable(rows);
 }
 
+// One line a row: its key, padded to `width`, then its value.
+std::string KeyValues(const std::vector<std::pair<std::string, std::string>>& rows,
+                      std::size_t width) {
+  std::string out;
+  for (const auto& [key, value] : rows) {
+    absl::StrAppend(&out, key, std::string(width - key.size(), ' '), value, "\n");
+  }
+  return out;
+}
+
 std::string TableFor(const v1::ComputeStrategyResponse& r) {
   std::string out = InterceptsTable(r.intercepts());
   out += "\n";
-  std::vector<std::vector<std::string>> totals = {
+  std::vector<std::pair<std::string, std::string>> totals = {
       {"total_time", Num(r.total_time())},
       {"algorithm_used", Name(r.algorithm_used())},
       {"pursuit", Name(r.pursuit())},
@@ -90,41 +103,39 @@ std::string TableFor(const v1::ComputeStrategyResponse& r) {
   if (r.frontier_max() != 0) totals.push_back({"frontier_max", absl::StrCat(r.frontier_max())});
   if (r.passes() != 0) totals.push_back({"passes", absl::StrCat(r.passes())});
   totals.push_back({"compute_seconds", Num(r.compute_seconds())});
-  constexpr std::size_t kKeyWidth = 17;  // "optimality_note" + two spaces
-  for (const auto& row : totals) {
-    out += absl::StrCat(row[0], std::string(kKeyWidth - row[0].size(), ' '), row[1], "\n");
-  }
-  return out;
+  return out + KeyValues(totals, 17);  // "optimality_note" + two spaces
 }
 
 std::string TableFor(const v1::InterceptTimeResponse& r) {
   std::string out = InterceptsTable(r.intercepts());
   out += "\n";
-  out += absl::StrCat("total_time       ", Num(r.total_time()), "\n");
-  out += absl::StrCat("pursuit          ", Name(r.pursuit()), "\n");
-  out += absl::StrCat("compute_seconds  ", Num(r.compute_seconds()), "\n");
-  return out;
+  return out + KeyValues({{"total_time", Num(r.total_time())},
+                          {"pursuit", Name(r.pursuit())},
+                          {"compute_seconds", Num(r.compute_seconds())}},
+                         17);
 }
 
 std::string TableFor(const v1::UpperBoundResponse& r) {
-  std::string out;
-  out += absl::StrCat("n_max_star       ", r.n_max_star(), "  (closed form ",
-                      Num(r.n_max_star_real()), ")\n");
-  out += absl::StrCat("bound            ", Num(r.bound()), "\n");
-  out += absl::StrCat("n_max_argmax     ", r.n_max_argmax(), "\n");
-  out += absl::StrCat("bound_argmax     ", Num(r.bound_argmax()), "\n");
-  if (r.has_at_star()) out += absl::StrCat("at_star          ", Parts(r.at_star()), "\n");
-  if (r.has_at_argmax()) out += absl::StrCat("at_argmax        ", Parts(r.at_argmax()), "\n");
-  if (r.has_at_n_max()) out += absl::StrCat("at_n_max         ", Parts(r.at_n_max()), "\n");
-  out += absl::StrCat("compute_seconds  ", Num(r.compute_seconds()), "\n");
+  std::vector<std::pair<std::string, std::string>> rows = {
+      {"n_max_star",
+       absl::StrCat(r.n_max_star(), "  (closed form ", Num(r.n_max_star_real()), ")")},
+      {"bound", Num(r.bound())},
+      {"n_max_argmax", absl::StrCat(r.n_max_argmax())},
+      {"bound_argmax", Num(r.bound_argmax())},
+  };
+  if (r.has_at_star()) rows.emplace_back("at_star", Parts(r.at_star()));
+  if (r.has_at_argmax()) rows.emplace_back("at_argmax", Parts(r.at_argmax()));
+  if (r.has_at_n_max()) rows.emplace_back("at_n_max", Parts(r.at_n_max()));
+  rows.emplace_back("compute_seconds", Num(r.compute_seconds()));
+  std::string out = KeyValues(rows, 17);
   if (r.curve_size() > 0) {
-    std::vector<std::vector<std::string>> rows;
-    rows.push_back({"n_max", "t_nmax", "t_transition", "t_nmin", "total"});
+    std::vector<std::vector<std::string>> curve;
+    curve.push_back({"n_max", "t_nmax", "t_transition", "t_nmin", "total"});
     for (const v1::BoundParts& p : r.curve()) {
-      rows.push_back({absl::StrCat(p.n_max()), Num(p.t_nmax()), Num(p.t_transition()),
-                      Num(p.t_nmin()), Num(p.total())});
+      curve.push_back({absl::StrCat(p.n_max()), Num(p.t_nmax()), Num(p.t_transition()),
+                       Num(p.t_nmin()), Num(p.total())});
     }
-    absl::StrAppend(&out, "\n", FormatTable(rows));
+    absl::StrAppend(&out, "\n", FormatTable(curve));
   }
   return out;
 }
@@ -135,14 +146,14 @@ std::string TableFor(const v1::CaptureTourResponse& r) {
   std::vector<std::string> order;
   order.reserve(r.order_size());
   for (uint32_t i : r.order()) order.push_back(absl::StrCat(i));
-  out += absl::StrCat("order                 ", absl::StrJoin(order, " "), "\n");
-  out += absl::StrCat("t_fast                ", Num(r.t_fast()), "\n");
-  out += absl::StrCat("t_transition          ", Num(r.t_transition()), "\n");
-  out += absl::StrCat("t_slow                ", Num(r.t_slow()), "\n");
-  out += absl::StrCat("total_time            ", Num(r.total_time()), "\n");
-  out += absl::StrCat("simulated_total_time  ", Num(r.simulated_total_time()), "\n");
-  out += absl::StrCat("compute_seconds       ", Num(r.compute_seconds()), "\n");
-  return out;
+  return out + KeyValues({{"order", absl::StrJoin(order, " ")},
+                          {"t_fast", Num(r.t_fast())},
+                          {"t_transition", Num(r.t_transition())},
+                          {"t_slow", Num(r.t_slow())},
+                          {"total_time", Num(r.total_time())},
+                          {"simulated_total_time", Num(r.simulated_total_time())},
+                          {"compute_seconds", Num(r.compute_seconds())}},
+                         22);
 }
 
 std::string TableFor(const v1::PlanCaptureResponse& r) {
@@ -155,17 +166,16 @@ std::string TableFor(const v1::PlanCaptureResponse& r) {
                     order.empty() ? "-" : absl::StrJoin(order, " "), "\n");
     if (p.intercepts_size() > 0) absl::StrAppend(&out, InterceptsTable(p.intercepts()), "\n");
   }
-  const std::string method = v1::PlanMethod_Name(r.method_used());
-  absl::StrAppend(&out, "makespan              ", Num(r.makespan()), "\n");
-  absl::StrAppend(&out, "worst_case_makespan   ", Num(r.worst_case_makespan()), "\n");
-  absl::StrAppend(&out, "worst_case_ratio      ", Num(r.worst_case_ratio()), "\n");
-  absl::StrAppend(&out, "lower_bound           ", Num(r.lower_bound()), "\n");
-  absl::StrAppend(&out, "proven_optimal        ", r.proven_optimal() ? "true" : "false", "\n");
-  absl::StrAppend(&out, "method_used           ", method, "\n");
-  absl::StrAppend(&out, "construction_makespan ", Num(r.construction_makespan()), "\n");
-  absl::StrAppend(&out, "nodes_explored        ", r.nodes_explored(), "\n");
-  absl::StrAppend(&out, "compute_seconds       ", Num(r.compute_seconds()), "\n");
-  return out;
+  return out + KeyValues({{"makespan", Num(r.makespan())},
+                          {"worst_case_makespan", Num(r.worst_case_makespan())},
+                          {"worst_case_ratio", Num(r.worst_case_ratio())},
+                          {"lower_bound", Num(r.lower_bound())},
+                          {"proven_optimal", r.proven_optimal() ? "true" : "false"},
+                          {"method_used", v1::PlanMethod_Name(r.method_used())},
+                          {"construction_makespan", Num(r.construction_makespan())},
+                          {"nodes_explored", absl::StrCat(r.nodes_explored())},
+                          {"compute_seconds", Num(r.compute_seconds())}},
+                         22);
 }
 
 }  // namespace evasion::cli
