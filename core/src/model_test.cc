@@ -121,12 +121,23 @@ TEST(ManhattanStage, GapZeroMeansCaptureAtEndOfXLeg) {
   EXPECT_DOUBLE_EQ(s.point.y, 0.0);
 }
 
+// A pursuer state, an evader and its speed for a stage, drawn uniformly: time in [0, 10),
+// positions in [-10, 10)^2, the speed in [0.01, 0.99).
+struct StageInput {
+  PursuerState from;
+  Point evader;
+  double v;
+};
+StageInput RandomStage(std::mt19937_64& rng) {
+  const PursuerState from{Uniform(rng, 0, 10), {Uniform(rng, -10, 10), Uniform(rng, -10, 10)}};
+  const Point e{Uniform(rng, -10, 10), Uniform(rng, -10, 10)};
+  return {from, e, Uniform(rng, 0.01, 0.99)};
+}
+
 TEST(EuclideanStage, InterceptPointIsReachedAtUnitSpeed) {
   std::mt19937_64 rng(14);
   for (int trial = 0; trial < 20000; ++trial) {
-    const PursuerState from{Uniform(rng, 0, 10), {Uniform(rng, -10, 10), Uniform(rng, -10, 10)}};
-    const Point e{Uniform(rng, -10, 10), Uniform(rng, -10, 10)};
-    const double v = Uniform(rng, 0.01, 0.99);
+    const auto [from, e, v] = RandomStage(rng);
     const Stage s = EuclideanStage(from, e, v);
     ASSERT_GE(s.duration, 0.0);
     // The intercept point is on the evader's track at the capture time...
@@ -146,9 +157,7 @@ TEST(EuclideanStage, InterceptPointIsReachedAtUnitSpeed) {
 TEST(EuclideanStage, NeverSlowerThanManhattan) {
   std::mt19937_64 rng(15);
   for (int trial = 0; trial < 20000; ++trial) {
-    const PursuerState from{Uniform(rng, 0, 10), {Uniform(rng, -10, 10), Uniform(rng, -10, 10)}};
-    const Point e{Uniform(rng, -10, 10), Uniform(rng, -10, 10)};
-    const double v = Uniform(rng, 0.01, 0.99);
+    const auto [from, e, v] = RandomStage(rng);
     ASSERT_LE(EuclideanStage(from, e, v).duration,
               ManhattanStage(from, e, v).duration * (1 + 1e-12) + 1e-12);
   }
