@@ -469,6 +469,18 @@ TEST(KEvaderCooperation, CorrectedConditionsAgreeWithExactPairEvaluation) {
   EXPECT_GT(c.eval[2][2], 100);
 }
 
+// The exact totals T_1 + T_2 (Manhattan) of evaders e1, e2 at the greedy speeds and at
+// the cooperative ones.
+void ExpectPairTotals(Point pursuer, Point e1, Point e2, const std::vector<double>& greedy_speeds,
+                      double greedy_total, const std::vector<double>& coop_speeds,
+                      double coop_total) {
+  auto greedy = Evaluate(pursuer, {e1, e2}, greedy_speeds, Pursuit::kManhattan);
+  auto coop = Evaluate(pursuer, {e1, e2}, coop_speeds, Pursuit::kManhattan);
+  ASSERT_TRUE(greedy.ok() && coop.ok());
+  EXPECT_NEAR(greedy->total_time, greedy_total, 1e-12);
+  EXPECT_NEAR(coop->total_time, coop_total, 1e-12);
+}
+
 // Smallest integer counterexamples (grid search over |coordinates| <= 4, u = [0.25, 0.75],
 // pursuer on y = 0, ordered by the sum of |coordinates|). k = 2: the prefix is the start.
 TEST(KEvaderCooperation, SmallestCounterexampleToThePrintedSign) {
@@ -476,11 +488,7 @@ TEST(KEvaderCooperation, SmallestCounterexampleToThePrintedSign) {
   const Point pursuer{-2, 0}, e1{0, -1}, e2{0, 0};
   const PairPrefix start{pursuer, 0.0, 0.0};
   // Exact totals T_1 + T_2: (u_max, u_max) is greedy and gives 8, (u_min, u_max) gives 11.2.
-  auto greedy = Evaluate(pursuer, {e1, e2}, {hi, hi}, Pursuit::kManhattan);
-  auto coop = Evaluate(pursuer, {e1, e2}, {lo, hi}, Pursuit::kManhattan);
-  ASSERT_TRUE(greedy.ok() && coop.ok());
-  EXPECT_NEAR(greedy->total_time, 8.0, 1e-12);
-  EXPECT_NEAR(coop->total_time, 11.2, 1e-12);
+  ASSERT_NO_FATAL_FAILURE(ExpectPairTotals(pursuer, e1, e2, {hi, hi}, 8.0, {lo, hi}, 11.2));
   EXPECT_EQ(TwoEvaderCooperation(pursuer, e1, e2, lo, hi).decision, Cooperation::kCase1);
   EXPECT_EQ(KEvaderCooperationCorrected(start, e1, e2, lo, hi).decision, Cooperation::kCase1);
   // Printed: Δy_2^1 = y_1 - y_2 = -1 > rhs = 0 fails; fixing only the sum does not help.
@@ -496,11 +504,7 @@ TEST(KEvaderCooperation, SmallestCounterexampleToThePrintedSum) {
   const Point pursuer{0, 0}, e1{-2, -1}, e2{1, -3};
   const PairPrefix start{pursuer, 0.0, 0.0};
   // Greedy is (u_max, u_min) with 9.6; (u_min, u_max) gives 11.2.
-  auto greedy = Evaluate(pursuer, {e1, e2}, {hi, lo}, Pursuit::kManhattan);
-  auto coop = Evaluate(pursuer, {e1, e2}, {lo, hi}, Pursuit::kManhattan);
-  ASSERT_TRUE(greedy.ok() && coop.ok());
-  EXPECT_NEAR(greedy->total_time, 9.6, 1e-12);
-  EXPECT_NEAR(coop->total_time, 11.2, 1e-12);
+  ASSERT_NO_FATAL_FAILURE(ExpectPairTotals(pursuer, e1, e2, {hi, lo}, 9.6, {lo, hi}, 11.2));
   EXPECT_EQ(KEvaderCooperationCorrected(start, e1, e2, lo, hi).decision, Cooperation::kCase1);
   // Sign fixed but Σ_{i=1}^{k} kept: the extra (u_max - V) T_2 term hides the gain.
   EXPECT_EQ(KEvaderCooperationVariant(start, e1, e2, lo, hi, true, false).decision,
