@@ -40,28 +40,50 @@ void ExpectSameAsHandler(const Request& r, const Limits& l, Handler handler) {
   EXPECT_EQ(admitted.message(), handled.message());
 }
 
+// `r` is admitted under `l`; once `past` has moved it (or `l`) one step past a limit,
+// Admit refuses it with RESOURCE_EXHAUSTED naming `what`, the handler's own refusal.
+template <class Request, class Past, class Handler>
+void ExpectAdmittedThenRefused(Request r, Limits l, Past past, const char* what, Handler handler) {
+  EXPECT_TRUE(Admit(r, l).ok());
+  past(&r, &l);
+  EXPECT_THAT(Admit(r, l), StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr(what)));
+  ExpectSameAsHandler(r, l, handler);
+}
+
+// A `Request` of `count` evaders is admitted, one more is refused (as above).
+template <class Request, class Handler>
+void ExpectEvaderLimit(int count, const Limits& l, const char* what, Handler handler) {
+  Request r;
+  AddEvaders(&r, count);
+  ExpectAdmittedThenRefused(
+      r, l, [](auto* q, Limits*) { AddEvaders(q, 1); }, what, handler);
+}
+
+// A `Request` of `count` evaders is admitted when its budget (`used`, of BudgetOf) is
+// exactly the limit `limit`; one byte less refuses it (as above).
+template <class Request, class Handler>
+void ExpectBudgetEdge(int count, uint64_t Limits::*limit, uint64_t CallBudget::*used,
+                      const char* what, Handler handler) {
+  Request r;
+  AddEvaders(&r, count);
+  Limits l;
+  l.*limit = BudgetOf(r).*used;
+  ExpectAdmittedThenRefused(
+      r, l, [limit](auto*, Limits* m) { m->*limit -= 1; }, what, handler);
+}
+
+constexpr auto kStrategy = [](const auto& q, const Limits& m) { return ComputeStrategy(q, m); };
+
 TEST(Admit, ComputeStrategyPastMaxEvadersIsTheHandlersRefusal) {
   Limits l;
   l.max_evaders = 3;
-  v1::ComputeStrategyRequest r;
-  AddEvaders(&r, 3);
-  EXPECT_TRUE(Admit(r, l).ok());
-  AddEvaders(&r, 1);
-  EXPECT_THAT(Admit(r, l),
-              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("exceeds the limit of 3")));
-  ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return ComputeStrategy(q, m); });
+  ExpectEvaderLimit<v1::ComputeStrategyRequest>(3, l, "exceeds the limit of 3", kStrategy);
 }
 
 TEST(Admit, ComputeStrategyPastTheResponseBudgetNamesTheFlag) {
-  Limits l;
-  v1::ComputeStrategyRequest r;
-  AddEvaders(&r, 100);
-  l.max_response_bytes = BudgetOf(r).response_bytes;
-  EXPECT_TRUE(Admit(r, l).ok());
-  l.max_response_bytes -= 1;
-  EXPECT_THAT(Admit(r, l),
-              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("--max-message-bytes")));
-  ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return ComputeStrategy(q, m); });
+  ExpectBudgetEdge<v1::ComputeStrategyRequest>(100, &Limits::max_response_bytes,
+                                               &CallBudget::response_bytes, "--max-message-bytes",
+                                               kStrategy);
 }
 
 TEST(Admit, ComputeStrategyPastMaxSeqGrecPassesIsRefused) {
@@ -69,23 +91,15 @@ TEST(Admit, ComputeStrategyPastMaxSeqGrecPassesIsRefused) {
   v1::ComputeStrategyRequest r;
   AddEvaders(&r, 2);
   r.set_seq_grec_max_passes(l.max_seq_grec_passes);
-  EXPECT_TRUE(Admit(r, l).ok());
-  r.set_seq_grec_max_passes(l.max_seq_grec_passes + 1);
-  EXPECT_THAT(Admit(r, l),
-              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("seq_grec_max_passes")));
-  ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return ComputeStrategy(q, m); });
+  ExpectAdmittedThenRefused(
+      r, l, [](auto* q, Limits* m) { q->set_seq_grec_max_passes(m->max_seq_grec_passes + 1); },
+      "seq_grec_max_passes", kStrategy);
 }
 
 TEST(Admit, InterceptTimePastTheMemoryBudgetNamesTheFlag) {
-  Limits l;
-  v1::InterceptTimeRequest r;
-  AddEvaders(&r, 50);
-  l.max_call_memory_bytes = BudgetOf(r).memory_bytes;
-  EXPECT_TRUE(Admit(r, l).ok());
-  l.max_call_memory_bytes -= 1;
-  EXPECT_THAT(Admit(r, l),
-              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("--max-call-memory-bytes")));
-  ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return InterceptTime(q, m); });
+  ExpectBudgetEdge<v1::InterceptTimeRequest>(
+      50, &Limits::max_call_memory_bytes, &CallBudget::memory_bytes, "--max-call-memory-bytes",
+      [](const auto& q, const Limits& m) { return InterceptTime(q, m); });
 }
 
 TEST(Admit, UpperBoundPastMaxBoundNAndTheCurveBudget) {
@@ -123,13 +137,8 @@ TEST(Admit, UpperBoundLeavesAnInvalidCurvePointsToTheHandler) {
 TEST(Admit, CaptureTourPastMaxTourPointsIsTheHandlersRefusal) {
   Limits l;
   l.max_tour_points = 5;
-  v1::CaptureTourRequest r;
-  AddEvaders(&r, 5);
-  EXPECT_TRUE(Admit(r, l).ok());
-  AddEvaders(&r, 1);
-  EXPECT_THAT(Admit(r, l),
-              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("for CaptureTour")));
-  ExpectSameAsHandler(r, l, [](const auto& q, const Limits& m) { return CaptureTour(q, m); });
+  ExpectEvaderLimit<v1::CaptureTourRequest>(
+      5, l, "for CaptureTour", [](const auto& q, const Limits& m) { return CaptureTour(q, m); });
 }
 
 TEST(Admit, PlanCapturePastMaxPlanEvadersAndPursuers) {
