@@ -55,6 +55,7 @@ inline void FillRandomly(google::protobuf::Message* m, std::mt19937_64& rng, boo
   const google::protobuf::Descriptor* d = m->GetDescriptor();
   const google::protobuf::Reflection* r = m->GetReflection();
   using F = google::protobuf::FieldDescriptor;
+  using R = google::protobuf::Reflection;
   auto string_value = [&] {
     static const char* kPlain[] = {"", "EXACT", "proven optimal (n = 12)", "a-b_c.d/e",
                                    "x, y: [1, 2]"};
@@ -66,38 +67,30 @@ inline void FillRandomly(google::protobuf::Message* m, std::mt19937_64& rng, boo
     const F* f = d->field(i);
     const int count = f->is_repeated() ? static_cast<int>(rng() % 5) : 1;
     if (!f->is_repeated() && (f->has_presence() || f->message_type()) && rng() % 3 == 0) continue;
+    // Appends `v` to the field, or sets it, by the Reflection method for its type.
+    auto put = [&](auto v, auto add, auto set) {
+      f->is_repeated() ? (r->*add)(m, f, v) : (r->*set)(m, f, v);
+    };
     for (int k = 0; k < count; ++k) {
       switch (f->cpp_type()) {
-        case F::CPPTYPE_DOUBLE: {
-          const double v = AwkwardDouble(rng);
-          f->is_repeated() ? r->AddDouble(m, f, v) : r->SetDouble(m, f, v);
+        case F::CPPTYPE_DOUBLE:
+          put(AwkwardDouble(rng), &R::AddDouble, &R::SetDouble);
           break;
-        }
-        case F::CPPTYPE_UINT32: {
-          const uint32_t v = static_cast<uint32_t>(rng() >> (rng() % 32));
-          f->is_repeated() ? r->AddUInt32(m, f, v) : r->SetUInt32(m, f, v);
+        case F::CPPTYPE_UINT32:
+          put(static_cast<uint32_t>(rng() >> (rng() % 32)), &R::AddUInt32, &R::SetUInt32);
           break;
-        }
-        case F::CPPTYPE_INT32: {
-          const int32_t v = static_cast<int32_t>(rng());
-          f->is_repeated() ? r->AddInt32(m, f, v) : r->SetInt32(m, f, v);
+        case F::CPPTYPE_INT32:
+          put(static_cast<int32_t>(rng()), &R::AddInt32, &R::SetInt32);
           break;
-        }
-        case F::CPPTYPE_UINT64: {
-          const uint64_t v = rng() >> (rng() % 64);
-          f->is_repeated() ? r->AddUInt64(m, f, v) : r->SetUInt64(m, f, v);
+        case F::CPPTYPE_UINT64:
+          put(uint64_t{rng() >> (rng() % 64)}, &R::AddUInt64, &R::SetUInt64);
           break;
-        }
-        case F::CPPTYPE_INT64: {
-          const int64_t v = static_cast<int64_t>(rng());
-          f->is_repeated() ? r->AddInt64(m, f, v) : r->SetInt64(m, f, v);
+        case F::CPPTYPE_INT64:
+          put(static_cast<int64_t>(rng()), &R::AddInt64, &R::SetInt64);
           break;
-        }
-        case F::CPPTYPE_BOOL: {
-          const bool v = rng() % 2 == 0;
-          f->is_repeated() ? r->AddBool(m, f, v) : r->SetBool(m, f, v);
+        case F::CPPTYPE_BOOL:
+          put(rng() % 2 == 0, &R::AddBool, &R::SetBool);
           break;
-        }
         case F::CPPTYPE_ENUM: {
           const google::protobuf::EnumDescriptor* e = f->enum_type();
           const int v = rng() % 5 == 0
