@@ -18,15 +18,15 @@
 namespace evasion::api {
 
 absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
-    const v1::ComputeStrategyRequest& request, const Limits& limits, const Interrupt& interrupt) {
+    const v1::ComputeStrategyRequest& request, const Limits& limits, const Interrupt& interrupt,
+    Admission admission) {
   const auto start = std::chrono::steady_clock::now();
   StrategyOptions options;  // its defaults stand for the request's zeros
   absl::StatusOr<Algorithm> algorithm = AlgorithmFromProto(request.algorithm());
   if (!algorithm.ok()) return algorithm.status();
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
-  // The server ran these when the call arrived (api/admission.h); the CLI has not.
-  EVASION_RETURN_IF_ERROR(Admit(request, limits));
+  EVASION_RETURN_IF_ERROR(AdmitUnlessDone(request, limits, admission));
   const bool with_intercepts = WantsIntercepts(request);
   if (request.seq_grec_max_passes() != 0) {
     options.seq_grec_max_passes = static_cast<int>(request.seq_grec_max_passes());
@@ -59,29 +59,13 @@ absl::StatusOr<v1::ComputeStrategyResponse> ComputeStrategy(
   return response;
 }
 
-absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeRequest& request,
-                                                        const Limits& limits,
-                                                        const Interrupt& interrupt) {
-  v1::InterceptTimeResponse response;
-  EVASION_RETURN_IF_ERROR(InterceptTime(request, limits, interrupt, &response));
-  return response;
-}
-
 absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
-                           const Interrupt& interrupt, v1::InterceptTimeResponse* response) {
-  response->Clear();
-  InterceptTimeResult result;
-  EVASION_RETURN_IF_ERROR(InterceptTime(request, limits, interrupt, &result));
-  ToProto(result, response);
-  return absl::OkStatus();
-}
-
-absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
-                           const Interrupt& interrupt, InterceptTimeResult* result) {
+                           const Interrupt& interrupt, InterceptTimeResult* result,
+                           Admission admission) {
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<Pursuit> pursuit = PursuitFromProto(request.pursuit());
   if (!pursuit.ok()) return pursuit.status();
-  EVASION_RETURN_IF_ERROR(Admit(request, limits));
+  EVASION_RETURN_IF_ERROR(AdmitUnlessDone(request, limits, admission));
   const bool with_intercepts = WantsIntercepts(request);
   absl::StatusOr<std::optional<SpeedRange>> range = SpeedRangeFromProto(request);
   if (!range.ok()) return range.status();
@@ -108,6 +92,26 @@ void ToProto(const InterceptTimeResult& result, v1::InterceptTimeResponse* respo
   ToProto(result.schedule.intercepts, response->mutable_intercepts());
   response->set_pursuit(result.pursuit);
   response->set_compute_seconds(result.compute_seconds);
+}
+
+// The two message forms of the handler above.
+absl::StatusOr<v1::InterceptTimeResponse> InterceptTime(const v1::InterceptTimeRequest& request,
+                                                        const Limits& limits,
+                                                        const Interrupt& interrupt,
+                                                        Admission admission) {
+  v1::InterceptTimeResponse response;
+  EVASION_RETURN_IF_ERROR(InterceptTime(request, limits, interrupt, &response, admission));
+  return response;
+}
+
+absl::Status InterceptTime(const v1::InterceptTimeRequest& request, const Limits& limits,
+                           const Interrupt& interrupt, v1::InterceptTimeResponse* response,
+                           Admission admission) {
+  response->Clear();
+  InterceptTimeResult result;
+  EVASION_RETURN_IF_ERROR(InterceptTime(request, limits, interrupt, &result, admission));
+  ToProto(result, response);
+  return absl::OkStatus();
 }
 
 }  // namespace evasion::api

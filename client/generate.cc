@@ -5,6 +5,7 @@
 #include <random>
 
 #include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
 #include "evasion/model.h"
@@ -19,6 +20,25 @@ double RoundMicro(double v) { return std::round(v * 1e6) / 1e6; }
 
 std::string Normalise(const std::string& name) {
   return absl::StrReplaceAll(absl::AsciiStrToUpper(name), {{"-", "_"}});
+}
+
+std::string WithoutPrefix(const std::string& name, absl::string_view prefix) {
+  return absl::StartsWith(name, prefix) ? name.substr(prefix.size()) : name;
+}
+
+// `name` in any case, '-' for '_', with or without `prefix`, as the value of the enum
+// `parse` reads; else `refusal` with the name.
+template <class Enum>
+absl::StatusOr<Enum> ParseEnumName(const std::string& name, const std::string& prefix,
+                                   bool (*parse)(const std::string&, Enum*),
+                                   absl::string_view refusal) {
+  std::string n = Normalise(name);
+  if (n.rfind(prefix, 0) != 0) n = prefix + n;
+  Enum value;
+  if (!parse(n, &value)) {
+    return absl::InvalidArgumentError(absl::StrCat(refusal, " (got '", name, "')"));
+  }
+  return value;
 }
 
 }  // namespace
@@ -53,26 +73,18 @@ absl::StatusOr<v1::ComputeStrategyRequest> GenerateRequest(const GenerateOptions
 }
 
 absl::StatusOr<v1::Algorithm> ParseAlgorithmName(const std::string& name) {
-  std::string n = Normalise(name);
-  if (n.rfind("ALGORITHM_", 0) != 0) n = "ALGORITHM_" + n;
-  v1::Algorithm value;
-  if (!v1::Algorithm_Parse(n, &value)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "--algorithm must be one of exact, seq-grec, greedy, random-sampling, exhaustive (got '",
-        name, "')"));
-  }
-  return value;
+  return ParseEnumName(name, "ALGORITHM_", &v1::Algorithm_Parse,
+                       "--algorithm must be one of exact, seq-grec, greedy, random-sampling, "
+                       "exhaustive");
 }
 
+std::string Name(v1::Algorithm a) { return WithoutPrefix(v1::Algorithm_Name(a), "ALGORITHM_"); }
+
+std::string Name(v1::Pursuit p) { return WithoutPrefix(v1::Pursuit_Name(p), "PURSUIT_"); }
+
 absl::StatusOr<v1::Pursuit> ParsePursuitName(const std::string& name) {
-  std::string n = Normalise(name);
-  if (n.rfind("PURSUIT_", 0) != 0) n = "PURSUIT_" + n;
-  v1::Pursuit value;
-  if (!v1::Pursuit_Parse(n, &value)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--pursuit must be one of manhattan, euclidean (got '", name, "')"));
-  }
-  return value;
+  return ParseEnumName(name, "PURSUIT_", &v1::Pursuit_Parse,
+                       "--pursuit must be one of manhattan, euclidean");
 }
 
 }  // namespace evasion::cli

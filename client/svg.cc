@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_replace.h"
 
 namespace evasion::cli::svg {
 
@@ -30,26 +31,8 @@ std::string Roundtrip(double v) {
 }
 
 std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+  return absl::StrReplaceAll(text,
+                             {{"&", "&amp;"}, {"<", "&lt;"}, {">", "&gt;"}, {"\"", "&quot;"}});
 }
 
 Range Padded(Range r) {
@@ -82,15 +65,6 @@ std::vector<double> NiceTicks(const Range& r) {
     ticks.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
   }
   return ticks;
-}
-
-std::string Name(v1::Algorithm a) {
-  std::string n = v1::Algorithm_Name(a);
-  return n.rfind("ALGORITHM_", 0) == 0 ? n.substr(10) : n;
-}
-std::string Name(v1::Pursuit p) {
-  std::string n = v1::Pursuit_Name(p);
-  return n.rfind("PURSUIT_", 0) == 0 ? n.substr(8) : n;
 }
 
 absl::Status Frame::Add(const v1::Point& p, const std::string& what) {

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "server/metrics.h"
 
+#include <array>
+#include <atomic>
+#include <cstddef>
 #include <string>
 
 #include "server/status_mapping.h"
@@ -23,43 +26,58 @@ prometheus::Histogram::BucketBoundaries EvaderBuckets() {
 
 std::string_view CodeLabel(absl::StatusCode code) { return CodeName(code); }
 
+// A metric family of `builder`'s type (prometheus::BuildCounter(), ...) in `registry`.
+template <class Builder>
+auto* Family(Builder builder, const std::string& name, const std::string& help,
+             prometheus::Registry* registry) {
+  return &builder.Name(name).Help(help).Register(*registry);
+}
+
+// The counter of `family` for `code` on `transport` (labelled with `method` too when it is
+// not null), from `cache` when it holds it, else made and cached. Family::Add returns the
+// same series for the same labels, so a race here only stores the same pointer twice.
+template <std::size_t kCodeCount, std::size_t kTransportCount>
+prometheus::Counter* CodeCounter(
+    std::array<std::array<std::atomic<prometheus::Counter*>, kCodeCount>, kTransportCount>& cache,
+    prometheus::Family<prometheus::Counter>* family, const std::string* method, int transport,
+    absl::StatusCode code) {
+  const int c = static_cast<int>(code);
+  const bool cached = c >= 0 && c < static_cast<int>(kCodeCount);
+  prometheus::Counter* counter =
+      cached ? cache[transport][c].load(std::memory_order_acquire) : nullptr;
+  if (counter == nullptr) {
+    prometheus::Labels labels = {{"code", std::string(CodeLabel(code))},
+                                 {"transport", std::string(Metrics::TransportLabel(transport))}};
+    if (method != nullptr) labels.emplace("method", *method);
+    counter = &family->Add(labels);
+    if (cached) cache[transport][c].store(counter, std::memory_order_release);
+  }
+  return counter;
+}
+
 }  // namespace
 
 Metrics::Metrics(std::string_view version, std::string_view revision)
     : registry_(std::make_shared<prometheus::Registry>()) {
-  requests_ = &prometheus::BuildCounter()
-                   .Name("evasion_requests_total")
-                   .Help("API requests by method, final status code and transport")
-                   .Register(*registry_);
-  latency_ = &prometheus::BuildHistogram()
-                  .Name("evasion_request_duration_seconds")
-                  .Help("Server-side request latency by method and algorithm")
-                  .Register(*registry_);
-  in_flight_ = &prometheus::BuildGauge()
-                    .Name("evasion_requests_in_flight")
-                    .Help("API requests being served, by transport")
-                    .Register(*registry_);
-  evaders_ = &prometheus::BuildHistogram()
-                  .Name("evasion_request_evaders")
-                  .Help("Evaders per request (UpperBound: its n), by method")
-                  .Register(*registry_);
-  build_info_ = &prometheus::BuildGauge()
-                     .Name("evasion_build_info")
-                     .Help("Always 1; labels carry the version and git revision")
-                     .Register(*registry_);
+  requests_ = Family(prometheus::BuildCounter(), "evasion_requests_total",
+                     "API requests by method, final status code and transport", registry_.get());
+  latency_ = Family(prometheus::BuildHistogram(), "evasion_request_duration_seconds",
+                    "Server-side request latency by method and algorithm", registry_.get());
+  in_flight_ = Family(prometheus::BuildGauge(), "evasion_requests_in_flight",
+                      "API requests being served, by transport", registry_.get());
+  evaders_ = Family(prometheus::BuildHistogram(), "evasion_request_evaders",
+                    "Evaders per request (UpperBound: its n), by method", registry_.get());
+  build_info_ = Family(prometheus::BuildGauge(), "evasion_build_info",
+                       "Always 1; labels carry the version and git revision", registry_.get());
   build_info_->Add({{"version", std::string(version)}, {"revision", std::string(revision)}}).Set(1);
-  shed_ = &prometheus::BuildCounter()
-               .Name("evasion_requests_shed_total")
-               .Help(
-                   "API calls refused at once because every compute slot was busy and "
-                   "--max-queued calls already waited, by method, transport and code")
-               .Register(*registry_);
-  batch_items_ = &prometheus::BuildCounter()
-                      .Name("evasion_batch_items_total")
-                      .Help(
-                          "Items of ComputeStrategyBatch calls answered, by transport and code "
-                          "(OK: a result; otherwise the item's error)")
-                      .Register(*registry_);
+  shed_ = Family(prometheus::BuildCounter(), "evasion_requests_shed_total",
+                 "API calls refused at once because every compute slot was busy and "
+                 "--max-queued calls already waited, by method, transport and code",
+                 registry_.get());
+  batch_items_ = Family(prometheus::BuildCounter(), "evasion_batch_items_total",
+                        "Items of ComputeStrategyBatch calls answered, by transport and code "
+                        "(OK: a result; otherwise the item's error)",
+                        registry_.get());
   // Create the in-flight series up front so a scrape shows 0 before the first call.
   for (int t = 0; t < kTransports; ++t) {
     in_flight_gauges_[t] = &in_flight_->Add({{"transport", std::string(TransportLabel(t))}});
@@ -82,20 +100,7 @@ Metrics::Method::Method(Metrics* metrics, std::string_view name) : metrics_(metr
 
 void Metrics::Method::RecordRequest(int transport, absl::StatusCode code,
                                     std::string_view algorithm, double seconds) {
-  const int c = static_cast<int>(code);
-  prometheus::Counter* counter = nullptr;
-  if (c >= 0 && c < kCodes) {
-    counter = requests_[transport][c].load(std::memory_order_acquire);
-  }
-  if (counter == nullptr) {
-    // Family::Add returns the same series for the same labels, so a race here only
-    // stores the same pointer twice.
-    counter = &metrics_->requests_->Add({{"method", name_},
-                                         {"code", std::string(CodeLabel(code))},
-                                         {"transport", std::string(TransportLabel(transport))}});
-    if (c >= 0 && c < kCodes) requests_[transport][c].store(counter, std::memory_order_release);
-  }
-  counter->Increment();
+  CodeCounter(requests_, metrics_->requests_, &name_, transport, code)->Increment();
 
   prometheus::Histogram* histogram = nullptr;
   {
@@ -121,29 +126,11 @@ void Metrics::Method::RecordEvaders(std::size_t evaders) {
 }
 
 void Metrics::Method::RecordShed(int transport, absl::StatusCode code) {
-  const int c = static_cast<int>(code);
-  prometheus::Counter* counter =
-      c >= 0 && c < kCodes ? shed_[transport][c].load(std::memory_order_acquire) : nullptr;
-  if (counter == nullptr) {
-    counter = &metrics_->shed_->Add({{"method", name_},
-                                     {"code", std::string(CodeLabel(code))},
-                                     {"transport", std::string(TransportLabel(transport))}});
-    if (c >= 0 && c < kCodes) shed_[transport][c].store(counter, std::memory_order_release);
-  }
-  counter->Increment();
+  CodeCounter(shed_, metrics_->shed_, &name_, transport, code)->Increment();
 }
 
 void Metrics::RecordBatchItem(int transport, absl::StatusCode code) {
-  const int c = static_cast<int>(code);
-  const bool cached = c >= 0 && c < static_cast<int>(batch_item_series_[0].size());
-  prometheus::Counter* counter =
-      cached ? batch_item_series_[transport][c].load(std::memory_order_acquire) : nullptr;
-  if (counter == nullptr) {
-    counter = &batch_items_->Add({{"code", std::string(CodeLabel(code))},
-                                  {"transport", std::string(TransportLabel(transport))}});
-    if (cached) batch_item_series_[transport][c].store(counter, std::memory_order_release);
-  }
-  counter->Increment();
+  CodeCounter(batch_item_series_, batch_items_, nullptr, transport, code)->Increment();
 }
 
 }  // namespace evasion::server

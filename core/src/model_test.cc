@@ -4,11 +4,16 @@
 #include "evasion/model.h"
 
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
+#include "evasion/closed_form.h"
 #include "evasion/field_error.h"
+#include "evasion/plan.h"
+#include "evasion/strategy.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "internal/test_util.h"
@@ -116,12 +121,23 @@ TEST(ManhattanStage, GapZeroMeansCaptureAtEndOfXLeg) {
   EXPECT_DOUBLE_EQ(s.point.y, 0.0);
 }
 
+// A pursuer state, an evader and its speed for a stage, drawn uniformly: time in [0, 10),
+// positions in [-10, 10)^2, the speed in [0.01, 0.99).
+struct StageInput {
+  PursuerState from;
+  Point evader;
+  double v;
+};
+StageInput RandomStage(std::mt19937_64& rng) {
+  const PursuerState from{Uniform(rng, 0, 10), {Uniform(rng, -10, 10), Uniform(rng, -10, 10)}};
+  const Point e{Uniform(rng, -10, 10), Uniform(rng, -10, 10)};
+  return {from, e, Uniform(rng, 0.01, 0.99)};
+}
+
 TEST(EuclideanStage, InterceptPointIsReachedAtUnitSpeed) {
   std::mt19937_64 rng(14);
   for (int trial = 0; trial < 20000; ++trial) {
-    const PursuerState from{Uniform(rng, 0, 10), {Uniform(rng, -10, 10), Uniform(rng, -10, 10)}};
-    const Point e{Uniform(rng, -10, 10), Uniform(rng, -10, 10)};
-    const double v = Uniform(rng, 0.01, 0.99);
+    const auto [from, e, v] = RandomStage(rng);
     const Stage s = EuclideanStage(from, e, v);
     ASSERT_GE(s.duration, 0.0);
     // The intercept point is on the evader's track at the capture time...
@@ -141,9 +157,7 @@ TEST(EuclideanStage, InterceptPointIsReachedAtUnitSpeed) {
 TEST(EuclideanStage, NeverSlowerThanManhattan) {
   std::mt19937_64 rng(15);
   for (int trial = 0; trial < 20000; ++trial) {
-    const PursuerState from{Uniform(rng, 0, 10), {Uniform(rng, -10, 10), Uniform(rng, -10, 10)}};
-    const Point e{Uniform(rng, -10, 10), Uniform(rng, -10, 10)};
-    const double v = Uniform(rng, 0.01, 0.99);
+    const auto [from, e, v] = RandomStage(rng);
     ASSERT_LE(EuclideanStage(from, e, v).duration,
               ManhattanStage(from, e, v).duration * (1 + 1e-12) + 1e-12);
   }
@@ -223,6 +237,38 @@ TEST(Scenario, ValidateNamesTheField) {
                        HasSubstr("evaders[0].y must be finite (got inf)")));
   EXPECT_THAT(with([](Scenario& s) { s.pursuer.x = NAN; }),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("pursuer.x must be finite")));
+}
+
+// Each value of an enum prints as its row says, and a number cast into the enum as
+// `fallback`.
+template <class E, std::size_t N>
+void ExpectNames(const char* (*name)(E), const std::pair<E, const char*> (&rows)[N],
+                 const char* fallback) {
+  for (const auto& [value, expected] : rows) EXPECT_STREQ(name(value), expected);
+  EXPECT_STREQ(name(static_cast<E>(99)), fallback);
+}
+
+// The names logs, metrics and the CLI print (core/src/internal/enum_names.h).
+TEST(EnumNames, EveryValueHasItsNameAndAnUndefinedOneTheFallback) {
+  const std::pair<Pursuit, const char*> pursuits[] = {{Pursuit::kManhattan, "MANHATTAN"},
+                                                      {Pursuit::kEuclidean, "EUCLIDEAN"}};
+  ExpectNames(&PursuitName, pursuits, "UNKNOWN");
+  const std::pair<Algorithm, const char*> algorithms[] = {
+      {Algorithm::kExact, "EXACT"},
+      {Algorithm::kSeqGreC, "SEQ_GREC"},
+      {Algorithm::kGreedy, "GREEDY"},
+      {Algorithm::kRandomSampling, "RANDOM_SAMPLING"},
+      {Algorithm::kExhaustive, "EXHAUSTIVE"}};
+  ExpectNames(&AlgorithmName, algorithms, "UNKNOWN");
+  const std::pair<PlanMethod, const char*> methods[] = {{PlanMethod::kAuto, "AUTO"},
+                                                        {PlanMethod::kExact, "EXACT"},
+                                                        {PlanMethod::kHeuristic, "HEURISTIC"}};
+  ExpectNames(&PlanMethodName, methods, "?");
+  const std::pair<paper::Cooperation, const char*> cooperations[] = {
+      {paper::Cooperation::kNone, "none"},
+      {paper::Cooperation::kCase1, "case1(u_min,u_max)"},
+      {paper::Cooperation::kCase2, "case2(u_max,u_min)"}};
+  ExpectNames(&paper::CooperationName, cooperations, "unknown");
 }
 
 }  // namespace
