@@ -23,6 +23,11 @@ int Breadth(int level) { return level < 2 ? kBreadth[level] : 1; }
 constexpr std::size_t kMaxTentativeReversal = 250;
 // Kick segments: two adjacent tour segments of 1..kKickSegment nodes each.
 constexpr std::size_t kKickSegment = 15;
+// Alternate first steps (LkAlternate): how many are applied per chain (best first), and
+// how many of t4's neighbours are tried as t5. (1, 5) cost less CPU per kick than (2, 10)
+// for about the same paths (docs/benchmarks.md).
+constexpr std::size_t kAlternateBreadth = 1;
+constexpr std::size_t kAlternateNeighbours = 5;
 
 }  // namespace
 
@@ -311,6 +316,90 @@ void PathSearch::LkStep(int level, std::size_t t1, std::size_t t2, double gain) 
     if (best_mark_ > mark) return;  // this branch improved: keep it (the caller trims)
     UndoTo(mark);
   }
+  if (level == 0) LkAlternate(t1, t2, gain);
+}
+
+void PathSearch::LkAlternate(std::size_t t1, std::size_t t2, double gain) {
+  if (t2 == d_) return;
+  const bool forward = Succ(t1) == t2;
+  auto next = [&](std::size_t v) { return forward ? Succ(v) : Pred(v); };
+  auto prev = [&](std::size_t v) { return forward ? Pred(v) : Succ(v); };
+  // Tour steps from t2 to v in the direction t1 -> t2 (the sequence query on pos_).
+  auto offset = [&](std::size_t v) {
+    const std::size_t a = pos_[t2], b = pos_[v];
+    return forward ? (b + n_ - a) % n_ : (a + n_ - b) % n_;
+  };
+  struct Move {
+    double value;  // gain so far, without the closing edge t6-t1
+    std::size_t t3, t4, t5, t6;
+    bool swap;  // t6 = next(t5): the segments swap; else both are reversed in place
+  };
+  std::array<Move, kAlternateBreadth> best{};
+  std::size_t count = 0;
+  const std::size_t s2 = next(t2);
+  for (std::size_t j = 0; j < k_; ++j) {
+    const std::size_t t3 = nbr_[t2 * k_ + j];
+    const double g1 = gain - nbr_cost_[t2 * k_ + j];
+    if (g1 <= best_gain_) break;
+    if (t3 == t1 || t3 == s2) continue;
+    const std::size_t t4 = next(t3);  // the side that would not close into a tour
+    if (t4 == t1 || t4 == d_ || Fixed(t3, t4)) continue;
+    const double g2 = g1 + Cost(t3, t4);
+    const std::size_t span = offset(t3);  // the segment t2..t3 has span + 1 nodes
+    for (std::size_t i = 0; i < std::min(k_, kAlternateNeighbours); ++i) {
+      const std::size_t t5 = nbr_[t4 * k_ + i];
+      const double g3 = g2 - nbr_cost_[t4 * k_ + i];
+      if (g3 <= best_gain_) break;
+      if (t5 == t3 || offset(t5) > span) continue;  // t5 must rejoin the segment t2..t3
+      for (const bool swap : {true, false}) {
+        if (!swap && t5 == t2) continue;
+        const std::size_t t6 = swap ? next(t5) : prev(t5);
+        if (Fixed(t5, t6)) continue;
+        const double value = g3 + Cost(t5, t6);
+        const bool closes = value - Cost(t6, t1) > best_gain_;
+        const bool extends = t6 != d_ && value - nbr_cost_[t6 * k_] > best_gain_;
+        if (!closes && !extends) continue;
+        // Keep the kAlternateBreadth best by value (insertion into a sorted array).
+        std::size_t at = std::min(count, kAlternateBreadth);
+        while (at > 0 && best[at - 1].value < value) {
+          if (at < kAlternateBreadth) best[at] = best[at - 1];
+          --at;
+        }
+        if (at < kAlternateBreadth) best[at] = {value, t3, t4, t5, t6, swap};
+        count = std::min(count + 1, kAlternateBreadth);
+      }
+    }
+  }
+  for (std::size_t c = 0; c < count; ++c) {
+    const Move& mv = best[c];
+    const double closed = mv.value - Cost(mv.t6, t1);
+    // The reversals stay inside the segment t2..t3 (or its complement).
+    const std::size_t len = offset(mv.t3) + 1;
+    if (closed <= best_gain_ && std::min(len, n_ - len) > kMaxTentativeReversal) continue;
+    const std::size_t mark = log_.size();
+    if (mv.swap) {
+      // t1 [t2..t5][t6..t3] t4 -> t1 [t6..t3][t2..t5] t4
+      MoveSegment(t1, t2, mv.t5, mv.t6, mv.t3, mv.t4, t2);
+    } else {
+      // t1 [t2..t6][t5..t3] t4 -> t1 [t6..t2][t3..t5] t4
+      Make2Opt(t1, t2, mv.t6, mv.t5);
+      Make2Opt(t2, mv.t5, mv.t3, mv.t4);
+    }
+    if (closed > best_gain_) {
+      best_gain_ = closed;
+      best_mark_ = log_.size();
+    }
+    added_.push_back({t2, mv.t3});
+    added_.push_back({mv.t4, mv.t5});
+    LkStep(2, t1, mv.t6, mv.value);
+    added_.pop_back();
+    added_.pop_back();
+    if (best_mark_ > mark) {
+      best_alternate_ = true;
+      return;
+    }
+    UndoTo(mark);
+  }
 }
 
 bool PathSearch::LinKernighan(std::size_t t1) {
@@ -320,12 +409,14 @@ bool PathSearch::LinKernighan(std::size_t t1) {
     const std::size_t mark = log_.size();
     best_gain_ = eps_;
     best_mark_ = mark;
+    best_alternate_ = false;
     added_.clear();
     LkStep(0, t1, t2, Cost(t1, t2));
     if (best_mark_ > mark) {
       UndoTo(best_mark_);  // drop the tentative steps past the best closing
       objective_delta_ -= best_gain_;
       ++counters_.improving_moves;
+      if (best_alternate_) ++counters_.alternate_moves;
       for (std::size_t i = mark; i < log_.size(); ++i) {
         for (std::size_t node : log_[i]) Push(node);
       }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Local search for the EMHP heuristic (evasion/tour.h): Lin-Kernighan-style variable-depth
-// moves (chains of sequential 2-opt steps, with breadth at the first two levels), Or-opt
+// moves (chains of sequential 2-opt steps, with breadth at the first two levels, and Lin
+// and Kernighan's alternate first step, a 3-opt move evaluated before it is applied), Or-opt
 // segment insertion, k-nearest neighbour lists and don't-look bits (a work queue), and
 // chained-LK kicks: local double bridges (a swap of two short adjacent segments), each
 // kept only if the local search after it shortens the path (Applegate, Cook and Rohe;
@@ -49,6 +50,7 @@ class Deadline {
 
 struct SearchCounters {
   std::size_t improving_moves = 0;  // committed LK chains and Or-opt moves
+  std::size_t alternate_moves = 0;  // of those, LK chains that began with LkAlternate
   std::size_t kicks = 0;            // kicks tried
   std::size_t kicks_accepted = 0;   // kicks that ended with a shorter path
 };
@@ -110,6 +112,14 @@ class PathSearch {
   // One level of the chain: the edge (t1, t2) is to be removed, `gain` is the sum of the
   // removed minus the added edges so far (without the closing edge t2-t1).
   void LkStep(int level, std::size_t t1, std::size_t t2, double gain);
+  // Lin and Kernighan's alternate first step (the choice of t4 that does not close into a
+  // tour, as in linkern and LKH): removing (t3, t4) with t4 = next(t3) cuts t2..t3 off as
+  // a cycle, rejoined at once by (t4, t5) with t5 inside it and t6 either tour neighbour
+  // of t5. The pair is a sequential 3-opt move (the segments t2..t5 and t6..t3 swap, or
+  // both reverse in place) whose middle is no tour, so it is evaluated from the tour order
+  // (sequence queries on pos_) and applied only when it closes with a better gain or the
+  // next level can pass the gain criterion; the chain goes on from t6 (level 2).
+  void LkAlternate(std::size_t t1, std::size_t t2, double gain);
 
   const std::vector<Point>& pts_;
   const std::vector<uint32_t>& nbr_;
@@ -126,6 +136,7 @@ class PathSearch {
   std::vector<std::array<std::size_t, 2>> added_;
   double best_gain_ = 0.0;
   std::size_t best_mark_ = 0;
+  bool best_alternate_ = false;  // the best closing so far began with LkAlternate
   double objective_delta_ = 0.0;
   bool in_kick_ = false;
   SearchCounters counters_;

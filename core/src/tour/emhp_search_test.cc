@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // The Lin-Kernighan path search (emhp_search.h) directly: after every phase and during
 // the kicks the tour cost recomputed from the array equals the start cost plus the
-// search's own bookkeeping, the path keeps its fixed ends, and it never gets longer than
-// the greedy start. Seeded random sets, fixed and free ends, signed end weights.
+// search's own bookkeeping (also over chains that began with the alternate 3-opt step), the path
+// keeps its fixed ends, and it never gets longer than the greedy start. Seeded random sets, fixed
+// and free ends, signed end weights.
 #include "tour/emhp_search.h"
 
 #include <algorithm>
@@ -45,6 +46,7 @@ void ExpectPath(const std::vector<std::size_t>& order, std::size_t m, std::size_
 TEST(PathSearch, BookkeepingMatchesRecomputationAndEndsStayFixed) {
   std::mt19937_64 rng(424242);
   Interrupt none;
+  std::size_t alternate_moves = 0;
   for (int trial = 0; trial < 16; ++trial) {
     const std::size_t m = 10 + rng() % 1200;
     std::vector<Point> pts(m);
@@ -100,7 +102,10 @@ TEST(PathSearch, BookkeepingMatchesRecomputationAndEndsStayFixed) {
     }
     check("after kicks");
     EXPECT_EQ(search.counters().kicks, m);
+    alternate_moves += search.counters().alternate_moves;
   }
+  // The checks above covered LK chains that began with the alternate (3-opt) first step.
+  EXPECT_GT(alternate_moves, 100u);
 }
 
 // An expired deadline stops the search with a valid path (no error).
