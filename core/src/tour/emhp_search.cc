@@ -84,13 +84,9 @@ std::vector<std::size_t> PathSearch::Path() const {
   return out;
 }
 
-double PathSearch::Cost(std::size_t a, std::size_t b) const {
-  if (a == d_ || b == d_) {
-    const std::size_t o = a == d_ ? b : a;
-    if (o == start_ || o == end_) return 0.0;
-    return end_ == kNone ? end_cost_[o] : kInf;
-  }
-  return Dist(pts_[a], pts_[b]);
+double PathSearch::DummyCost(std::size_t o) const {
+  if (o == start_ || o == end_) return 0.0;
+  return end_ == kNone ? end_cost_[o] : kInf;
 }
 
 bool PathSearch::Fixed(std::size_t a, std::size_t b) const {

@@ -18,6 +18,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <random>
@@ -87,7 +88,14 @@ class PathSearch {
  private:
   std::size_t Succ(std::size_t a) const { return tour_[pos_[a] + 1 == n_ ? 0 : pos_[a] + 1]; }
   std::size_t Pred(std::size_t a) const { return tour_[pos_[a] == 0 ? n_ - 1 : pos_[a] - 1]; }
-  double Cost(std::size_t a, std::size_t b) const;
+  // Edge cost, inline: it is called in every inner loop of the search.
+  double Cost(std::size_t a, std::size_t b) const {
+    if (a == d_ || b == d_) return DummyCost(a == d_ ? b : a);
+    const double dx = pts_[a].x - pts_[b].x, dy = pts_[a].y - pts_[b].y;
+    return std::sqrt(dx * dx + dy * dy);
+  }
+  // Cost of the edge between the dummy and node o.
+  double DummyCost(std::size_t o) const;
   bool Fixed(std::size_t a, std::size_t b) const;
   void Push(std::size_t a);
 
