@@ -152,15 +152,25 @@ absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points, const Emh
         started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                       std::chrono::duration<double>(options.time_limit_seconds)));
   }
-  const std::vector<Point> pts(points.begin(), points.end());
+  // The search runs on the points renumbered along a Hilbert curve (cache locality: at
+  // 10^5 points its arrays outgrow the caches); `perm` maps its indices back.
+  const std::vector<Point> given(points.begin(), points.end());
+  const std::vector<std::size_t> perm = tour_internal::HilbertOrder(given);
+  std::vector<std::size_t> renumbered(m);
+  std::vector<Point> pts(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    renumbered[perm[i]] = i;
+    pts[i] = given[perm[i]];
+  }
+  const std::size_t start = renumbered[options.start];
   const std::size_t k = std::min<std::size_t>(options.neighbours, m - 1);
   const std::vector<uint32_t> nbr = tour_internal::NeighbourLists(pts, k);
-  const std::size_t end = options.end ? *options.end : kNone;
+  const std::size_t end = options.end ? renumbered[*options.end] : kNone;
   absl::StatusOr<std::vector<std::size_t>> initial =
-      tour_internal::GreedyPath(pts, nbr, k, options.start, end, poller);
+      tour_internal::GreedyPath(pts, nbr, k, start, end, poller);
   if (!initial.ok()) return initial.status();
 
-  tour_internal::PathSearch search(pts, nbr, k, options.start, end,
+  tour_internal::PathSearch search(pts, nbr, k, start, end,
                                    options.end ? 0.0 : options.end_weight_y);
   search.Load(*initial);
   // A cheap 2-opt + Or-opt descent first, then Lin-Kernighan from every node.
@@ -175,8 +185,10 @@ absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points, const Emh
   for (std::size_t i = 0; i < kicks && !deadline.Expired(); ++i) {
     EVASION_RETURN_IF_ERROR(search.Kick(rng, poller, deadline));
   }
-  EmhpPath path = tour_internal::FinishEmhp(points, search.Path(), options, false);
-  path.construction_length = PathLength(points, *initial);
+  std::vector<std::size_t> order = search.Path();
+  for (std::size_t& v : order) v = perm[v];
+  EmhpPath path = tour_internal::FinishEmhp(points, std::move(order), options, false);
+  path.construction_length = PathLength(pts, *initial);
   path.improving_moves = search.counters().improving_moves;
   path.kicks = search.counters().kicks;
   return path;

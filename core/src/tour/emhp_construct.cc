@@ -2,6 +2,7 @@
 // EMHP construction (emhp_internal.h): k-d tree neighbour lists and the greedy-edge path.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <numeric>
 #include <utility>
@@ -46,7 +47,50 @@ struct UnionFind {
   }
 };
 
+// Index of cell (x, y) along the Hilbert curve of order 16 (the classic iterative
+// xy-to-d conversion with quadrant rotation).
+uint64_t HilbertIndex(uint32_t x, uint32_t y) {
+  uint64_t d = 0;
+  for (uint32_t s = 1u << 15; s > 0; s >>= 1) {
+    const uint32_t rx = (x & s) ? 1 : 0, ry = (y & s) ? 1 : 0;
+    d += static_cast<uint64_t>(s) * s * ((3 * rx) ^ ry);
+    if (ry == 0) {
+      if (rx == 1) {
+        x = s - 1 - (x & (s - 1));
+        y = s - 1 - (y & (s - 1));
+      }
+      std::swap(x, y);
+    }
+    x &= s - 1;
+    y &= s - 1;
+  }
+  return d;
+}
+
 }  // namespace
+
+std::vector<std::size_t> HilbertOrder(const std::vector<Point>& pts) {
+  double xmin = kInf, xmax = -kInf, ymin = kInf, ymax = -kInf;
+  for (const Point& p : pts) {
+    xmin = std::min(xmin, p.x);
+    xmax = std::max(xmax, p.x);
+    ymin = std::min(ymin, p.y);
+    ymax = std::max(ymax, p.y);
+  }
+  // Cells of 2^16 per side; a degenerate or non-finite extent puts every point in cell 0.
+  auto cell = [](double v, double lo, double hi) -> uint32_t {
+    const double t = (v - lo) / (hi - lo) * 65535.0;
+    return std::isfinite(t) && t > 0.0 ? static_cast<uint32_t>(std::min(t, 65535.0)) : 0;
+  };
+  std::vector<std::pair<uint64_t, std::size_t>> keyed(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    keyed[i] = {HilbertIndex(cell(pts[i].x, xmin, xmax), cell(pts[i].y, ymin, ymax)), i};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::size_t> order(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) order[i] = keyed[i].second;
+  return order;
+}
 
 std::vector<uint32_t> NeighbourLists(const std::vector<Point>& pts, std::size_t k) {
   const std::size_t m = pts.size();

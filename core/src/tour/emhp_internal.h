@@ -42,6 +42,12 @@ EmhpPath FinishEmhp(absl::Span<const Point> points, std::vector<std::size_t> ord
 // Paths with at most 3 points, by enumeration (optimal).
 EmhpPath TinyEmhp(absl::Span<const Point> points, const EmhpOptions& options);
 
+// A permutation of 0..m-1 (new index -> old index) that sorts the points along a Hilbert
+// curve over their bounding box (ties by index), so that points near in the plane get near
+// indices and the search's arrays are read with cache locality (Bartholdi and Platzman's
+// space-filling-curve order, used here as a numbering, not as a tour).
+std::vector<std::size_t> HilbertOrder(const std::vector<Point>& pts);
+
 // k nearest other points of every point (k-d tree), nearest first, ties by index, as a
 // flat m*k array. REQUIRES: 1 <= k < pts.size().
 std::vector<uint32_t> NeighbourLists(const std::vector<Point>& pts, std::size_t k);

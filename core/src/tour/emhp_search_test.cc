@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // The Lin-Kernighan path search (emhp_search.h) directly: after every phase and during
 // the kicks the tour cost recomputed from the array equals the start cost plus the
-// search's own bookkeeping (also over chains that began with the alternate 3-opt step), the path
-// keeps its fixed ends, and it never gets longer than the greedy start. Seeded random sets, fixed
-// and free ends, signed end weights.
+// search's own bookkeeping (also over chains that began with the alternate 3-opt step),
+// the path keeps its fixed ends, and it never gets longer than the greedy start. Seeded
+// random sets, fixed and free ends, signed end weights. Also the Hilbert-curve numbering
+// (HilbertOrder) against the curve's adjacency property.
 #include "tour/emhp_search.h"
 
 #include <algorithm>
@@ -126,6 +127,41 @@ TEST(PathSearch, AnExpiredDeadlineLeavesAValidPath) {
   ASSERT_TRUE(search.Optimize(true, poller, past).ok());
   ExpectPath(search.Path(), m, 7, 9);
   EXPECT_NEAR(search.TourCost(), PathLength(pts, *greedy) + search.objective_delta(), 1e-9);
+}
+
+// HilbertOrder on a shuffled 2^j x 2^j grid: a permutation whose consecutive points are
+// grid neighbours (the Hilbert curve's defining property: it steps between adjacent cells),
+// starting in a corner; on uniform points its open tour is short (Platzman and Bartholdi:
+// about 25 % above the optimal tour, so below 0.7124 * 1.4 * sqrt(mA)); degenerate sets
+// (one repeated point, a vertical line) still give permutations.
+TEST(HilbertOrder, StepsBetweenAdjacentCellsAndIsAPermutation) {
+  std::mt19937_64 rng(11);
+  for (const std::size_t side : {2, 4, 8, 32}) {
+    std::vector<Point> pts;
+    for (std::size_t i = 0; i < side; ++i) {
+      for (std::size_t j = 0; j < side; ++j) {
+        pts.push_back({static_cast<double>(i), static_cast<double>(j)});
+      }
+    }
+    std::shuffle(pts.begin(), pts.end(), rng);
+    const std::vector<std::size_t> order = HilbertOrder(pts);
+    ExpectPath(order, pts.size(), order.front(), kNone);
+    for (std::size_t i = 1; i < order.size(); ++i) {
+      ASSERT_DOUBLE_EQ(Dist(pts[order[i - 1]], pts[order[i]]), 1.0) << "side " << side;
+    }
+    const Point first = pts[order.front()];
+    EXPECT_TRUE((first.x == 0 || first.x == side - 1) && (first.y == 0 || first.y == side - 1));
+  }
+  const std::size_t m = 20000;
+  std::vector<Point> pts(m);
+  for (Point& p : pts) p = {Uniform(rng, 0, 1), Uniform(rng, 0, 1)};
+  const std::vector<std::size_t> order = HilbertOrder(pts);
+  ExpectPath(order, m, order.front(), kNone);
+  EXPECT_LT(PathLength(pts, order), 0.7124 * 1.4 * std::sqrt(static_cast<double>(m)));
+  for (const std::vector<Point>& odd :
+       {std::vector<Point>(7, Point{2, 3}), std::vector<Point>{{0, 5}, {0, 1}, {0, 3}}}) {
+    ExpectPath(HilbertOrder(odd), odd.size(), HilbertOrder(odd).front(), kNone);
+  }
 }
 
 }  // namespace
