@@ -21,8 +21,11 @@ int Breadth(int level) { return level < 2 ? kBreadth[level] : 1; }
 // on the array representation such steps dominate the time at large m, and the kicks
 // find most of the improvements they lead to.
 constexpr std::size_t kMaxTentativeReversal = 250;
-// Kick segments: two adjacent tour segments of 1..kKickSegment nodes each.
-constexpr std::size_t kKickSegment = 15;
+// Kick segments: three adjacent tour segments of 1..kKickSegment nodes each (10, 20, 30
+// and 50 were measured: docs/benchmarks.md).
+constexpr std::size_t kKickSegment = 20;
+// Tours (m + 1 nodes) below this size mix segment swaps into the kicks (Kick).
+constexpr std::size_t kSmallTour = 100;
 // Alternate first steps (LkAlternate): how many are applied per chain (best first), and
 // how many of t4's neighbours are tried as t5. (1, 5) cost less CPU per kick than (2, 10)
 // for about the same paths (docs/benchmarks.md).
@@ -448,31 +451,51 @@ absl::Status PathSearch::Optimize(bool lk, internal::InterruptPoller& poller, De
 
 absl::Status PathSearch::Kick(std::mt19937_64& rng, internal::InterruptPoller& poller,
                               Deadline& deadline) {
-  if (n_ < 6) return absl::OkStatus();  // x, A, B, y need distinct nodes
+  if (n_ < 5) return absl::OkStatus();  // x, A, B, C, y need distinct nodes
   ++counters_.kicks;
-  // A local double bridge: two adjacent tour segments A and B of 1..kKickSegment nodes
-  // each are swapped, x A B y -> x B A y (three edges change, and LK's sequential moves
-  // cannot undo it in one chain). Segments near in the tour are near in the plane, so
-  // the new edges are short. Random-walk kicks on the neighbour graph (linkern's) were
-  // tried and gave longer paths at equal time here: their segments are long on the array.
-  const std::size_t span = std::min<std::size_t>(2 * kKickSegment, n_ - 2);
+  // A local double bridge (Martin, Otto and Felten; Johnson and McGeoch's "A1 A2 A3 A4 ->
+  // A2 A1 A4 A3"): three adjacent tour segments A, B, C of 1..kKickSegment nodes each after
+  // a random x, x A B C y -> x C B A y. Four edges change and the exchange is
+  // non-sequential, so no LK chain (nor LkAlternate's 3-opt step) undoes it in one move;
+  // segments near in the tour are near in the plane, so the new edges are short. The
+  // don't-look queue restarts at its 8 endpoints only. The earlier kick, a swap of two
+  // adjacent segments (x A B y -> x B A y), is a sequential 3-opt move and gave longer
+  // paths at equal CPU (docs/benchmarks.md).
+  const std::size_t seg = std::min<std::size_t>(kKickSegment, (n_ - 2) / 3);
   const std::size_t p0 = rng() % n_;
-  const std::size_t c1 = 1 + rng() % (span / 2);
-  const std::size_t c2 = c1 + 1 + rng() % (span / 2);
-  const std::array<std::size_t, 3> u{tour_[p0], tour_[(p0 + c1) % n_], tour_[(p0 + c2) % n_]};
-  const std::size_t x = u[0], a1 = Succ(x), a2 = u[1], b1 = Succ(a2), b2 = u[2], y = Succ(b2);
+  const std::size_t la = 1 + rng() % seg, lb = 1 + rng() % seg, lc = 1 + rng() % seg;
+  const std::size_t x = tour_[p0], a1 = Succ(x), a2 = tour_[(p0 + la) % n_], b1 = Succ(a2),
+                    b2 = tour_[(p0 + la + lb) % n_], c1 = Succ(b2),
+                    c2 = tour_[(p0 + la + lb + lc) % n_], y = Succ(c2);
   if (y == x) return absl::OkStatus();
-  // No fixed edge may be cut; the dummy may sit inside A or B (its edges move with it).
-  if (Fixed(x, a1) || Fixed(a2, b1) || Fixed(b2, y)) return absl::OkStatus();
+  // On small tours the segments are short and few; every other kick there is the swap of
+  // two adjacent segments instead (x A B c1 -> x B A c1, a sequential 3-opt move), which
+  // kept the Held-Karp test's sets (m <= 12) optimal where double bridges alone did not.
+  const bool swap = n_ < kSmallTour && (rng() & 1) != 0;
+  // No fixed edge may be cut; the dummy may sit inside a segment (its edges move with it).
+  if (Fixed(x, a1) || Fixed(a2, b1) || Fixed(b2, c1) || (!swap && Fixed(c2, y))) {
+    return absl::OkStatus();
+  }
   const double delta =
-      Cost(x, b1) + Cost(b2, a1) + Cost(a2, y) - Cost(x, a1) - Cost(a2, b1) - Cost(b2, y);
+      swap ? Cost(x, b1) + Cost(b2, a1) + Cost(a2, c1) - Cost(x, a1) - Cost(a2, b1) - Cost(b2, c1)
+           : Cost(x, c1) + Cost(c2, b1) + Cost(b2, a1) + Cost(a2, y) - Cost(x, a1) - Cost(a2, b1) -
+                 Cost(b2, c1) - Cost(c2, y);
   if (!std::isfinite(delta)) return absl::OkStatus();
   log_.clear();
   in_kick_ = true;
   const double before = objective_delta_;
   objective_delta_ += delta;
-  MoveSegment(x, a1, a2, b1, b2, y, a1);
-  for (std::size_t node : {x, a1, a2, b1, b2, y}) Push(node);
+  if (swap) {
+    MoveSegment(x, a1, a2, b1, b2, c1, a1);
+    for (std::size_t node : {x, a1, a2, b1, b2, c1}) Push(node);
+  } else {
+    // x A B C y -> x C' B' A' y (the whole span reversed), then each segment turned back.
+    Make2Opt(x, a1, c2, y);
+    if (c1 != c2) Make2Opt(x, c2, c1, b2);
+    if (b1 != b2) Make2Opt(c2, b2, b1, a2);
+    if (a1 != a2) Make2Opt(b2, a2, a1, y);
+    for (std::size_t node : {x, a1, a2, b1, b2, c1, c2, y}) Push(node);
+  }
   absl::Status status = Optimize(true, poller, deadline);
   in_kick_ = false;
   if (!status.ok()) return status;

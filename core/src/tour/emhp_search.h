@@ -3,7 +3,7 @@
 // moves (chains of sequential 2-opt steps, with breadth at the first two levels, and Lin
 // and Kernighan's alternate first step, a 3-opt move evaluated before it is applied), Or-opt
 // segment insertion, k-nearest neighbour lists and don't-look bits (a work queue), and
-// chained-LK kicks: local double bridges (a swap of two short adjacent segments), each
+// chained-LK kicks: local double bridges (three short adjacent segments in reverse order), each
 // kept only if the local search after it shortens the path (Applegate, Cook and Rohe;
 // Johnson and McGeoch). One object per solve; not thread-safe.
 //
@@ -75,7 +75,7 @@ class PathSearch {
   // expires (returns OK; the path is valid), or the interrupt fires (its status).
   // `lk` = false uses 2-opt + Or-opt only (the fast first descent).
   absl::Status Optimize(bool lk, internal::InterruptPoller& poller, Deadline& deadline);
-  // One chained-LK step: a local double bridge, local search from its endpoints, undone
+  // One chained-LK step: a local double bridge, local search from its 8 endpoints, undone
   // unless the objective got shorter (also when the deadline expires inside it).
   absl::Status Kick(std::mt19937_64& rng, internal::InterruptPoller& poller, Deadline& deadline);
 
