@@ -70,13 +70,7 @@ uint64_t HilbertIndex(uint32_t x, uint32_t y) {
 }  // namespace
 
 std::vector<std::size_t> HilbertOrder(const std::vector<Point>& pts) {
-  double xmin = kInf, xmax = -kInf, ymin = kInf, ymax = -kInf;
-  for (const Point& p : pts) {
-    xmin = std::min(xmin, p.x);
-    xmax = std::max(xmax, p.x);
-    ymin = std::min(ymin, p.y);
-    ymax = std::max(ymax, p.y);
-  }
+  const Box box = BoundingBox(pts);
   // Cells of 2^16 per side; a degenerate or non-finite extent puts every point in cell 0.
   auto cell = [](double v, double lo, double hi) -> uint32_t {
     const double t = (v - lo) / (hi - lo) * 65535.0;
@@ -84,7 +78,8 @@ std::vector<std::size_t> HilbertOrder(const std::vector<Point>& pts) {
   };
   std::vector<std::pair<uint64_t, std::size_t>> keyed(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    keyed[i] = {HilbertIndex(cell(pts[i].x, xmin, xmax), cell(pts[i].y, ymin, ymax)), i};
+    keyed[i] = {
+        HilbertIndex(cell(pts[i].x, box.xmin, box.xmax), cell(pts[i].y, box.ymin, box.ymax)), i};
   }
   std::sort(keyed.begin(), keyed.end());
   std::vector<std::size_t> order(pts.size());

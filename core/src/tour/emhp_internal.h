@@ -5,6 +5,7 @@
 #ifndef EVASION_TOUR_EMHP_INTERNAL_H_
 #define EVASION_TOUR_EMHP_INTERNAL_H_
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -41,6 +42,21 @@ EmhpPath FinishEmhp(absl::Span<const Point> points, std::vector<std::size_t> ord
 
 // Paths with at most 3 points, by enumeration (optimal).
 EmhpPath TinyEmhp(absl::Span<const Point> points, const EmhpOptions& options);
+
+// The points' bounding box (infinite bounds the wrong way round for no points).
+struct Box {
+  double xmin = kInf, xmax = -kInf, ymin = kInf, ymax = -kInf;
+};
+inline Box BoundingBox(const std::vector<Point>& pts) {
+  Box b;
+  for (const Point& p : pts) {
+    b.xmin = std::min(b.xmin, p.x);
+    b.xmax = std::max(b.xmax, p.x);
+    b.ymin = std::min(b.ymin, p.y);
+    b.ymax = std::max(b.ymax, p.y);
+  }
+  return b;
+}
 
 // A permutation of 0..m-1 (new index -> old index) that sorts the points along a Hilbert
 // curve over their bounding box (ties by index), so that points near in the plane get near

@@ -44,19 +44,13 @@ PathSearch::PathSearch(const std::vector<Point>& pts, const std::vector<uint32_t
       d_(pts.size()),
       start_(start),
       end_(end) {
-  double ymin = kInf, ymax = -kInf, xmin = kInf, xmax = -kInf;
-  for (const Point& p : pts) {
-    ymin = std::min(ymin, p.y);
-    ymax = std::max(ymax, p.y);
-    xmin = std::min(xmin, p.x);
-    xmax = std::max(xmax, p.x);
-  }
+  const Box box = BoundingBox(pts);
   if (end_ == kNone) {
     end_cost_.resize(m_);
-    const double shift = std::min(end_weight_y * ymin, end_weight_y * ymax);
+    const double shift = std::min(end_weight_y * box.ymin, end_weight_y * box.ymax);
     for (std::size_t i = 0; i < m_; ++i) end_cost_[i] = end_weight_y * pts[i].y - shift;
   }
-  const double extent = std::max({xmax - xmin, ymax - ymin, 1e-300});
+  const double extent = std::max({box.xmax - box.xmin, box.ymax - box.ymin, 1e-300});
   eps_ = 1e-12 * extent;
   queued_.assign(n_, 0);
   nbr_cost_.resize(m_ * k_);
