@@ -2,9 +2,10 @@
 // Euclidean and translational minimum Hamiltonian paths (paper Sec. IV, Lemma "Length of
 // TMHP tour", after Hammar & Nilsson) and the capture tour of the upper-bound proof.
 // EMHP: exact Held-Karp DP for small m, otherwise greedy-edge construction, then
-// Lin-Kernighan-style local search (variable-depth 2-opt chains and Or-opt, k-d tree
-// neighbour lists, don't-look bits) with chained local double-bridge kicks, under a kick
-// count or a wall-time budget. Pure functions on value types; thread-safe; no global state.
+// Lin-Kernighan-style local search (variable-depth 2-opt chains with Lin and Kernighan's
+// alternate 3-opt first step, Or-opt, k-d tree neighbour lists, don't-look bits) with
+// chained local double-bridge kicks, under a kick count or a wall-time budget. Pure functions on
+// value types; thread-safe; no global state.
 #ifndef EVASION_TOUR_H_
 #define EVASION_TOUR_H_
 
@@ -39,8 +40,9 @@ struct TourOptions {
   // Chained Lin-Kernighan kicks after the first local optimum (a local double bridge,
   // then local search from its endpoints, undone unless the objective improves), as a
   // multiple of max(m, 100). 0 disables them. Not used when time_limit_seconds > 0.
-  // REQUIRES: finite, 0 <= kicks_per_point <= kMaxKicksPerPoint. Default: 0.1 (about 0.15 s of CPU
-  // at m = 10^4, shorter than 1 kick per point of the former 2-opt + Or-opt kicks).
+  // REQUIRES: finite, 0 <= kicks_per_point <= kMaxKicksPerPoint. Default: 0.1 (about 0.3 s of
+  // CPU at m = 10^4 and 2.8 s at 10^5 on an idle core, L/sqrt(mA) 0.728 and 0.723;
+  // docs/benchmarks.md).
   double kicks_per_point = 0.1;
   // A kick count kicks_per_point * max(m, 100) above this is refused (ResourceExhausted
   // naming kicks_per_point), never silently capped. Default: no limit.

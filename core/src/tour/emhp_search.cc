@@ -21,9 +21,9 @@ int Breadth(int level) { return level < 2 ? kBreadth[level] : 1; }
 // on the array representation such steps dominate the time at large m, and the kicks
 // find most of the improvements they lead to.
 constexpr std::size_t kMaxTentativeReversal = 250;
-// Kick segments: three adjacent tour segments of 1..kKickSegment nodes each (10, 20, 30
-// and 50 were measured: docs/benchmarks.md).
-constexpr std::size_t kKickSegment = 20;
+// Kick segments: three adjacent tour segments of 1..kKickSegment nodes each (5 to 60 were
+// measured at equal CPU: docs/benchmarks.md).
+constexpr std::size_t kKickSegment = 40;
 // Tours (m + 1 nodes) below this size mix segment swaps into the kicks (Kick).
 constexpr std::size_t kSmallTour = 100;
 // Alternate first steps (LkAlternate): how many are applied per chain (best first), and
