@@ -21,8 +21,16 @@ int Breadth(int level) { return level < 2 ? kBreadth[level] : 1; }
 // on the array representation such steps dominate the time at large m, and the kicks
 // find most of the improvements they lead to.
 constexpr std::size_t kMaxTentativeReversal = 250;
-// Kick segments: two adjacent tour segments of 1..kKickSegment nodes each.
-constexpr std::size_t kKickSegment = 15;
+// Kick segments: three adjacent tour segments of 1..kKickSegment nodes each (5 to 60 were
+// measured at equal CPU: docs/benchmarks.md).
+constexpr std::size_t kKickSegment = 40;
+// Tours (m + 1 nodes) below this size mix segment swaps into the kicks (Kick).
+constexpr std::size_t kSmallTour = 100;
+// Alternate first steps (LkAlternate): how many are applied per chain (best first), and
+// how many of t4's neighbours are tried as t5. (1, 5) cost less CPU per kick than (2, 10)
+// for about the same paths (docs/benchmarks.md).
+constexpr std::size_t kAlternateBreadth = 1;
+constexpr std::size_t kAlternateNeighbours = 5;
 
 }  // namespace
 
@@ -36,19 +44,13 @@ PathSearch::PathSearch(const std::vector<Point>& pts, const std::vector<uint32_t
       d_(pts.size()),
       start_(start),
       end_(end) {
-  double ymin = kInf, ymax = -kInf, xmin = kInf, xmax = -kInf;
-  for (const Point& p : pts) {
-    ymin = std::min(ymin, p.y);
-    ymax = std::max(ymax, p.y);
-    xmin = std::min(xmin, p.x);
-    xmax = std::max(xmax, p.x);
-  }
+  const Box box = BoundingBox(pts);
   if (end_ == kNone) {
     end_cost_.resize(m_);
-    const double shift = std::min(end_weight_y * ymin, end_weight_y * ymax);
+    const double shift = std::min(end_weight_y * box.ymin, end_weight_y * box.ymax);
     for (std::size_t i = 0; i < m_; ++i) end_cost_[i] = end_weight_y * pts[i].y - shift;
   }
-  const double extent = std::max({xmax - xmin, ymax - ymin, 1e-300});
+  const double extent = std::max({box.xmax - box.xmin, box.ymax - box.ymin, 1e-300});
   eps_ = 1e-12 * extent;
   queued_.assign(n_, 0);
   nbr_cost_.resize(m_ * k_);
@@ -79,13 +81,9 @@ std::vector<std::size_t> PathSearch::Path() const {
   return out;
 }
 
-double PathSearch::Cost(std::size_t a, std::size_t b) const {
-  if (a == d_ || b == d_) {
-    const std::size_t o = a == d_ ? b : a;
-    if (o == start_ || o == end_) return 0.0;
-    return end_ == kNone ? end_cost_[o] : kInf;
-  }
-  return Dist(pts_[a], pts_[b]);
+double PathSearch::DummyCost(std::size_t o) const {
+  if (o == start_ || o == end_) return 0.0;
+  return end_ == kNone ? end_cost_[o] : kInf;
 }
 
 bool PathSearch::Fixed(std::size_t a, std::size_t b) const {
@@ -311,6 +309,90 @@ void PathSearch::LkStep(int level, std::size_t t1, std::size_t t2, double gain) 
     if (best_mark_ > mark) return;  // this branch improved: keep it (the caller trims)
     UndoTo(mark);
   }
+  if (level == 0) LkAlternate(t1, t2, gain);
+}
+
+void PathSearch::LkAlternate(std::size_t t1, std::size_t t2, double gain) {
+  if (t2 == d_) return;
+  const bool forward = Succ(t1) == t2;
+  auto next = [&](std::size_t v) { return forward ? Succ(v) : Pred(v); };
+  auto prev = [&](std::size_t v) { return forward ? Pred(v) : Succ(v); };
+  // Tour steps from t2 to v in the direction t1 -> t2 (the sequence query on pos_).
+  auto offset = [&](std::size_t v) {
+    const std::size_t a = pos_[t2], b = pos_[v];
+    return forward ? (b + n_ - a) % n_ : (a + n_ - b) % n_;
+  };
+  struct Move {
+    double value;  // gain so far, without the closing edge t6-t1
+    std::size_t t3, t4, t5, t6;
+    bool swap;  // t6 = next(t5): the segments swap; else both are reversed in place
+  };
+  std::array<Move, kAlternateBreadth> best{};
+  std::size_t count = 0;
+  const std::size_t s2 = next(t2);
+  for (std::size_t j = 0; j < k_; ++j) {
+    const std::size_t t3 = nbr_[t2 * k_ + j];
+    const double g1 = gain - nbr_cost_[t2 * k_ + j];
+    if (g1 <= best_gain_) break;
+    if (t3 == t1 || t3 == s2) continue;
+    const std::size_t t4 = next(t3);  // the side that would not close into a tour
+    if (t4 == t1 || t4 == d_ || Fixed(t3, t4)) continue;
+    const double g2 = g1 + Cost(t3, t4);
+    const std::size_t span = offset(t3);  // the segment t2..t3 has span + 1 nodes
+    for (std::size_t i = 0; i < std::min(k_, kAlternateNeighbours); ++i) {
+      const std::size_t t5 = nbr_[t4 * k_ + i];
+      const double g3 = g2 - nbr_cost_[t4 * k_ + i];
+      if (g3 <= best_gain_) break;
+      if (t5 == t3 || offset(t5) > span) continue;  // t5 must rejoin the segment t2..t3
+      for (const bool swap : {true, false}) {
+        if (!swap && t5 == t2) continue;
+        const std::size_t t6 = swap ? next(t5) : prev(t5);
+        if (Fixed(t5, t6)) continue;
+        const double value = g3 + Cost(t5, t6);
+        const bool closes = value - Cost(t6, t1) > best_gain_;
+        const bool extends = t6 != d_ && value - nbr_cost_[t6 * k_] > best_gain_;
+        if (!closes && !extends) continue;
+        // Keep the kAlternateBreadth best by value (insertion into a sorted array).
+        std::size_t at = std::min(count, kAlternateBreadth);
+        while (at > 0 && best[at - 1].value < value) {
+          if (at < kAlternateBreadth) best[at] = best[at - 1];
+          --at;
+        }
+        if (at < kAlternateBreadth) best[at] = {value, t3, t4, t5, t6, swap};
+        count = std::min(count + 1, kAlternateBreadth);
+      }
+    }
+  }
+  for (std::size_t c = 0; c < count; ++c) {
+    const Move& mv = best[c];
+    const double closed = mv.value - Cost(mv.t6, t1);
+    // The reversals stay inside the segment t2..t3 (or its complement).
+    const std::size_t len = offset(mv.t3) + 1;
+    if (closed <= best_gain_ && std::min(len, n_ - len) > kMaxTentativeReversal) continue;
+    const std::size_t mark = log_.size();
+    if (mv.swap) {
+      // t1 [t2..t5][t6..t3] t4 -> t1 [t6..t3][t2..t5] t4
+      MoveSegment(t1, t2, mv.t5, mv.t6, mv.t3, mv.t4, t2);
+    } else {
+      // t1 [t2..t6][t5..t3] t4 -> t1 [t6..t2][t3..t5] t4
+      Make2Opt(t1, t2, mv.t6, mv.t5);
+      Make2Opt(t2, mv.t5, mv.t3, mv.t4);
+    }
+    if (closed > best_gain_) {
+      best_gain_ = closed;
+      best_mark_ = log_.size();
+    }
+    added_.push_back({t2, mv.t3});
+    added_.push_back({mv.t4, mv.t5});
+    LkStep(2, t1, mv.t6, mv.value);
+    added_.pop_back();
+    added_.pop_back();
+    if (best_mark_ > mark) {
+      best_alternate_ = true;
+      return;
+    }
+    UndoTo(mark);
+  }
 }
 
 bool PathSearch::LinKernighan(std::size_t t1) {
@@ -320,12 +402,14 @@ bool PathSearch::LinKernighan(std::size_t t1) {
     const std::size_t mark = log_.size();
     best_gain_ = eps_;
     best_mark_ = mark;
+    best_alternate_ = false;
     added_.clear();
     LkStep(0, t1, t2, Cost(t1, t2));
     if (best_mark_ > mark) {
       UndoTo(best_mark_);  // drop the tentative steps past the best closing
       objective_delta_ -= best_gain_;
       ++counters_.improving_moves;
+      if (best_alternate_) ++counters_.alternate_moves;
       for (std::size_t i = mark; i < log_.size(); ++i) {
         for (std::size_t node : log_[i]) Push(node);
       }
@@ -361,31 +445,51 @@ absl::Status PathSearch::Optimize(bool lk, internal::InterruptPoller& poller, De
 
 absl::Status PathSearch::Kick(std::mt19937_64& rng, internal::InterruptPoller& poller,
                               Deadline& deadline) {
-  if (n_ < 6) return absl::OkStatus();  // x, A, B, y need distinct nodes
+  if (n_ < 5) return absl::OkStatus();  // x, A, B, C, y need distinct nodes
   ++counters_.kicks;
-  // A local double bridge: two adjacent tour segments A and B of 1..kKickSegment nodes
-  // each are swapped, x A B y -> x B A y (three edges change, and LK's sequential moves
-  // cannot undo it in one chain). Segments near in the tour are near in the plane, so
-  // the new edges are short. Random-walk kicks on the neighbour graph (linkern's) were
-  // tried and gave longer paths at equal time here: their segments are long on the array.
-  const std::size_t span = std::min<std::size_t>(2 * kKickSegment, n_ - 2);
+  // A local double bridge (Martin, Otto and Felten; Johnson and McGeoch's "A1 A2 A3 A4 ->
+  // A2 A1 A4 A3"): three adjacent tour segments A, B, C of 1..kKickSegment nodes each after
+  // a random x, x A B C y -> x C B A y. Four edges change and the exchange is
+  // non-sequential, so no LK chain (nor LkAlternate's 3-opt step) undoes it in one move;
+  // segments near in the tour are near in the plane, so the new edges are short. The
+  // don't-look queue restarts at its 8 endpoints only. The earlier kick, a swap of two
+  // adjacent segments (x A B y -> x B A y), is a sequential 3-opt move and gave longer
+  // paths at equal CPU (docs/benchmarks.md).
+  const std::size_t seg = std::min<std::size_t>(kKickSegment, (n_ - 2) / 3);
   const std::size_t p0 = rng() % n_;
-  const std::size_t c1 = 1 + rng() % (span / 2);
-  const std::size_t c2 = c1 + 1 + rng() % (span / 2);
-  const std::array<std::size_t, 3> u{tour_[p0], tour_[(p0 + c1) % n_], tour_[(p0 + c2) % n_]};
-  const std::size_t x = u[0], a1 = Succ(x), a2 = u[1], b1 = Succ(a2), b2 = u[2], y = Succ(b2);
+  const std::size_t la = 1 + rng() % seg, lb = 1 + rng() % seg, lc = 1 + rng() % seg;
+  const std::size_t x = tour_[p0], a1 = Succ(x), a2 = tour_[(p0 + la) % n_], b1 = Succ(a2),
+                    b2 = tour_[(p0 + la + lb) % n_], c1 = Succ(b2),
+                    c2 = tour_[(p0 + la + lb + lc) % n_], y = Succ(c2);
   if (y == x) return absl::OkStatus();
-  // No fixed edge may be cut; the dummy may sit inside A or B (its edges move with it).
-  if (Fixed(x, a1) || Fixed(a2, b1) || Fixed(b2, y)) return absl::OkStatus();
+  // On small tours the segments are short and few; every other kick there is the swap of
+  // two adjacent segments instead (x A B c1 -> x B A c1, a sequential 3-opt move), which
+  // kept the Held-Karp test's sets (m <= 12) optimal where double bridges alone did not.
+  const bool swap = n_ < kSmallTour && (rng() & 1) != 0;
+  // No fixed edge may be cut; the dummy may sit inside a segment (its edges move with it).
+  if (Fixed(x, a1) || Fixed(a2, b1) || Fixed(b2, c1) || (!swap && Fixed(c2, y))) {
+    return absl::OkStatus();
+  }
   const double delta =
-      Cost(x, b1) + Cost(b2, a1) + Cost(a2, y) - Cost(x, a1) - Cost(a2, b1) - Cost(b2, y);
+      swap ? Cost(x, b1) + Cost(b2, a1) + Cost(a2, c1) - Cost(x, a1) - Cost(a2, b1) - Cost(b2, c1)
+           : Cost(x, c1) + Cost(c2, b1) + Cost(b2, a1) + Cost(a2, y) - Cost(x, a1) - Cost(a2, b1) -
+                 Cost(b2, c1) - Cost(c2, y);
   if (!std::isfinite(delta)) return absl::OkStatus();
   log_.clear();
   in_kick_ = true;
   const double before = objective_delta_;
   objective_delta_ += delta;
-  MoveSegment(x, a1, a2, b1, b2, y, a1);
-  for (std::size_t node : {x, a1, a2, b1, b2, y}) Push(node);
+  if (swap) {
+    MoveSegment(x, a1, a2, b1, b2, c1, a1);
+    for (std::size_t node : {x, a1, a2, b1, b2, c1}) Push(node);
+  } else {
+    // x A B C y -> x C' B' A' y (the whole span reversed), then each segment turned back.
+    Make2Opt(x, a1, c2, y);
+    if (c1 != c2) Make2Opt(x, c2, c1, b2);
+    if (b1 != b2) Make2Opt(c2, b2, b1, a2);
+    if (a1 != a2) Make2Opt(b2, a2, a1, y);
+    for (std::size_t node : {x, a1, a2, b1, b2, c1, c2, y}) Push(node);
+  }
   absl::Status status = Optimize(true, poller, deadline);
   in_kick_ = false;
   if (!status.ok()) return status;

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // Local search for the EMHP heuristic (evasion/tour.h): Lin-Kernighan-style variable-depth
-// moves (chains of sequential 2-opt steps, with breadth at the first two levels), Or-opt
+// moves (chains of sequential 2-opt steps, with breadth at the first two levels, and Lin
+// and Kernighan's alternate first step, a 3-opt move evaluated before it is applied), Or-opt
 // segment insertion, k-nearest neighbour lists and don't-look bits (a work queue), and
-// chained-LK kicks: local double bridges (a swap of two short adjacent segments), each
+// chained-LK kicks: local double bridges (three short adjacent segments in reverse order), each
 // kept only if the local search after it shortens the path (Applegate, Cook and Rohe;
 // Johnson and McGeoch). One object per solve; not thread-safe.
 //
@@ -17,6 +18,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <random>
@@ -49,6 +51,7 @@ class Deadline {
 
 struct SearchCounters {
   std::size_t improving_moves = 0;  // committed LK chains and Or-opt moves
+  std::size_t alternate_moves = 0;  // of those, LK chains that began with LkAlternate
   std::size_t kicks = 0;            // kicks tried
   std::size_t kicks_accepted = 0;   // kicks that ended with a shorter path
 };
@@ -72,7 +75,7 @@ class PathSearch {
   // expires (returns OK; the path is valid), or the interrupt fires (its status).
   // `lk` = false uses 2-opt + Or-opt only (the fast first descent).
   absl::Status Optimize(bool lk, internal::InterruptPoller& poller, Deadline& deadline);
-  // One chained-LK step: a local double bridge, local search from its endpoints, undone
+  // One chained-LK step: a local double bridge, local search from its 8 endpoints, undone
   // unless the objective got shorter (also when the deadline expires inside it).
   absl::Status Kick(std::mt19937_64& rng, internal::InterruptPoller& poller, Deadline& deadline);
 
@@ -85,7 +88,14 @@ class PathSearch {
  private:
   std::size_t Succ(std::size_t a) const { return tour_[pos_[a] + 1 == n_ ? 0 : pos_[a] + 1]; }
   std::size_t Pred(std::size_t a) const { return tour_[pos_[a] == 0 ? n_ - 1 : pos_[a] - 1]; }
-  double Cost(std::size_t a, std::size_t b) const;
+  // Edge cost, inline: it is called in every inner loop of the search.
+  double Cost(std::size_t a, std::size_t b) const {
+    if (a == d_ || b == d_) return DummyCost(a == d_ ? b : a);
+    const double dx = pts_[a].x - pts_[b].x, dy = pts_[a].y - pts_[b].y;
+    return std::sqrt(dx * dx + dy * dy);
+  }
+  // Cost of the edge between the dummy and node o.
+  double DummyCost(std::size_t o) const;
   bool Fixed(std::size_t a, std::size_t b) const;
   void Push(std::size_t a);
 
@@ -110,6 +120,14 @@ class PathSearch {
   // One level of the chain: the edge (t1, t2) is to be removed, `gain` is the sum of the
   // removed minus the added edges so far (without the closing edge t2-t1).
   void LkStep(int level, std::size_t t1, std::size_t t2, double gain);
+  // Lin and Kernighan's alternate first step (the choice of t4 that does not close into a
+  // tour, as in linkern and LKH): removing (t3, t4) with t4 = next(t3) cuts t2..t3 off as
+  // a cycle, rejoined at once by (t4, t5) with t5 inside it and t6 either tour neighbour
+  // of t5. The pair is a sequential 3-opt move (the segments t2..t5 and t6..t3 swap, or
+  // both reverse in place) whose middle is no tour, so it is evaluated from the tour order
+  // (sequence queries on pos_) and applied only when it closes with a better gain or the
+  // next level can pass the gain criterion; the chain goes on from t6 (level 2).
+  void LkAlternate(std::size_t t1, std::size_t t2, double gain);
 
   const std::vector<Point>& pts_;
   const std::vector<uint32_t>& nbr_;
@@ -126,6 +144,7 @@ class PathSearch {
   std::vector<std::array<std::size_t, 2>> added_;
   double best_gain_ = 0.0;
   std::size_t best_mark_ = 0;
+  bool best_alternate_ = false;  // the best closing so far began with LkAlternate
   double objective_delta_ = 0.0;
   bool in_kick_ = false;
   SearchCounters counters_;
