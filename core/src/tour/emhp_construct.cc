@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numeric>
 #include <utility>
 #include <vector>
@@ -94,10 +95,12 @@ std::vector<uint32_t> NeighbourLists(const std::vector<Point>& pts, std::size_t 
   KdTree tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   std::vector<uint32_t> idx(k + 1);
   std::vector<double> d2(k + 1);
+  std::vector<std::pair<double, uint32_t>> cand;
+  cand.reserve(k + 1);
   for (std::size_t i = 0; i < m; ++i) {
     const double q[2] = {pts[i].x, pts[i].y};
     const std::size_t got = tree.knnSearch(q, k + 1, idx.data(), d2.data());
-    std::vector<std::pair<double, uint32_t>> cand;
+    cand.clear();
     for (std::size_t j = 0; j < got; ++j) {
       if (idx[j] != i) cand.emplace_back(d2[j], idx[j]);
     }
@@ -119,44 +122,48 @@ absl::StatusOr<std::vector<std::size_t>> GreedyPath(const std::vector<Point>& pt
                                                     std::size_t start, std::size_t end,
                                                     internal::InterruptPoller& poller) {
   const std::size_t m = pts.size();
-  struct Edge {
-    double len;
-    uint32_t a, b;
-  };
-  std::vector<Edge> edges;
-  edges.reserve(m * k);
+  // Every candidate edge once: (i, b) from i's list, unless i > b and b's list names i
+  // too. Sorted by a 64-bit key, the length as a float (its bits order like the value for
+  // lengths >= 0) over the edge's index, so ties are broken by index and the sort is a
+  // plain integer sort (three times faster than sorting records by (length, a, b)).
+  std::vector<std::array<uint32_t, 2>> ends;
+  ends.reserve(m * k / 2 + m);
+  std::vector<uint64_t> keys;
+  keys.reserve(m * k / 2 + m);
   for (std::size_t i = 0; i < m; ++i) {
     for (std::size_t j = 0; j < k; ++j) {
       const uint32_t b = nbr[i * k + j];
       if (b == i) continue;
-      const uint32_t lo = std::min<uint32_t>(i, b), hi = std::max<uint32_t>(i, b);
-      edges.push_back({Dist(pts[lo], pts[hi]), lo, hi});
+      if (b < i) {
+        const uint32_t* list = &nbr[b * k];
+        if (std::find(list, list + k, static_cast<uint32_t>(i)) != list + k) continue;
+      }
+      const float len = static_cast<float>(Dist(pts[i], pts[b]));
+      uint32_t bits = 0;
+      std::memcpy(&bits, &len, sizeof bits);
+      if (!(len >= 0.0f)) bits = 0x7f800000u;  // NaN (coordinates near overflow): last
+      keys.push_back(static_cast<uint64_t>(bits) << 32 | ends.size());
+      ends.push_back({static_cast<uint32_t>(i), b});
     }
   }
-  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
-    if (x.len != y.len) return x.len < y.len;
-    if (x.a != y.a) return x.a < y.a;
-    return x.b < y.b;
-  });
-  edges.erase(std::unique(edges.begin(), edges.end(),
-                          [](const Edge& x, const Edge& y) { return x.a == y.a && x.b == y.b; }),
-              edges.end());
-  EVASION_RETURN_IF_ERROR(poller.Tick(edges.size()));
+  std::sort(keys.begin(), keys.end());
+  EVASION_RETURN_IF_ERROR(poller.Tick(keys.size()));
 
   std::vector<std::array<std::size_t, 2>> adj(m, {kNone, kNone});
   std::vector<uint8_t> deg(m, 0);
   auto max_deg = [&](std::size_t i) { return (i == start || i == end) ? 1 : 2; };
   UnionFind uf(m);
-  for (const Edge& e : edges) {
-    if (deg[e.a] >= max_deg(e.a) || deg[e.b] >= max_deg(e.b)) continue;
-    const std::size_t ra = uf.Find(e.a), rb = uf.Find(e.b);
+  for (const uint64_t key : keys) {
+    const std::size_t ea = ends[key & 0xffffffffu][0], eb = ends[key & 0xffffffffu][1];
+    if (deg[ea] >= max_deg(ea) || deg[eb] >= max_deg(eb)) continue;
+    const std::size_t ra = uf.Find(ea), rb = uf.Find(eb);
     if (ra == rb) continue;
     if (end != kNone) {
       const std::size_t fs = uf.Find(start), fe = uf.Find(end);
       if ((ra == fs && rb == fe) || (ra == fe && rb == fs)) continue;
     }
-    adj[e.a][deg[e.a]++] = e.b;
-    adj[e.b][deg[e.b]++] = e.a;
+    adj[ea][deg[ea]++] = eb;
+    adj[eb][deg[eb]++] = ea;
     uf.parent[ra] = rb;
   }
 

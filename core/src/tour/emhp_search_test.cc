@@ -8,6 +8,7 @@
 #include "tour/emhp_search.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -127,6 +128,95 @@ TEST(PathSearch, AnExpiredDeadlineLeavesAValidPath) {
   ASSERT_TRUE(search.Optimize(true, poller, past).ok());
   ExpectPath(search.Path(), m, 7, 9);
   EXPECT_NEAR(search.TourCost(), PathLength(pts, *greedy) + search.objective_delta(), 1e-9);
+}
+
+// GreedyPath against a plain re-implementation: the candidate pairs (every pair for
+// k = m - 1, else the union of the k-nearest lists) sorted by length, an edge taken when both ends
+// have room (the start and a fixed end take one) and it closes no cycle and joins no start fragment
+// to the end fragment, then the fragments chained from the start by the nearest usable endpoint,
+// the end's fragment last. Seeded random sets, free and fixed ends; the orders must be equal (the
+// solver sorts float lengths with ties by index, which the reference's doubles match on
+// sets without near-equal lengths).
+std::vector<std::size_t> ReferenceGreedy(const std::vector<Point>& pts,
+                                         const std::vector<uint32_t>& nbr, std::size_t k,
+                                         std::size_t start, std::size_t end) {
+  const std::size_t m = pts.size();
+  std::vector<std::array<std::size_t, 2>> pairs;
+  for (std::size_t i = 0; i < m; ++i) {
+    for (std::size_t j = i + 1; j < m; ++j) {
+      const bool listed = std::count(&nbr[i * k], &nbr[i * k] + k, j) > 0 ||
+                          std::count(&nbr[j * k], &nbr[j * k] + k, i) > 0;
+      if (listed) pairs.push_back({i, j});
+    }
+  }
+  std::stable_sort(pairs.begin(), pairs.end(), [&](const auto& a, const auto& b) {
+    return Dist(pts[a[0]], pts[a[1]]) < Dist(pts[b[0]], pts[b[1]]);
+  });
+  std::vector<std::size_t> comp(m);
+  for (std::size_t i = 0; i < m; ++i) comp[i] = i;
+  auto relabel = [&](std::size_t from, std::size_t to) {
+    for (std::size_t& c : comp) c = c == from ? to : c;
+  };
+  std::vector<std::vector<std::size_t>> adj(m);
+  auto room = [&](std::size_t v) { return adj[v].size() < ((v == start || v == end) ? 1u : 2u); };
+  for (const auto& [a, b] : pairs) {
+    if (!room(a) || !room(b) || comp[a] == comp[b]) continue;
+    if (end != kNone && ((comp[a] == comp[start] && comp[b] == comp[end]) ||
+                         (comp[a] == comp[end] && comp[b] == comp[start]))) {
+      continue;
+    }
+    adj[a].push_back(b);
+    adj[b].push_back(a);
+    relabel(comp[a], comp[b]);
+  }
+  std::vector<std::size_t> path;
+  std::vector<uint8_t> used(m, 0);  // by component label
+  auto walk = [&](std::size_t q) {
+    std::size_t prev = kNone, cur = q;
+    while (cur != kNone) {
+      path.push_back(cur);
+      std::size_t next = kNone;
+      for (std::size_t w : adj[cur]) next = w != prev ? w : next;
+      prev = cur;
+      cur = next;
+    }
+    used[comp[q]] = 1;
+  };
+  walk(start);
+  while (path.size() < m) {
+    std::size_t best = kNone;
+    std::size_t left = 0;
+    for (std::size_t v = 0; v < m; ++v) left += !used[comp[v]] && comp[v] == v;
+    for (std::size_t v = 0; v < m; ++v) {
+      if (used[comp[v]] || adj[v].size() >= 2 || (v == end && adj[v].size() == 1)) continue;
+      if (end != kNone && comp[v] == comp[end] && left > 1) continue;
+      if (best == kNone || Dist(pts[path.back()], pts[v]) < Dist(pts[path.back()], pts[best])) {
+        best = v;
+      }
+    }
+    walk(best);
+  }
+  return path;
+}
+
+TEST(GreedyPath, EqualsAReferenceGreedyOnTheCandidateEdges) {
+  std::mt19937_64 rng(2026);
+  Interrupt none;
+  internal::InterruptPoller poller(none);
+  for (int trial = 0; trial < 60; ++trial) {
+    const std::size_t m = 6 + rng() % 60;
+    std::vector<Point> pts(m);
+    for (Point& p : pts) p = {Uniform(rng, 0, 1), Uniform(rng, 0, 1)};
+    const std::size_t start = rng() % m;
+    std::size_t end = trial % 2 == 0 ? kNone : rng() % m;
+    if (end == start) end = (end + 1) % m;
+    const std::size_t k = trial % 3 == 0 ? m - 1 : 2 + trial % 4;
+    const std::vector<uint32_t> nbr = NeighbourLists(pts, k);
+    absl::StatusOr<std::vector<std::size_t>> got = GreedyPath(pts, nbr, k, start, end, poller);
+    ASSERT_TRUE(got.ok()) << got.status();
+    EXPECT_EQ(*got, ReferenceGreedy(pts, nbr, k, start, end))
+        << "trial " << trial << " m=" << m << " k=" << k;
+  }
 }
 
 // HilbertOrder on a shuffled 2^j x 2^j grid: a permutation whose consecutive points are
