@@ -170,8 +170,8 @@ absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points, const Emh
       tour_internal::GreedyPath(pts, nbr, k, start, end, poller);
   if (!initial.ok()) return initial.status();
 
-  tour_internal::PathSearch search(pts, nbr, k, start, end,
-                                   options.end ? 0.0 : options.end_weight_y);
+  tour_internal::PathSearch<tour_internal::ArrayTour> search(
+      pts, nbr, k, start, end, options.end ? 0.0 : options.end_weight_y);
   search.Load(*initial);
   // A cheap 2-opt + Or-opt descent first, then Lin-Kernighan from every node.
   search.QueueAll();

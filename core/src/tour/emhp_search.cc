@@ -34,8 +34,9 @@ constexpr std::size_t kAlternateNeighbours = 5;
 
 }  // namespace
 
-PathSearch::PathSearch(const std::vector<Point>& pts, const std::vector<uint32_t>& nbr,
-                       std::size_t k, std::size_t start, std::size_t end, double end_weight_y)
+template <class Tour>
+PathSearch<Tour>::PathSearch(const std::vector<Point>& pts, const std::vector<uint32_t>& nbr,
+                             std::size_t k, std::size_t start, std::size_t end, double end_weight_y)
     : pts_(pts),
       nbr_(nbr),
       k_(k),
@@ -60,105 +61,98 @@ PathSearch::PathSearch(const std::vector<Point>& pts, const std::vector<uint32_t
   }
 }
 
-void PathSearch::Load(const std::vector<std::size_t>& path) {
-  tour_.assign(path.begin(), path.end());
-  tour_.push_back(d_);
-  pos_.assign(n_, 0);
-  for (std::size_t i = 0; i < n_; ++i) pos_[tour_[i]] = i;
+template <class Tour>
+void PathSearch<Tour>::Load(const std::vector<std::size_t>& path) {
+  std::vector<std::size_t> order(path.begin(), path.end());
+  order.push_back(d_);
+  tour_.Load(order);
   log_.clear();
   objective_delta_ = 0.0;
 }
 
-std::vector<std::size_t> PathSearch::Path() const {
+template <class Tour>
+std::vector<std::size_t> PathSearch<Tour>::Path() const {
   // The dummy's neighbours are the start and the end; walk away from the dummy.
   std::vector<std::size_t> out;
   out.reserve(m_);
-  const std::size_t p = pos_[d_];
-  const bool forward = tour_[(p + 1) % n_] == start_;
-  for (std::size_t i = 1; i <= m_; ++i) {
-    out.push_back(tour_[forward ? (p + i) % n_ : (p + n_ - i) % n_]);
+  const bool forward = Succ(d_) == start_;
+  for (std::size_t v = forward ? Succ(d_) : Pred(d_); v != d_; v = forward ? Succ(v) : Pred(v)) {
+    out.push_back(v);
   }
   return out;
 }
 
-double PathSearch::DummyCost(std::size_t o) const {
+template <class Tour>
+double PathSearch<Tour>::DummyCost(std::size_t o) const {
   if (o == start_ || o == end_) return 0.0;
   return end_ == kNone ? end_cost_[o] : kInf;
 }
 
-bool PathSearch::Fixed(std::size_t a, std::size_t b) const {
+template <class Tour>
+bool PathSearch<Tour>::Fixed(std::size_t a, std::size_t b) const {
   if (a != d_ && b != d_) return false;
   const std::size_t o = a == d_ ? b : a;
   return o == start_ || o == end_;
 }
 
-double PathSearch::TourCost() const {
+template <class Tour>
+double PathSearch<Tour>::TourCost() const {
   double total = 0.0;
-  for (std::size_t i = 0; i < n_; ++i) total += Cost(tour_[i], tour_[(i + 1) % n_]);
+  std::size_t v = d_;
+  do {
+    total += Cost(v, Succ(v));
+    v = Succ(v);
+  } while (v != d_);
   return total;
 }
 
-void PathSearch::Push(std::size_t a) {
+template <class Tour>
+void PathSearch<Tour>::Push(std::size_t a) {
   if (!queued_[a]) {
     queued_[a] = 1;
     queue_.push_back(a);
   }
 }
 
-void PathSearch::QueueAll() {
-  for (std::size_t i = 0; i < n_; ++i) Push(tour_[i]);
+template <class Tour>
+void PathSearch<Tour>::QueueAll() {
+  for (const std::size_t v : tour_.Order(tour_.Next(d_))) Push(v);
 }
 
-void PathSearch::Reverse(std::size_t from, std::size_t to) {
-  std::size_t i = pos_[from], j = pos_[to];
-  std::size_t len = (j + n_ - i) % n_ + 1;
-  if (2 * len > n_) {
-    const std::size_t ni = (j + 1) % n_, nj = (i + n_ - 1) % n_;
-    i = ni;
-    j = nj;
-    len = n_ - len;
-  }
-  for (std::size_t s = 0; s < len / 2; ++s) {
-    std::swap(tour_[i], tour_[j]);
-    pos_[tour_[i]] = i;
-    pos_[tour_[j]] = j;
-    i = i + 1 == n_ ? 0 : i + 1;
-    j = j == 0 ? n_ - 1 : j - 1;
-  }
-}
-
-std::size_t PathSearch::ReversalLength(std::size_t a, std::size_t b, std::size_t c,
-                                       std::size_t d) const {
+template <class Tour>
+std::size_t PathSearch<Tour>::ReversalLength(std::size_t a, std::size_t b, std::size_t c,
+                                             std::size_t d) const {
   const bool forward = Succ(a) == b;
-  const std::size_t from = forward ? b : a, to = forward ? c : d;
-  const std::size_t len = (pos_[to] + n_ - pos_[from]) % n_ + 1;
-  return std::min(len, n_ - len);
+  return FlipCost(forward ? b : a, forward ? c : d);
 }
 
-void PathSearch::Make2Opt(std::size_t a, std::size_t b, std::size_t c, std::size_t d) {
+template <class Tour>
+void PathSearch<Tour>::Make2Opt(std::size_t a, std::size_t b, std::size_t c, std::size_t d) {
   if (Succ(a) == b) {
-    Reverse(b, c);
+    tour_.Reverse(b, c);
   } else {
-    Reverse(a, d);
+    tour_.Reverse(a, d);
   }
   log_.push_back({a, b, c, d});
 }
 
-void PathSearch::UndoTo(std::size_t mark) {
+template <class Tour>
+void PathSearch<Tour>::UndoTo(std::size_t mark) {
   while (log_.size() > mark) {
     const std::array<std::size_t, 4> e = log_.back();
     log_.pop_back();
     // (a,c),(b,d) -> (a,b),(c,d): c = succ(a) and d = succ(b), or both pred.
     if (Succ(e[0]) == e[2]) {
-      Reverse(e[2], e[1]);
+      tour_.Reverse(e[2], e[1]);
     } else {
-      Reverse(e[0], e[3]);
+      tour_.Reverse(e[0], e[3]);
     }
   }
 }
 
-void PathSearch::MoveSegment(std::size_t pa, std::size_t a, std::size_t b, std::size_t nb,
-                             std::size_t c, std::size_t d, std::size_t e) {
+template <class Tour>
+void PathSearch<Tour>::MoveSegment(std::size_t pa, std::size_t a, std::size_t b, std::size_t nb,
+                                   std::size_t c, std::size_t d, std::size_t e) {
   const bool same = (Succ(pa) == a) == (Succ(c) == d);
   std::size_t x, y;  // segment ends next to c and d afterwards
   if (same) {
@@ -175,7 +169,8 @@ void PathSearch::MoveSegment(std::size_t pa, std::size_t a, std::size_t b, std::
   if (x != e) Make2Opt(c, x, y, d);
 }
 
-bool PathSearch::TwoOpt(std::size_t t1) {
+template <class Tour>
+bool PathSearch<Tour>::TwoOpt(std::size_t t1) {
   for (int dir = 0; dir < 2; ++dir) {
     const std::size_t t2 = dir == 0 ? Succ(t1) : Pred(t1);
     if (t2 == d_ || Fixed(t1, t2)) continue;
@@ -199,7 +194,8 @@ bool PathSearch::TwoOpt(std::size_t t1) {
   return false;
 }
 
-bool PathSearch::OrOpt(std::size_t t1) {
+template <class Tour>
+bool PathSearch<Tour>::OrOpt(std::size_t t1) {
   if (t1 == d_ || n_ < 8) return false;
   for (std::size_t len = 1; len <= 3; ++len) {
     for (int dir = 0; dir < 2; ++dir) {
@@ -250,7 +246,8 @@ bool PathSearch::OrOpt(std::size_t t1) {
   return false;
 }
 
-void PathSearch::LkStep(int level, std::size_t t1, std::size_t t2, double gain) {
+template <class Tour>
+void PathSearch<Tour>::LkStep(int level, std::size_t t1, std::size_t t2, double gain) {
   if (t2 == d_) return;  // the dummy has no neighbour list
   struct Candidate {
     double value;
@@ -312,15 +309,15 @@ void PathSearch::LkStep(int level, std::size_t t1, std::size_t t2, double gain) 
   if (level == 0) LkAlternate(t1, t2, gain);
 }
 
-void PathSearch::LkAlternate(std::size_t t1, std::size_t t2, double gain) {
+template <class Tour>
+void PathSearch<Tour>::LkAlternate(std::size_t t1, std::size_t t2, double gain) {
   if (t2 == d_) return;
   const bool forward = Succ(t1) == t2;
   auto next = [&](std::size_t v) { return forward ? Succ(v) : Pred(v); };
   auto prev = [&](std::size_t v) { return forward ? Pred(v) : Succ(v); };
-  // Tour steps from t2 to v in the direction t1 -> t2 (the sequence query on pos_).
-  auto offset = [&](std::size_t v) {
-    const std::size_t a = pos_[t2], b = pos_[v];
-    return forward ? (b + n_ - a) % n_ : (a + n_ - b) % n_;
+  // True when v is on the segment t2 ... t3 in the direction t1 -> t2 (a sequence query).
+  auto inside = [&](std::size_t v, std::size_t t3) {
+    return forward ? tour_.Between(t2, v, t3) : tour_.Between(t3, v, t2);
   };
   struct Move {
     double value;  // gain so far, without the closing edge t6-t1
@@ -338,12 +335,11 @@ void PathSearch::LkAlternate(std::size_t t1, std::size_t t2, double gain) {
     const std::size_t t4 = next(t3);  // the side that would not close into a tour
     if (t4 == t1 || t4 == d_ || Fixed(t3, t4)) continue;
     const double g2 = g1 + Cost(t3, t4);
-    const std::size_t span = offset(t3);  // the segment t2..t3 has span + 1 nodes
     for (std::size_t i = 0; i < std::min(k_, kAlternateNeighbours); ++i) {
       const std::size_t t5 = nbr_[t4 * k_ + i];
       const double g3 = g2 - nbr_cost_[t4 * k_ + i];
       if (g3 <= best_gain_) break;
-      if (t5 == t3 || offset(t5) > span) continue;  // t5 must rejoin the segment t2..t3
+      if (t5 == t3 || !inside(t5, t3)) continue;  // t5 must rejoin the segment t2..t3
       for (const bool swap : {true, false}) {
         if (!swap && t5 == t2) continue;
         const std::size_t t6 = swap ? next(t5) : prev(t5);
@@ -367,8 +363,10 @@ void PathSearch::LkAlternate(std::size_t t1, std::size_t t2, double gain) {
     const Move& mv = best[c];
     const double closed = mv.value - Cost(mv.t6, t1);
     // The reversals stay inside the segment t2..t3 (or its complement).
-    const std::size_t len = offset(mv.t3) + 1;
-    if (closed <= best_gain_ && std::min(len, n_ - len) > kMaxTentativeReversal) continue;
+    if (closed <= best_gain_ &&
+        (forward ? FlipCost(t2, mv.t3) : FlipCost(mv.t3, t2)) > kMaxTentativeReversal) {
+      continue;
+    }
     const std::size_t mark = log_.size();
     if (mv.swap) {
       // t1 [t2..t5][t6..t3] t4 -> t1 [t6..t3][t2..t5] t4
@@ -395,7 +393,8 @@ void PathSearch::LkAlternate(std::size_t t1, std::size_t t2, double gain) {
   }
 }
 
-bool PathSearch::LinKernighan(std::size_t t1) {
+template <class Tour>
+bool PathSearch<Tour>::LinKernighan(std::size_t t1) {
   for (int dir = 0; dir < 2; ++dir) {
     const std::size_t t2 = dir == 0 ? Succ(t1) : Pred(t1);
     if (Fixed(t1, t2)) continue;
@@ -420,7 +419,9 @@ bool PathSearch::LinKernighan(std::size_t t1) {
   return false;
 }
 
-absl::Status PathSearch::Optimize(bool lk, internal::InterruptPoller& poller, Deadline& deadline) {
+template <class Tour>
+absl::Status PathSearch<Tour>::Optimize(bool lk, internal::InterruptPoller& poller,
+                                        Deadline& deadline) {
   while (head_ < queue_.size()) {
     EVASION_RETURN_IF_ERROR(poller.Tick());
     if (deadline.Expired()) return absl::OkStatus();
@@ -443,8 +444,9 @@ absl::Status PathSearch::Optimize(bool lk, internal::InterruptPoller& poller, De
   return absl::OkStatus();
 }
 
-absl::Status PathSearch::Kick(std::mt19937_64& rng, internal::InterruptPoller& poller,
-                              Deadline& deadline) {
+template <class Tour>
+absl::Status PathSearch<Tour>::Kick(std::mt19937_64& rng, internal::InterruptPoller& poller,
+                                    Deadline& deadline) {
   if (n_ < 5) return absl::OkStatus();  // x, A, B, C, y need distinct nodes
   ++counters_.kicks;
   // A local double bridge (Martin, Otto and Felten; Johnson and McGeoch's "A1 A2 A3 A4 ->
@@ -456,11 +458,14 @@ absl::Status PathSearch::Kick(std::mt19937_64& rng, internal::InterruptPoller& p
   // adjacent segments (x A B y -> x B A y), is a sequential 3-opt move and gave longer
   // paths at equal CPU (docs/benchmarks.md).
   const std::size_t seg = std::min<std::size_t>(kKickSegment, (n_ - 2) / 3);
-  const std::size_t p0 = rng() % n_;
+  const std::size_t x = rng() % n_;
   const std::size_t la = 1 + rng() % seg, lb = 1 + rng() % seg, lc = 1 + rng() % seg;
-  const std::size_t x = tour_[p0], a1 = Succ(x), a2 = tour_[(p0 + la) % n_], b1 = Succ(a2),
-                    b2 = tour_[(p0 + la + lb) % n_], c1 = Succ(b2),
-                    c2 = tour_[(p0 + la + lb + lc) % n_], y = Succ(c2);
+  auto walk = [&](std::size_t v, std::size_t steps) {
+    for (std::size_t s = 0; s < steps; ++s) v = Succ(v);
+    return v;
+  };
+  const std::size_t a1 = Succ(x), a2 = walk(x, la), b1 = Succ(a2), b2 = walk(a2, lb), c1 = Succ(b2),
+                    c2 = walk(b2, lc), y = Succ(c2);
   if (y == x) return absl::OkStatus();
   // On small tours the segments are short and few; every other kick there is the swap of
   // two adjacent segments instead (x A B c1 -> x B A c1, a sequential 3-opt move), which
@@ -504,5 +509,7 @@ absl::Status PathSearch::Kick(std::mt19937_64& rng, internal::InterruptPoller& p
   log_.clear();
   return absl::OkStatus();
 }
+
+template class PathSearch<ArrayTour>;
 
 }  // namespace evasion::tour_internal

@@ -11,11 +11,14 @@
 // the start and to a fixed end are "fixed" (never removed) and cost 0; for a free end the
 // edge D-i costs end_weight_y * y_i (shifted to be >= 0), so the tour cost is the path
 // objective plus a constant, and every 2-opt move keeps a Hamiltonian path with its ends.
-// The tour is an array with its inverse; a reversal flips the shorter side, so a move costs
-// O(min(len, n - len)). Every move is logged as 2-opt steps and can be undone exactly.
+// The tour is a template parameter: ArrayTour (array_tour.h; a reversal flips the shorter
+// side, O(min(len, n - len))) or TwoLevelTour (two_level_tour.h; O(sqrt n) flips), chosen
+// by the point count (emhp.cc). Every move is logged as 2-opt steps and can be undone
+// exactly.
 #ifndef EVASION_TOUR_EMHP_SEARCH_H_
 #define EVASION_TOUR_EMHP_SEARCH_H_
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -27,6 +30,7 @@
 #include "absl/status/status.h"
 #include "evasion/model.h"
 #include "internal/solvers.h"
+#include "tour/array_tour.h"
 
 namespace evasion::tour_internal {
 
@@ -56,6 +60,10 @@ struct SearchCounters {
   std::size_t kicks_accepted = 0;   // kicks that ended with a shorter path
 };
 
+// `Tour` is ArrayTour (array_tour.h) or TwoLevelTour (two_level_tour.h): Next, Prev,
+// Between, Reverse and Order; with Length (O(1) on the array) the tentative steps that
+// would move many nodes are skipped.
+template <class Tour>
 class PathSearch {
  public:
   // `nbr` is the flat m*k neighbour list of NeighbourLists. `end` is kNone for a free end.
@@ -86,8 +94,18 @@ class PathSearch {
   double TourCost() const;
 
  private:
-  std::size_t Succ(std::size_t a) const { return tour_[pos_[a] + 1 == n_ ? 0 : pos_[a] + 1]; }
-  std::size_t Pred(std::size_t a) const { return tour_[pos_[a] == 0 ? n_ - 1 : pos_[a] - 1]; }
+  std::size_t Succ(std::size_t a) const { return tour_.Next(a); }
+  std::size_t Pred(std::size_t a) const { return tour_.Prev(a); }
+  // Nodes a reversal of the forward path from..to moves (the shorter side), where the tour
+  // can say it in O(1) (ArrayTour); 0 where every flip is cheap.
+  std::size_t FlipCost(std::size_t from, std::size_t to) const {
+    if constexpr (requires { tour_.Length(from, to); }) {
+      const std::size_t len = tour_.Length(from, to);
+      return std::min(len, n_ - len);
+    } else {
+      return 0;
+    }
+  }
   // Edge cost, inline: it is called in every inner loop of the search.
   double Cost(std::size_t a, std::size_t b) const {
     if (a == d_ || b == d_) return DummyCost(a == d_ ? b : a);
@@ -99,8 +117,6 @@ class PathSearch {
   bool Fixed(std::size_t a, std::size_t b) const;
   void Push(std::size_t a);
 
-  // Reverses the forward path from..to, or its complement when that is shorter.
-  void Reverse(std::size_t from, std::size_t to);
   // Nodes Make2Opt(a, b, c, d) would move.
   std::size_t ReversalLength(std::size_t a, std::size_t b, std::size_t c, std::size_t d) const;
   // Removes (a,b),(c,d), adds (a,c),(b,d) and logs the step. REQUIRES: b = succ(a) and
@@ -125,7 +141,7 @@ class PathSearch {
   // a cycle, rejoined at once by (t4, t5) with t5 inside it and t6 either tour neighbour
   // of t5. The pair is a sequential 3-opt move (the segments t2..t5 and t6..t3 swap, or
   // both reverse in place) whose middle is no tour, so it is evaluated from the tour order
-  // (sequence queries on pos_) and applied only when it closes with a better gain or the
+  // (Between queries) and applied only when it closes with a better gain or the
   // next level can pass the gain criterion; the chain goes on from t6 (level 2).
   void LkAlternate(std::size_t t1, std::size_t t2, double gain);
 
@@ -135,7 +151,7 @@ class PathSearch {
   std::vector<double> end_cost_;
   std::vector<double> nbr_cost_;  // Dist(i, nbr_[i * k + j])
   double eps_ = 0.0;
-  std::vector<std::size_t> tour_, pos_;
+  Tour tour_;
   std::vector<std::size_t> queue_;
   std::size_t head_ = 0;
   std::vector<uint8_t> queued_;

@@ -74,7 +74,7 @@ TEST(PathSearch, BookkeepingMatchesRecomputationAndEndsStayFixed) {
     ASSERT_TRUE(greedy.ok()) << greedy.status();
     const double start_objective = Objective(pts, *greedy, end == kNone, w);
 
-    PathSearch search(pts, nbr, k, start, end, w);
+    PathSearch<ArrayTour> search(pts, nbr, k, start, end, w);
     search.Load(*greedy);
     const double c0 = search.TourCost();
     auto check = [&](const char* phase) {
@@ -121,7 +121,7 @@ TEST(PathSearch, AnExpiredDeadlineLeavesAValidPath) {
   internal::InterruptPoller poller(none);
   absl::StatusOr<std::vector<std::size_t>> greedy = GreedyPath(pts, nbr, 8, 7, 9, poller);
   ASSERT_TRUE(greedy.ok());
-  PathSearch search(pts, nbr, 8, 7, 9, 0.0);
+  PathSearch<ArrayTour> search(pts, nbr, 8, 7, 9, 0.0);
   search.Load(*greedy);
   Deadline past(std::chrono::steady_clock::now() - std::chrono::seconds(1));
   search.QueueAll();
