@@ -54,6 +54,7 @@ PathSearch<Tour>::PathSearch(const std::vector<Point>& pts, const std::vector<ui
   const double extent = std::max({box.xmax - box.xmin, box.ymax - box.ymin, 1e-300});
   eps_ = 1e-12 * extent;
   queued_.assign(n_, 0);
+  stamp_.assign(n_, 0);
   nbr_cost_.resize(m_ * k_);
   for (std::size_t i = 0; i < m_; ++i) {
     for (std::size_t j = 0; j < k_; ++j)
@@ -267,11 +268,7 @@ void PathSearch<Tour>::LkStep(int level, std::size_t t1, std::size_t t2, double 
     // The 2-opt step that removes (t3, t4) and adds (t2, t3), closing with (t4, t1).
     const std::size_t t4 = forward ? Pred(t3) : Succ(t3);
     if (Fixed(t3, t4)) continue;
-    bool added = false;
-    for (const auto& e : added_) {
-      if ((e[0] == t3 && e[1] == t4) || (e[0] == t4 && e[1] == t3)) added = true;
-    }
-    if (added) continue;
+    if (Added(t3, t4)) continue;
     const double value = Cost(t3, t4) - nbr_cost_[t2 * k_ + j];
     // Lookahead: keep the step only if it closes with a better gain, or if the next level
     // can pass the gain criterion at all (its best candidate is t4's nearest neighbour).
@@ -299,7 +296,7 @@ void PathSearch<Tour>::LkStep(int level, std::size_t t1, std::size_t t2, double 
       best_mark_ = log_.size();
     }
     if (level + 1 < kMaxDepth) {
-      added_.push_back({t2, t3});
+      AddEdge(t2, t3);
       LkStep(level + 1, t1, t4, g2);
       added_.pop_back();
     }
@@ -380,8 +377,8 @@ void PathSearch<Tour>::LkAlternate(std::size_t t1, std::size_t t2, double gain) 
       best_gain_ = closed;
       best_mark_ = log_.size();
     }
-    added_.push_back({t2, mv.t3});
-    added_.push_back({mv.t4, mv.t5});
+    AddEdge(t2, mv.t3);
+    AddEdge(mv.t4, mv.t5);
     LkStep(2, t1, mv.t6, mv.value);
     added_.pop_back();
     added_.pop_back();
@@ -403,6 +400,10 @@ bool PathSearch<Tour>::LinKernighan(std::size_t t1) {
     best_mark_ = mark;
     best_alternate_ = false;
     added_.clear();
+    if (++chain_ == 0) {  // the stamps wrapped around: clear them
+      std::fill(stamp_.begin(), stamp_.end(), 0);
+      chain_ = 1;
+    }
     LkStep(0, t1, t2, Cost(t1, t2));
     if (best_mark_ > mark) {
       UndoTo(best_mark_);  // drop the tentative steps past the best closing

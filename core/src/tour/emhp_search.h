@@ -133,6 +133,18 @@ class PathSearch {
   bool OrOpt(std::size_t t1);
   // Variable-depth chain from t1 (both tour directions); commits the best prefix.
   bool LinKernighan(std::size_t t1);
+  void AddEdge(std::size_t a, std::size_t b) {
+    added_.push_back({a, b});
+    stamp_[a] = stamp_[b] = chain_;
+  }
+  // True when (a, b) was added earlier in the current chain (it may not be removed again).
+  bool Added(std::size_t a, std::size_t b) const {
+    if (stamp_[a] != chain_ || stamp_[b] != chain_) return false;
+    for (const auto& e : added_) {
+      if ((e[0] == a && e[1] == b) || (e[0] == b && e[1] == a)) return true;
+    }
+    return false;
+  }
   // One level of the chain: the edge (t1, t2) is to be removed, `gain` is the sum of the
   // removed minus the added edges so far (without the closing edge t2-t1).
   void LkStep(int level, std::size_t t1, std::size_t t2, double gain);
@@ -158,6 +170,10 @@ class PathSearch {
   std::vector<std::array<std::size_t, 4>> log_;
   // LK chain state.
   std::vector<std::array<std::size_t, 2>> added_;
+  // stamp_[v] == chain_: v is an end of an edge added in this chain (or was, before a
+  // backtrack), so only then is added_ scanned.
+  std::vector<uint32_t> stamp_;
+  uint32_t chain_ = 0;
   double best_gain_ = 0.0;
   std::size_t best_mark_ = 0;
   bool best_alternate_ = false;  // the best closing so far began with LkAlternate
