@@ -91,6 +91,32 @@ EmhpPath TinyEmhp(absl::Span<const Point> points, const EmhpOptions& options) {
   return FinishEmhp(points, std::move(best), options, true);
 }
 
+namespace {
+
+// The local search on the greedy start, then `kicks` chained-LK kicks (until the deadline).
+template <class Tour>
+absl::StatusOr<std::vector<std::size_t>> Search(
+    const std::vector<Point>& pts, const std::vector<uint32_t>& nbr, std::size_t k,
+    std::size_t start, std::size_t end, double end_weight_y,
+    const std::vector<std::size_t>& initial, std::size_t kicks, uint64_t seed,
+    internal::InterruptPoller& poller, Deadline& deadline, SearchCounters& counters) {
+  PathSearch<Tour> search(pts, nbr, k, start, end, end_weight_y);
+  search.Load(initial);
+  // A cheap 2-opt + Or-opt descent first, then Lin-Kernighan from every node.
+  search.QueueAll();
+  EVASION_RETURN_IF_ERROR(search.Optimize(false, poller, deadline));
+  search.QueueAll();
+  EVASION_RETURN_IF_ERROR(search.Optimize(true, poller, deadline));
+  std::mt19937_64 rng(seed);
+  for (std::size_t i = 0; i < kicks && !deadline.Expired(); ++i) {
+    EVASION_RETURN_IF_ERROR(search.Kick(rng, poller, deadline));
+  }
+  counters = search.counters();
+  return search.Path();
+}
+
+}  // namespace
+
 }  // namespace tour_internal
 
 using tour_internal::Dist;
@@ -170,27 +196,20 @@ absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points, const Emh
       tour_internal::GreedyPath(pts, nbr, k, start, end, poller);
   if (!initial.ok()) return initial.status();
 
-  tour_internal::PathSearch<tour_internal::ArrayTour> search(
-      pts, nbr, k, start, end, options.end ? 0.0 : options.end_weight_y);
-  search.Load(*initial);
-  // A cheap 2-opt + Or-opt descent first, then Lin-Kernighan from every node.
-  search.QueueAll();
-  EVASION_RETURN_IF_ERROR(search.Optimize(false, poller, deadline));
-  search.QueueAll();
-  EVASION_RETURN_IF_ERROR(search.Optimize(true, poller, deadline));
-
   const std::size_t kicks =
       timed ? std::numeric_limits<std::size_t>::max() : static_cast<std::size_t>(planned);
-  std::mt19937_64 rng(options.seed);
-  for (std::size_t i = 0; i < kicks && !deadline.Expired(); ++i) {
-    EVASION_RETURN_IF_ERROR(search.Kick(rng, poller, deadline));
-  }
-  std::vector<std::size_t> order = search.Path();
+  tour_internal::SearchCounters counters;
+  absl::StatusOr<std::vector<std::size_t>> searched =
+      tour_internal::Search<tour_internal::ArrayTour>(
+          pts, nbr, k, start, end, options.end ? 0.0 : options.end_weight_y, *initial, kicks,
+          options.seed, poller, deadline, counters);
+  if (!searched.ok()) return searched.status();
+  std::vector<std::size_t> order = *std::move(searched);
   for (std::size_t& v : order) v = perm[v];
   EmhpPath path = tour_internal::FinishEmhp(points, std::move(order), options, false);
   path.construction_length = PathLength(pts, *initial);
-  path.improving_moves = search.counters().improving_moves;
-  path.kicks = search.counters().kicks;
+  path.improving_moves = counters.improving_moves;
+  path.kicks = counters.kicks;
   return path;
 }
 
