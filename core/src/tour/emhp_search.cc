@@ -16,7 +16,13 @@ namespace {
 // representation every alternative costs a reversal and its undo.
 constexpr int kMaxDepth = 50;
 constexpr int kBreadth[] = {3, 2};
-int Breadth(int level) { return level < 2 ? kBreadth[level] : 1; }
+// The first pass (Lin-Kernighan from every node, before any kick) takes only the best
+// candidate at every level: at 10^5 points its paths are 0.4 % longer, but the first kick
+// comes after 0.31 s instead of 0.40 s and the paths after 10 s are as short
+// (docs/benchmarks.md).
+int Breadth(int level, bool first_pass) {
+  return level < 2 && !first_pass ? kBreadth[level] : 1;
+}
 // A tentative (not yet improving) step that would move more nodes than this is skipped:
 // on the array representation such steps dominate the time at large m, and the kicks
 // find most of the improvements they lead to.
@@ -279,7 +285,7 @@ void PathSearch<Tour>::LkStep(int level, std::size_t t1, std::size_t t2, double 
     if (!closes && !extends) continue;
     cand[count++] = {value, t3, t4};
   }
-  const std::size_t breadth = std::min<std::size_t>(count, Breadth(level));
+  const std::size_t breadth = std::min<std::size_t>(count, Breadth(level, !in_kick_));
   std::partial_sort(cand.begin(), cand.begin() + breadth, cand.begin() + count,
                     [](const Candidate& x, const Candidate& y) { return x.value > y.value; });
   for (std::size_t c = 0; c < breadth; ++c) {
