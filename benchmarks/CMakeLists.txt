@@ -4,6 +4,8 @@ find_package(benchmark REQUIRED)
 add_executable(evasion-core-bench core_bench.cc)
 target_link_libraries(evasion-core-bench PRIVATE evasion_core benchmark::benchmark
   evasion_warnings)
+# BM_TourReverse* measure the core's internal tours (core/src/tour/two_level_tour.h).
+target_include_directories(evasion-core-bench PRIVATE ${CMAKE_SOURCE_DIR}/core/src)
 
 # The request boundary's JSON reader against protobuf's parser.
 add_executable(evasion-json-bench json_bench.cc)

@@ -17,6 +17,7 @@
 #include "evasion/tour.h"
 #include "ratio_reporter.h"
 #include "scenarios.h"
+#include "tour/two_level_tour.h"
 
 namespace evasion::bench {
 namespace {
@@ -250,6 +251,90 @@ BENCHMARK(BM_PlanHeuristic)
     ->ArgsProduct({{9, 10, 11, 12, 100, 1000}, {1}})
     ->ArgsProduct({{9, 10, 11, 12}, {2}})
     ->Unit(benchmark::kMillisecond);
+
+// Tour reversals as Lin-Kernighan makes them (issue 21): BM_TourReverse<Array|TwoLevel>/<n>.
+// Nine in ten reverse a local path (from a random node to the node reached by 1 to 50 Next
+// steps, as a 2-opt move with a near neighbour that is near in the tour), one in ten a path
+// between two random nodes. The tour starts as 0, 1, ..., n-1; the time per iteration is
+// one Reverse plus its walk. BM_TourReverseTwoLevelGroup/<n>/<f> is TwoLevel with segments
+// of f/100 * sqrt(n) nodes, for the choice of TwoLevelTour::kGroupFactor.
+
+// The array tour with its inverse; a reversal flips the shorter side (as PathSearch does).
+class ArrayTourForBench {
+ public:
+  void Load(const std::vector<std::size_t>& order) {
+    tour_ = order;
+    pos_.assign(order.size(), 0);
+    for (std::size_t i = 0; i < order.size(); ++i) pos_[order[i]] = i;
+  }
+  std::size_t Next(std::size_t v) const {
+    return tour_[pos_[v] + 1 == tour_.size() ? 0 : pos_[v] + 1];
+  }
+  void Reverse(std::size_t from, std::size_t to) {
+    const std::size_t n = tour_.size();
+    std::size_t i = pos_[from], j = pos_[to];
+    std::size_t len = (j + n - i) % n + 1;
+    if (2 * len > n) {  // the complement Next(to) .. Prev(from)
+      i = (j + 1) % n;
+      j = (pos_[from] + n - 1) % n;
+      len = n - len;
+    }
+    for (std::size_t k = len / 2; k > 0; --k) {  // swaps the ends inwards, cyclically
+      const std::size_t x = tour_[i], y = tour_[j];
+      tour_[i] = y;
+      tour_[j] = x;
+      pos_[y] = i;
+      pos_[x] = j;
+      if (++i == n) i = 0;
+      j = (j == 0 ? n : j) - 1;
+    }
+  }
+
+ private:
+  std::vector<std::size_t> tour_, pos_;
+};
+
+template <typename Tour>
+void RunTourReverse(benchmark::State& state, Tour& tour) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  tour.Load(order);
+  std::mt19937_64 rng(42);
+  for (auto _ : state) {
+    const std::size_t from = rng() % n;
+    std::size_t to = from;
+    if (rng() % 10 == 0) {
+      to = rng() % n;
+    } else {
+      for (std::size_t k = 1 + rng() % 50; k > 0; --k) to = tour.Next(to);
+    }
+    if (to != from && tour.Next(to) != from) tour.Reverse(from, to);
+    benchmark::DoNotOptimize(to);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_TourReverseArray(benchmark::State& state) {
+  ArrayTourForBench tour;
+  RunTourReverse(state, tour);
+}
+void BM_TourReverseTwoLevel(benchmark::State& state) {
+  tour_internal::TwoLevelTour tour;
+  RunTourReverse(state, tour);
+  state.counters["rebalances"] = static_cast<double>(tour.rebalances());
+  state.counters["rebuilds"] = static_cast<double>(tour.rebuilds());
+}
+void BM_TourReverseTwoLevelGroup(benchmark::State& state) {
+  tour_internal::TwoLevelTour tour(static_cast<double>(state.range(1)) / 100.0);
+  RunTourReverse(state, tour);
+  state.counters["rebalances"] = static_cast<double>(tour.rebalances());
+  state.counters["rebuilds"] = static_cast<double>(tour.rebuilds());
+}
+
+BENCHMARK(BM_TourReverseArray)->RangeMultiplier(10)->Range(1000, 1000000);
+BENCHMARK(BM_TourReverseTwoLevel)->RangeMultiplier(10)->Range(1000, 1000000);
+BENCHMARK(BM_TourReverseTwoLevelGroup)->ArgsProduct({{10000, 1000000}, {12, 25, 50, 100}});
 
 }  // namespace
 }  // namespace evasion::bench

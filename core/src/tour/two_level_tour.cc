@@ -12,7 +12,7 @@ TwoLevelTour::TwoLevelTour(double group_factor) : group_factor_(group_factor) {}
 
 void TwoLevelTour::Load(const std::vector<std::size_t>& order) {
   scratch_.assign(order.begin(), order.end());
-  rebuilds_ = 0;
+  rebalances_ = rebuilds_ = 0;
   Build(scratch_);
 }
 
@@ -62,6 +62,49 @@ void TwoLevelTour::Rebuild() {
   Build(scratch_);
 }
 
+void TwoLevelTour::Rebalance(uint32_t s) {
+  const uint32_t c = static_cast<uint32_t>((n_ + segments_ - 1) / segments_);
+  const uint64_t target = c + c / 2;
+  if (segments_ <= 4) {
+    Rebuild();
+    return;
+  }
+  uint32_t left = sprev_[s], right = snext_[s], count = 3;
+  uint64_t total = uint64_t{size_[left]} + size_[s] + size_[right];
+  while (total > target * count) {
+    if (count + 2 >= segments_) {  // the run and its two outer neighbours would meet
+      Rebuild();
+      return;
+    }
+    left = sprev_[left];
+    right = snext_[right];
+    total += uint64_t{size_[left]} + size_[right];
+    count += 2;
+  }
+  ++rebalances_;
+  const uint32_t before = static_cast<uint32_t>(Prev(Head(left)));
+  const uint32_t after = static_cast<uint32_t>(Next(Tail(right)));
+  scratch_.resize(total);
+  uint32_t v = Head(left);
+  for (uint64_t i = 0; i < total; ++i, v = static_cast<uint32_t>(Next(v))) scratch_[i] = v;
+  // The nodes outside keep their pointers: they lead to the same nodes as before.
+  uint32_t t = left;
+  for (uint32_t j = 0; j < count; ++j, t = snext_[t]) {
+    const std::size_t begin = total * j / count, end = total * (j + 1) / count;
+    rev_[t] = 0;
+    first_[t] = scratch_[begin];
+    last_[t] = scratch_[end - 1];
+    size_[t] = static_cast<uint32_t>(end - begin);
+    for (std::size_t i = begin; i < end; ++i) {
+      const uint32_t w = scratch_[i];
+      seg_[w] = t;
+      seq_[w] = static_cast<int32_t>(i - begin);
+      link_[2 * w] = i + 1 < total ? scratch_[i + 1] : after;
+      link_[2 * w + 1] = i > 0 ? scratch_[i - 1] : before;
+    }
+  }
+}
+
 void TwoLevelTour::Renumber(uint32_t s) {
   uint32_t v = first_[s];
   for (uint32_t i = 0; i < size_[s]; ++i, v = link_[2 * v]) seq_[v] = static_cast<int32_t>(i);
@@ -97,7 +140,7 @@ void TwoLevelTour::ReverseInSegment(uint32_t from, uint32_t to) {
   if (last_[s] == j) last_[s] = i;
 }
 
-bool TwoLevelTour::MakeHead(uint32_t x, uint32_t keep) {
+bool TwoLevelTour::MakeHead(uint32_t x, uint32_t keep, bool local) {
   const uint32_t s = seg_[x], h = Head(s);
   if (h == x) return true;
   const uint32_t before = static_cast<uint32_t>(rev_[s] ? seq_[h] - seq_[x] : seq_[x] - seq_[h]);
@@ -109,7 +152,11 @@ bool TwoLevelTour::MakeHead(uint32_t x, uint32_t keep) {
   const bool can_after = keep != Head(next_seg) && size_[next_seg] + after <= max_size_;
   const bool move_before = can_before && (before <= after || !can_after);
   if (!move_before && !can_after) {
-    Rebuild();
+    if (local) {
+      Rebalance(s);
+    } else {
+      Rebuild();
+    }
     return false;
   }
   if (move_before) {
@@ -188,7 +235,7 @@ void TwoLevelTour::Reverse(std::size_t from_node, std::size_t to_node) {
   const auto from = static_cast<uint32_t>(from_node), to = static_cast<uint32_t>(to_node);
   if (from == to) return;
   const auto none = static_cast<uint32_t>(n_);
-  for (;;) {
+  for (int attempt = 0;; ++attempt) {
     if (seg_[from] == seg_[to] && Key(from) <= Key(to)) {
       ReverseInSegment(from, to);
       return;
@@ -198,8 +245,12 @@ void TwoLevelTour::Reverse(std::size_t from_node, std::size_t to_node) {
       ReverseInSegment(q, p);
       return;
     }
-    // Here S >= 2 (with one segment the path or its complement does not wrap).
-    if (!MakeHead(from, none) || !MakeHead(q, from)) continue;  // rebuilt: start again
+    // Here S >= 2 (with one segment the path or its complement does not wrap). The loop
+    // ends: the third attempt rebuilds if it must, and after a rebuild every segment has
+    // c = ceil(n / S) nodes or fewer, the first move leaves at most 2c - 1 in a segment and
+    // the second at most (2c - 1) + (2c - 2) < max_size_ = 4c.
+    const bool local = attempt < 2;
+    if (!MakeHead(from, none, local) || !MakeHead(q, from, local)) continue;  // start again
     const uint32_t s1 = seg_[from], sk = seg_[to];
     const uint32_t k = (rank_[sk] + segments_ - rank_[s1]) % segments_ + 1;
     if (2 * k <= segments_) {

@@ -6,7 +6,7 @@
 // may be read from several threads.
 //
 // Representation (flat arrays, structure of arrays). The n nodes are cut into S segments of
-// about G = max(8, 0.5 * sqrt(n)) consecutive tour nodes (S = 1 for n < 16). A node v has its
+// about G = max(8, 0.25 * sqrt(n)) consecutive tour nodes (S = 1 for n < 16). A node v has its
 // segment seg_[v], a sequence number seq_[v] and two pointers link_[2v] ("internal next")
 // and link_[2v + 1] ("internal prev"). A segment s has a reversed bit rev_[s], a rank
 // rank_[s] (its place 0..S-1 in the cyclic order of segments), the nodes first_[s] and
@@ -21,9 +21,13 @@
 //  - inside a segment the sequence numbers are consecutive integers, increasing along the
 //    internal next pointers from first_ to last_, and |seq| < seq_limit_ (a segment is
 //    renumbered from 0 before a number would leave that range);
-//  - every segment holds 1 to max_size_ = 4 G nodes. A reversal never empties a segment (it
-//    moves at most the smaller part of a segment, or the part away from a fixed end); when a
-//    segment would grow past max_size_ the whole list is rebuilt with equal segments, O(n).
+//  - every segment holds 1 to max_size_ = 4c nodes, c = ceil(n / S) (the size after Load). A
+//    reversal never empties a segment (it moves the smaller part of a segment, or the part
+//    away from a node that must stay a segment's head). When a move would grow a segment
+//    past max_size_, the run of segments around it is widened until its mean size is at most
+//    3c/2 and its nodes are spread evenly over it (O(its nodes), the tour unchanged); after
+//    two such rebalances in one Reverse, or when the run would be every segment, the whole
+//    list is rebuilt with equal segments, O(n).
 //
 // Cost: Next, Prev, Between O(1). Reverse: a path (or its complement) that lies inside one
 // segment is reversed in place, O(its length) <= O(G); otherwise the path's ends are made
@@ -42,7 +46,7 @@ namespace evasion::tour_internal {
 
 class TwoLevelTour {
  public:
-  static constexpr double kGroupFactor = 0.5;
+  static constexpr double kGroupFactor = 0.25;  // chosen with BM_TourReverseTwoLevelGroup
 
   TwoLevelTour() = default;
   // Segments of about group_factor * sqrt(n) nodes (at least 8). Default: kGroupFactor.
@@ -70,7 +74,8 @@ class TwoLevelTour {
 
   // Checks every invariant of the header comment, O(n); for tests.
   bool CheckInvariants() const;
-  // Full rebuilds done since Load (a segment outgrew max_size_); for tests and benchmarks.
+  // Local rebalances and full rebuilds done since Load; for tests and benchmarks.
+  std::size_t rebalances() const { return rebalances_; }
   std::size_t rebuilds() const { return rebuilds_; }
 
  private:
@@ -94,15 +99,18 @@ class TwoLevelTour {
   void Build(const std::vector<uint32_t>& order);
   // Rebuilds from the current order (a segment outgrew max_size_).
   void Rebuild();
+  // Spreads the nodes of a run of segments around s evenly over it (header comment), or
+  // rebuilds when the run would be every segment.
+  void Rebalance(uint32_t s);
   // Renumbers segment s's sequence numbers from 0, O(size).
   void Renumber(uint32_t s);
   // Reverses in place the path from..to that lies inside one segment in its direction.
   void ReverseInSegment(uint32_t from, uint32_t to);
   // Makes x the first node of its segment (in the tour's direction) by moving the nodes
   // before it into the previous segment or the nodes from it on into the next one. `keep`
-  // is a node that must stay the first node of its segment. Returns false when it rebuilt
-  // the list instead (every boundary is then lost).
-  bool MakeHead(uint32_t x, uint32_t keep);
+  // is a node that must stay the first node of its segment. Returns false when a move did
+  // not fit and it rebalanced (`local`) or rebuilt the list instead (boundaries are lost).
+  bool MakeHead(uint32_t x, uint32_t keep, bool local);
   // Reverses the run of whole segments s1 ... sk (ranks increasing), not all S of them.
   void ReverseSegments(uint32_t s1, uint32_t sk);
 
@@ -111,7 +119,7 @@ class TwoLevelTour {
   uint32_t segments_ = 0;
   uint32_t max_size_ = 0;
   int32_t seq_limit_ = 1 << 30;
-  std::size_t rebuilds_ = 0;
+  std::size_t rebalances_ = 0, rebuilds_ = 0;
   // Nodes.
   std::vector<uint32_t> link_;  // 2n: internal next, internal prev
   std::vector<uint32_t> seg_;

@@ -225,6 +225,9 @@ TEST_P(TwoLevelTourSizes, TightSegmentsRebuildAndStayCorrect) {
   if (n >= 16) {
     EXPECT_GT(t.rebuilds(), 0u);
   }
+  if (n >= 100) {
+    EXPECT_GT(t.rebalances(), 0u);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Sizes, TwoLevelTourSizes,
