@@ -332,8 +332,9 @@ void BM_TourReverseTwoLevelGroup(benchmark::State& state) {
   state.counters["rebuilds"] = static_cast<double>(tour.rebuilds());
 }
 
-BENCHMARK(BM_TourReverseArray)->RangeMultiplier(10)->Range(1000, 1000000);
-BENCHMARK(BM_TourReverseTwoLevel)->RangeMultiplier(10)->Range(1000, 1000000);
+// 10^3 .. 10^6, and 3 * 10^4 to place the crossover.
+BENCHMARK(BM_TourReverseArray)->Arg(1000)->Arg(10000)->Arg(30000)->Arg(100000)->Arg(1000000);
+BENCHMARK(BM_TourReverseTwoLevel)->Arg(1000)->Arg(10000)->Arg(30000)->Arg(100000)->Arg(1000000);
 BENCHMARK(BM_TourReverseTwoLevelGroup)->ArgsProduct({{10000, 1000000}, {12, 25, 50, 100}});
 
 }  // namespace
