@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // A cyclic tour as a two-level doubly-linked list (Fredman, Johnson, McGeoch and Ostheimer,
-// "Data structures for traveling salesmen", J. Algorithms 18, 1995, Sec. 4; the form used by
-// Concorde's linkern and LKH): Next/Prev/Between in O(1), a path reversal in O(sqrt(n))
-// amortised, for the Lin-Kernighan search (emhp_search.h). Not thread-safe; a const object
-// may be read from several threads.
+// "Data structures for traveling salesmen", J. Algorithms 18, 1995; the form used by
+// Concorde's linkern and LKH): Next/Prev/Between in O(1), a path reversal in O(sqrt(n)), for
+// the Lin-Kernighan search (emhp_search.h). Not thread-safe; a const object may be read from
+// several threads.
 //
 // Representation (flat arrays, structure of arrays). The n nodes are cut into S segments of
 // about G = max(8, 0.25 * sqrt(n)) consecutive tour nodes (S = 1 for n < 16). A node v has its
@@ -30,11 +30,15 @@
 //    list is rebuilt with equal segments, O(n).
 //
 // Cost: Next, Prev, Between O(1). Reverse: a path (or its complement) that lies inside one
-// segment is reversed in place, O(its length) <= O(G); otherwise the path's ends are made
-// segment boundaries by moving the partial segments' nodes into the neighbour segments
-// (O(G), the segment count stays S), and the shorter of the path's and the complement's runs
-// of whole segments is reversed by flipping bits, swapping links and renumbering ranks,
-// O(S / 2). Load and a rebuild O(n).
+// segment is reversed in place with its sequence numbers relabelled, O(its length) <= 4c
+// (with S = 1, n < 16, always); otherwise the path's ends are made segment boundaries by
+// moving the partial segments' nodes into the neighbour segments (O(c), the segment count
+// stays S), and the shorter of the path's and the complement's runs of whole segments is
+// reversed by flipping bits, swapping links and renumbering ranks, O(S / 2). So O(sqrt(n))
+// per call, plus the rebalances and rebuilds when they happen; these are rare in practice
+// (BM_TourReverseTwoLevel counts them) but no amortised bound is proved here. Load O(n).
+// The group factor 0.25 is the fastest of those measured on LK-like reversals (mostly short
+// paths, which favour short segments; long ones favour few segments).
 #ifndef EVASION_TOUR_TWO_LEVEL_TOUR_H_
 #define EVASION_TOUR_TWO_LEVEL_TOUR_H_
 
@@ -53,7 +57,7 @@ class TwoLevelTour {
   explicit TwoLevelTour(double group_factor);
 
   // The tour visits order[0], order[1], ..., order[n-1] and back to order[0].
-  // REQUIRES: order is a permutation of 0..n-1, n >= 3 (n = order.size()).
+  // REQUIRES: order is a permutation of 0..n-1, 3 <= n < 2^32 (n = order.size()).
   void Load(const std::vector<std::size_t>& order);
   std::size_t size() const { return n_; }
   std::size_t Next(std::size_t v) const { return link_[2 * v + rev_[seg_[v]]]; }
