@@ -231,26 +231,35 @@ void TwoLevelTour::ReverseSegments(uint32_t s1, uint32_t sk) {
   SetPrev(q, from);
 }
 
+bool TwoLevelTour::ReverseIfInSegment(uint32_t from, uint32_t to) {
+  if (seg_[from] == seg_[to] && Key(from) <= Key(to)) {
+    ReverseInSegment(from, to);
+    return true;
+  }
+  const auto q = static_cast<uint32_t>(Next(to)), p = static_cast<uint32_t>(Prev(from));
+  if (seg_[q] == seg_[p] && Key(q) <= Key(p)) {  // the complement lies in one segment
+    ReverseInSegment(q, p);
+    return true;
+  }
+  return false;
+}
+
 void TwoLevelTour::Reverse(std::size_t from_node, std::size_t to_node) {
   const auto from = static_cast<uint32_t>(from_node), to = static_cast<uint32_t>(to_node);
   if (from == to) return;
   const auto none = static_cast<uint32_t>(n_);
   for (int attempt = 0;; ++attempt) {
-    if (seg_[from] == seg_[to] && Key(from) <= Key(to)) {
-      ReverseInSegment(from, to);
-      return;
-    }
-    const auto q = static_cast<uint32_t>(Next(to)), p = static_cast<uint32_t>(Prev(from));
-    if (seg_[q] == seg_[p] && Key(q) <= Key(p)) {  // the complement lies in one segment
-      ReverseInSegment(q, p);
-      return;
-    }
+    if (ReverseIfInSegment(from, to)) return;
     // Here S >= 2 (with one segment the path or its complement does not wrap). The loop
     // ends: the third attempt rebuilds if it must, and after a rebuild every segment has
     // c = ceil(n / S) nodes or fewer, the first move leaves at most 2c - 1 in a segment and
     // the second at most (2c - 1) + (2c - 2) < max_size_ = 4c.
     const bool local = attempt < 2;
-    if (!MakeHead(from, none, local) || !MakeHead(q, from, local)) continue;  // start again
+    if (!MakeHead(from, none, local)) continue;  // start again
+    // A short path across a boundary often lies in one segment now.
+    if (ReverseIfInSegment(from, to)) return;
+    const auto q = static_cast<uint32_t>(Next(to)), p = static_cast<uint32_t>(Prev(from));
+    if (!MakeHead(q, from, local)) continue;
     const uint32_t s1 = seg_[from], sk = seg_[to];
     const uint32_t k = (rank_[sk] + segments_ - rank_[s1]) % segments_ + 1;
     if (2 * k <= segments_) {

@@ -110,6 +110,8 @@ class TwoLevelTour {
   void Renumber(uint32_t s);
   // Reverses in place the path from..to that lies inside one segment in its direction.
   void ReverseInSegment(uint32_t from, uint32_t to);
+  // Reverses from..to, or its complement, in place when it lies inside one segment.
+  bool ReverseIfInSegment(uint32_t from, uint32_t to);
   // Makes x the first node of its segment (in the tour's direction) by moving the nodes
   // before it into the previous segment or the nodes from it on into the next one. `keep`
   // is a node that must stay the first node of its segment. Returns false when a move did
