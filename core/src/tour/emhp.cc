@@ -2,7 +2,8 @@
 // EMHP entry points (evasion/tour.h): option checks, dispatch to Held-Karp
 // (emhp_held_karp.cc) or the heuristic: greedy-edge construction (emhp_construct.cc), a
 // 2-opt + Or-opt descent, then Lin-Kernighan with chained double-bridge kicks
-// (emhp_search.cc) under a kick count or a wall-time budget.
+// (emhp_search.cc) under a kick count or a wall-time budget, on an array tour or, from
+// kTwoLevelMinPoints on, a two-level list (two_level_tour.h).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,6 +20,7 @@
 #include "internal/solvers.h"
 #include "tour/emhp_internal.h"
 #include "tour/emhp_search.h"
+#include "tour/two_level_tour.h"
 
 namespace evasion {
 namespace tour_internal {
@@ -92,6 +94,13 @@ EmhpPath TinyEmhp(absl::Span<const Point> points, const EmhpOptions& options) {
 }
 
 namespace {
+
+// The search runs on the two-level list from this many points on, on the array below:
+// where its flips are short, the array's two memory reads per Next beat the list's three.
+// Kicks in 15 s (same run): 135,044 on the array against 107,343 on the list at 2 * 10^5
+// points, 87,806 against 94,473 at 5 * 10^5; at 10^6 and 60 s 295,415 against 356,000
+// (docs/benchmarks.md, "The tour representation").
+constexpr std::size_t kTwoLevelMinPoints = 500000;
 
 // The local search on the greedy start, then `kicks` chained-LK kicks (until the deadline).
 template <class Tour>
@@ -199,10 +208,14 @@ absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points, const Emh
   const std::size_t kicks =
       timed ? std::numeric_limits<std::size_t>::max() : static_cast<std::size_t>(planned);
   tour_internal::SearchCounters counters;
+  const double end_weight_y = options.end ? 0.0 : options.end_weight_y;
   absl::StatusOr<std::vector<std::size_t>> searched =
-      tour_internal::Search<tour_internal::ArrayTour>(
-          pts, nbr, k, start, end, options.end ? 0.0 : options.end_weight_y, *initial, kicks,
-          options.seed, poller, deadline, counters);
+      m >= tour_internal::kTwoLevelMinPoints ? tour_internal::Search<tour_internal::TwoLevelTour>(
+                                                   pts, nbr, k, start, end, end_weight_y, *initial,
+                                                   kicks, options.seed, poller, deadline, counters)
+                                             : tour_internal::Search<tour_internal::ArrayTour>(
+                                                   pts, nbr, k, start, end, end_weight_y, *initial,
+                                                   kicks, options.seed, poller, deadline, counters);
   if (!searched.ok()) return searched.status();
   std::vector<std::size_t> order = *std::move(searched);
   for (std::size_t& v : order) v = perm[v];

@@ -6,22 +6,28 @@
 
 #include "evasion/checks.h"
 #include "tour/emhp_internal.h"
+#include "tour/two_level_tour.h"
 
 namespace evasion::tour_internal {
 namespace {
 
 // Lin-Kernighan chain: depth limit and the alternatives tried at each of the first levels
-// (deeper levels take only the best candidate), as in Johnson and McGeoch's LK.
-// (3, 2) gave shorter paths than JM's (5, 3) at equal time here: with the array
-// representation every alternative costs a reversal and its undo.
+// (deeper levels take only the best candidate). Johnson and McGeoch's LK uses (5, 3);
+// here, where every alternative costs a flip and its undo, breadth 1 at every level (a
+// plain variable-depth chain, plus LkAlternate's first step) gave the shortest paths at
+// equal time: at 10^5 points and 10 s, 0.7173 against 0.7179 for (3, 2) and 0.7176 for
+// (2, 1), from about twice the kicks; at 10^4 and 7 s all three alike (docs/benchmarks.md).
 constexpr int kMaxDepth = 50;
-constexpr int kBreadth[] = {3, 2};
-// The first pass (Lin-Kernighan from every node, before any kick) takes only the best
-// candidate at every level: at 10^5 points its paths are 0.4 % longer, but the first kick
-// comes after 0.31 s instead of 0.40 s and the paths after 10 s are as short
-// (docs/benchmarks.md).
-int Breadth(int level, bool first_pass) {
-  return level < 2 && !first_pass ? kBreadth[level] : 1;
+constexpr int kBreadth[] = {1, 1};
+// Tours (m + 1 nodes) below this size mix segment swaps into the kicks (Kick) and search
+// with more breadth.
+constexpr std::size_t kSmallTour = 100;
+// Small tours, where time does not matter, keep (3, 2): with their few kicks (10 for
+// m <= 100 by default) breadth 1 left one of HeuristicEmhp.StaysCloseToHeldKarpOnSmallSets'
+// 210 sets 15.7 % above the optimum (8.5 % with (3, 2)).
+constexpr int kSmallBreadth[] = {3, 2};
+int Breadth(int level, std::size_t n) {
+  return level < 2 ? (n < kSmallTour ? kSmallBreadth : kBreadth)[level] : 1;
 }
 // A tentative (not yet improving) step that would move more nodes than this is skipped:
 // on the array representation such steps dominate the time at large m, and the kicks
@@ -30,8 +36,6 @@ constexpr std::size_t kMaxTentativeReversal = 250;
 // Kick segments: three adjacent tour segments of 1..kKickSegment nodes each (5 to 60 were
 // measured at equal CPU: docs/benchmarks.md).
 constexpr std::size_t kKickSegment = 40;
-// Tours (m + 1 nodes) below this size mix segment swaps into the kicks (Kick).
-constexpr std::size_t kSmallTour = 100;
 // Alternate first steps (LkAlternate): how many are applied per chain (best first), and
 // how many of t4's neighbours are tried as t5. (1, 5) cost less CPU per kick than (2, 10)
 // for about the same paths (docs/benchmarks.md).
@@ -285,7 +289,7 @@ void PathSearch<Tour>::LkStep(int level, std::size_t t1, std::size_t t2, double 
     if (!closes && !extends) continue;
     cand[count++] = {value, t3, t4};
   }
-  const std::size_t breadth = std::min<std::size_t>(count, Breadth(level, !in_kick_));
+  const std::size_t breadth = std::min<std::size_t>(count, Breadth(level, n_));
   std::partial_sort(cand.begin(), cand.begin() + breadth, cand.begin() + count,
                     [](const Candidate& x, const Candidate& y) { return x.value > y.value; });
   for (std::size_t c = 0; c < breadth; ++c) {
@@ -518,5 +522,6 @@ absl::Status PathSearch<Tour>::Kick(std::mt19937_64& rng, internal::InterruptPol
 }
 
 template class PathSearch<ArrayTour>;
+template class PathSearch<TwoLevelTour>;
 
 }  // namespace evasion::tour_internal

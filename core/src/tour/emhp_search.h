@@ -61,8 +61,7 @@ struct SearchCounters {
 };
 
 // `Tour` is ArrayTour (array_tour.h) or TwoLevelTour (two_level_tour.h): Next, Prev,
-// Between, Reverse and Order; with Length (O(1) on the array) the tentative steps that
-// would move many nodes are skipped.
+// Between, Length, Reverse and Order. Both are explicitly instantiated in emhp_search.cc.
 template <class Tour>
 class PathSearch {
  public:
@@ -96,15 +95,11 @@ class PathSearch {
  private:
   std::size_t Succ(std::size_t a) const { return tour_.Next(a); }
   std::size_t Pred(std::size_t a) const { return tour_.Prev(a); }
-  // Nodes a reversal of the forward path from..to moves (the shorter side), where the tour
-  // can say it in O(1) (ArrayTour); 0 where every flip is cheap.
+  // Nodes of the shorter side of a reversal of the forward path from..to (on the two-level
+  // list an estimate, exact for paths within one or two segments).
   std::size_t FlipCost(std::size_t from, std::size_t to) const {
-    if constexpr (requires { tour_.Length(from, to); }) {
-      const std::size_t len = tour_.Length(from, to);
-      return std::min(len, n_ - len);
-    } else {
-      return 0;
-    }
+    const std::size_t len = tour_.Length(from, to);
+    return std::min(len, n_ - len);
   }
   // Edge cost, inline: it is called in every inner loop of the search.
   double Cost(std::size_t a, std::size_t b) const {

@@ -18,6 +18,7 @@
 #include "internal/solvers.h"
 #include "internal/test_util.h"
 #include "tour/emhp_internal.h"
+#include "tour/two_level_tour.h"
 
 namespace evasion::tour_internal {
 namespace {
@@ -45,7 +46,15 @@ void ExpectPath(const std::vector<std::size_t>& order, std::size_t m, std::size_
   }
 }
 
-TEST(PathSearch, BookkeepingMatchesRecomputationAndEndsStayFixed) {
+// Both tests run on both tour representations. The two-level list's segments hold about
+// 0.25 sqrt(m + 1) nodes, at least 8, so at these sizes most moves cross segment
+// boundaries.
+template <class Tour>
+class PathSearchTest : public ::testing::Test {};
+using Tours = ::testing::Types<ArrayTour, TwoLevelTour>;
+TYPED_TEST_SUITE(PathSearchTest, Tours);
+
+TYPED_TEST(PathSearchTest, BookkeepingMatchesRecomputationAndEndsStayFixed) {
   std::mt19937_64 rng(424242);
   Interrupt none;
   std::size_t alternate_moves = 0;
@@ -74,7 +83,7 @@ TEST(PathSearch, BookkeepingMatchesRecomputationAndEndsStayFixed) {
     ASSERT_TRUE(greedy.ok()) << greedy.status();
     const double start_objective = Objective(pts, *greedy, end == kNone, w);
 
-    PathSearch<ArrayTour> search(pts, nbr, k, start, end, w);
+    PathSearch<TypeParam> search(pts, nbr, k, start, end, w);
     search.Load(*greedy);
     const double c0 = search.TourCost();
     auto check = [&](const char* phase) {
@@ -111,7 +120,7 @@ TEST(PathSearch, BookkeepingMatchesRecomputationAndEndsStayFixed) {
 }
 
 // An expired deadline stops the search with a valid path (no error).
-TEST(PathSearch, AnExpiredDeadlineLeavesAValidPath) {
+TYPED_TEST(PathSearchTest, AnExpiredDeadlineLeavesAValidPath) {
   std::mt19937_64 rng(5);
   const std::size_t m = 4000;
   std::vector<Point> pts(m);
@@ -121,7 +130,7 @@ TEST(PathSearch, AnExpiredDeadlineLeavesAValidPath) {
   internal::InterruptPoller poller(none);
   absl::StatusOr<std::vector<std::size_t>> greedy = GreedyPath(pts, nbr, 8, 7, 9, poller);
   ASSERT_TRUE(greedy.ok());
-  PathSearch<ArrayTour> search(pts, nbr, 8, 7, 9, 0.0);
+  PathSearch<TypeParam> search(pts, nbr, 8, 7, 9, 0.0);
   search.Load(*greedy);
   Deadline past(std::chrono::steady_clock::now() - std::chrono::seconds(1));
   search.QueueAll();

@@ -42,6 +42,7 @@
 #ifndef EVASION_TOUR_TWO_LEVEL_TOUR_H_
 #define EVASION_TOUR_TWO_LEVEL_TOUR_H_
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -73,6 +74,21 @@ class TwoLevelTour {
   // way round), so callers must not assume which direction is "forward" afterwards.
   // REQUIRES: the path is not the whole tour (Next(to) != from).
   void Reverse(std::size_t from, std::size_t to);
+  // Nodes on the forward path from -> ... -> to, O(1): exact when both ends are in one
+  // segment or in neighbour segments; across more segments the whole ones in between
+  // count n / S each (their true sizes vary), which is what PathSearch's limit on
+  // tentative flips needs.
+  std::size_t Length(std::size_t from, std::size_t to) const {
+    const uint32_t sa = seg_[from], sb = seg_[to];
+    const int64_t ka = Key(from), kb = Key(to);
+    if (sa == sb && ka <= kb) return static_cast<std::size_t>(kb - ka) + 1;
+    if (sa == sb) return n_ + 1 - static_cast<std::size_t>(ka - kb);
+    // Nodes from `from` to its segment's tail, and from the head of `to`'s segment to it.
+    const auto tail = static_cast<std::size_t>(Key(Tail(sa)) - ka) + 1;
+    const auto head = static_cast<std::size_t>(kb - Key(Head(sb))) + 1;
+    const std::size_t whole = (rank_[sb] + segments_ - rank_[sa]) % segments_ - 1;
+    return std::min(tail + head + whole * (n_ / segments_), n_);
+  }
   // The order from `v` forwards (n nodes).
   std::vector<std::size_t> Order(std::size_t v) const;
 

@@ -28,6 +28,10 @@ class TwoLevelTourTestPeer {
   static uint32_t LargestSegment(const TwoLevelTour& t) {
     return *std::max_element(t.size_.begin(), t.size_.end());
   }
+  // Segments from a's to c's in the tour's direction (0: the same segment).
+  static uint32_t SegmentsApart(const TwoLevelTour& t, std::size_t a, std::size_t c) {
+    return (t.rank_[t.seg_[c]] + t.segments_ - t.rank_[t.seg_[a]]) % t.segments_;
+  }
   static std::size_t RankZeroHead(const TwoLevelTour& t) {
     for (uint32_t s = 0; s < t.segments_; ++s) {
       if (t.rank_[s] == 0) return t.Head(s);
@@ -68,6 +72,11 @@ class NaiveCycle {
     for (std::size_t k = 0; k < n; ++k) pos_[order_[k]] = k;
   }
   std::size_t At(std::size_t i) const { return order_[i]; }
+  // Nodes on the path a -> ... -> c in the reference's direction or the other one.
+  std::size_t Length(std::size_t a, std::size_t c, bool forward) const {
+    const std::size_t n = size();
+    return (forward ? pos_[c] + n - pos_[a] : pos_[a] + n - pos_[c]) % n + 1;
+  }
 
  private:
   std::vector<std::size_t> order_, pos_;
@@ -108,6 +117,19 @@ std::vector<std::size_t> RandomOrder(std::size_t n, std::mt19937_64& rng) {
     const std::size_t a = node(rng), b = node(rng), c = node(rng);
     if (t.Between(a, b, c) != ref.Between(a, b, c, forward)) {
       return ::testing::AssertionFailure() << "Between(" << a << ", " << b << ", " << c << ")";
+    }
+    // Length: exact within a segment and between neighbour segments (also when the path
+    // wraps once around the tour inside one segment), else off by at most the whole
+    // segments' deviation from n / S each.
+    const std::size_t want = ref.Length(a, c, forward), got = t.Length(a, c);
+    const uint32_t apart = Peer::SegmentsApart(t, a, c);
+    const bool exact = apart <= 1;
+    if (got < 1 || got > n || (exact && got != want) ||
+        (apart > 1 && got + (apart - 1) * Peer::MaxSize(t) < want) ||
+        (apart > 1 && got > want + (apart - 1) * Peer::MaxSize(t))) {
+      return ::testing::AssertionFailure()
+             << "Length(" << a << ", " << c << ") = " << got << ", want " << want << " (" << apart
+             << " segments apart)";
     }
   }
   return ::testing::AssertionSuccess();
