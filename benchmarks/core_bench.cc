@@ -17,6 +17,8 @@
 #include "evasion/tour.h"
 #include "ratio_reporter.h"
 #include "scenarios.h"
+#include "tour/array_tour.h"
+#include "tour/emhp_internal.h"
 #include "tour/two_level_tour.h"
 
 namespace evasion::bench {
@@ -212,15 +214,14 @@ std::vector<Point> GeneratedPoints(std::size_t m) {
 // the default effort (0.1 kick per point), else --time-limit budget_ms / 1000 s (the
 // issue-21 budgets: 600 ms and 7 s at 10^4, 10 s at 10^5); fixed 1 pins the end at m-1
 // (start 0 either way). Counters: length / sqrt(m A) with A = 1, and the kicks done.
-void BM_Path(benchmark::State& state) {
-  const std::size_t m = static_cast<std::size_t>(state.range(0));
+void RunPath(benchmark::State& state, std::size_t m, const EmhpOptions& options,
+             tour_internal::TourChoice tour) {
   const std::vector<Point> pts = GeneratedPoints(m);
-  EmhpOptions options;
-  options.time_limit_seconds = static_cast<double>(state.range(1)) / 1000.0;
-  if (state.range(2) != 0) options.end = m - 1;
   double ratio = 0.0, kicks = 0.0;
   for (auto _ : state) {
-    absl::StatusOr<EmhpPath> path = SolveEmhp(pts, options);
+    absl::StatusOr<EmhpPath> path = tour == tour_internal::TourChoice::kAuto
+                                        ? SolveEmhp(pts, options)
+                                        : tour_internal::HeuristicEmhpOn(pts, options, tour);
     if (!path.ok()) {
       state.SkipWithError(std::string(path.status().message()).c_str());
       return;
@@ -232,6 +233,26 @@ void BM_Path(benchmark::State& state) {
   state.counters["kicks"] = kicks;
 }
 
+void BM_Path(benchmark::State& state) {
+  const std::size_t m = static_cast<std::size_t>(state.range(0));
+  EmhpOptions options;
+  options.time_limit_seconds = static_cast<double>(state.range(1)) / 1000.0;
+  if (state.range(2) != 0) options.end = m - 1;
+  RunPath(state, m, options, tour_internal::TourChoice::kAuto);
+}
+
+// The crossover behind tour_internal::kTwoLevelMinPoints: the same solve on the array tour
+// (tour 0) and on the two-level list (tour 1), BM_PathTour/<m>/<budget_ms>/<tour>; compare
+// the kicks done in the same budget (and length_over_sqrt_mA). About 4 minutes.
+void BM_PathTour(benchmark::State& state) {
+  const std::size_t m = static_cast<std::size_t>(state.range(0));
+  EmhpOptions options;
+  options.time_limit_seconds = static_cast<double>(state.range(1)) / 1000.0;
+  RunPath(state, m, options,
+          state.range(2) == 0 ? tour_internal::TourChoice::kArray
+                              : tour_internal::TourChoice::kTwoLevel);
+}
+
 BENCHMARK(BM_Path)
     ->Args({1000, 0, 0})
     ->Args({10000, 0, 0})
@@ -240,6 +261,13 @@ BENCHMARK(BM_Path)
     ->Args({10000, 7000, 0})
     ->Args({10000, 7000, 1})
     ->Args({100000, 10000, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+BENCHMARK(BM_PathTour)
+    ->ArgsProduct({{100000}, {10000}, {0, 1}})
+    ->ArgsProduct({{200000, 500000}, {15000}, {0, 1}})
+    ->ArgsProduct({{1000000}, {60000}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
@@ -257,42 +285,8 @@ BENCHMARK(BM_PlanHeuristic)
 // steps, as a 2-opt move with a near neighbour that is near in the tour), one in ten a path
 // between two random nodes. The tour starts as 0, 1, ..., n-1; the time per iteration is
 // one Reverse plus its walk. BM_TourReverseTwoLevelGroup/<n>/<f> is TwoLevel with segments
-// of f/100 * sqrt(n) nodes, for the choice of TwoLevelTour::kGroupFactor.
-
-// The array tour with its inverse; a reversal flips the shorter side (as PathSearch does).
-class ArrayTourForBench {
- public:
-  void Load(const std::vector<std::size_t>& order) {
-    tour_ = order;
-    pos_.assign(order.size(), 0);
-    for (std::size_t i = 0; i < order.size(); ++i) pos_[order[i]] = i;
-  }
-  std::size_t Next(std::size_t v) const {
-    return tour_[pos_[v] + 1 == tour_.size() ? 0 : pos_[v] + 1];
-  }
-  void Reverse(std::size_t from, std::size_t to) {
-    const std::size_t n = tour_.size();
-    std::size_t i = pos_[from], j = pos_[to];
-    std::size_t len = (j + n - i) % n + 1;
-    if (2 * len > n) {  // the complement Next(to) .. Prev(from)
-      i = (j + 1) % n;
-      j = (pos_[from] + n - 1) % n;
-      len = n - len;
-    }
-    for (std::size_t k = len / 2; k > 0; --k) {  // swaps the ends inwards, cyclically
-      const std::size_t x = tour_[i], y = tour_[j];
-      tour_[i] = y;
-      tour_[j] = x;
-      pos_[y] = i;
-      pos_[x] = j;
-      if (++i == n) i = 0;
-      j = (j == 0 ? n : j) - 1;
-    }
-  }
-
- private:
-  std::vector<std::size_t> tour_, pos_;
-};
+// of f/100 * sqrt(n) nodes, for the choice of TwoLevelTour::kGroupFactor. Array is the
+// search's ArrayTour (array_tour.h), which flips the shorter side.
 
 template <typename Tour>
 void RunTourReverse(benchmark::State& state, Tour& tour) {
@@ -316,7 +310,7 @@ void RunTourReverse(benchmark::State& state, Tour& tour) {
 }
 
 void BM_TourReverseArray(benchmark::State& state) {
-  ArrayTourForBench tour;
+  tour_internal::ArrayTour tour;
   RunTourReverse(state, tour);
 }
 void BM_TourReverseTwoLevel(benchmark::State& state) {

@@ -40,8 +40,8 @@ struct TourOptions {
   // Chained Lin-Kernighan kicks after the first local optimum (a local double bridge,
   // then local search from its endpoints, undone unless the objective improves), as a
   // multiple of max(m, 100). 0 disables them. Not used when time_limit_seconds > 0.
-  // REQUIRES: finite, 0 <= kicks_per_point <= kMaxKicksPerPoint. Default: 0.1 (about 0.3 s of
-  // CPU at m = 10^4 and 2.8 s at 10^5 on an idle core, L/sqrt(mA) 0.728 and 0.723;
+  // REQUIRES: finite, 0 <= kicks_per_point <= kMaxKicksPerPoint. Default: 0.1 (about 0.2 s of
+  // CPU at m = 10^4 and 1.8 s at 10^5 on an idle core, L/sqrt(mA) 0.728 and 0.724;
   // docs/benchmarks.md).
   double kicks_per_point = 0.1;
   // A kick count kicks_per_point * max(m, 100) above this is refused (ResourceExhausted

@@ -95,13 +95,6 @@ EmhpPath TinyEmhp(absl::Span<const Point> points, const EmhpOptions& options) {
 
 namespace {
 
-// The search runs on the two-level list from this many points on, on the array below:
-// where its flips are short, the array's two memory reads per Next beat the list's three.
-// Kicks in 15 s (same run): 135,044 on the array against 107,343 on the list at 2 * 10^5
-// points, 87,806 against 94,473 at 5 * 10^5; at 10^6 and 60 s 295,415 against 356,000
-// (docs/benchmarks.md, "The tour representation").
-constexpr std::size_t kTwoLevelMinPoints = 500000;
-
 // The local search on the greedy start, then `kicks` chained-LK kicks (until the deadline).
 template <class Tour>
 absl::StatusOr<std::vector<std::size_t>> Search(
@@ -167,6 +160,12 @@ absl::StatusOr<EmhpPath> SolveEmhp(absl::Span<const Point> points, const EmhpOpt
 }
 
 absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points, const EmhpOptions& options) {
+  return tour_internal::HeuristicEmhpOn(points, options, tour_internal::TourChoice::kAuto);
+}
+
+absl::StatusOr<EmhpPath> tour_internal::HeuristicEmhpOn(absl::Span<const Point> points,
+                                                        const EmhpOptions& options,
+                                                        TourChoice tour) {
   const auto started = std::chrono::steady_clock::now();
   EVASION_RETURN_IF_ERROR(ValidateEmhp(points, options));
   const std::size_t m = points.size();
@@ -210,12 +209,14 @@ absl::StatusOr<EmhpPath> HeuristicEmhp(absl::Span<const Point> points, const Emh
   tour_internal::SearchCounters counters;
   const double end_weight_y = options.end ? 0.0 : options.end_weight_y;
   absl::StatusOr<std::vector<std::size_t>> searched =
-      m >= tour_internal::kTwoLevelMinPoints ? tour_internal::Search<tour_internal::TwoLevelTour>(
-                                                   pts, nbr, k, start, end, end_weight_y, *initial,
-                                                   kicks, options.seed, poller, deadline, counters)
-                                             : tour_internal::Search<tour_internal::ArrayTour>(
-                                                   pts, nbr, k, start, end, end_weight_y, *initial,
-                                                   kicks, options.seed, poller, deadline, counters);
+      (tour == tour_internal::TourChoice::kAuto ? m >= tour_internal::kTwoLevelMinPoints
+                                                : tour == tour_internal::TourChoice::kTwoLevel)
+          ? tour_internal::Search<tour_internal::TwoLevelTour>(
+                pts, nbr, k, start, end, end_weight_y, *initial, kicks, options.seed, poller,
+                deadline, counters)
+          : tour_internal::Search<tour_internal::ArrayTour>(pts, nbr, k, start, end, end_weight_y,
+                                                            *initial, kicks, options.seed, poller,
+                                                            deadline, counters);
   if (!searched.ok()) return searched.status();
   std::vector<std::size_t> order = *std::move(searched);
   for (std::size_t& v : order) v = perm[v];

@@ -40,6 +40,19 @@ double EmhpObjective(absl::Span<const Point> points, absl::Span<const std::size_
 EmhpPath FinishEmhp(absl::Span<const Point> points, std::vector<std::size_t> order,
                     const EmhpOptions& options, bool optimal);
 
+// The tour representation of the local search (PathSearch, emhp_search.h). kAuto takes the
+// two-level list (two_level_tour.h) from kTwoLevelMinPoints points on and the array
+// (array_tour.h) below: where the flips are short the array's two memory reads per Next
+// beat the list's three, and from about 5 * 10^5 points the list's cheaper long flips
+// give more kicks per second (BM_PathTour in benchmarks/core_bench.cc measures it;
+// docs/benchmarks.md). The other two are for that benchmark.
+enum class TourChoice { kAuto, kArray, kTwoLevel };
+inline constexpr std::size_t kTwoLevelMinPoints = 500000;
+
+// HeuristicEmhp (evasion/tour.h) on the given tour representation.
+absl::StatusOr<EmhpPath> HeuristicEmhpOn(absl::Span<const Point> points, const EmhpOptions& options,
+                                         TourChoice tour);
+
 // Paths with at most 3 points, by enumeration (optimal).
 EmhpPath TinyEmhp(absl::Span<const Point> points, const EmhpOptions& options);
 
