@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // Local search for the EMHP heuristic (evasion/tour.h): Lin-Kernighan-style variable-depth
-// moves (chains of sequential 2-opt steps, with breadth at the first two levels, and Lin
-// and Kernighan's alternate first step, a 3-opt move evaluated before it is applied), Or-opt
-// segment insertion, k-nearest neighbour lists and don't-look bits (a work queue), and
-// chained-LK kicks: local double bridges (three short adjacent segments in reverse order), each
+// moves (chains of sequential 2-opt steps, with breadth at the first two levels on small
+// tours, and Lin and Kernighan's alternate first step, a 3-opt move evaluated before it is
+// applied), Or-opt segment insertion, k-nearest neighbour lists and don't-look bits (a work queue),
+// and chained-LK kicks: local double bridges (three short adjacent segments in reverse order), each
 // kept only if the local search after it shortens the path (Applegate, Cook and Rohe;
 // Johnson and McGeoch). One object per solve; not thread-safe.
 //
@@ -13,8 +13,8 @@
 // objective plus a constant, and every 2-opt move keeps a Hamiltonian path with its ends.
 // The tour is a template parameter: ArrayTour (array_tour.h; a reversal flips the shorter
 // side, O(min(len, n - len))) or TwoLevelTour (two_level_tour.h; O(sqrt n) flips), chosen
-// by the point count (emhp.cc). Every move is logged as 2-opt steps and can be undone
-// exactly.
+// by the point count (kTwoLevelMinPoints, emhp_internal.h). Every move is logged as 2-opt steps and
+// can be undone exactly.
 #ifndef EVASION_TOUR_EMHP_SEARCH_H_
 #define EVASION_TOUR_EMHP_SEARCH_H_
 
