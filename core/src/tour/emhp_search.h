@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // Local search for the EMHP heuristic (evasion/tour.h): Lin-Kernighan-style variable-depth
 // moves (chains of sequential 2-opt steps, with breadth at the first two levels on small
-// tours, and Lin and Kernighan's alternate first step, a 3-opt move evaluated before it is
-// applied), Or-opt segment insertion, k-nearest neighbour lists and don't-look bits (a work queue),
-// and chained-LK kicks: local double bridges (three short adjacent segments in reverse order), each
-// kept only if the local search after it shortens the path (Applegate, Cook and Rohe;
+// tours, and Lin and Kernighan's alternate first step, a 3-opt move evaluated before it
+// is applied), Or-opt segment insertion, k-nearest neighbour lists and don't-look bits (a
+// work queue), and chained-LK kicks: local double bridges (three short adjacent segments
+// in reverse order), each kept only if the local search after it shortens the path
+// (Applegate, Cook and Rohe;
 // Johnson and McGeoch). One object per solve; not thread-safe.
 //
 // The path is a cyclic tour of m + 1 nodes: the m points and a dummy node D whose edges to
